@@ -1,0 +1,48 @@
+# Two commands on a fresh machine with python3 (3.11+): `make demo` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.xt28-installed
+DEMO   := build/demo
+
+.PHONY: demo test lint format bench constraints clean
+
+$(STAMP): setup.py setup.cfg constraints.txt
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "xt28 needs Python 3.11 or newer, found " + sys.version.split()[0])'
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c constraints.txt pip setuptools wheel
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --use-pep517 -c constraints.txt -e '.[ros,dev]'
+	touch $@
+
+demo: $(STAMP)
+	$(BIN)/python -m xt28_metrics.synthetic_ride $(DEMO)/ride.csv
+	$(BIN)/xt28 metrics $(DEMO)/ride.csv --columns ax,ay,az \
+	  --wheel-loads load_fl,load_fr,load_ml,load_mr,load_rl,load_rr
+
+test: $(STAMP) lint
+	$(BIN)/python -m pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: $(STAMP)
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
+
+bench: $(STAMP)
+	$(BIN)/python bench/metrics_throughput.py
+
+# Re-pin every dependency from a fresh resolve of setup.py (run after changing dependencies).
+constraints:
+	rm -rf build/pin-venv
+	$(PYTHON) -m venv build/pin-venv
+	build/pin-venv/bin/python -m pip install --quiet --disable-pip-version-check -U pip setuptools wheel
+	build/pin-venv/bin/python -m pip install --quiet --disable-pip-version-check --use-pep517 '.[ros,dev]'
+	{ echo '# Pinned versions of every dependency (pip constraints), Python 3.11, x86_64.'; \
+	  echo '# Regenerate with `make constraints` after changing setup.py.'; \
+	  build/pin-venv/bin/python -m pip freeze --all | grep -v '^xt28'; } > constraints.txt
+	rm -rf build/pin-venv
+
+clean:
+	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache

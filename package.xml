@@ -1,0 +1,29 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>xt28</name>
+  <version>0.1.0</version>
+  <description>
+    Open tool chain for designing, optimising and deploying pendulum-arm suspension control on the
+    XT28 six-wheeled forwarder: pybullet plant, EGH/L-EGH controllers, ISO 2631-1 ride metrics,
+    terrain-friendliness metrics and NSGA-II optimisation as a ROS 2 node graph.
+  </description>
+  <maintainer email="xt28-dev@users.noreply.github.com">xt28 developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,41 @@
+"""ament_python package `xt28`: the XT28 suspension tool chain (see README.md)."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = "xt28"
+
+# ROS 2 Jazzy from PyPI wheels, for machines without a system ROS install. On a machine with
+# ROS 2 Jazzy from apt, skip this extra: colcon and `ros2 run` use the system's rclpy.
+ROS_WHEELS = [
+    "ros-jazzy-rclpy==7.1.6",
+    "ros-jazzy-common-interfaces==5.3.6",
+    "ros-jazzy-std-srvs==5.3.6",
+    "ros-jazzy-rmw-fastrtps-cpp==8.4.3",
+]
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    description="XT28 pendulum-arm suspension design, optimisation and control on ROS 2",
+    packages=find_packages(include=["xt28_*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+    ],
+    python_requires=">=3.11",
+    install_requires=["numpy>=1.26", "scipy>=1.11"],
+    extras_require={
+        "ros": ROS_WHEELS,
+        "dev": ["pytest>=8", "ruff>=0.6"],
+    },
+    zip_safe=True,
+    maintainer="xt28 developers",
+    maintainer_email="xt28-dev@users.noreply.github.com",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "xt28 = xt28_cli.main:main",
+        ],
+    },
+)

@@ -1,0 +1,45 @@
+"""The repository is one ament_python ROS 2 package `xt28` that colcon and pip can both build."""
+
+import configparser
+import xml.etree.ElementTree as ET
+from importlib import metadata
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+REQUIRED_EXEC_DEPENDS = {
+    "rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "rosgraph_msgs", "std_srvs",
+    "diagnostic_msgs", "python3-numpy", "python3-scipy",
+}  # fmt: skip
+
+
+def test_package_xml_is_format_3_ament_python():
+    root = ET.parse(ROOT / "package.xml").getroot()
+    assert root.tag == "package" and root.get("format") == "3"
+    assert root.findtext("name") == "xt28"
+    assert root.find("export/build_type").text == "ament_python"
+    assert {e.text for e in root.findall("exec_depend")} >= REQUIRED_EXEC_DEPENDS
+
+
+def test_scripts_install_under_lib_xt28_for_ros2_run():
+    cfg = configparser.ConfigParser()
+    cfg.read(ROOT / "setup.cfg")
+    assert cfg["develop"]["script_dir"] == "$base/lib/xt28"
+    assert cfg["install"]["install_scripts"] == "$base/lib/xt28"
+    assert (ROOT / "resource" / "xt28").is_file()
+
+
+def test_python_packages_and_folders():
+    for package in ("xt28_sim", "xt28_control", "xt28_metrics", "xt28_opt"):
+        assert (ROOT / package / "__init__.py").is_file(), package
+    assert (ROOT / "bags" / ".gitkeep").is_file()
+
+
+def test_umbrella_command_is_a_console_script():
+    scripts = {e.name: e.value for e in metadata.entry_points(group="console_scripts")}
+    assert scripts.get("xt28") == "xt28_cli.main:main"
+
+
+def test_core_packages_never_import_rclpy():
+    for package in ("xt28_metrics", "xt28_cli"):
+        for source in (ROOT / package).rglob("*.py"):
+            assert "rclpy" not in source.read_text(), source

@@ -1,0 +1,1 @@
+"""The umbrella command `xt28`: one entry point, a subcommand per tool."""

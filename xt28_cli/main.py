@@ -1,0 +1,39 @@
+"""`xt28 <subcommand> ...`: dispatch to the tools of the xt28 packages."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from typing import NoReturn
+
+from xt28_metrics import cli as metrics_cli
+
+SUBCOMMANDS = {
+    "metrics": (metrics_cli, "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),
+}
+
+
+class OneLineErrorParser(argparse.ArgumentParser):
+    """Usage errors as one line and exit status 2, like every other input error."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineErrorParser(prog="xt28", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineErrorParser)
+    for name, (module, summary) in SUBCOMMANDS.items():
+        module.add_arguments(sub.add_parser(name, help=summary, description=module.__doc__))
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    module, _ = SUBCOMMANDS[args.command]
+    return module.run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,113 @@
+"""`xt28 metrics FILE.csv`: ISO 2631-1 and Directive 2002/44/EC report of a recorded signal."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from xt28_metrics.csv_table import read_columns, read_header, sampling_rate_from_time
+from xt28_metrics.errors import MetricsInputError
+from xt28_metrics.report import metrics_report
+from xt28_metrics.terrain_friendliness import WheelLoads
+from xt28_metrics.whole_body import WholeBodyVibration, factor_set, seat_axes
+
+TIME_COLUMN = "t"
+FS_TOLERANCE = 0.01
+"""Allowed relative disagreement between --fs and the rate of the time column."""
+
+
+def _names(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",")]
+    if not all(names):
+        raise argparse.ArgumentTypeError(f"empty name in {text!r}")
+    return names
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("csv", metavar="FILE.csv", help="CSV with a header row; accelerations m/s²")
+    parser.add_argument(
+        "--fs", type=float, metavar="HZ", help="sampling rate; not needed with a time column 't'"
+    )
+    parser.add_argument(
+        "--columns",
+        type=_names,
+        metavar="X,Y,Z",
+        help="1-3 acceleration columns, read as x,y,z (one column: z; two: x,y); a column may "
+        "repeat. Default: every column but 't' and the wheel loads",
+    )
+    parser.add_argument(
+        "--weightings",
+        type=_names,
+        metavar="W,...",
+        help="one weighting per column (Wk, Wd, Wc, We, Wj, Wf); default Wd for x, y and Wk for z",
+    )
+    parser.add_argument(
+        "--factors",
+        default="health",
+        metavar="health|comfort|KX,KY,KZ",
+        help="ISO 2631-1 multiplying factors for a_v and vdv_max (default: health, 1.4, 1.4, 1)",
+    )
+    parser.add_argument(
+        "--exposure-hours",
+        type=float,
+        default=8.0,
+        metavar="H",
+        help="daily exposure time for A(8) and the day's VDV (default 8)",
+    )
+    parser.add_argument(
+        "--wheel-loads",
+        type=_names,
+        metavar="C1,...,C6",
+        help="tyre normal-force columns in N: adds Nt and per-wheel statistics",
+    )
+
+
+def _sampling_rate(fs_arg: float | None, t_s: np.ndarray | None) -> float:
+    if t_s is None:
+        if fs_arg is None:
+            raise MetricsInputError(f"no time column {TIME_COLUMN!r} in the file: give --fs HZ")
+        return fs_arg
+    fs_t = sampling_rate_from_time(t_s)
+    if fs_arg is not None and abs(fs_arg - fs_t) > FS_TOLERANCE * fs_t:
+        raise MetricsInputError(f"--fs {fs_arg:g} Hz disagrees with the time column ({fs_t:g} Hz)")
+    return fs_t if fs_arg is None else fs_arg
+
+
+def report_from_csv(args: argparse.Namespace) -> dict:
+    """The metrics report of the CSV file and options in `args`."""
+    header = read_header(args.csv)
+    wheel_columns = args.wheel_loads or []
+    columns = args.columns or [c for c in header if c != TIME_COLUMN and c not in wheel_columns]
+    if not 1 <= len(columns) <= 3:
+        raise MetricsInputError(
+            f"{len(columns)} acceleration columns ({', '.join(columns) or 'none'}): "
+            "give 1 to 3 with --columns"
+        )
+    wanted = list(dict.fromkeys([*columns, *wheel_columns]))
+    if TIME_COLUMN in header:
+        wanted.append(TIME_COLUMN)
+    data = read_columns(args.csv, wanted)
+    fs_hz = _sampling_rate(args.fs, data.get(TIME_COLUMN))
+    seat = WholeBodyVibration(seat_axes(columns, args.weightings), fs_hz, factor_set(args.factors))
+    seat.update(np.column_stack([data[c] for c in columns]))
+    terrain = None
+    if wheel_columns:
+        wheels = WheelLoads(wheel_columns)
+        wheels.update(np.column_stack([data[c] for c in wheel_columns]))
+        terrain = wheels.result()
+    return metrics_report(seat.result(), fs_hz, args.exposure_hours, terrain)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print the report as one JSON object; bad input is one line on stderr and exit status 2."""
+    try:
+        report = report_from_csv(args)
+    except MetricsInputError as exc:
+        print(f"xt28 metrics: error: {exc}", file=sys.stderr)
+        return 2
+    json.dump(report, sys.stdout, indent=2)
+    sys.stdout.write("\n")
+    return 0

@@ -1,0 +1,98 @@
+"""Numeric CSV tables with a header row, read with errors that name the file, row and column."""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from xt28_metrics.errors import CsvError
+
+
+def read_columns(path: str | Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
+    """Read the named columns of a CSV file as float arrays; every cell must be a finite number.
+
+    Row numbers in errors count the header as row 1, as a spreadsheet shows them.
+    """
+    path = Path(path)
+    try:
+        with path.open(newline="") as handle:
+            rows = csv.reader(handle)
+            header = _header(rows, path)
+            missing = [c for c in columns if c not in header]
+            if missing:
+                raise CsvError(
+                    f"{path}: no column {', '.join(map(repr, missing))} "
+                    f"(columns: {', '.join(header)})"
+                )
+            index = {c: header.index(c) for c in columns}
+            values: dict[str, list[float]] = {c: [] for c in columns}
+            for row_number, row in enumerate(rows, start=2):
+                if not row:
+                    continue
+                if len(row) != len(header):
+                    raise CsvError(
+                        f"{path}: row {row_number} has {len(row)} cells, "
+                        f"the header has {len(header)}"
+                    )
+                for name, i in index.items():
+                    values[name].append(_number(row[i], path, row_number, name))
+    except FileNotFoundError:
+        raise CsvError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise CsvError(f"{path}: cannot read: {exc}") from None
+    if not values or not next(iter(values.values())):
+        raise CsvError(f"{path}: no data rows")
+    return {name: np.array(v) for name, v in values.items()}
+
+
+def read_header(path: str | Path) -> list[str]:
+    """The column names of a CSV file."""
+    path = Path(path)
+    try:
+        with path.open(newline="") as handle:
+            return _header(csv.reader(handle), path)
+    except FileNotFoundError:
+        raise CsvError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise CsvError(f"{path}: cannot read: {exc}") from None
+
+
+def _header(rows, path: Path) -> list[str]:
+    header = [h.strip() for h in next(rows, [])]
+    if not header:
+        raise CsvError(f"{path}: empty file, expected a header row")
+    return header
+
+
+def _number(cell: str, path: Path, row_number: int, column: str) -> float:
+    try:
+        value = float(cell)
+    except ValueError:
+        raise CsvError(
+            f"{path}: row {row_number}, column {column!r}: {cell!r} is not a number"
+        ) from None
+    if not math.isfinite(value):
+        raise CsvError(f"{path}: row {row_number}, column {column!r}: {cell.strip()} is not finite")
+    return value
+
+
+def sampling_rate_from_time(t_s: np.ndarray, tolerance: float = 0.01) -> float:
+    """Sampling rate of a time column, which must increase in equal steps (within `tolerance`)."""
+    if t_s.size < 2:
+        raise CsvError("the time column needs at least two samples")
+    dt = np.diff(t_s)
+    mean_dt = (t_s[-1] - t_s[0]) / (t_s.size - 1)
+    if mean_dt <= 0.0 or np.any(dt <= 0.0):
+        i = int(np.argmax(dt <= 0.0))
+        raise CsvError(f"time column does not increase at row {i + 3} (t = {t_s[i + 1]:g} s)")
+    worst = int(np.argmax(np.abs(dt - mean_dt)))
+    if abs(dt[worst] - mean_dt) > tolerance * mean_dt:
+        raise CsvError(
+            f"time column is not uniformly sampled: step of {dt[worst]:g} s at row {worst + 3} "
+            f"against a mean step of {mean_dt:g} s (tolerance {tolerance:.0%})"
+        )
+    return 1.0 / mean_dt

@@ -1,0 +1,91 @@
+"""The metrics report as one JSON-ready dict: what `xt28 metrics` prints and runs record.
+
+Keys (SI units): fs_hz, duration_s, axes = {signal: {weighting, direction, k, a_w, vdv, mtvv,
+mtvv_exp, crest_factor}}, a_v, vdv_max, a8, vdv_exposure, eu_2002_44 = {exposure_hours,
+a8_action, a8_limit, vdv_action, vdv_limit, hours_to_action = {a8, vdv}, hours_to_limit = {a8,
+vdv}} and, with wheel loads, nt_n and wheels = {signal: {mean_n, dynamic_rms_n, min_n, max_n,
+unloaded_fraction}}. A signal used for more than one axis is keyed "signal@direction". Values
+that are not finite (hours to a threshold under zero vibration) are null.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import asdict
+from typing import Any
+
+from xt28_metrics.exposure import DailyExposure, daily_exposure
+from xt28_metrics.terrain_friendliness import TerrainFriendliness
+from xt28_metrics.whole_body import WholeBodyResult
+
+
+def _finite_or_none(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def _axis_keys(result: WholeBodyResult) -> list[str]:
+    counts = Counter(a.name for a in result.axes)
+    return [a.name if counts[a.name] == 1 else f"{a.name}@{a.direction}" for a in result.axes]
+
+
+def exposure_of(result: WholeBodyResult, exposure_hours: float) -> DailyExposure:
+    """Directive 2002/44/EC daily exposure of a whole-body result."""
+    by_dir = result.by_direction()
+    return daily_exposure(
+        {d: m.a_w_m_s2 for d, m in by_dir.items()},
+        {d: m.vdv_m_s175 for d, m in by_dir.items()},
+        result.duration_s,
+        exposure_hours,
+    )
+
+
+def metrics_report(
+    result: WholeBodyResult,
+    fs_hz: float,
+    exposure_hours: float = 8.0,
+    terrain: TerrainFriendliness | None = None,
+) -> dict[str, Any]:
+    """Assemble the report of a whole-body result and, optionally, wheel loads."""
+    exposure = exposure_of(result, exposure_hours)
+    axes = {
+        key: {
+            "weighting": axis.weighting,
+            "direction": axis.direction,
+            "k": result.factor(axis),
+            "a_w": m.a_w_m_s2,
+            "vdv": m.vdv_m_s175,
+            "mtvv": m.mtvv_m_s2,
+            "mtvv_exp": m.mtvv_exp_m_s2,
+            "crest_factor": _finite_or_none(m.crest_factor),
+        }
+        for key, axis, m in zip(_axis_keys(result), result.axes, result.metrics, strict=True)
+    }
+    report: dict[str, Any] = {
+        "fs_hz": fs_hz,
+        "duration_s": result.duration_s,
+        "axes": axes,
+        "a_v": result.a_v_m_s2,
+        "vdv_max": result.vdv_max_m_s175,
+        "a8": exposure.a8_m_s2,
+        "vdv_exposure": exposure.vdv_m_s175,
+        "eu_2002_44": {
+            "exposure_hours": exposure.exposure_hours,
+            "a8_action": exposure.a8_action,
+            "a8_limit": exposure.a8_limit,
+            "vdv_action": exposure.vdv_action,
+            "vdv_limit": exposure.vdv_limit,
+            "hours_to_action": {
+                "a8": _finite_or_none(exposure.hours_to_action_a8),
+                "vdv": _finite_or_none(exposure.hours_to_action_vdv),
+            },
+            "hours_to_limit": {
+                "a8": _finite_or_none(exposure.hours_to_limit_a8),
+                "vdv": _finite_or_none(exposure.hours_to_limit_vdv),
+            },
+        },
+    }
+    if terrain is not None:
+        report["nt_n"] = terrain.nt_n
+        report["wheels"] = {name: asdict(stats) for name, stats in terrain.wheels.items()}
+    return report

@@ -1,0 +1,1 @@
+"""xt28_opt: NSGA-II optimisation of the suspensions (issue 6)."""
