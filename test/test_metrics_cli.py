@@ -36,7 +36,10 @@ def ride(duration_s=5.0, with_time=True, with_wheels=True):
 
 
 def run_cli(capsys, *argv):
-    status = main(["metrics", *map(str, argv)])
+    try:
+        status = main(["metrics", *map(str, argv)])
+    except SystemExit as exit_:  # argparse's usage errors
+        status = exit_.code
     out, err = capsys.readouterr()
     return status, out, err
 
@@ -121,6 +124,11 @@ def bad_csv(tmp_path, name, mutate):
     return path
 
 
+def binary_file(path):
+    path.write_bytes(bytes(range(256)) * 8)
+    return path
+
+
 def set_cell(lines, row, column, value):
     """Set a cell by its spreadsheet row number (the header is row 1)."""
     cells = lines[row - 1].split(",")
@@ -165,6 +173,8 @@ ERROR_CASES = {
                     "no data rows"),
     "bad exposure": (lambda p: [bad_csv(p, "s.csv", lambda x: x), "--columns", "az",
                                 "--exposure-hours", "-3"], "exposure time must be positive"),
+    "directory": (lambda p: [p], "cannot read"),
+    "not text": (lambda p: [binary_file(p / "v.csv")], "cannot read"),
     "usage": (lambda p: [bad_csv(p, "u.csv", lambda x: x), "--fs", "fast"],
               "argument --fs: invalid float value: 'fast'"),
 }  # fmt: skip
@@ -173,23 +183,11 @@ ERROR_CASES = {
 @pytest.mark.parametrize("case", sorted(ERROR_CASES))
 def test_bad_input_is_one_line_and_status_2(case, tmp_path, capsys):
     make_args, message = ERROR_CASES[case]
-    with pytest.raises(SystemExit) if case == "usage" else _no_exit() as exit_info:
-        status, out, err = run_cli(capsys, *make_args(tmp_path))
-    if case == "usage":
-        status = exit_info.value.code
-        out, err = capsys.readouterr()
+    status, out, err = run_cli(capsys, *make_args(tmp_path))
     assert status == 2
     assert out == ""
     assert err.count("\n") == 1 and "Traceback" not in err
     assert message in err
-
-
-class _no_exit:  # noqa: N801 - a context manager used like pytest.raises
-    def __enter__(self):
-        return None
-
-    def __exit__(self, *exc):
-        return False
 
 
 def test_installed_console_script(tmp_path):

@@ -4,12 +4,35 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
 from xt28_metrics.errors import CsvError
+
+
+@contextmanager
+def _csv_rows(path: Path) -> Iterator[tuple[list[str], Iterator[list[str]]]]:
+    """The header and the remaining rows of a CSV file, with read errors as CsvError."""
+    try:
+        with path.open(newline="") as handle:
+            rows = csv.reader(handle)
+            header = [h.strip() for h in next(rows, [])]
+            if not header:
+                raise CsvError(f"{path}: empty file, expected a header row")
+            yield header, rows
+    except FileNotFoundError:
+        raise CsvError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise CsvError(f"{path}: cannot read: {exc}") from None
+
+
+def read_header(path: str | Path) -> list[str]:
+    """The column names of a CSV file."""
+    with _csv_rows(Path(path)) as (header, _):
+        return header
 
 
 def read_columns(path: str | Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
@@ -18,54 +41,28 @@ def read_columns(path: str | Path, columns: Sequence[str]) -> dict[str, np.ndarr
     Row numbers in errors count the header as row 1, as a spreadsheet shows them.
     """
     path = Path(path)
-    try:
-        with path.open(newline="") as handle:
-            rows = csv.reader(handle)
-            header = _header(rows, path)
-            missing = [c for c in columns if c not in header]
-            if missing:
+    with _csv_rows(path) as (header, rows):
+        missing = [c for c in columns if c not in header]
+        if missing:
+            raise CsvError(
+                f"{path}: no column {', '.join(map(repr, missing))} (columns: {', '.join(header)})"
+            )
+        index = {c: header.index(c) for c in columns}
+        values: dict[str, list[float]] = {c: [] for c in columns}
+        n_rows = 0
+        for row_number, row in enumerate(rows, start=2):
+            if not row:
+                continue
+            if len(row) != len(header):
                 raise CsvError(
-                    f"{path}: no column {', '.join(map(repr, missing))} "
-                    f"(columns: {', '.join(header)})"
+                    f"{path}: row {row_number} has {len(row)} cells, the header has {len(header)}"
                 )
-            index = {c: header.index(c) for c in columns}
-            values: dict[str, list[float]] = {c: [] for c in columns}
-            for row_number, row in enumerate(rows, start=2):
-                if not row:
-                    continue
-                if len(row) != len(header):
-                    raise CsvError(
-                        f"{path}: row {row_number} has {len(row)} cells, "
-                        f"the header has {len(header)}"
-                    )
-                for name, i in index.items():
-                    values[name].append(_number(row[i], path, row_number, name))
-    except FileNotFoundError:
-        raise CsvError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise CsvError(f"{path}: cannot read: {exc}") from None
-    if not values or not next(iter(values.values())):
+            for name, i in index.items():
+                values[name].append(_number(row[i], path, row_number, name))
+            n_rows += 1
+    if n_rows == 0:
         raise CsvError(f"{path}: no data rows")
     return {name: np.array(v) for name, v in values.items()}
-
-
-def read_header(path: str | Path) -> list[str]:
-    """The column names of a CSV file."""
-    path = Path(path)
-    try:
-        with path.open(newline="") as handle:
-            return _header(csv.reader(handle), path)
-    except FileNotFoundError:
-        raise CsvError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise CsvError(f"{path}: cannot read: {exc}") from None
-
-
-def _header(rows, path: Path) -> list[str]:
-    header = [h.strip() for h in next(rows, [])]
-    if not header:
-        raise CsvError(f"{path}: empty file, expected a header row")
-    return header
 
 
 def _number(cell: str, path: Path, row_number: int, column: str) -> float:
