@@ -32,7 +32,7 @@ def test_analogue_weighting_matches_table_3(name):
         assert abs(value - float(text)) <= table_tolerance(text), f"{name} at {f} Hz"
 
 
-@pytest.mark.parametrize("fs_hz", [500.0, 1000.0, 2000.0])
+@pytest.mark.parametrize("fs_hz", [500.0, 512.0, 1000.0, 2000.0, 4096.0, 48000.0])
 @pytest.mark.parametrize("name", sorted(WEIGHTINGS))
 def test_digital_magnitude_tracks_analogue(name, fs_hz):
     f = np.geomspace(0.1, 80.0, 3000)
