@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from xt28_metrics import MetricsInputError, daily_exposure
+from xt28_metrics import InputError, daily_exposure
 
 
 def test_a8_takes_the_worst_factored_axis():
@@ -54,5 +54,5 @@ def test_zero_vibration_never_reaches_a_threshold():
 
 @pytest.mark.parametrize("hours", [0.0, -1.0, math.nan, math.inf])
 def test_bad_exposure_time_is_an_error(hours):
-    with pytest.raises(MetricsInputError, match="exposure time"):
+    with pytest.raises(InputError, match="exposure time"):
         daily_exposure({"z": 0.5}, {"z": 5.0}, 60.0, hours)

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from xt28_metrics import MetricsInputError, SignalError, WheelLoads
+from xt28_metrics import InputError, SignalError, WheelLoads
 
 FS_HZ = 1000.0
 
@@ -51,9 +51,9 @@ def test_unloaded_fraction_of_a_lifting_wheel():
 
 
 def test_bad_wheel_input_is_an_error():
-    with pytest.raises(MetricsInputError, match="at least one"):
+    with pytest.raises(InputError, match="at least one"):
         WheelLoads([])
-    with pytest.raises(MetricsInputError, match="2 static loads given for 6 wheels"):
+    with pytest.raises(InputError, match="2 static loads given for 6 wheels"):
         WheelLoads([f"w{j}" for j in range(6)], [1.0, 2.0])
     wheels = WheelLoads(["a", "b"])
     with pytest.raises(SignalError, match=r"shape \(n, 2\)"):

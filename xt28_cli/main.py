@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from xt28_metrics import cli as metrics_cli
+from xt28_metrics.errors import InputError
 
 SUBCOMMANDS = {
     "metrics": (metrics_cli, "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),
@@ -30,9 +31,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run a subcommand; bad input is one line on stderr and exit status 2, never a traceback."""
     args = build_parser().parse_args(argv)
     module, _ = SUBCOMMANDS[args.command]
-    return module.run(args)
+    try:
+        return module.run(args)
+    except InputError as exc:
+        print(f"xt28 {args.command}: error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ Pure Python (numpy, scipy), no ROS. Every metric is a streaming accumulator fed 
 size; a batch evaluation is one chunk.
 """
 
-from xt28_metrics.errors import CsvError, MetricsInputError, SignalError, WeightingError
+from xt28_metrics.errors import CsvError, InputError, SignalError, WeightingError
 from xt28_metrics.exposure import DailyExposure, daily_exposure
 from xt28_metrics.report import metrics_report
 from xt28_metrics.terrain_friendliness import TerrainFriendliness, WheelLoads, WheelLoadStats
@@ -30,7 +30,7 @@ __all__ = [
     "AxisVibration",
     "CsvError",
     "DailyExposure",
-    "MetricsInputError",
+    "InputError",
     "SignalError",
     "TerrainFriendliness",
     "WeightingError",

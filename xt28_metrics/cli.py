@@ -9,7 +9,7 @@ import sys
 import numpy as np
 
 from xt28_metrics.csv_table import read_columns, read_header, sampling_rate_from_time
-from xt28_metrics.errors import MetricsInputError
+from xt28_metrics.errors import InputError
 from xt28_metrics.report import metrics_report
 from xt28_metrics.terrain_friendliness import WheelLoads
 from xt28_metrics.whole_body import WholeBodyVibration, factor_set, seat_axes
@@ -68,11 +68,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _sampling_rate(fs_arg: float | None, t_s: np.ndarray | None) -> float:
     if t_s is None:
         if fs_arg is None:
-            raise MetricsInputError(f"no time column {TIME_COLUMN!r} in the file: give --fs HZ")
+            raise InputError(f"no time column {TIME_COLUMN!r} in the file: give --fs HZ")
         return fs_arg
     fs_t = sampling_rate_from_time(t_s)
     if fs_arg is not None and abs(fs_arg - fs_t) > FS_TOLERANCE * fs_t:
-        raise MetricsInputError(f"--fs {fs_arg:g} Hz disagrees with the time column ({fs_t:g} Hz)")
+        raise InputError(f"--fs {fs_arg:g} Hz disagrees with the time column ({fs_t:g} Hz)")
     return fs_t if fs_arg is None else fs_arg
 
 
@@ -82,7 +82,7 @@ def report_from_csv(args: argparse.Namespace) -> dict:
     wheel_columns = args.wheel_loads or []
     columns = args.columns or [c for c in header if c != TIME_COLUMN and c not in wheel_columns]
     if not 1 <= len(columns) <= 3:
-        raise MetricsInputError(
+        raise InputError(
             f"{len(columns)} acceleration columns ({', '.join(columns) or 'none'}): "
             "give 1 to 3 with --columns"
         )
@@ -102,12 +102,7 @@ def report_from_csv(args: argparse.Namespace) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print the report as one JSON object; bad input is one line on stderr and exit status 2."""
-    try:
-        report = report_from_csv(args)
-    except MetricsInputError as exc:
-        print(f"xt28 metrics: error: {exc}", file=sys.stderr)
-        return 2
-    json.dump(report, sys.stdout, indent=2)
+    """Print the report as one JSON object."""
+    json.dump(report_from_csv(args), sys.stdout, indent=2)
     sys.stdout.write("\n")
     return 0

@@ -10,7 +10,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from xt28_metrics.errors import MetricsInputError
+from xt28_metrics.errors import InputError
 
 DIRECTIVE_FACTORS = {"x": 1.4, "y": 1.4, "z": 1.0}
 A8_ACTION_M_S2 = 0.5
@@ -73,9 +73,9 @@ def daily_exposure(
     exposure time. The hours to a value follow from the same laws solved for T.
     """
     if not (math.isfinite(exposure_hours) and exposure_hours > 0.0):
-        raise MetricsInputError(f"exposure time must be positive; got {exposure_hours} h")
+        raise InputError(f"exposure time must be positive; got {exposure_hours} h")
     if not (math.isfinite(measured_s) and measured_s > 0.0):
-        raise MetricsInputError(f"measurement duration must be positive; got {measured_s} s")
+        raise InputError(f"measurement duration must be positive; got {measured_s} s")
     a_max = max(DIRECTIVE_FACTORS[d] * a for d, a in a_w_m_s2.items())
     vdv_max = max(DIRECTIVE_FACTORS[d] * v for d, v in vdv_m_s175.items())
     exposure_s = exposure_hours * SECONDS_PER_HOUR

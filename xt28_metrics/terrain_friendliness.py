@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_metrics.errors import MetricsInputError, SignalError
+from xt28_metrics.errors import InputError, SignalError
 
 
 @dataclass(frozen=True)
@@ -48,9 +48,9 @@ class WheelLoads:
         unloaded_below_n: float = 0.0,
     ) -> None:
         if not names:
-            raise MetricsInputError("need at least one wheel-load signal")
+            raise InputError("need at least one wheel-load signal")
         if static_n is not None and len(static_n) != len(names):
-            raise MetricsInputError(f"{len(static_n)} static loads given for {len(names)} wheels")
+            raise InputError(f"{len(static_n)} static loads given for {len(names)} wheels")
         self.names = tuple(names)
         self._static = None if static_n is None else np.asarray(static_n, dtype=float)
         self._threshold = float(unloaded_below_n)

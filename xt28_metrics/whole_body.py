@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_metrics.errors import MetricsInputError
+from xt28_metrics.errors import InputError
 from xt28_metrics.vibration import AxisMetrics, VibrationStream
 from xt28_metrics.weighting import weighting_spec
 
@@ -34,16 +34,14 @@ class AxisSpec:
 
     def __post_init__(self) -> None:
         if self.direction not in DIRECTIONS:
-            raise MetricsInputError(
-                f"axis direction must be one of x, y, z; got {self.direction!r}"
-            )
+            raise InputError(f"axis direction must be one of x, y, z; got {self.direction!r}")
         weighting_spec(self.weighting)
 
 
 def default_directions(n_axes: int) -> tuple[str, ...]:
     """Directions of n unnamed axes: one axis is z (vertical), two are x, y, three are x, y, z."""
     if not 1 <= n_axes <= 3:
-        raise MetricsInputError(f"whole-body vibration takes 1 to 3 axes, got {n_axes}")
+        raise InputError(f"whole-body vibration takes 1 to 3 axes, got {n_axes}")
     return {1: ("z",), 2: ("x", "y"), 3: DIRECTIONS}[n_axes]
 
 
@@ -53,7 +51,7 @@ def seat_axes(names: Sequence[str], weightings: Sequence[str] | None = None) -> 
     if weightings is None:
         weightings = [DEFAULT_WEIGHTINGS[d] for d in directions]
     if len(weightings) != len(names):
-        raise MetricsInputError(f"{len(weightings)} weightings given for {len(names)} axes")
+        raise InputError(f"{len(weightings)} weightings given for {len(names)} axes")
     return [AxisSpec(n, d, w) for n, d, w in zip(names, directions, weightings, strict=True)]
 
 
@@ -70,10 +68,10 @@ def factor_set(spec: str | Sequence[float] | Mapping[str, float]) -> dict[str, f
         except ValueError:
             numbers = []
         if len(numbers) != 3:
-            raise MetricsInputError(f"factors must be health, comfort or KX,KY,KZ; got {spec!r}")
+            raise InputError(f"factors must be health, comfort or KX,KY,KZ; got {spec!r}")
         factors = dict(zip(DIRECTIONS, numbers, strict=True))
     if not all(math.isfinite(k) and k > 0.0 for k in factors.values()):
-        raise MetricsInputError(f"factors must be finite and positive; got {factors}")
+        raise InputError(f"factors must be finite and positive; got {factors}")
     return factors
 
 
@@ -124,7 +122,7 @@ class WholeBodyVibration:
     ) -> None:
         directions = [a.direction for a in axes]
         if not 1 <= len(axes) <= 3 or len(set(directions)) != len(directions):
-            raise MetricsInputError(f"need 1 to 3 axes in distinct directions; got {directions}")
+            raise InputError(f"need 1 to 3 axes in distinct directions; got {directions}")
         self.axes = tuple(axes)
         self.fs_hz = float(fs_hz)
         self.factors = factor_set(factors)
