@@ -23,7 +23,14 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
     ],
     python_requires=">=3.11",
-    install_requires=["numpy>=1.26", "scipy>=1.11"],
+    package_data={"xt28_sim": ["data/*.csv", "data/*.md", "data/*.yaml"]},
+    install_requires=[
+        "numpy>=1.26",
+        "scipy>=1.11",
+        "pybullet>=3.2.6",
+        "PyYAML>=6",
+        "matplotlib>=3.8",
+    ],
     extras_require={
         "ros": ROS_WHEELS,
         "dev": ["pytest>=8", "ruff>=0.6"],

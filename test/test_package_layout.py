@@ -8,7 +8,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 REQUIRED_EXEC_DEPENDS = {
     "rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "rosgraph_msgs", "std_srvs",
-    "diagnostic_msgs", "python3-numpy", "python3-scipy",
+    "diagnostic_msgs", "python3-numpy", "python3-scipy", "python3-yaml", "python3-pybullet",
 }  # fmt: skip
 
 

@@ -1,0 +1,160 @@
+"""Terrains: ISO 8608 profiles checked by their estimated PSD and coherence; profile files."""
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate, isotropic_coherence, psd_m3
+from xt28_sim.terrain_profile import LEFT, RIGHT, TerrainError, TerrainProfile
+from xt28_sim.test_track import build_test_track, load_test_track
+
+OCTAVES = [(0.05 * 2**k, 0.1 * 2**k) for k in range(7)]  # 0.05 to 6.4 cycles/m
+
+
+def rough_part(spec, profile):
+    return profile.z_m[round((spec.level_m + spec.fade_m) / spec.step_m) :]
+
+
+@pytest.fixture(scope="module")
+def class_f():
+    spec = Iso8608Spec(length_m=10_000.0, gd_n0_m3=CLASS_GD_N0_M3["F"], seed=11)
+    return spec, generate(spec)
+
+
+def test_psd_within_20_percent_in_every_octave(class_f):
+    spec, profile = class_f
+    n, psd = signal.welch(rough_part(spec, profile), fs=1 / spec.step_m, nperseg=2**15, axis=0)
+    for lo, hi in OCTAVES:
+        band = (n >= lo) & (n < hi)
+        target = psd_m3(spec, n[band]).mean()
+        for track in (LEFT, RIGHT):
+            assert psd[band, track].mean() / target == pytest.approx(1.0, abs=0.2), (lo, track)
+
+
+def test_left_right_coherence_follows_isotropic_model(class_f):
+    spec, profile = class_f
+    z = rough_part(spec, profile)
+    n, coh = signal.coherence(z[:, LEFT], z[:, RIGHT], fs=1 / spec.step_m, nperseg=2**13)
+    for lo in (0.05, 0.07, 0.1, 0.14, 0.2, 0.5, 1.0, 3.0):
+        band = (n >= lo) & (n < 1.4 * lo)
+        model = np.mean(isotropic_coherence(n[band], spec.track_width_m) ** 2)
+        assert coh[band].mean() == pytest.approx(model, abs=0.05), lo
+    assert np.mean(isotropic_coherence(np.array([0.05]), spec.track_width_m) ** 2) > 0.4
+
+
+@pytest.mark.parametrize(("mode", "expected"), [("identical", 1.0), ("independent", 0.0)])
+def test_coherence_options(mode, expected):
+    spec = Iso8608Spec(length_m=3000.0, coherence=mode, seed=2)
+    z = rough_part(spec, generate(spec))
+    _, coh = signal.coherence(z[:, LEFT], z[:, RIGHT], fs=1 / spec.step_m, nperseg=2**12)
+    assert np.mean(coh[1:200]) == pytest.approx(expected, abs=0.05)
+
+
+def test_class_c_and_f_differ_by_1_in_64():
+    def band_power(road_class, seed):
+        spec = Iso8608Spec(length_m=5000.0, gd_n0_m3=CLASS_GD_N0_M3[road_class], seed=seed)
+        n, psd = signal.welch(rough_part(spec, generate(spec)), fs=50, nperseg=2**14, axis=0)
+        band = (n >= 0.05) & (n <= 5.0)
+        return psd[band].mean()
+
+    assert band_power("C", 1) / band_power("F", 2) == pytest.approx(1 / 64, rel=0.1)
+
+
+def test_same_seed_same_profile_and_level_start():
+    spec = Iso8608Spec(length_m=500.0, seed=5)
+    a, b = generate(spec), generate(spec)
+    np.testing.assert_array_equal(a.z_m, b.z_m)
+    assert not np.array_equal(a.z_m, generate(Iso8608Spec(length_m=500.0, seed=6)).z_m)
+    level = a.z_m[: round(spec.level_m / spec.step_m)]
+    assert np.all(level == 0.0)
+    fade = a.z_m[round(spec.level_m / spec.step_m) : round((spec.level_m + 1.0) / spec.step_m)]
+    assert np.max(np.abs(fade)) < 0.01  # the first metre of the fade is still nearly level
+    assert a.step_m <= 0.05
+    assert a.x_end_m == pytest.approx(spec.level_m + spec.fade_m + spec.length_m)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"length_m": -1.0}, "length must be positive"),
+        ({"gd_n0_m3": float("nan")}, "must be finite"),
+        ({"gd_n0_m3": 0.0}, "Gd"),
+        ({"band_cycles_per_m": (1.0, 0.5)}, "band"),
+        ({"band_cycles_per_m": (0.05, 30.0)}, "Nyquist"),
+        ({"coherence": "partial"}, "coherence"),
+    ],
+)
+def test_bad_iso_spec_is_an_error(change, message):
+    spec = Iso8608Spec(**{"length_m": 100.0} | change)
+    with pytest.raises(TerrainError, match=message):
+        generate(spec)
+
+
+def test_shipped_test_track_is_the_documented_one():
+    shipped, built = load_test_track(), build_test_track()
+    assert shipped.step_m == pytest.approx(built.step_m)
+    np.testing.assert_allclose(shipped.z_m, built.z_m, atol=1e-9)
+    assert shipped.z_m.max() == pytest.approx(0.20)
+    left_only = (shipped.z_m[:, LEFT] > 0) & (shipped.z_m[:, RIGHT] == 0)
+    right_only = (shipped.z_m[:, RIGHT] > 0) & (shipped.z_m[:, LEFT] == 0)
+    assert left_only.any() and right_only.any()
+
+
+def test_csv_round_trip_and_uneven_spacing(tmp_path):
+    built = build_test_track()
+    built.to_csv(tmp_path / "t.csv")
+    back = TerrainProfile.from_csv(tmp_path / "t.csv")
+    np.testing.assert_allclose(back.z_m, built.z_m, atol=1e-9)
+    x = np.array([0.0, 0.01, 0.03, 0.04, 0.08])
+    uneven = TerrainProfile.from_samples(x, x, -x)
+    assert uneven.step_m == pytest.approx(0.01)
+    np.testing.assert_allclose(uneven.heights(np.array([0.02, 0.06]), LEFT), [0.02, 0.06])
+
+
+def test_heights_and_slopes_interpolate():
+    p = TerrainProfile(0.0, 0.05, np.array([[0.0, 1.0], [0.1, 1.0], [0.3, 0.0]]))
+    np.testing.assert_allclose(p.heights(np.array([0.025, 0.075]), LEFT), [0.05, 0.2])
+    np.testing.assert_allclose(p.slopes(np.array([0.025, 0.075]), RIGHT), [0.0, -20.0])
+    np.testing.assert_allclose(p.heights(np.array([-5.0, 9.0]), LEFT), [0.0, 0.3])
+
+
+def write(tmp_path, text):
+    path = tmp_path / "p.csv"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("x,z_left,z_right\n0,0,0\n0.01,0,0\n0.01,0,0\n", "x does not increase"),
+        ("x,z_left,z_right\n0,0,0\n0.01,nan,0\n", "not finite"),
+        ("x,z_left\n0,0\n0.01,0\n", "no column 'z_right'"),
+        ("x,z_left,z_right\n0,0,0\n", "at least two samples"),
+        ("x,z_left,z_right\n0,0,0\n0.01,0,0\n0.2,0,0\n", "gap of"),
+    ],
+)
+def test_malformed_profiles_are_clear_errors(tmp_path, text, message):
+    with pytest.raises(TerrainError, match=message):
+        TerrainProfile.from_csv(write(tmp_path, text))
+
+
+def test_profile_too_short_for_run():
+    with pytest.raises(TerrainError, match="too short for the run"):
+        build_test_track().require_covers(-1.0, 40.0)
+
+
+def test_terrain_cli_writes_profiles_and_plots(tmp_path):
+    from xt28_cli.main import main
+
+    out, png = tmp_path / "f.csv", tmp_path / "f.png"
+    args = ["terrain", "iso8608", "--class", "F", "--length", "300", "--seed", "7"]
+    assert main([*args, "--out", str(out), "--plot", str(png)]) == 0
+    profile = TerrainProfile.from_csv(out)
+    np.testing.assert_allclose(profile.z_m, generate(Iso8608Spec(300.0, seed=7)).z_m, atol=1e-9)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["terrain", "track", "--out", str(tmp_path / "t.csv")]) == 0
+    np.testing.assert_allclose(
+        TerrainProfile.from_csv(tmp_path / "t.csv").z_m, load_test_track().z_m
+    )
+    assert main([*args[:-2], "--length", "-5", "--out", str(out)]) == 2

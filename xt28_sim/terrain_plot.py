@@ -1,0 +1,53 @@
+"""A picture of a terrain: its profile, and the PSD of both tracks against the ISO 8608 classes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy import signal
+
+from xt28_sim.iso8608 import CLASS_GD_N0_M3, N0_CYCLES_PER_M
+from xt28_sim.terrain_profile import LEFT, RIGHT, TerrainProfile
+
+
+def welch_psd(profile: TerrainProfile, skip_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided displacement PSD (m³) of both tracks from `skip_m` on, at n in cycles/m."""
+    z = profile.z_m[round(skip_m / profile.step_m) :]
+    nperseg = min(z.shape[0], 2 ** int(np.log2(max(z.shape[0] // 8, 16))))
+    n, psd = signal.welch(z, fs=1.0 / profile.step_m, nperseg=nperseg, axis=0)
+    return n[1:], psd[1:]
+
+
+def plot_terrain(profile: TerrainProfile, path: Path, skip_m: float = 0.0) -> None:
+    """Write a PNG: profile on top, PSD of both tracks with the ISO 8608 class bands below."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax_z, ax_psd) = plt.subplots(2, 1, figsize=(9, 8), height_ratios=[1, 2])
+    x = profile.x_m
+    ax_z.plot(x, profile.z_m[:, LEFT], lw=0.7, label="left")
+    ax_z.plot(x, profile.z_m[:, RIGHT], lw=0.7, label="right")
+    ax_z.set(xlabel="x (m)", ylabel="z (m)", title=profile.name)
+    ax_z.legend(loc="upper right")
+    n, psd = welch_psd(profile, skip_m)
+    band = np.geomspace(max(n[0], 1e-3), n[-1], 200)
+    for i, (name, gd0) in enumerate(CLASS_GD_N0_M3.items()):
+        shape = (band / N0_CYCLES_PER_M) ** -2.0
+        ax_psd.fill_between(band, gd0 / 2 * shape, gd0 * 2 * shape, color=f"C{i % 10}", alpha=0.12)
+        ax_psd.text(band[0] * 1.1, gd0 * shape[0], name, fontsize=9, va="center")
+    ax_psd.loglog(n, psd[:, LEFT], lw=0.8, color="k", label="left track (Welch)")
+    ax_psd.loglog(n, psd[:, RIGHT], lw=0.8, color="r", label="right track (Welch)")
+    ax_psd.set(
+        xlabel="spatial frequency n (cycles/m)",
+        ylabel="Gd(n) (m³)",
+        title="Displacement PSD against ISO 8608 classes A-H (bands: half to double)",
+    )
+    ax_psd.set_ylim(max(psd[psd > 0].min(), 1e-12), None)
+    ax_psd.legend(loc="lower left")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
