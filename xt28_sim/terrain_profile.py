@@ -44,6 +44,9 @@ class TerrainProfile:
             raise TerrainError(
                 f"{self.name}: grid step {self.step_m:g} m, must be in (0, {MAX_STEP_M:g}] m"
             )
+        object.__setattr__(
+            self, "_tracks", (self.z_m[:, LEFT].tolist(), self.z_m[:, RIGHT].tolist())
+        )
 
     @property
     def x_m(self) -> np.ndarray:
@@ -70,6 +73,19 @@ class TerrainProfile:
         """dz/dx of the linear interpolant at x on the given track(s)."""
         i, _ = self._cell(x_m)
         return (self.z_m[i + 1, track] - self.z_m[i, track]) / self.step_m
+
+    def height_slope(self, x_m: float, track: int) -> tuple[float, float]:
+        """Height and slope at one x on one track: the scalar fast path of the simulator."""
+        z = self._tracks[track]
+        u = (x_m - self.x0_m) / self.step_m
+        last = len(z) - 2
+        if u <= 0.0:
+            return z[0], 0.0
+        i = int(u)
+        if i > last:
+            return z[-1], 0.0
+        z0, z1 = z[i], z[i + 1]
+        return z0 + (u - i) * (z1 - z0), (z1 - z0) / self.step_m
 
     def require_covers(self, x_from_m: float, x_to_m: float) -> None:
         """Raise unless the profile spans [x_from_m, x_to_m] (a run must stay on it)."""

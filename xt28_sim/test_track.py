@@ -32,13 +32,13 @@ class Obstacle:
 
 
 OBSTACLES = (
-    Obstacle(5.5, 0.10, 0.40, (LEFT, RIGHT)),
-    Obstacle(7.0, 0.15, 0.50, (LEFT,)),
-    Obstacle(8.5, 0.15, 0.50, (RIGHT,)),
-    Obstacle(10.0, 0.20, 0.60, (LEFT, RIGHT)),
-    Obstacle(11.5, 0.12, 0.40, (LEFT,)),
-    Obstacle(13.0, 0.18, 0.50, (RIGHT,)),
-    Obstacle(14.5, 0.10, 0.40, (LEFT, RIGHT)),
+    Obstacle(6.3, 0.10, 0.40, (LEFT, RIGHT)),
+    Obstacle(7.8, 0.15, 0.50, (LEFT,)),
+    Obstacle(9.3, 0.15, 0.50, (RIGHT,)),
+    Obstacle(10.8, 0.20, 0.60, (LEFT, RIGHT)),
+    Obstacle(12.3, 0.12, 0.40, (LEFT,)),
+    Obstacle(13.8, 0.18, 0.50, (RIGHT,)),
+    Obstacle(15.3, 0.10, 0.40, (LEFT, RIGHT)),
 )
 
 

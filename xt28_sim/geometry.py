@@ -1,0 +1,180 @@
+"""XT28 geometry and statics: corners, arm and cylinder kinematics, masses, static equilibrium.
+
+Pure analysis, no pybullet: the plant builds its multibody from this, and the tests check the
+multibody against it. Corners are ordered front-left, front-right, middle-left, middle-right,
+rear-left, rear-right. The arm coordinate q of a corner is its rotation about +y from the nominal
+static angle: q > 0 raises the wheel (bump).
+
+Static loads: six wheels on three axles are statically indeterminate. The rule used here: the
+minimum-norm tyre loads N that satisfy heave, pitch and roll equilibrium of the whole machine,
+N = A^T (A A^T)^-1 b with A = [1; x_i; y_i], b = m g [1; x_cg; y_cg]; each cylinder's preload
+then follows from the torque balance of its arm at the static angle that load gives.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from xt28_sim.params import MachineParams, ParameterError
+
+G_M_S2 = 9.81
+CORNERS = ("fl", "fr", "ml", "mr", "rl", "rr")
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    mass_kg: float
+    com_m: np.ndarray
+    inertia_kg_m2: np.ndarray
+    """3x3 tensor about the centre of mass, machine axes."""
+
+
+def box_inertia(mass_kg: float, box_m: tuple[float, ...]) -> np.ndarray:
+    a, b, c = box_m
+    return mass_kg / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+
+
+def combine(parts: list[MassProperties]) -> MassProperties:
+    """Rigid union of parts (parallel-axis theorem)."""
+    mass = sum(p.mass_kg for p in parts)
+    com = sum(p.mass_kg * p.com_m for p in parts) / mass
+    inertia = np.zeros((3, 3))
+    for p in parts:
+        d = p.com_m - com
+        inertia += p.inertia_kg_m2 + p.mass_kg * (d @ d * np.eye(3) - np.outer(d, d))
+    return MassProperties(mass, com, inertia)
+
+
+@dataclass(frozen=True)
+class StaticState:
+    """The machine standing level at its designed ride height on level ground."""
+
+    wheel_load_n: np.ndarray
+    arm_q_rad: np.ndarray
+    """Static arm coordinate of each corner (0 at the nominal static angle)."""
+    cylinder_force_n: np.ndarray
+    """Cylinder force (push > 0) that holds each arm at its static angle."""
+    cylinder_length_m: np.ndarray
+    wheel_x_m: np.ndarray
+
+
+class Geometry:
+    """Kinematics of the six corners, built from the machine parameters."""
+
+    def __init__(self, params: MachineParams) -> None:
+        self.params = params
+        g, t = params.geometry, params.tire
+        self.corner_y_m = np.array([0.5, -0.5] * 3) * g.track_width_m
+        self.sprung = combine(
+            [
+                MassProperties(
+                    params.chassis.mass_kg,
+                    np.array(params.chassis.com_m),
+                    box_inertia(params.chassis.mass_kg, params.chassis.box_m),
+                ),
+                MassProperties(
+                    params.payload.mass_kg,
+                    np.array(params.payload.com_m),
+                    box_inertia(params.payload.mass_kg, params.payload.box_m),
+                ),
+            ]
+        )
+        unsprung = 6 * (params.mass.wheel_kg + params.mass.arm_kg)
+        self.total_mass_kg = self.sprung.mass_kg + unsprung
+        nominal_load = self.total_mass_kg * G_M_S2 / 6.0
+        self.theta0_rad = self.arm_angle(nominal_load)
+        """Nominal static arm angle below horizontal (all six loads equal)."""
+        wheel_x = np.repeat(np.array(g.wheel_x_m), 2)
+        self.pivot_x_m = wheel_x + g.arm_length_m * math.cos(self.theta0_rad)
+        self.arm_direction = np.array([-math.cos(self.theta0_rad), -math.sin(self.theta0_rad)])
+        """Unit vector pivot -> wheel centre in (x, z) at q = 0."""
+        normal_up = np.array([self.arm_direction[1], -self.arm_direction[0]])
+        along, off = params.cylinder.arm_point_m
+        self.arm_point_m = along * self.arm_direction + off * normal_up
+        self.chassis_point_m = np.array(params.cylinder.chassis_point_m)
+        if not 0.0 < g.pivot_height_m - (t.radius_m - 0.1) < g.arm_length_m:
+            raise ParameterError("geometry: the arm cannot reach the ground from the pivot height")
+
+    def arm_angle(self, wheel_load_n: float | np.ndarray) -> float | np.ndarray:
+        """Static arm angle below horizontal that puts the pivot at ride height under a load."""
+        g, t = self.params.geometry, self.params.tire
+        wheel_centre_z = t.radius_m - np.asarray(wheel_load_n) / t.vertical_stiffness_n_per_m
+        return np.arcsin((g.pivot_height_m - wheel_centre_z) / g.arm_length_m)
+
+    def wheel_offset(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Wheel centre (x, z) relative to the pivot at arm coordinate q."""
+        length = self.params.geometry.arm_length_m
+        angle = self.theta0_rad - np.asarray(q_rad)
+        return -length * np.cos(angle), -length * np.sin(angle)
+
+    def cylinder(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Cylinder length L(q) and lever dL/dq (m/rad; negative: bump shortens the cylinder)."""
+        q = np.asarray(q_rad, dtype=float)
+        c, s = np.cos(q), np.sin(q)
+        ax, az = self.arm_point_m
+        px, pz = c * ax + s * az, -s * ax + c * az  # rotation about +y by q
+        dpx, dpz = -s * ax + c * az, -c * ax - s * az
+        rx, rz = self.chassis_point_m[0] - px, self.chassis_point_m[1] - pz
+        length = np.hypot(rx, rz)
+        return length, -(rx * dpx + rz * dpz) / length
+
+    def unsprung_moment_n_m(self, q_rad: np.ndarray) -> np.ndarray:
+        """Gravity torque of wheel and arm about the pivot, in the +q (wheel up) sense."""
+        x, _ = self.wheel_offset(q_rad)
+        m = self.params.mass
+        return G_M_S2 * (m.wheel_kg + 0.5 * m.arm_kg) * x
+
+    def static_state(self) -> StaticState:
+        """Minimum-norm static loads and the arm angles and cylinder preloads they imply."""
+        g = self.params.geometry
+        wheel_x = np.repeat(np.array(g.wheel_x_m), 2)
+        for _ in range(3):  # loads move the wheels a few mm along x: iterate to consistency
+            com = self._total_com(wheel_x)
+            a = np.vstack([np.ones(6), wheel_x, self.corner_y_m])
+            b = self.total_mass_kg * G_M_S2 * np.array([1.0, com[0], com[1]])
+            loads = a.T @ np.linalg.solve(a @ a.T, b)
+            q = self.theta0_rad - self.arm_angle(loads)
+            dx, _ = self.wheel_offset(q)
+            wheel_x = self.pivot_x_m + dx
+        length, lever = self.cylinder(q)
+        arm_moment = loads * (-dx) + self.unsprung_moment_n_m(q)  # tyre load acts up, -dx ahead
+        force = -arm_moment / lever
+        return StaticState(loads, q, force, length, wheel_x)
+
+    def _total_com(self, wheel_x: np.ndarray) -> np.ndarray:
+        """(x, y) of the whole machine's centre of mass with the wheels at `wheel_x`."""
+        m = self.params.mass
+        arm_x = 0.5 * (wheel_x + self.pivot_x_m)
+        x = self.sprung.mass_kg * self.sprung.com_m[0] + np.sum(
+            m.wheel_kg * wheel_x + m.arm_kg * arm_x
+        )
+        y = self.sprung.mass_kg * self.sprung.com_m[1] + np.sum(
+            (m.wheel_kg + m.arm_kg) * self.corner_y_m
+        )
+        return np.array([x, y]) / self.total_mass_kg
+
+    def tyre_load_held(self, q_rad: np.ndarray, cylinder_force_n: np.ndarray) -> np.ndarray:
+        """Tyre load that balances a cylinder force on an arm at angle q (chassis held still)."""
+        _, lever = self.cylinder(q_rad)
+        x, _ = self.wheel_offset(q_rad)
+        return (cylinder_force_n * lever + self.unsprung_moment_n_m(q_rad)) / x
+
+    def wheel_rate_n_per_m(self, spring_n_per_m: float, static: StaticState) -> np.ndarray:
+        """Linearised vertical wheel rate of each corner about its static state.
+
+        d(tyre load)/d(wheel height) with the chassis held, for a linear cylinder spring with its
+        static preload: the lever arm's change with q and the preload's geometric stiffness count.
+        """
+        h = 1e-5
+        q = static.arm_q_rad
+        rates = []
+        for dq in (-h, h):
+            length, _ = self.cylinder(q + dq)
+            force = static.cylinder_force_n + spring_n_per_m * (static.cylinder_length_m - length)
+            _, z = self.wheel_offset(q + dq)
+            rates.append((self.tyre_load_held(q + dq, force), z))
+        (n0, z0), (n1, z1) = rates
+        return (n1 - n0) / (z1 - z0)

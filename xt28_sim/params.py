@@ -1,0 +1,303 @@
+"""XT28 machine parameters: one YAML file, every value marked sourced or assumed, validated.
+
+The file (`data/xt28.yaml` by default) holds groups of entries `name: {value, status, source}`;
+`status` is `sourced` (a public fact, `source` says where) or `assumed` (no public source; `source`
+says what it rests on). The dataclasses below are the schema: names carry units, and each field's
+metadata gives its physical range. Unknown keys, missing keys, wrong shapes, NaN and values out of
+range are errors naming the key. `overrides` ("group.name=value", as from `--set`) replace values
+after loading and are validated the same way.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import math
+import typing
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from xt28_metrics.errors import InputError
+
+STATUSES = ("sourced", "assumed")
+DEFAULT_FILE = "xt28.yaml"
+
+
+class ParameterError(InputError):
+    """A parameter file or override that cannot be used."""
+
+
+def _p(low: float, high: float, size: int | None = None, integer: bool = False) -> Any:
+    """A schema field: inclusive physical range, vector size (None: scalar)."""
+    return field(metadata={"low": low, "high": high, "size": size, "integer": integer})
+
+
+@dataclass(frozen=True)
+class ChassisParams:
+    """Front and rear frames, cabin, engine, crane and bunk as one rigid body (articulation locked:
+    the steering cylinders hold the two frames in line on straight runs)."""
+
+    mass_kg: float = _p(1e3, 1e5)
+    com_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+    box_m: tuple[float, ...] = _p(0.1, 20.0, 3)
+    """Dimensions of the uniform box whose inertia the chassis is given."""
+
+
+@dataclass(frozen=True)
+class PayloadParams:
+    """Logs on the bunk, rigid to the chassis."""
+
+    mass_kg: float = _p(0.0, 2e4)
+    com_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+    box_m: tuple[float, ...] = _p(0.1, 20.0, 3)
+
+
+@dataclass(frozen=True)
+class GeometryParams:
+    """REP 103 machine axes (x forward, y left, z up), origin on ground under the middle axle."""
+
+    wheel_x_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+    """Wheel-centre x at static ride height: front, middle, rear axle."""
+    track_width_m: float = _p(1.0, 4.0)
+    pivot_height_m: float = _p(0.3, 3.0)
+    """Arm pivot height above level ground at the designed ride height."""
+    arm_length_m: float = _p(0.3, 3.0)
+    """Pivot to wheel centre; the arms trail (wheel behind its pivot)."""
+    arm_travel_rad: float = _p(0.05, 1.2)
+    """Arm rotation either side of the static angle before the bump stops."""
+
+
+@dataclass(frozen=True)
+class MassParams:
+    wheel_kg: float = _p(10.0, 5e3)
+    """Wheel, tyre and hub motor."""
+    wheel_spin_inertia_kg_m2: float = _p(1.0, 2e3)
+    arm_kg: float = _p(10.0, 5e3)
+
+
+@dataclass(frozen=True)
+class CylinderParams:
+    """The suspension cylinder between chassis and arm, in the arm's vertical plane."""
+
+    arm_point_m: tuple[float, ...] = _p(-3.0, 3.0, 2)
+    """Rod-end attachment in the arm frame: along the arm from the pivot, and normal to it (up)."""
+    chassis_point_m: tuple[float, ...] = _p(-3.0, 3.0, 2)
+    """Barrel attachment on the chassis: x and z from the pivot."""
+    bore_m: float = _p(0.02, 0.5)
+    rod_m: float = _p(0.01, 0.4)
+    pressure_max_pa: float = _p(1e6, 1e8)
+
+
+@dataclass(frozen=True)
+class TireParams:
+    radius_m: float = _p(0.2, 2.0)
+    """Unloaded radius."""
+    width_m: float = _p(0.1, 2.0)
+    vertical_stiffness_n_per_m: float = _p(1e4, 1e8)
+    vertical_damping_n_s_per_m: float = _p(0.0, 1e6)
+    friction_coefficient: float = _p(0.05, 2.0)
+    longitudinal_slip_stiffness_n: float = _p(1e3, 1e8)
+    """dFx/d(slip ratio) at zero slip."""
+    cornering_stiffness_n_per_rad: float = _p(1e3, 1e8)
+    relaxation_length_m: float = _p(0.01, 5.0)
+    """Distance over which slip forces build up (carcass deflection / slip)."""
+    enveloping_springs: int = _p(30, 720, integer=True)
+    enveloping_half_angle_rad: float = _p(0.3, 1.5)
+    """Radial springs span the lower rim +- this angle from straight down."""
+
+
+@dataclass(frozen=True)
+class SuspensionParams:
+    """The suspension element in each cylinder (forces and rates at the cylinder)."""
+
+    spring_stiffness_n_per_m: float = _p(0.0, 1e9)
+    damping_n_s_per_m: float = _p(0.0, 1e8)
+    """Passive damper."""
+    damping_min_n_s_per_m: float = _p(0.0, 1e8)
+    damping_max_n_s_per_m: float = _p(0.0, 1e8)
+    damper_time_constant_s: float = _p(1e-4, 1.0)
+    actuator_time_constant_s: float = _p(1e-4, 1.0)
+    actuator_rate_limit_n_per_s: float = _p(1e3, 1e10)
+    active_spring_stiffness_n_per_m: float = _p(0.0, 1e9)
+    """Spring in parallel with the active actuator; its preload carries the static load."""
+    active_damping_n_s_per_m: float = _p(0.0, 1e8)
+
+
+@dataclass(frozen=True)
+class BumpStopParams:
+    stiffness_n_m_per_rad: float = _p(1e3, 1e10)
+    damping_n_m_s_per_rad: float = _p(0.0, 1e8)
+
+
+@dataclass(frozen=True)
+class HubMotorParams:
+    """Speed controller of each hydraulic hub motor: PI on wheel speed, torque-limited."""
+
+    torque_max_nm: float = _p(1e2, 1e6)
+    speed_gain_nm_s_per_rad: float = _p(1.0, 1e8)
+    integral_gain_nm_per_rad: float = _p(0.0, 1e9)
+
+
+@dataclass(frozen=True)
+class SensorParams:
+    seat_position_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+    """Operator seat surface, machine axes at static ride height."""
+    chassis_imu_position_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+
+
+@dataclass(frozen=True)
+class LimitParams:
+    tip_roll_rad: float = _p(0.1, 1.5)
+    tip_pitch_rad: float = _p(0.1, 1.5)
+    unstable_speed_m_s: float = _p(1.0, 1e3)
+    """Any body faster than this (or a NaN) ends the run as unstable."""
+
+
+@dataclass(frozen=True)
+class NumericsParams:
+    physics_step_s: float = _p(1e-4, 0.002)
+    """The IMUs sample every physics step: at least 500 Hz, as the metrics band reaches 80 Hz."""
+    control_steps: int = _p(1, 100, integer=True)
+    """Physics steps per control step (control rate = 1 / (physics_step_s * control_steps))."""
+
+
+@dataclass(frozen=True)
+class MachineParams:
+    chassis: ChassisParams
+    payload: PayloadParams
+    geometry: GeometryParams
+    mass: MassParams
+    cylinder: CylinderParams
+    tire: TireParams
+    suspension: SuspensionParams
+    bump_stop: BumpStopParams
+    hub_motor: HubMotorParams
+    sensors: SensorParams
+    limits: LimitParams
+    numerics: NumericsParams
+    provenance: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)
+    """Per key: (status, source)."""
+
+    def flat(self) -> dict[str, Any]:
+        """Every value by dotted key, as JSON-ready numbers and lists."""
+        out = {}
+        for group, kind in GROUPS.items():
+            for f in dataclasses.fields(kind):
+                value = getattr(getattr(self, group), f.name)
+                out[f"{group}.{f.name}"] = list(value) if isinstance(value, tuple) else value
+        return out
+
+    def replace(self, **overrides: Any) -> MachineParams:
+        """A copy with dotted-key overrides ("tire.radius_m": 0.7), validated."""
+        raw = {
+            k: {"value": v, "status": "assumed", "source": "override"} for k, v in overrides.items()
+        }
+        merged = {
+            k: {"value": v, "status": self.provenance[k][0], "source": self.provenance[k][1]}
+            for k, v in self.flat().items()
+        }
+        unknown = sorted(set(raw) - set(merged))
+        if unknown:
+            raise ParameterError(f"unknown parameter {unknown[0]!r}")
+        return _build(merged | raw, "override")
+
+
+GROUPS: dict[str, type] = {
+    name: kind
+    for name, kind in typing.get_type_hints(MachineParams).items()
+    if name != "provenance"
+}
+
+
+def default_params_path() -> Path:
+    return Path(str(resources.files("xt28_sim") / "data" / DEFAULT_FILE))
+
+
+def load_params(
+    path: str | Path | None = None, overrides: list[str] | None = None
+) -> MachineParams:
+    """Load and validate a parameter file, then apply "group.name=value" overrides."""
+    path = Path(path) if path is not None else default_params_path()
+    try:
+        document = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise ParameterError(f"{path}: no such file") from None
+    except (OSError, yaml.YAMLError) as exc:
+        raise ParameterError(f"{path}: cannot read: {exc}") from None
+    if not isinstance(document, dict):
+        raise ParameterError(f"{path}: expected groups of parameters at the top level")
+    flat: dict[str, Any] = {}
+    for group, entries in document.items():
+        if not isinstance(entries, dict):
+            raise ParameterError(f"{path}: group {group!r} must map names to entries")
+        for name, entry in entries.items():
+            flat[f"{group}.{name}"] = entry
+    params = _build(flat, str(path))
+    if overrides:
+        params = params.replace(**dict(parse_override(o) for o in overrides))
+    return params
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """'tire.radius_m=0.7' -> ('tire.radius_m', 0.7); values are read as YAML scalars or lists."""
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip():
+        raise ParameterError(f"override {text!r} must look like group.name=value")
+    try:
+        return key.strip(), yaml.safe_load(value)
+    except yaml.YAMLError:
+        raise ParameterError(f"override {text!r}: cannot read the value") from None
+
+
+def _build(flat: dict[str, Any], origin: str) -> MachineParams:
+    groups = {}
+    provenance = {}
+    known = set()
+    for group, kind in GROUPS.items():
+        values = {}
+        for f in dataclasses.fields(kind):
+            key = f"{group}.{f.name}"
+            known.add(key)
+            if key not in flat:
+                raise ParameterError(f"{origin}: missing parameter {key!r}")
+            entry = flat[key]
+            if not isinstance(entry, dict) or not {"value", "status", "source"} <= set(entry):
+                raise ParameterError(f"{origin}: {key} must be {{value, status, source}}")
+            if entry["status"] not in STATUSES:
+                raise ParameterError(
+                    f"{origin}: {key} status must be sourced or assumed, got {entry['status']!r}"
+                )
+            values[f.name] = _checked(key, entry["value"], f.metadata, origin)
+            provenance[key] = (entry["status"], str(entry["source"]))
+        groups[group] = kind(**values)
+    unknown = sorted(set(flat) - known)
+    if unknown:
+        raise ParameterError(f"{origin}: unknown parameter {unknown[0]!r}")
+    return MachineParams(**groups, provenance=provenance)
+
+
+def _checked(key: str, value: Any, meta: dict, origin: str) -> Any:
+    size, low, high = meta["size"], meta["low"], meta["high"]
+    items = value if isinstance(value, list) else [value]
+    if (size is None) != (not isinstance(value, list)) or (size is not None and len(items) != size):
+        shape = "a number" if size is None else f"a list of {size} numbers"
+        raise ParameterError(f"{origin}: {key} must be {shape}, got {value!r}")
+    numbers = []
+    for item in items:
+        if isinstance(item, str):  # YAML 1.1 reads 8e5 as a string
+            with contextlib.suppress(ValueError):
+                item = float(item)
+        if isinstance(item, bool) or not isinstance(item, int | float):
+            raise ParameterError(f"{origin}: {key} must be numeric, got {item!r}")
+        if not math.isfinite(item):
+            raise ParameterError(f"{origin}: {key} must be finite, got {item!r}")
+        if meta["integer"] and item != int(item):
+            raise ParameterError(f"{origin}: {key} must be a whole number, got {item!r}")
+        if not low <= item <= high:
+            raise ParameterError(f"{origin}: {key} = {item!r} is outside [{low:g}, {high:g}]")
+        numbers.append(int(item) if meta["integer"] else float(item))
+    return numbers[0] if size is None else tuple(numbers)

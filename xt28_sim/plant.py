@@ -1,0 +1,320 @@
+"""The XT28 as a pybullet multibody, with this project's tyres, cylinder elements and hub motors.
+
+Bodies: the chassis (frames, cabin, engine, crane and bunk, with the payload rigid to it; the
+articulation joints are locked, as the steering cylinders hold them on straight runs) is the
+base; six arms hang on revolute pivots about y (fixed joints at the static angle when
+unsuspended); six wheels spin on revolute hubs at the arm ends. Nothing has a collision shape:
+pybullet integrates the multibody, and every ground force is this project's tyre model applied
+as an external force. Cylinder forces act as pivot torques F dL/dq (virtual work), bump stops as
+stiff one-sided torques past the arm travel, hub motors as torque-limited PI speed loops.
+
+One `step` is one physics step. The plant exposes the raw state it reads; `sensors` turns it into
+what the machine's sensors would show.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet
+from scipy.spatial.transform import Rotation
+
+from xt28_sim.geometry import G_M_S2, Geometry, StaticState
+from xt28_sim.params import MachineParams
+from xt28_sim.suspension import SuspensionElement, make_element
+from xt28_sim.terrain_profile import TerrainProfile
+from xt28_sim.tires import TireForces, make_tire
+
+ARMS = list(range(0, 12, 2))
+WHEELS = list(range(1, 12, 2))
+"""Link (and joint) indices: pybullet orders links depth-first, each arm followed by its wheel."""
+
+
+@dataclass
+class PlantState:
+    """The state one step read before stepping, as pybullet gave it (world axes, SI)."""
+
+    base_position_m: tuple[float, float, float]
+    """Centre of mass of the sprung body."""
+    base_inertial_quaternion: tuple[float, float, float, float]
+    """Orientation of the sprung body's principal axes, [x, y, z, w]; see `chassis_rotation`."""
+    base_velocity_m_s: tuple[float, float, float]
+    base_angular_velocity_rad_s: tuple[float, float, float]
+    arm_q_rad: np.ndarray
+    arm_rate_rad_s: np.ndarray
+    wheel_speed_rad_s: np.ndarray
+    """Hub speed relative to the arm, as the motor's encoder sees it."""
+    cylinder_force_n: np.ndarray
+    tire: TireForces
+
+
+def _principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Principal moments and the rotation (columns = axes) closest to the machine axes."""
+    moments, vectors = np.linalg.eigh(inertia)
+    order = [int(np.argmax(np.abs(vectors[k]))) for k in range(3)]
+    moments, vectors = moments[order], vectors[:, order]
+    vectors = vectors * np.sign(np.diag(vectors))
+    if np.linalg.det(vectors) < 0:
+        vectors[:, 2] *= -1
+    return moments, vectors
+
+
+class XT28Plant:
+    """The multibody machine on a terrain, driven at a constant commanded speed."""
+
+    def __init__(
+        self,
+        params: MachineParams,
+        terrain: TerrainProfile,
+        suspension: str,
+        tire: str,
+        speed_m_s: float,
+        x_start_m: float,
+        gui: bool = False,
+        start_height_m: float = 0.0,
+    ) -> None:
+        self.params = params
+        self.terrain = terrain
+        self.suspension_kind = suspension
+        self.speed_m_s = speed_m_s
+        self.geometry = Geometry(params)
+        self.static: StaticState = self.geometry.static_state()
+        self.dt = params.numerics.physics_step_s
+        nominal = self.geometry.total_mass_kg * G_M_S2 / 6.0
+        self.tire = make_tire(tire, params.tire, terrain, self.dt, nominal)
+        self.element: SuspensionElement | None = make_element(
+            suspension,
+            params.suspension,
+            params.cylinder,
+            self.static.cylinder_length_m,
+            self.static.cylinder_force_n,
+            self.dt,
+        )
+        self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+        self._zeros, self._nan = np.zeros(6), np.full(6, np.nan)
+        self._integral = np.zeros(6)
+        # Cylinder length and lever on a fine grid of q: np.interp is the fast path per step.
+        self._q_grid = np.linspace(-1.2, 1.2, 4801)
+        self._length_table, self._lever_table = self.geometry.cylinder(self._q_grid)
+        self.log: list[PlantState] = []
+        self.last: PlantState | None = None
+        self._rolling_radius = params.tire.radius_m - (
+            self.static.wheel_load_n / params.tire.vertical_stiffness_n_per_m
+        )
+        self.bump_stop_active = np.zeros(6, dtype=bool)
+        self.bump_stop_contacts = 0
+        self._build(x_start_m, start_height_m, gui)
+
+    # -- construction ---------------------------------------------------------------------
+
+    def _build(self, x_start_m: float, start_height_m: float, gui: bool) -> None:
+        p, c, g = self.params, self.client, self.geometry
+        pybullet.resetSimulation(physicsClientId=c)
+        pybullet.setGravity(0.0, 0.0, -G_M_S2, physicsClientId=c)
+        pybullet.setTimeStep(self.dt, physicsClientId=c)
+        moments, axes = _principal_axes(g.sprung.inertia_kg_m2)
+        self.inertial_rotation = axes
+        """Columns: the sprung body's principal axes in chassis axes (pybullet's base frame)."""
+        suspended = self.suspension_kind != "unsuspended"
+        length = p.geometry.arm_length_m
+        arm_com = 0.5 * length * g.arm_direction
+        wheel_at = length * g.arm_direction
+        link = {
+            k: []
+            for k in ("mass", "col", "vis", "pos", "orn", "ipos", "iorn", "parent", "joint", "axis")
+        }
+        for i in range(6):  # pybullet keeps links in depth-first order: arm i, then its wheel
+            angle = 0.0 if suspended else float(self.static.arm_q_rad[i])
+            self._add_link(
+                link,
+                p.mass.arm_kg,
+                self._visual("arm", gui),
+                [g.pivot_x_m[i], g.corner_y_m[i], p.geometry.pivot_height_m],
+                pybullet.getQuaternionFromEuler([0.0, angle, 0.0]),
+                [arm_com[0], 0.0, arm_com[1]],
+                0,
+                pybullet.JOINT_REVOLUTE if suspended else pybullet.JOINT_FIXED,
+            )
+            self._add_link(
+                link,
+                p.mass.wheel_kg,
+                self._visual("wheel", gui),
+                [wheel_at[0], 0.0, wheel_at[1]],
+                [0, 0, 0, 1],
+                [0, 0, 0],
+                ARMS[i] + 1,
+                pybullet.JOINT_REVOLUTE,
+            )
+        base_z = start_height_m
+        self.body = pybullet.createMultiBody(
+            baseMass=g.sprung.mass_kg,
+            baseCollisionShapeIndex=-1,
+            baseVisualShapeIndex=self._visual("chassis", gui),
+            basePosition=[x_start_m, 0.0, base_z],
+            baseOrientation=[0, 0, 0, 1],
+            baseInertialFramePosition=list(g.sprung.com_m),
+            baseInertialFrameOrientation=list(Rotation.from_matrix(axes).as_quat()),
+            linkMasses=link["mass"],
+            linkCollisionShapeIndices=link["col"],
+            linkVisualShapeIndices=link["vis"],
+            linkPositions=link["pos"],
+            linkOrientations=link["orn"],
+            linkInertialFramePositions=link["ipos"],
+            linkInertialFrameOrientations=link["iorn"],
+            linkParentIndices=link["parent"],
+            linkJointTypes=link["joint"],
+            linkJointAxis=link["axis"],
+            physicsClientId=c,
+        )
+        m = p.mass
+        arm_inertia = [m.arm_kg * 0.15**2, m.arm_kg * length**2 / 12.0, m.arm_kg * length**2 / 12.0]
+        spin = m.wheel_spin_inertia_kg_m2
+        tilt = 0.5 * spin + m.wheel_kg * p.tire.width_m**2 / 12.0
+        # One setting per call: pybullet silently drops localInertiaDiagonal when it shares a
+        # changeDynamics call with linearDamping, angularDamping or maxJointVelocity.
+        settings = [(-1, {"localInertiaDiagonal": list(moments)})]
+        for j in ARMS + WHEELS:
+            inertia = arm_inertia if j in ARMS else [tilt, spin, tilt]
+            settings += [
+                (j, {"localInertiaDiagonal": inertia}),
+                (j, {"jointDamping": 0.0}),
+                (j, {"maxJointVelocity": 1e3}),
+            ]
+        for j in [-1, *ARMS, *WHEELS]:
+            settings += [(j, {"linearDamping": 0.0}), (j, {"angularDamping": 0.0})]
+        for j, setting in settings:
+            pybullet.changeDynamics(self.body, j, physicsClientId=c, **setting)
+        self.joints = (ARMS if suspended else []) + WHEELS
+        omega = self.speed_m_s / self._rolling_radius
+        pybullet.setJointMotorControlArray(
+            self.body,
+            self.joints,
+            pybullet.VELOCITY_CONTROL,
+            forces=[0.0] * len(self.joints),
+            physicsClientId=c,
+        )
+        self._wheel_speed_target = omega
+        for i in range(6):
+            if suspended:
+                pybullet.resetJointState(
+                    self.body, ARMS[i], float(self.static.arm_q_rad[i]), physicsClientId=c
+                )
+            pybullet.resetJointState(self.body, WHEELS[i], 0.0, float(omega[i]), physicsClientId=c)
+        pybullet.resetBaseVelocity(
+            self.body, [self.speed_m_s, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=c
+        )
+
+    @staticmethod
+    def _add_link(link, mass, visual, pos, orn, inertial_pos, parent, joint) -> None:
+        for key, value in zip(
+            ("mass", "col", "vis", "pos", "orn", "ipos", "iorn", "parent", "joint", "axis"),
+            (mass, -1, visual, pos, orn, inertial_pos, [0, 0, 0, 1], parent, joint, [0, 1, 0]),
+            strict=True,
+        ):
+            link[key].append(value)
+
+    def _visual(self, part: str, gui: bool) -> int:
+        if not gui:
+            return -1
+        p, c = self.params, self.client
+        if part == "chassis":
+            return pybullet.createVisualShape(
+                pybullet.GEOM_BOX,
+                halfExtents=[0.5 * v for v in p.chassis.box_m],
+                visualFramePosition=list(p.chassis.com_m),
+                rgbaColor=[0.9, 0.6, 0.1, 1],
+                physicsClientId=c,
+            )
+        if part == "wheel":
+            return pybullet.createVisualShape(
+                pybullet.GEOM_CYLINDER,
+                radius=p.tire.radius_m,
+                length=p.tire.width_m,
+                visualFrameOrientation=pybullet.getQuaternionFromEuler([math.pi / 2, 0, 0]),
+                rgbaColor=[0.1, 0.1, 0.1, 1],
+                physicsClientId=c,
+            )
+        d = self.geometry.arm_direction * p.geometry.arm_length_m
+        return pybullet.createVisualShape(
+            pybullet.GEOM_BOX,
+            halfExtents=[0.5 * p.geometry.arm_length_m, 0.1, 0.08],
+            visualFramePosition=[0.5 * d[0], 0.0, 0.5 * d[1]],
+            visualFrameOrientation=pybullet.getQuaternionFromEuler(
+                [0, self.geometry.theta0_rad, 0]
+            ),
+            rgbaColor=[0.3, 0.3, 0.35, 1],
+            physicsClientId=c,
+        )
+
+    # -- stepping ---------------------------------------------------------------------------
+
+    def step(self, command: np.ndarray) -> None:
+        """Read the state, apply tyre, cylinder, bump-stop and hub forces under `command`, step.
+
+        The state read (before the step) lands in `last` and is appended to `log`.
+        """
+        c, body = self.client, self.body
+        links = pybullet.getLinkStates(body, WHEELS, computeLinkVelocity=1, physicsClientId=c)
+        joints = pybullet.getJointStates(body, self.joints, physicsClientId=c)
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=c)
+        velocity, angular = pybullet.getBaseVelocity(body, physicsClientId=c)
+        centres = [s[0] for s in links]
+        tire = self.tire.forces(centres, [s[6] for s in links], [s[7][1] for s in links])
+        for i, link in enumerate(WHEELS):
+            pybullet.applyExternalForce(
+                body,
+                link,
+                (tire.fx[i], tire.fy[i], tire.fz[i]),
+                (tire.at_x[i], centres[i][1], tire.at_z[i]),
+                pybullet.WORLD_FRAME,
+                physicsClientId=c,
+            )
+        joint = np.array([j[:2] for j in joints])
+        wheel_speed = joint[-6:, 1]
+        torques = self._hub_torques(wheel_speed)
+        if self.element is None:
+            arm_q, arm_rate, force = self.static.arm_q_rad, self._zeros, self._nan
+        else:
+            arm_q, arm_rate = joint[:6, 0], joint[:6, 1]
+            length = np.interp(arm_q, self._q_grid, self._length_table)
+            lever = np.interp(arm_q, self._q_grid, self._lever_table)
+            force = self.element.force(length, lever * arm_rate, command)
+            torques = np.concatenate([force * lever + self._bump_stops(arm_q, arm_rate), torques])
+        pybullet.setJointMotorControlArray(
+            body, self.joints, pybullet.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=c
+        )
+        pybullet.stepSimulation(physicsClientId=c)
+        self.last = PlantState(
+            pos, quat, velocity, angular, arm_q, arm_rate, wheel_speed, force, tire
+        )
+        self.log.append(self.last)
+
+    def _hub_torques(self, wheel_speed: np.ndarray) -> np.ndarray:
+        """Torque-limited PI speed loops of the hub motors (no wind-up while saturated)."""
+        hub = self.params.hub_motor
+        error = self._wheel_speed_target - wheel_speed
+        raw = hub.speed_gain_nm_s_per_rad * error + hub.integral_gain_nm_per_rad * self._integral
+        torque = np.minimum(np.maximum(raw, -hub.torque_max_nm), hub.torque_max_nm)
+        self._integral += (torque == raw) * error * self.dt
+        return torque
+
+    def _bump_stops(self, q: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        """One-sided stiff torques past the arm travel; counts each new contact."""
+        stop = self.params.bump_stop
+        travel = self.params.geometry.arm_travel_rad
+        over = q - np.clip(q, -travel, travel)
+        touching = over != 0.0
+        if not touching.any():
+            self.bump_stop_active = touching
+            return self._zeros
+        torque = -stop.stiffness_n_m_per_rad * over - stop.damping_n_m_s_per_rad * rate * touching
+        torque = np.where(over > 0.0, np.minimum(torque, 0.0), np.maximum(torque, 0.0))
+        self.bump_stop_contacts += int(np.count_nonzero(touching & ~self.bump_stop_active))
+        self.bump_stop_active = touching
+        return torque
+
+    def close(self) -> None:
+        if pybullet.isConnected(self.client):
+            pybullet.disconnect(self.client)

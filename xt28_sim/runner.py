@@ -1,0 +1,234 @@
+"""The deterministic run loop: plant, controller seam, streaming metrics, run end states.
+
+Physics steps at `numerics.physics_step_s`; every `numerics.control_steps` physics steps the
+controller gets the readings of the latest step and its six commands are held until the next
+control step. Every 0.2 s of simulated time the block of states just stepped becomes sensor
+readings and ground truth: the seat IMU (its specific force less the static 1 g on z, as a
+seat-pad accelerometer reports it) streams into the ISO 2631-1 metrics and the tyre loads into
+Nt, about the design static loads; the block is checked for the end states and, if asked,
+recorded. Nothing is kept per step beyond a block unless the run records.
+
+End states: `finished`; `tipped_over` when roll or pitch passes the limits; `unstable` when a
+value is NaN or infinite or a body moves faster than any forwarder could.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from xt28_metrics import SignalError, WheelLoads, WholeBodyVibration, metrics_report, seat_axes
+from xt28_metrics.errors import InputError
+from xt28_sim.controller import Controller, ControllerContext, NoOpController
+from xt28_sim.geometry import CORNERS, G_M_S2
+from xt28_sim.params import MachineParams
+from xt28_sim.plant import XT28Plant
+from xt28_sim.sensors import GroundTruthBlock, SensorBlock, SensorModel
+from xt28_sim.suspension import KINDS
+from xt28_sim.terrain_profile import TerrainProfile
+
+BLOCK_S = 0.2
+SEAT_AXES = ("seat_x", "seat_y", "seat_z")
+START_MARGIN_M = 0.04
+"""The rear tyres start this far inside the profile's first point."""
+
+
+@dataclass
+class RunConfig:
+    """One run: a machine, a terrain, a speed and duration, a suspension, tyre and controller."""
+
+    params: MachineParams
+    terrain: TerrainProfile
+    speed_m_s: float
+    duration_s: float
+    suspension: str = "passive"
+    tire: str = "point"
+    controller: Controller | None = None
+    x_start_m: float | None = None
+    """Middle-axle start; default: rear tyres just inside the profile's start."""
+    record: bool = False
+    gui: bool = False
+    exposure_hours: float = 8.0
+
+    def validate(self) -> None:
+        if self.suspension not in KINDS:
+            raise InputError(f"unknown suspension {self.suspension!r} ({', '.join(KINDS)})")
+        if not (math.isfinite(self.speed_m_s) and 0.0 <= self.speed_m_s <= 10.0):
+            raise InputError(f"speed must be in [0, 10] m/s, got {self.speed_m_s}")
+        if not (math.isfinite(self.duration_s) and self.duration_s > 0.0):
+            raise InputError(f"duration must be positive, got {self.duration_s} s")
+
+
+@dataclass
+class RunResult:
+    status: str
+    sim_time_s: float
+    wall_time_s: float
+    report: dict[str, Any]
+    """The xt28_metrics report (null metrics if the run ended too early for them)."""
+    bump_stop_contacts: int
+    wheel_lift_offs: int
+    timeseries: dict[str, np.ndarray] | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def default_start_m(config: RunConfig) -> float:
+    rear_x = min(config.params.geometry.wheel_x_m)
+    return config.terrain.x0_m - rear_x + config.params.tire.radius_m + START_MARGIN_M
+
+
+class Simulator:
+    """Runs simulations one after another in the same process, rebuilding the plant each time."""
+
+    def run(self, config: RunConfig) -> RunResult:
+        config.validate()
+        started = time.perf_counter()
+        params = config.params
+        x_start = default_start_m(config) if config.x_start_m is None else config.x_start_m
+        reach = max(params.geometry.wheel_x_m) + params.tire.radius_m
+        travel = config.speed_m_s * config.duration_s * 1.05 + 0.5
+        config.terrain.require_covers(x_start - reach, x_start + travel + reach)
+        plant = XT28Plant(
+            params,
+            config.terrain,
+            config.suspension,
+            config.tire,
+            config.speed_m_s,
+            x_start,
+            gui=config.gui,
+        )
+        try:
+            return self._loop(config, plant, started)
+        finally:
+            plant.close()
+
+    def _loop(self, config: RunConfig, plant: XT28Plant, started: float) -> RunResult:
+        params = config.params
+        dt = plant.dt
+        sensors = SensorModel(plant)
+        controller = config.controller or NoOpController()
+        control_steps = params.numerics.control_steps
+        controller.reset(
+            ControllerContext(
+                config.suspension, dt * control_steps, params, plant.geometry, plant.static
+            )
+        )
+        seat = WholeBodyVibration(seat_axes(SEAT_AXES), 1.0 / dt)
+        wheels = WheelLoads(CORNERS, static_n=plant.static.wheel_load_n)
+        checks = _EndStates(params)
+        recorder = _Recorder() if config.record else None
+        n_steps = round(config.duration_s / dt)
+        block = max(1, round(BLOCK_S / dt))
+        command = np.full(6, np.nan)
+        before = None
+        status = "finished"
+        done = 0
+        active = not isinstance(controller, NoOpController)
+        previous = None  # the state before plant.last, for the IMUs' acceleration
+        for k in range(n_steps):
+            if active and k % control_steps == 0 and plant.last is not None:
+                readings, _ = sensors.process([plant.last], k - 1, previous)
+                command = np.asarray(controller.step(readings.latest()), dtype=float)
+            previous = plant.last
+            plant.step(command)
+            if len(plant.log) == block or k == n_steps - 1:
+                states, first = plant.log, k + 1 - len(plant.log)
+                sensor_block, truth = sensors.process(states, first, before)
+                before, plant.log = states[-1], []
+                status = checks(sensor_block, truth)
+                if status != "finished":
+                    done = first + len(states)
+                    break
+                specific = sensor_block.seat_imu.specific_force_m_s2
+                seat.update(specific - np.array([0.0, 0.0, G_M_S2]))
+                wheels.update(truth.wheel_load_n)
+                if recorder is not None:
+                    recorder.add(sensor_block, truth)
+                done = first + len(states)
+        try:
+            seat_result = seat.result()
+        except SignalError:
+            seat_result = None
+        sim_time = done * dt
+        if seat_result is None:
+            report = {"fs_hz": 1.0 / dt, "duration_s": sim_time, "error": "ended within 1 s"}
+        else:
+            report = metrics_report(seat_result, 1.0 / dt, config.exposure_hours, wheels.result())
+        return RunResult(
+            status=status,
+            sim_time_s=sim_time,
+            wall_time_s=time.perf_counter() - started,
+            report=report,
+            bump_stop_contacts=plant.bump_stop_contacts,
+            wheel_lift_offs=checks.lift_offs,
+            timeseries=recorder.arrays() if recorder is not None else None,
+        )
+
+
+class _EndStates:
+    """Run-end checks of each block, and wheel lift-off counting."""
+
+    def __init__(self, params: MachineParams) -> None:
+        self.limits = params.limits
+        self.loaded = np.ones(6, dtype=bool)
+        self.lift_offs = 0
+
+    def __call__(self, sensors: SensorBlock, truth: GroundTruthBlock) -> str:
+        values = (
+            truth.chassis_position_m,
+            truth.chassis_velocity_m_s,
+            truth.wheel_load_n,
+            sensors.seat_imu.specific_force_m_s2,
+            sensors.arm_angle_rad,
+        )
+        if not all(np.all(np.isfinite(v)) for v in values):
+            return "unstable"
+        if np.max(np.abs(truth.chassis_velocity_m_s)) > self.limits.unstable_speed_m_s:
+            return "unstable"
+        roll, pitch = np.abs(truth.chassis_rpy_rad[:, 0]), np.abs(truth.chassis_rpy_rad[:, 1])
+        if roll.max() > self.limits.tip_roll_rad or pitch.max() > self.limits.tip_pitch_rad:
+            return "tipped_over"
+        loaded = truth.wheel_load_n > 0.0
+        history = np.vstack([self.loaded, loaded])
+        self.lift_offs += int(np.count_nonzero(history[:-1] & ~history[1:]))
+        self.loaded = loaded[-1]
+        return "finished"
+
+
+class _Recorder:
+    """Time series of a run at the physics rate (see `TIMESERIES_COLUMNS`)."""
+
+    def __init__(self) -> None:
+        self.parts: dict[str, list[np.ndarray]] = {}
+
+    def add(self, sensors: SensorBlock, truth: GroundTruthBlock) -> None:
+        columns = {
+            "t_s": sensors.t_s,
+            "seat_specific_force_m_s2": sensors.seat_imu.specific_force_m_s2,
+            "seat_angular_rate_rad_s": sensors.seat_imu.angular_rate_rad_s,
+            "chassis_specific_force_m_s2": sensors.chassis_imu.specific_force_m_s2,
+            "chassis_angular_rate_rad_s": sensors.chassis_imu.angular_rate_rad_s,
+            "chassis_orientation_xyzw": sensors.chassis_imu.orientation_xyzw,
+            "arm_angle_rad": sensors.arm_angle_rad,
+            "arm_rate_rad_s": sensors.arm_rate_rad_s,
+            "cylinder_force_n": sensors.cylinder_force_n,
+            "wheel_speed_rad_s": sensors.wheel_speed_rad_s,
+            "truth_wheel_load_n": truth.wheel_load_n,
+            "truth_chassis_position_m": truth.chassis_position_m,
+            "truth_chassis_rpy_rad": truth.chassis_rpy_rad,
+            "truth_chassis_velocity_m_s": truth.chassis_velocity_m_s,
+        }
+        for key, value in columns.items():
+            self.parts.setdefault(key, []).append(value)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {key: np.concatenate(parts) for key, parts in self.parts.items()}
+
+
+def run(config: RunConfig) -> RunResult:
+    """One run in a fresh simulator."""
+    return Simulator().run(config)

@@ -1,0 +1,156 @@
+"""What the XT28's sensors would show, computed from the plant's state; ground truth kept apart.
+
+Sensors (what a controller may read), all sampled every physics step:
+- seat and chassis IMUs (REP 145, in the chassis frame, x forward, y left, z up): specific force
+  (acceleration minus gravity, so +9.81 m/s² on z at rest), angular rate, orientation in the
+  world frame (x along the track, z up) as a quaternion [x, y, z, w];
+- arm angles q (0 at the nominal static angle, positive raises the wheel) and their rates;
+- cylinder forces, as the pressures would give them;
+- wheel speeds (hub relative to arm).
+
+Ground truth (for metrics and plots only): tyre normal loads, chassis position, roll-pitch-yaw
+and velocity.
+
+The IMU's acceleration is the change of the sensor point's velocity over the physics step, which
+is exact for pybullet's semi-implicit Euler integrator.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from xt28_sim.geometry import G_M_S2
+from xt28_sim.plant import PlantState, XT28Plant
+
+GRAVITY = np.array([0.0, 0.0, -G_M_S2])
+
+
+@dataclass(frozen=True)
+class ImuBlock:
+    specific_force_m_s2: np.ndarray
+    """(n, 3), sensor (chassis) axes."""
+    angular_rate_rad_s: np.ndarray
+    """(n, 3), sensor (chassis) axes."""
+    orientation_xyzw: np.ndarray
+    """(n, 4), chassis in world."""
+
+
+@dataclass(frozen=True)
+class SensorBlock:
+    """Sensor readings of consecutive physics steps: everything a controller may use."""
+
+    t_s: np.ndarray
+    seat_imu: ImuBlock
+    chassis_imu: ImuBlock
+    arm_angle_rad: np.ndarray
+    arm_rate_rad_s: np.ndarray
+    cylinder_force_n: np.ndarray
+    wheel_speed_rad_s: np.ndarray
+
+    def latest(self) -> SensorReadings:
+        """The last sample, as a controller receives it."""
+        return SensorReadings(
+            t_s=float(self.t_s[-1]),
+            seat_specific_force_m_s2=self.seat_imu.specific_force_m_s2[-1],
+            seat_angular_rate_rad_s=self.seat_imu.angular_rate_rad_s[-1],
+            seat_orientation_xyzw=self.seat_imu.orientation_xyzw[-1],
+            chassis_specific_force_m_s2=self.chassis_imu.specific_force_m_s2[-1],
+            chassis_angular_rate_rad_s=self.chassis_imu.angular_rate_rad_s[-1],
+            chassis_orientation_xyzw=self.chassis_imu.orientation_xyzw[-1],
+            arm_angle_rad=self.arm_angle_rad[-1],
+            arm_rate_rad_s=self.arm_rate_rad_s[-1],
+            cylinder_force_n=self.cylinder_force_n[-1],
+            wheel_speed_rad_s=self.wheel_speed_rad_s[-1],
+        )
+
+
+@dataclass(frozen=True)
+class SensorReadings:
+    """One sample of every sensor; the controller seam's input (arrays of 3, 4 or 6)."""
+
+    t_s: float
+    seat_specific_force_m_s2: np.ndarray
+    seat_angular_rate_rad_s: np.ndarray
+    seat_orientation_xyzw: np.ndarray
+    chassis_specific_force_m_s2: np.ndarray
+    chassis_angular_rate_rad_s: np.ndarray
+    chassis_orientation_xyzw: np.ndarray
+    arm_angle_rad: np.ndarray
+    arm_rate_rad_s: np.ndarray
+    cylinder_force_n: np.ndarray
+    wheel_speed_rad_s: np.ndarray
+
+
+@dataclass(frozen=True)
+class GroundTruthBlock:
+    """Simulator truth of the same steps: never for controllers."""
+
+    wheel_load_n: np.ndarray
+    chassis_position_m: np.ndarray
+    """Machine-frame origin (on the ground under the middle axle at static ride height)."""
+    chassis_rpy_rad: np.ndarray
+    chassis_velocity_m_s: np.ndarray
+
+
+class SensorModel:
+    """Turns consecutive plant states into sensor readings and ground truth, vectorised."""
+
+    def __init__(self, plant: XT28Plant) -> None:
+        self.dt = plant.dt
+        com = plant.geometry.sprung.com_m
+        self._offsets = {
+            "seat": np.array(plant.params.sensors.seat_position_m) - com,
+            "chassis": np.array(plant.params.sensors.chassis_imu_position_m) - com,
+        }
+        self._origin = -com
+        self._principal = Rotation.from_matrix(plant.inertial_rotation).inv()
+
+    def process(
+        self, states: list[PlantState], first_step: int, before: PlantState | None = None
+    ) -> tuple[SensorBlock, GroundTruthBlock]:
+        """Readings of consecutive states, the first being physics step `first_step`.
+
+        `before` is the state preceding the first (for the IMUs' first acceleration); without
+        it the first acceleration is zero.
+        """
+        block = states if before is None else [before, *states]
+        rotation = Rotation.from_quat([s.base_inertial_quaternion for s in block]) * self._principal
+        matrix = rotation.as_matrix()
+        velocity = np.array([s.base_velocity_m_s for s in block])
+        angular = np.array([s.base_angular_velocity_rad_s for s in block])
+        quat = rotation.as_quat()
+        skip = 0 if before is None else 1
+        imus = {
+            key: self._imu(offset, matrix, velocity, angular, quat, skip)
+            for key, offset in self._offsets.items()
+        }
+        sensors = SensorBlock(
+            t_s=(first_step + np.arange(len(states))) * self.dt,
+            seat_imu=imus["seat"],
+            chassis_imu=imus["chassis"],
+            arm_angle_rad=np.array([s.arm_q_rad for s in states]),
+            arm_rate_rad_s=np.array([s.arm_rate_rad_s for s in states]),
+            cylinder_force_n=np.array([s.cylinder_force_n for s in states]),
+            wheel_speed_rad_s=np.array([s.wheel_speed_rad_s for s in states]),
+        )
+        position = np.array([s.base_position_m for s in states])
+        truth = GroundTruthBlock(
+            wheel_load_n=np.array([s.tire.normal_n for s in states]),
+            chassis_position_m=position + matrix[skip:] @ self._origin,
+            chassis_rpy_rad=rotation[skip:].as_euler("xyz"),
+            chassis_velocity_m_s=velocity[skip:],
+        )
+        return sensors, truth
+
+    def _imu(self, offset, matrix, velocity, angular, quat, skip) -> ImuBlock:
+        point_velocity = velocity + np.cross(angular, matrix @ offset)
+        acceleration = np.diff(point_velocity, axis=0, prepend=point_velocity[:1]) / self.dt
+        to_body = np.transpose(matrix[skip:], (0, 2, 1))
+        return ImuBlock(
+            specific_force_m_s2=np.einsum("nij,nj->ni", to_body, acceleration[skip:] - GRAVITY),
+            angular_rate_rad_s=np.einsum("nij,nj->ni", to_body, angular[skip:]),
+            orientation_xyzw=quat[skip:],
+        )

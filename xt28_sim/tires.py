@@ -1,0 +1,221 @@
+"""Tyre-ground force models against a two-track terrain profile (the tyre is not pybullet's).
+
+Both models take the six wheel centres' kinematics and return the force each tyre puts on its
+wheel, in world axes, with the point to apply it at. They never pull (lift-off gives zero).
+
+- `PointTire`: a radial spring-damper at the one point under the wheel centre. Used by the
+  optimiser, like the simple point-contact tyre of the seed paper.
+- `EnvelopingTire`: radial springs around the lower rim, each deflecting against the profile, its
+  force normal to the local surface. A step or a log is then met over the footprint, not at a
+  point. Used for verification, in the role FTire has in the paper.
+
+Longitudinal and lateral forces come from the same Fiala-type saturating slip law with a
+relaxation length, limited by mu N and combined on the friction circle.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from xt28_metrics.errors import InputError
+from xt28_sim.params import TireParams
+from xt28_sim.terrain_profile import LEFT, RIGHT, TerrainProfile
+
+TRACKS = (LEFT, RIGHT) * 3
+"""Track of each wheel, corners ordered fl, fr, ml, mr, rl, rr."""
+
+
+@dataclass
+class TireForces:
+    """Force of each tyre on its wheel (world axes, N), where it acts (world, m), normal load."""
+
+    fx: list[float]
+    fy: list[float]
+    fz: list[float]
+    at_x: list[float]
+    at_z: list[float]
+    normal_n: list[float]
+    """Normal load, the ground-truth wheel load of the metrics."""
+
+
+Vec3 = tuple[float, float, float]
+
+
+class TireModel(Protocol):
+    def forces(
+        self, centres: Sequence[Vec3], velocities: Sequence[Vec3], spins: Sequence[float]
+    ) -> TireForces:
+        """Forces on the six wheels for this physics step (advances the slip state one step).
+
+        centres and velocities of the wheel centres in world axes; spins about the axles.
+        """
+        ...
+
+
+def fiala(slip: float, stiffness: float, limit_n: float) -> float:
+    """Saturating slip force: slope `stiffness` at zero slip, limit_n (mu N) at full sliding."""
+    if limit_n <= 0.0:
+        return 0.0
+    u = abs(slip) * stiffness / (3.0 * limit_n)
+    if u >= 1.0:
+        return math.copysign(limit_n, slip)
+    return math.copysign(limit_n * u * (3.0 - 3.0 * u + u * u), slip)
+
+
+class SlipForces:
+    """Longitudinal and lateral slip forces with relaxation (a first-order carcass deflection).
+
+    Per wheel and direction a deflection u obeys du/dt = v_slip - |v_x| u / sigma; the force is
+    the Fiala law of the transient slip u / sigma. At speed this is the steady slip law delayed
+    by a relaxation length sigma; at standstill it is a carcass spring, which keeps the stiff
+    low-speed slip law stable at the physics step. u is held where the tyre slides.
+    """
+
+    def __init__(self, params: TireParams, dt_s: float) -> None:
+        self.p = params
+        self.dt = dt_s
+        self.ux = [0.0] * 6
+        self.uy = [0.0] * 6
+
+    def __call__(
+        self, i: int, vx: float, vy: float, roll_speed: float, normal: float
+    ) -> tuple[float, float]:
+        """Slip forces of wheel i, moving at (vx, vy) with its tread at `roll_speed`."""
+        p, dt = self.p, self.dt
+        sigma = p.relaxation_length_m
+        decay = (vx if vx > 0.0 else -vx) / sigma
+        if decay * dt > 1e-9:
+            keep = math.exp(-decay * dt)
+            gain = (1.0 - keep) / decay
+        else:
+            keep, gain = 1.0, dt
+        limit = p.friction_coefficient * normal
+        if limit <= 0.0:  # airborne: the carcass relaxes freely
+            self.ux[i] *= keep
+            self.uy[i] *= keep
+            return 0.0, 0.0
+        cx, cy = p.longitudinal_slip_stiffness_n, p.cornering_stiffness_n_per_rad
+        slide_x, slide_y = 3.0 * limit * sigma / cx, 3.0 * limit * sigma / cy
+        ux = self.ux[i] * keep + (roll_speed - vx) * gain
+        uy = self.uy[i] * keep - vy * gain
+        ux = slide_x if ux > slide_x else (-slide_x if ux < -slide_x else ux)
+        uy = slide_y if uy > slide_y else (-slide_y if uy < -slide_y else uy)
+        self.ux[i], self.uy[i] = ux, uy
+        fx, fy = fiala(ux / sigma, cx, limit), fiala(uy / sigma, cy, limit)
+        total = math.hypot(fx, fy)
+        if total > limit:
+            scale = limit / total
+            return fx * scale, fy * scale
+        return fx, fy
+
+
+class PointTire:
+    """Radial spring-damper at the point under the wheel centre."""
+
+    def __init__(self, params: TireParams, terrain: TerrainProfile, dt_s: float) -> None:
+        self.p = params
+        self.terrain = terrain
+        self.slip = SlipForces(params, dt_s)
+
+    def forces(self, centres, velocities, spins) -> TireForces:
+        p = self.p
+        r0, k, c = p.radius_m, p.vertical_stiffness_n_per_m, p.vertical_damping_n_s_per_m
+        height_slope, slip = self.terrain.height_slope, self.slip
+        fxs, fys, normals, xs, grounds = [], [], [], [], []
+        for i in range(6):
+            x, _, z = centres[i]
+            vx, vy, vz = velocities[i]
+            ground, slope = height_slope(x, TRACKS[i])
+            deflection = r0 - (z - ground)
+            if deflection > 0.0:
+                normal = k * deflection + c * (slope * vx - vz)
+                normal = normal if normal > 0.0 else 0.0
+                radius = r0 - deflection
+            else:
+                normal, radius = 0.0, r0
+            fx, fy = slip(i, vx, vy, spins[i] * radius, normal)
+            fxs.append(fx)
+            fys.append(fy)
+            normals.append(normal)
+            xs.append(x)
+            grounds.append(ground)
+        return TireForces(fxs, fys, normals, xs, grounds, normals)
+
+
+class EnvelopingTire:
+    """Radial springs over the lower rim; each force is normal to the surface where it touches.
+
+    Each spring's free length is the tyre radius. Its distance to the ground along its ray is
+    found by fixed-point iteration on the profile. The spring stiffness is set so that on level
+    ground the tyre carries the nominal static load at the same deflection as the point tyre;
+    the damping so that its vertical damping there equals the point tyre's.
+    """
+
+    ITERATIONS = 3
+
+    def __init__(
+        self, params: TireParams, terrain: TerrainProfile, dt_s: float, nominal_load_n: float
+    ) -> None:
+        self.p = params
+        self.terrain = terrain
+        half = params.enveloping_half_angle_rad
+        self.angles = np.linspace(-half, half, params.enveloping_springs)
+        self.sin, self.cos = np.sin(self.angles), np.cos(self.angles)
+        self.tracks = np.repeat(np.array(TRACKS)[:, None], self.angles.size, axis=1)
+        deflection = nominal_load_n / params.vertical_stiffness_n_per_m
+        level = np.maximum(params.radius_m - (params.radius_m - deflection) / self.cos, 0.0)
+        self.spring_n_per_m = nominal_load_n / level.sum()
+        self.damping_n_s_per_m = params.vertical_damping_n_s_per_m / np.sum((level > 0) / self.cos)
+        self.slip = SlipForces(params, dt_s)
+
+    def forces(self, centres, velocities, spins) -> TireForces:
+        r0 = self.p.radius_m
+        centre = np.array(centres)
+        velocity = np.array(velocities)
+        x, z = centre[:, :1], centre[:, 2:]
+        rho = np.full((6, self.angles.size), r0)
+        for _ in range(self.ITERATIONS):
+            ground = self.terrain.heights(x + rho * self.sin, self.tracks)
+            rho = np.minimum((z - ground) / self.cos, r0)
+        cx = x + rho * self.sin
+        slope = self.terrain.slopes(cx, self.tracks)
+        deflection = r0 - rho
+        rate = (slope * velocity[:, :1] - velocity[:, 2:]) / self.cos
+        f = self.spring_n_per_m * deflection + self.damping_n_s_per_m * rate
+        f = np.where(deflection > 0.0, np.maximum(f, 0.0), 0.0)
+        inv_norm = 1.0 / np.sqrt(1.0 + slope * slope)
+        fz_sum, fx_sum = (f * inv_norm).sum(axis=1), -(f * slope * inv_norm).sum(axis=1)
+        total = f.sum(axis=1)
+        weight = f / np.maximum(total, 1e-9)[:, None]  # force-weighted contact centroid
+        at_x, at_z = (weight * cx).sum(axis=1), (weight * (z - rho * self.cos)).sum(axis=1)
+        out = TireForces([], [], [], [], [], [])
+        for i in range(6):
+            fz, fxn = float(fz_sum[i]), float(fx_sum[i])
+            normal = math.hypot(fz, fxn)
+            if total[i] > 0.0:
+                ax, az = float(at_x[i]), float(at_z[i])
+                tx, tz = fz / normal, -fxn / normal  # mean contact tangent, up the slope
+            else:
+                ax, az, tx, tz = centres[i][0], centres[i][2] - r0, 1.0, 0.0
+            vx, vy, _ = velocities[i]
+            slip_x, fy = self.slip(i, vx, vy, spins[i] * (centres[i][2] - az), normal)
+            values = (fxn + slip_x * tx, fy, fz + slip_x * tz, ax, az, normal)
+            for column, value in zip(out.__dict__.values(), values, strict=True):
+                column.append(value)
+        return out
+
+
+def make_tire(
+    kind: str, params: TireParams, terrain: TerrainProfile, dt_s: float, nominal_load_n: float
+) -> TireModel:
+    """The tyre model named `kind` ('point' or 'enveloping'), stepping every dt_s."""
+    if kind == "point":
+        return PointTire(params, terrain, dt_s)
+    if kind == "enveloping":
+        return EnvelopingTire(params, terrain, dt_s, nominal_load_n)
+    raise InputError(f"unknown tyre model {kind!r} (point, enveloping)")
