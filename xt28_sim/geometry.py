@@ -131,7 +131,7 @@ class Geometry:
         """Minimum-norm static loads and the arm angles and cylinder preloads they imply."""
         g = self.params.geometry
         wheel_x = np.repeat(np.array(g.wheel_x_m), 2)
-        for _ in range(3):  # loads move the wheels a few mm along x: iterate to consistency
+        for _ in range(8):  # loads move the wheels a few mm along x: iterate to consistency
             com = self._total_com(wheel_x)
             a = np.vstack([np.ones(6), wheel_x, self.corner_y_m])
             b = self.total_mass_kg * G_M_S2 * np.array([1.0, com[0], com[1]])
@@ -178,3 +178,56 @@ class Geometry:
             rates.append((self.tyre_load_held(q + dq, force), z))
         (n0, z0), (n1, z1) = rates
         return (n1 - n0) / (z1 - z0)
+
+    def ride_modes(self, spring_n_per_m: float) -> tuple[np.ndarray, np.ndarray]:
+        """Heave, pitch and roll modes of the sprung body on the six corners (analytic estimate).
+
+        A linear model: the sprung body (chassis, payload and two thirds of each arm, at its
+        pivot) in heave, pitch and roll; at each corner the linearised wheel rate of the cylinder
+        spring through the arm to an unsprung mass (wheel and a third of the arm: the arm's
+        rotary inertia about its pivot), and the tyre's vertical stiffness to the ground. The
+        wheels roll freely (no fore-aft restraint).
+        Returns the three body-mode frequencies (Hz, ascending) and their shapes at the body's
+        centre of mass (columns: heave m, pitch rad nose down, roll rad); the wheel-hop modes
+        are left out.
+        """
+        static = self.static_state()
+        k_tire = self.params.tire.vertical_stiffness_n_per_m
+        k_wheel = self.wheel_rate_n_per_m(spring_n_per_m, static)
+        m = self.params.mass
+        pivot_mass = 2.0 / 3.0 * m.arm_kg
+        height = self.params.geometry.pivot_height_m
+        body = combine(
+            [self.sprung]
+            + [
+                MassProperties(pivot_mass, np.array([x, y, height]), np.zeros((3, 3)))
+                for x, y in zip(self.pivot_x_m, self.corner_y_m, strict=True)
+            ]
+        )
+        a = static.wheel_x_m - body.com_m[0]
+        b = self.corner_y_m - body.com_m[1]
+        corner = np.stack([np.ones(6), -a, b])  # corner height per unit heave, pitch, roll
+        stiffness = np.zeros((9, 9))
+        stiffness[:3, :3] = (corner * k_wheel) @ corner.T
+        stiffness[:3, 3:] = -(corner * k_wheel)
+        stiffness[3:, :3] = stiffness[:3, 3:].T
+        stiffness[3:, 3:] = np.diag(k_wheel + k_tire)
+        unsprung = m.wheel_kg + m.arm_kg / 3.0
+        # The unsprung masses follow the body's pitch and roll horizontally (not vertically:
+        # that is their own coordinate), which adds to its pitch and roll inertia.
+        _, wheel_z = self.wheel_offset(static.arm_q_rad)
+        lever_z = height + wheel_z - body.com_m[2]
+        swing = 6 * unsprung * np.mean(lever_z**2)
+        mass = np.diag(
+            [body.mass_kg, body.inertia_kg_m2[1, 1] + swing, body.inertia_kg_m2[0, 0] + swing]
+            + [unsprung] * 6
+        )
+        eigenvalues, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))
+        body_modes = np.argsort(
+            np.linalg.norm(vectors[3:], axis=0) / np.linalg.norm(vectors, axis=0)
+        )[:3]
+        order = body_modes[np.argsort(eigenvalues.real[body_modes])]
+        shapes = vectors.real[:3, order]
+        return np.sqrt(eigenvalues.real[order]) / (2.0 * np.pi), shapes / np.linalg.norm(
+            shapes, axis=0
+        )

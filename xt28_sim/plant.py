@@ -73,7 +73,7 @@ class XT28Plant:
         speed_m_s: float,
         x_start_m: float,
         gui: bool = False,
-        start_height_m: float = 0.0,
+        start_offset: tuple[float, float] = (0.0, 0.0),
     ) -> None:
         self.params = params
         self.terrain = terrain
@@ -105,11 +105,13 @@ class XT28Plant:
         )
         self.bump_stop_active = np.zeros(6, dtype=bool)
         self.bump_stop_contacts = 0
-        self._build(x_start_m, start_height_m, gui)
+        self._build(x_start_m, start_offset, gui)
 
     # -- construction ---------------------------------------------------------------------
 
-    def _build(self, x_start_m: float, start_height_m: float, gui: bool) -> None:
+    def _build(self, x_start_m: float, start_offset: tuple[float, float], gui: bool) -> None:
+        """Create the multibody in its static pose, raised by start_offset = (heave m, pitch
+        rad, nose down) about the sprung centre of mass, moving at the commanded speed."""
         p, c, g = self.params, self.client, self.geometry
         pybullet.resetSimulation(physicsClientId=c)
         pybullet.setGravity(0.0, 0.0, -G_M_S2, physicsClientId=c)
@@ -147,13 +149,18 @@ class XT28Plant:
                 ARMS[i] + 1,
                 pybullet.JOINT_REVOLUTE,
             )
-        base_z = start_height_m
+        heave, pitch = start_offset
+        com = g.sprung.com_m
+        tilt = np.array(
+            pybullet.getMatrixFromQuaternion([0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)])
+        ).reshape(3, 3)
+        origin = np.array([x_start_m, 0.0, heave]) + com - tilt @ com
         self.body = pybullet.createMultiBody(
             baseMass=g.sprung.mass_kg,
             baseCollisionShapeIndex=-1,
             baseVisualShapeIndex=self._visual("chassis", gui),
-            basePosition=[x_start_m, 0.0, base_z],
-            baseOrientation=[0, 0, 0, 1],
+            basePosition=origin.tolist(),
+            baseOrientation=[0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)],
             baseInertialFramePosition=list(g.sprung.com_m),
             baseInertialFrameOrientation=list(Rotation.from_matrix(axes).as_quat()),
             linkMasses=link["mass"],

@@ -50,6 +50,8 @@ class RunConfig:
     controller: Controller | None = None
     x_start_m: float | None = None
     """Middle-axle start; default: rear tyres just inside the profile's start."""
+    start_offset: tuple[float, float] = (0.0, 0.0)
+    """(heave m, pitch rad nose down) from the static pose, about the sprung centre of mass."""
     record: bool = False
     gui: bool = False
     exposure_hours: float = 8.0
@@ -100,6 +102,7 @@ class Simulator:
             config.speed_m_s,
             x_start,
             gui=config.gui,
+            start_offset=config.start_offset,
         )
         try:
             return self._loop(config, plant, started)

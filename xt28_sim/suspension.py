@@ -119,7 +119,7 @@ class Active(SuspensionElement):
         change = np.clip(
             (self._command - self.actuator_n) * self._blend, -self._max_change, self._max_change
         )
-        self.actuator_n = self.actuator_n + change
+        self.actuator_n = np.clip(self.actuator_n + change, -self.pull_n, self.push_n)  # no wind-up
         self.damper_force_n = -self.p.active_damping_n_s_per_m * rate_m_s
         total = self.spring(length_m) + self.damper_force_n + self.actuator_n
         return np.clip(total, -self.pull_n, self.push_n)

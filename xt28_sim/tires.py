@@ -148,12 +148,16 @@ class PointTire:
 
 
 class EnvelopingTire:
-    """Radial springs over the lower rim; each force is normal to the surface where it touches.
+    """Radial springs over the lower rim, each deflecting against the profile along its radius.
 
-    Each spring's free length is the tyre radius. Its distance to the ground along its ray is
-    found by fixed-point iteration on the profile. The spring stiffness is set so that on level
-    ground the tyre carries the nominal static load at the same deflection as the point tyre;
-    the damping so that its vertical damping there equals the point tyre's.
+    Each spring's free length is the tyre radius; its distance to the ground along its ray is
+    found by fixed-point iteration on the profile. A compressed spring pushes along its radius:
+    normal to the tyre's surface where it touches, which is the ground's normal wherever the two
+    surfaces touch smoothly and the only defined direction at an edge (a step, a log's corner),
+    so a step is felt over the footprint and pushes the wheel back as it climbs. The spring
+    stiffness is set so that on level ground the tyre carries the nominal static load at the same
+    deflection as the point tyre; the damping so that its vertical damping there equals the
+    point tyre's. Slip forces act at the contact centroid along its mean tangent.
     """
 
     ITERATIONS = 3
@@ -169,8 +173,8 @@ class EnvelopingTire:
         self.tracks = np.repeat(np.array(TRACKS)[:, None], self.angles.size, axis=1)
         deflection = nominal_load_n / params.vertical_stiffness_n_per_m
         level = np.maximum(params.radius_m - (params.radius_m - deflection) / self.cos, 0.0)
-        self.spring_n_per_m = nominal_load_n / level.sum()
-        self.damping_n_s_per_m = params.vertical_damping_n_s_per_m / np.sum((level > 0) / self.cos)
+        self.spring_n_per_m = nominal_load_n / np.sum(level * self.cos)
+        self.damping_n_s_per_m = params.vertical_damping_n_s_per_m / np.count_nonzero(level)
         self.slip = SlipForces(params, dt_s)
 
     def forces(self, centres, velocities, spins) -> TireForces:
@@ -188,23 +192,29 @@ class EnvelopingTire:
         rate = (slope * velocity[:, :1] - velocity[:, 2:]) / self.cos
         f = self.spring_n_per_m * deflection + self.damping_n_s_per_m * rate
         f = np.where(deflection > 0.0, np.maximum(f, 0.0), 0.0)
-        inv_norm = 1.0 / np.sqrt(1.0 + slope * slope)
-        fz_sum, fx_sum = (f * inv_norm).sum(axis=1), -(f * slope * inv_norm).sum(axis=1)
+        fz_sum, fx_sum = (f * self.cos).sum(axis=1), -(f * self.sin).sum(axis=1)
         total = f.sum(axis=1)
         weight = f / np.maximum(total, 1e-9)[:, None]  # force-weighted contact centroid
         at_x, at_z = (weight * cx).sum(axis=1), (weight * (z - rho * self.cos)).sum(axis=1)
         out = TireForces([], [], [], [], [], [])
         for i in range(6):
+            cx_i, _, cz_i = centres[i]
             fz, fxn = float(fz_sum[i]), float(fx_sum[i])
             normal = math.hypot(fz, fxn)
-            if total[i] > 0.0:
-                ax, az = float(at_x[i]), float(at_z[i])
-                tx, tz = fz / normal, -fxn / normal  # mean contact tangent, up the slope
-            else:
-                ax, az, tx, tz = centres[i][0], centres[i][2] - r0, 1.0, 0.0
             vx, vy, _ = velocities[i]
-            slip_x, fy = self.slip(i, vx, vy, spins[i] * (centres[i][2] - az), normal)
-            values = (fxn + slip_x * tx, fy, fz + slip_x * tz, ax, az, normal)
+            if total[i] <= 0.0:
+                self.slip(i, vx, vy, spins[i] * r0, 0.0)
+                values = (0.0, 0.0, 0.0, cx_i, cz_i - r0, 0.0)
+            else:
+                dx, dz = float(at_x[i]) - cx_i, float(at_z[i]) - cz_i
+                tx, tz = fz / normal, -fxn / normal  # mean contact tangent, up the slope
+                slip, fy = self.slip(i, vx, vy, spins[i] * math.hypot(dx, dz), normal)
+                fx, fz_total = fxn + slip * tx, fz + slip * tz
+                # The radial forces pass through the centre; the slip force acts at the contact
+                # centroid. Apply the sum at the centroid's height, shifted to keep the moment.
+                moment = dz * slip * tx - dx * slip * tz
+                shift = (dz * fx - moment) / fz_total if abs(fz_total) > 1e-6 else dx
+                values = (fx, fy, fz_total, cx_i + shift, cz_i + dz, normal)
             for column, value in zip(out.__dict__.values(), values, strict=True):
                 column.append(value)
         return out

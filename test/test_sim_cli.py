@@ -1,0 +1,76 @@
+"""`xt28 simulate`: its outputs, and clear errors for bad runs; the run end states."""
+
+import json
+
+import numpy as np
+import pytest
+
+from xt28_cli.main import main
+from xt28_sim.params import load_params
+from xt28_sim.runner import RunConfig, Simulator, _EndStates
+from xt28_sim.sensors import GroundTruthBlock, ImuBlock, SensorBlock
+from xt28_sim.terrain_profile import TerrainProfile
+
+
+def test_simulate_writes_metrics_and_timeseries(tmp_path, capsys):
+    out = tmp_path / "run"
+    args = ["simulate", "--terrain", "iso8608", "--class", "E", "--seed", "3", "--speed", "1.5",
+            "--duration", "4", "--suspension", "active", "--set", "payload.mass_kg=8000",
+            "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    report = json.loads((out / "metrics.json").read_text())
+    assert report["status"] == "finished"
+    assert report["sim_time_s"] == pytest.approx(4.0)
+    assert set(report["axes"]) == {"seat_x", "seat_y", "seat_z"}
+    assert len(report["wheels"]) == 6 and report["nt_n"] > 0
+    assert report["params"]["payload.mass_kg"] == {"value": 8000.0, "status": "assumed"}
+    assert report["run"]["suspension"] == "active" and report["run"]["class"] == "E"
+    series = np.load(out / "timeseries.npz")
+    n = series["t_s"].size
+    assert n == 4000 and series["truth_wheel_load_n"].shape == (n, 6)
+    assert series["seat_specific_force_m_s2"][:, 2].mean() == pytest.approx(9.81, rel=0.02)
+    assert "finished" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--set", "tire.radius_m=-1"], "tire.radius_m = -1"),
+        (["--set", "nonsense"], "group.name=value"),
+        (["--duration", "100"], "too short for the run"),
+        (["--speed", "-1"], "speed must be"),
+        (["--profile", "missing.csv"], "no such file"),
+    ],
+)
+def test_bad_runs_are_one_line_errors(tmp_path, capsys, extra, message):
+    args = ["simulate", "--speed", "0.5", "--duration", "2", "--out", str(tmp_path / "r"), *extra]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert message in err[-1] and "Traceback" not in "".join(err)
+
+
+def test_short_runs_report_without_iso_metrics():
+    flat = TerrainProfile(0.0, 0.05, np.zeros((200, 2)))
+    result = Simulator().run(RunConfig(load_params(), flat, 0.0, 0.5))
+    assert result.status == "finished" and "error" in result.report
+
+
+def block(rpy=(0.0, 0.0, 0.0), load=4e4, speed=0.5, value=0.0):
+    n = 3
+    imu = ImuBlock(np.full((n, 3), value), np.zeros((n, 3)), np.tile([0, 0, 0, 1.0], (n, 1)))
+    sensors = SensorBlock(np.arange(n) * 1e-3, imu, imu, np.zeros((n, 6)), np.zeros((n, 6)),
+                          np.zeros((n, 6)), np.zeros((n, 6)))  # fmt: skip
+    truth = GroundTruthBlock(np.full((n, 6), load), np.zeros((n, 3)), np.tile(rpy, (n, 1)),
+                             np.tile([speed, 0.0, 0.0], (n, 1)))  # fmt: skip
+    return sensors, truth
+
+
+def test_end_states():
+    checks = _EndStates(load_params())
+    assert checks(*block()) == "finished"
+    assert checks(*block(rpy=(0.7, 0.0, 0.0))) == "tipped_over"
+    assert checks(*block(rpy=(0.0, -0.65, 0.0))) == "tipped_over"
+    assert checks(*block(speed=80.0)) == "unstable"
+    assert checks(*block(value=np.nan)) == "unstable"
+    assert checks(*block(load=0.0)) == "finished"
+    assert checks.lift_offs == 6  # six wheels left the ground

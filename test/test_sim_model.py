@@ -1,0 +1,178 @@
+"""The machine model's analysis: parameters, geometry, statics, tyres and suspension elements."""
+
+import math
+
+import numpy as np
+import pytest
+
+from xt28_sim.geometry import G_M_S2, Geometry
+from xt28_sim.params import ParameterError, default_params_path, load_params
+from xt28_sim.suspension import Active, SemiActive, cylinder_capacity_n
+from xt28_sim.terrain_profile import TerrainProfile
+from xt28_sim.tires import EnvelopingTire, PointTire, fiala
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_params()
+
+
+def test_every_parameter_is_marked_sourced_or_assumed(params):
+    assert set(params.provenance) == set(params.flat())
+    assert {status for status, _ in params.provenance.values()} <= {"sourced", "assumed"}
+    assert params.provenance["payload.mass_kg"][0] == "sourced"
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("tire.vertical_stiffness_n_per_m=-800e3", "outside"),
+        ("tire.radius_m=.nan", "finite"),
+        ("tire.no_such=1", "unknown parameter 'tire.no_such'"),
+        ("chassis.com_m=[1, 2]", "list of 3 numbers"),
+        ("tire.enveloping_springs=12", "outside"),
+        ("tire.enveloping_springs=40.5", "whole number"),
+        ("numerics.physics_step_s=0.004", "outside"),
+        ("suspension.damping_n_s_per_m=soft", "numeric"),
+        ("radius", "group.name=value"),
+    ],
+)
+def test_bad_parameters_are_clear_errors(override, message):
+    with pytest.raises(ParameterError, match=message):
+        load_params(overrides=[override])
+
+
+def test_parameter_file_errors(tmp_path):
+    text = default_params_path().read_text()
+    with pytest.raises(ParameterError, match="no such file"):
+        load_params(tmp_path / "none.yaml")
+    broken = tmp_path / "b.yaml"
+    broken.write_text(text.replace("status: sourced", "status: guessed", 1))
+    with pytest.raises(ParameterError, match="status must be sourced or assumed"):
+        load_params(broken)
+    broken.write_text("\n".join(line for line in text.splitlines() if "arm_kg" not in line))
+    with pytest.raises(ParameterError, match=r"missing parameter 'mass\.arm_kg'"):
+        load_params(broken)
+    broken.write_text("tire: [1, 2")
+    with pytest.raises(ParameterError, match="cannot read"):
+        load_params(broken)
+
+
+def test_cylinder_lever_arm_and_wheel_rate(params):
+    g = Geometry(params)
+    _, lever = g.cylinder(0.0)
+    assert abs(lever) == pytest.approx(0.45, rel=0.01)  # xt28-model.md: about 0.45 m at static
+    assert lever < 0.0  # bump shortens the cylinder
+    _, lever_bump = g.cylinder(0.3)
+    assert lever_bump != pytest.approx(lever, rel=0.02)  # the lever changes with the angle
+    rate = g.wheel_rate_n_per_m(params.suspension.spring_stiffness_n_per_m, g.static_state())
+    np.testing.assert_allclose(rate, 200e3, rtol=0.05)  # the design target
+
+
+def test_static_loads_are_the_minimum_norm_equilibrium(params):
+    g = Geometry(params)
+    static = g.static_state()
+    total = g.total_mass_kg * G_M_S2
+    assert static.wheel_load_n.sum() == pytest.approx(total, rel=1e-12)
+    a = np.vstack([np.ones(6), static.wheel_x_m, g.corner_y_m])
+    # Minimum norm: the loads lie in the row space of A (no component A cannot see).
+    coefficients, *_ = np.linalg.lstsq(a.T, static.wheel_load_n, rcond=None)
+    np.testing.assert_allclose(a.T @ coefficients, static.wheel_load_n, rtol=1e-9)
+    assert static.wheel_load_n[4] > static.wheel_load_n[0]  # the rear carries more
+    push, _ = cylinder_capacity_n(params.cylinder)
+    assert push == pytest.approx(340e3, rel=0.02)  # 125 mm bore at 28 MPa
+    assert np.all((static.cylinder_force_n > 0) & (static.cylinder_force_n < push))
+    held = g.tyre_load_held(static.arm_q_rad, static.cylinder_force_n)
+    np.testing.assert_allclose(held, static.wheel_load_n, rtol=1e-9)
+
+
+def test_fiala_slope_and_limit():
+    assert fiala(1e-6, 3e5, 1e4) == pytest.approx(0.3, rel=1e-3)
+    assert fiala(1.0, 3e5, 1e4) == 1e4
+    assert fiala(-1.0, 3e5, 1e4) == -1e4
+    assert fiala(0.5, 3e5, 0.0) == 0.0
+
+
+def flat(height=0.0):
+    return TerrainProfile(-5.0, 0.01, np.full((2001, 2), height))
+
+
+def still(z):
+    return [(0.0, 0.0, z)] * 6, [(0.0, 0.0, 0.0)] * 6, [0.0] * 6
+
+
+def test_point_tire_never_pulls(params):
+    tire = PointTire(params.tire, flat(), 0.002)
+    loaded = tire.forces(*still(params.tire.radius_m - 0.05))
+    assert loaded.normal_n == pytest.approx([0.05 * params.tire.vertical_stiffness_n_per_m] * 6)
+    airborne = tire.forces(*still(params.tire.radius_m + 0.01))
+    assert airborne.normal_n == [0.0] * 6 and airborne.fx == [0.0] * 6
+    centres, _, spins = still(params.tire.radius_m - 0.001)
+    rebound = tire.forces(centres, [(0.0, 0.0, 5.0)] * 6, spins)  # leaving fast: damper > spring
+    assert rebound.normal_n == [0.0] * 6
+
+
+def test_enveloping_tire_matches_the_point_tire_at_the_nominal_load(params):
+    nominal = 44e3
+    tire = EnvelopingTire(params.tire, flat(), 0.002, nominal)
+    deflection = nominal / params.tire.vertical_stiffness_n_per_m
+    forces = tire.forces(*still(params.tire.radius_m - deflection))
+    assert forces.fz == pytest.approx([nominal] * 6, rel=1e-9)
+    assert forces.fx == pytest.approx([0.0] * 6, abs=1e-6)
+    assert params.tire.enveloping_springs >= 30
+
+
+def test_enveloping_tire_meets_a_step_over_its_footprint(params):
+    """Rolling onto a 0.1 m step, the enveloping tyre's load rises over its footprint and pushes
+    back; the point tyre's load jumps when its one point crosses the edge."""
+    z = np.zeros((2001, 2))
+    z[1000:] = 0.1  # a step at x = 5 m (0.01 m ramp)
+    step = TerrainProfile(-5.0, 0.01, z)
+    nominal, r0 = 44e3, params.tire.radius_m
+    centre_z = r0 - nominal / params.tire.vertical_stiffness_n_per_m
+    xs = np.linspace(4.4, 5.0, 61)
+    loads = {}
+    tires = {
+        "point": PointTire(params.tire, step, 0.002),
+        "enveloping": EnvelopingTire(params.tire, step, 0.002, nominal),
+    }
+    for name, tire in tires.items():
+        out = [tire.forces([(x, 0.0, centre_z)] * 6, [(0.0, 0.0, 0.0)] * 6, [0.0] * 6) for x in xs]
+        loads[name] = (np.array([o.fz[0] for o in out]), np.array([o.fx[0] for o in out]))
+    point_fz, _ = loads["point"]
+    env_fz, env_fx = loads["enveloping"]
+    assert np.all(point_fz[:-2] == pytest.approx(nominal))  # sees nothing until the edge
+    before_edge = xs <= 4.75  # 0.25 m before the edge, the footprint already climbs the step
+    assert env_fz[before_edge][-1] > 1.2 * nominal
+    assert env_fz[-1] > 2.5 * nominal  # and the load keeps growing as the wheel closes in
+    assert env_fx[-1] < -0.3 * nominal  # the step face pushes the wheel back
+
+
+def test_semi_active_damper_never_adds_energy(params):
+    rng = np.random.default_rng(4)
+    element = SemiActive(params.suspension, np.full(6, 0.9), np.full(6, 8e4), 0.002)
+    for _ in range(2000):
+        rate = rng.normal(0.0, 0.3, 6)
+        command = rng.uniform(-1e5, 5e5, 6)  # including impossible negative damping
+        element.force(0.9 + rng.normal(0.0, 0.02, 6), rate, command)
+        assert np.all(element.damper_force_n * rate <= 0.0)
+        assert np.all(element.damping >= params.suspension.damping_min_n_s_per_m)
+        assert np.all(element.damping <= params.suspension.damping_max_n_s_per_m)
+
+
+def test_active_actuator_lag_rate_and_force_limits(params):
+    s, dt = params.suspension, 0.002
+    capacity = (340e3, 200e3)
+    element = Active(s, np.full(6, 0.9), np.zeros(6), dt, capacity)
+    still_cylinder = (np.full(6, 0.9), np.zeros(6))
+    forces = np.array([element.force(*still_cylinder, np.full(6, 1e5))[0] for _ in range(500)])
+    blend = 1.0 - math.exp(-dt / s.actuator_time_constant_s)
+    assert forces[0] == pytest.approx(min(1e5 * blend, s.actuator_rate_limit_n_per_s * dt))
+    assert np.max(np.diff(forces)) / dt <= s.actuator_rate_limit_n_per_s * (1 + 1e-9)
+    assert forces[-1] == pytest.approx(1e5, rel=1e-3)  # then the first-order lag settles
+    for _ in range(2000):
+        huge = element.force(*still_cylinder, np.full(6, 1e7))
+    assert np.all(huge == capacity[0])
+    for _ in range(2000):
+        pull = element.force(*still_cylinder, np.full(6, -1e7))
+    assert np.all(pull == -capacity[1])

@@ -1,0 +1,116 @@
+"""Physics of the simulator checked against analysis: equilibrium, ride modes, convergence, and
+the comparisons the seed paper's method rests on."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from xt28_sim.geometry import G_M_S2, Geometry
+from xt28_sim.iso8608 import Iso8608Spec, generate
+from xt28_sim.params import load_params
+from xt28_sim.runner import RunConfig, Simulator
+from xt28_sim.terrain_profile import TerrainProfile
+from xt28_sim.test_track import load_test_track
+
+FLAT = TerrainProfile(0.0, 0.05, np.zeros((400, 2)), "flat")
+CLASS_F_SPEED = 6.0 / 3.6
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_params()
+
+
+@pytest.fixture(scope="module")
+def class_f():
+    return generate(Iso8608Spec(length_m=120.0, seed=7))
+
+
+def simulate(params, terrain, speed, duration, suspension="passive", tire="point", **kw):
+    return Simulator().run(
+        RunConfig(params, terrain, speed, duration, suspension, tire, record=True, **kw)
+    )
+
+
+@pytest.mark.parametrize("suspension", ["unsuspended", "passive"])
+def test_standing_equilibrium_weight_and_ride_height(params, suspension):
+    result = simulate(params, FLAT, 0.0, 3.0, suspension)
+    ts = result.timeseries
+    last = ts["t_s"] > 2.0
+    total = Geometry(params).total_mass_kg * G_M_S2
+    loads = ts["truth_wheel_load_n"][last].sum(axis=1)
+    assert np.max(np.abs(loads / total - 1.0)) < 0.005
+    height = ts["truth_chassis_position_m"][last, 2]  # machine frame: 0 at design ride height
+    assert np.max(np.abs(height)) < 0.01
+    assert result.status == "finished"
+
+
+def test_heave_and_pitch_modes_match_the_analytic_estimate():
+    """A small drop in each body mode's shape; free-rolling wheels, light damping."""
+    params = load_params(
+        overrides=[
+            "suspension.damping_n_s_per_m=4000",
+            "tire.vertical_damping_n_s_per_m=500",
+            "hub_motor.integral_gain_nm_per_rad=0",
+            "hub_motor.speed_gain_nm_s_per_rad=1",
+        ]
+    )
+    geometry = Geometry(params)
+    frequencies, shapes = geometry.ride_modes(params.suspension.spring_stiffness_n_per_m)
+    assert 0.9 < frequencies[1] < 1.3  # the body bounce of a ~200 kN/m wheel rate
+    for mode in (0, 1):
+        heave, pitch, _ = shapes[:, mode] / shapes[0, mode] * 0.02
+        ts = simulate(params, FLAT, 0.0, 20.0, start_offset=(heave, pitch)).timeseries
+        rotation = Rotation.from_quat(ts["chassis_orientation_xyzw"]).as_matrix()
+        z = ts["truth_chassis_position_m"][:, 2] + (rotation @ geometry.sprung.com_m)[:, 2]
+        spectrum = np.abs(np.fft.rfft((z - z.mean()) * np.hanning(z.size), 2**18))
+        f = np.fft.rfftfreq(2**18, ts["t_s"][1] - ts["t_s"][0])
+        band = (f > 0.3) & (f < 5.0)
+        measured = f[band][np.argmax(spectrum[band])]
+        assert measured == pytest.approx(frequencies[mode], rel=0.05), mode
+
+
+def metrics_at(params, terrain, speed, duration, step_s, tire="point"):
+    control = round(0.004 / step_s)
+    tuned = params.replace(**{"numerics.physics_step_s": step_s, "numerics.control_steps": control})
+    report = Simulator().run(RunConfig(tuned, terrain, speed, duration, "passive", tire)).report
+    return np.array([report["a_v"], report["vdv_max"], report["nt_n"]])
+
+
+@pytest.mark.parametrize("terrain", ["track", "class_f"])
+def test_metrics_converge_at_the_default_step(params, class_f, terrain):
+    profile, speed, duration = (
+        (load_test_track(), 0.5, 30.0) if terrain == "track" else (class_f, CLASS_F_SPEED, 40.0)
+    )
+    default = params.numerics.physics_step_s
+    coarse = metrics_at(params, profile, speed, duration, default)
+    fine = metrics_at(params, profile, speed, duration, default / 2)
+    np.testing.assert_allclose(coarse, fine, rtol=0.02)
+
+
+@pytest.mark.parametrize("terrain", ["track", "class_f"])
+def test_passive_beats_unsuspended(params, class_f, terrain):
+    profile, speed, duration = (
+        (load_test_track(), 0.5, 30.0) if terrain == "track" else (class_f, CLASS_F_SPEED, 40.0)
+    )
+    runs = {
+        s: simulate(params, profile, speed, duration, s).report for s in ("unsuspended", "passive")
+    }
+    assert runs["passive"]["a_v"] < runs["unsuspended"]["a_v"]
+    assert runs["passive"]["nt_n"] < runs["unsuspended"]["nt_n"]
+
+
+def test_enveloping_tire_lowers_the_peak_wheel_load_over_obstacles(params):
+    peaks = {}
+    for tire in ("point", "enveloping"):
+        report = simulate(params, load_test_track(), 0.5, 30.0, tire=tire).report
+        peaks[tire] = max(w["max_n"] for w in report["wheels"].values())
+    assert peaks["enveloping"] < peaks["point"]
+
+
+def test_same_inputs_give_bit_identical_runs(params):
+    a = simulate(params, load_test_track(), 0.5, 6.0, "semi_active")
+    b = simulate(params, load_test_track(), 0.5, 6.0, "semi_active")
+    assert a.report == b.report
+    for key, value in a.timeseries.items():
+        np.testing.assert_array_equal(value, b.timeseries[key], err_msg=key)
