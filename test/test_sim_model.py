@@ -155,9 +155,9 @@ def test_semi_active_damper_never_adds_energy(params):
         rate = rng.normal(0.0, 0.3, 6)
         command = rng.uniform(-1e5, 5e5, 6)  # including impossible negative damping
         element.force(0.9 + rng.normal(0.0, 0.02, 6), rate, command)
-        assert np.all(element.damper_force_n * rate <= 0.0)
-        assert np.all(element.damping >= params.suspension.damping_min_n_s_per_m)
-        assert np.all(element.damping <= params.suspension.damping_max_n_s_per_m)
+        assert np.all(np.asarray(element.damper_force_n) * rate <= 0.0)
+        assert min(element.damping) >= params.suspension.damping_min_n_s_per_m
+        assert max(element.damping) <= params.suspension.damping_max_n_s_per_m
 
 
 def test_active_actuator_lag_rate_and_force_limits(params):
@@ -172,7 +172,7 @@ def test_active_actuator_lag_rate_and_force_limits(params):
     assert forces[-1] == pytest.approx(1e5, rel=1e-3)  # then the first-order lag settles
     for _ in range(2000):
         huge = element.force(*still_cylinder, np.full(6, 1e7))
-    assert np.all(huge == capacity[0])
+    assert huge == [capacity[0]] * 6
     for _ in range(2000):
         pull = element.force(*still_cylinder, np.full(6, -1e7))
-    assert np.all(pull == -capacity[1])
+    assert pull == [-capacity[1]] * 6

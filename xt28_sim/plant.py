@@ -39,14 +39,14 @@ class PlantState:
     base_position_m: tuple[float, float, float]
     """Centre of mass of the sprung body."""
     base_inertial_quaternion: tuple[float, float, float, float]
-    """Orientation of the sprung body's principal axes, [x, y, z, w]; see `chassis_rotation`."""
+    """Principal axes of the sprung body, [x, y, z, w]; `SensorModel` gives the chassis'."""
     base_velocity_m_s: tuple[float, float, float]
     base_angular_velocity_rad_s: tuple[float, float, float]
-    arm_q_rad: np.ndarray
-    arm_rate_rad_s: np.ndarray
-    wheel_speed_rad_s: np.ndarray
+    arm_q_rad: list[float]
+    arm_rate_rad_s: list[float]
+    wheel_speed_rad_s: list[float]
     """Hub speed relative to the arm, as the motor's encoder sees it."""
-    cylinder_force_n: np.ndarray
+    cylinder_force_n: list[float]
     tire: TireForces
 
 
@@ -93,17 +93,22 @@ class XT28Plant:
             self.dt,
         )
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
-        self._zeros, self._nan = np.zeros(6), np.full(6, np.nan)
-        self._integral = np.zeros(6)
-        # Cylinder length and lever on a fine grid of q: np.interp is the fast path per step.
-        self._q_grid = np.linspace(-1.2, 1.2, 4801)
-        self._length_table, self._lever_table = self.geometry.cylinder(self._q_grid)
+        self._zeros, self._nan = [0.0] * 6, [math.nan] * 6
+        self._static_q = self.static.arm_q_rad.tolist()
+        self._integral = [0.0] * 6
+        self._travel = params.geometry.arm_travel_rad
+        self._no_contact = [False] * 6
+        # Cylinder length and lever on a fine grid of q (error below 1e-7 m): the fast path.
+        grid = np.linspace(-1.2, 1.2, 4801)
+        self._q_inv_step = 1.0 / (grid[1] - grid[0])
+        length, lever = self.geometry.cylinder(grid)
+        self._length_list, self._lever_list = length.tolist(), lever.tolist()
         self.log: list[PlantState] = []
         self.last: PlantState | None = None
         self._rolling_radius = params.tire.radius_m - (
             self.static.wheel_load_n / params.tire.vertical_stiffness_n_per_m
         )
-        self.bump_stop_active = np.zeros(6, dtype=bool)
+        self.bump_stop_active = [False] * 6
         self.bump_stop_contacts = 0
         self._build(x_start_m, start_offset, gui)
 
@@ -202,7 +207,7 @@ class XT28Plant:
             forces=[0.0] * len(self.joints),
             physicsClientId=c,
         )
-        self._wheel_speed_target = omega
+        self._wheel_speed_target = omega.tolist()
         for i in range(6):
             if suspended:
                 pybullet.resetJointState(
@@ -278,19 +283,24 @@ class XT28Plant:
                 pybullet.WORLD_FRAME,
                 physicsClientId=c,
             )
-        joint = np.array([j[:2] for j in joints])
-        wheel_speed = joint[-6:, 1]
+        wheel_speed = [j[1] for j in joints[-6:]]
         torques = self._hub_torques(wheel_speed)
         if self.element is None:
-            arm_q, arm_rate, force = self.static.arm_q_rad, self._zeros, self._nan
+            arm_q, arm_rate, force = self._static_q, self._zeros, self._nan
         else:
-            arm_q, arm_rate = joint[:6, 0], joint[:6, 1]
-            length = np.interp(arm_q, self._q_grid, self._length_table)
-            lever = np.interp(arm_q, self._q_grid, self._lever_table)
-            force = self.element.force(length, lever * arm_rate, command)
-            torques = np.concatenate([force * lever + self._bump_stops(arm_q, arm_rate), torques])
+            arm_q, arm_rate = [j[0] for j in joints[:6]], [j[1] for j in joints[:6]]
+            length, lever = self._cylinder(arm_q)
+            rate = [dl * w for dl, w in zip(lever, arm_rate, strict=True)]
+            force = self.element.force(length, rate, command)
+            arm_torque = [f * dl for f, dl in zip(force, lever, strict=True)]
+            if max(arm_q) > self._travel or min(arm_q) < -self._travel:
+                stops = self._bump_stops(arm_q, arm_rate)
+                arm_torque = [t + b for t, b in zip(arm_torque, stops, strict=True)]
+            else:
+                self.bump_stop_active = self._no_contact
+            torques = arm_torque + torques
         pybullet.setJointMotorControlArray(
-            body, self.joints, pybullet.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=c
+            body, self.joints, pybullet.TORQUE_CONTROL, forces=torques, physicsClientId=c
         )
         pybullet.stepSimulation(physicsClientId=c)
         self.last = PlantState(
@@ -298,29 +308,51 @@ class XT28Plant:
         )
         self.log.append(self.last)
 
-    def _hub_torques(self, wheel_speed: np.ndarray) -> np.ndarray:
+    def _hub_torques(self, wheel_speed: list[float]) -> list[float]:
         """Torque-limited PI speed loops of the hub motors (no wind-up while saturated)."""
-        hub = self.params.hub_motor
-        error = self._wheel_speed_target - wheel_speed
-        raw = hub.speed_gain_nm_s_per_rad * error + hub.integral_gain_nm_per_rad * self._integral
-        torque = np.minimum(np.maximum(raw, -hub.torque_max_nm), hub.torque_max_nm)
-        self._integral += (torque == raw) * error * self.dt
-        return torque
+        hub, dt, integral = self.params.hub_motor, self.dt, self._integral
+        kp, ki, limit = hub.speed_gain_nm_s_per_rad, hub.integral_gain_nm_per_rad, hub.torque_max_nm
+        torques = []
+        for i in range(6):
+            error = self._wheel_speed_target[i] - wheel_speed[i]
+            raw = kp * error + ki * integral[i]
+            if -limit <= raw <= limit:
+                integral[i] += error * dt
+                torques.append(raw)
+            else:
+                torques.append(limit if raw > 0.0 else -limit)
+        return torques
 
-    def _bump_stops(self, q: np.ndarray, rate: np.ndarray) -> np.ndarray:
+    def _cylinder(self, q: list[float]) -> tuple[list[float], list[float]]:
+        """Cylinder lengths and levers at arm angles q, from the tables (linear interpolation)."""
+        lengths, levers = [], []
+        table_l, table_d, q0, inv_step = self._length_list, self._lever_list, -1.2, self._q_inv_step
+        last = len(table_l) - 2
+        for angle in q:
+            u = (angle - q0) * inv_step
+            i = min(max(int(u), 0), last)
+            frac = u - i
+            lengths.append(table_l[i] + frac * (table_l[i + 1] - table_l[i]))
+            levers.append(table_d[i] + frac * (table_d[i + 1] - table_d[i]))
+        return lengths, levers
+
+    def _bump_stops(self, q: list[float], rate: list[float]) -> list[float]:
         """One-sided stiff torques past the arm travel; counts each new contact."""
-        stop = self.params.bump_stop
-        travel = self.params.geometry.arm_travel_rad
-        over = q - np.clip(q, -travel, travel)
-        touching = over != 0.0
-        if not touching.any():
-            self.bump_stop_active = touching
-            return self._zeros
-        torque = -stop.stiffness_n_m_per_rad * over - stop.damping_n_m_s_per_rad * rate * touching
-        torque = np.where(over > 0.0, np.minimum(torque, 0.0), np.maximum(torque, 0.0))
-        self.bump_stop_contacts += int(np.count_nonzero(touching & ~self.bump_stop_active))
+        stop, travel = self.params.bump_stop, self._travel
+        k, c = stop.stiffness_n_m_per_rad, stop.damping_n_m_s_per_rad
+        torques, touching = [], []
+        for angle, speed in zip(q, rate, strict=True):
+            over = (
+                angle - travel if angle > travel else (angle + travel if angle < -travel else 0.0)
+            )
+            torque = -k * over - c * speed if over != 0.0 else 0.0
+            # A stop pushes back, never pulls the arm in.
+            torques.append(min(torque, 0.0) if over > 0.0 else max(torque, 0.0))
+            touching.append(over != 0.0)
+        new = sum(t and not a for t, a in zip(touching, self.bump_stop_active, strict=True))
+        self.bump_stop_contacts += new
         self.bump_stop_active = touching
-        return torque
+        return torques
 
     def close(self) -> None:
         if pybullet.isConnected(self.client):

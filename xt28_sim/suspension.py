@@ -18,8 +18,7 @@ height: F_spring = F0 + k (L0 - L), with L0, F0 of the static state.
 from __future__ import annotations
 
 import math
-
-import numpy as np
+from collections.abc import Sequence
 
 from xt28_metrics.errors import InputError
 from xt28_sim.params import CylinderParams, SuspensionParams
@@ -34,33 +33,45 @@ def cylinder_capacity_n(cylinder: CylinderParams) -> tuple[float, float]:
     return cylinder.pressure_max_pa * bore, cylinder.pressure_max_pa * annulus
 
 
+def _clip(value: float, low: float, high: float) -> float:
+    return low if value < low else (high if value > high else value)
+
+
 class SuspensionElement:
-    """Base: the preloaded spring shared by every suspended element."""
+    """Base: the preloaded spring shared by every suspended element. Values per corner (6)."""
 
     kind = "passive"
 
     def __init__(
         self,
         params: SuspensionParams,
-        static_length_m: np.ndarray,
-        static_force_n: np.ndarray,
+        static_length_m: Sequence[float],
+        static_force_n: Sequence[float],
         stiffness_n_per_m: float,
         dt_s: float,
     ) -> None:
         self.p = params
-        self.l0 = np.asarray(static_length_m, dtype=float)
-        self.f0 = np.asarray(static_force_n, dtype=float)
+        self.l0 = [float(v) for v in static_length_m]
+        self.f0 = [float(v) for v in static_force_n]
         self.k = stiffness_n_per_m
         self.dt = dt_s
-        self.damper_force_n = np.zeros(6)
+        self.damper_force_n = [0.0] * 6
         """Force of the dissipative part in the last step (for energy checks)."""
 
-    def spring(self, length_m: np.ndarray) -> np.ndarray:
-        return self.f0 + self.k * (self.l0 - length_m)
+    def springs(self, length_m: Sequence[float]) -> list[float]:
+        k = self.k
+        return [f0 + k * (l0 - x) for f0, l0, x in zip(self.f0, self.l0, length_m, strict=True)]
 
-    def force(self, length_m: np.ndarray, rate_m_s: np.ndarray, command: np.ndarray) -> np.ndarray:
-        """Applied cylinder force for this physics step."""
+    def force(
+        self, length_m: Sequence[float], rate_m_s: Sequence[float], command: Sequence[float]
+    ) -> list[float]:
+        """Applied cylinder force of each corner for this physics step."""
         raise NotImplementedError
+
+    @staticmethod
+    def _held(previous: list[float], command: Sequence[float]) -> list[float]:
+        """The new command where one is given, the previous where it is NaN."""
+        return [p if math.isnan(c) else float(c) for p, c in zip(previous, command, strict=True)]
 
 
 class Passive(SuspensionElement):
@@ -72,8 +83,9 @@ class Passive(SuspensionElement):
         )
 
     def force(self, length_m, rate_m_s, command):
-        self.damper_force_n = -self.p.damping_n_s_per_m * rate_m_s
-        return self.spring(length_m) + self.damper_force_n
+        c = self.p.damping_n_s_per_m
+        self.damper_force_n = [-c * v for v in rate_m_s]
+        return [f + d for f, d in zip(self.springs(length_m), self.damper_force_n, strict=True)]
 
 
 class SemiActive(SuspensionElement):
@@ -83,21 +95,21 @@ class SemiActive(SuspensionElement):
         super().__init__(
             params, static_length_m, static_force_n, params.spring_stiffness_n_per_m, dt_s
         )
-        c0 = min(
-            max(params.damping_n_s_per_m, params.damping_min_n_s_per_m),
-            params.damping_max_n_s_per_m,
-        )
-        self.damping = np.full(6, c0)
-        self._command = self.damping.copy()
+        c0 = _clip(params.damping_n_s_per_m, params.damping_min_n_s_per_m,
+                   params.damping_max_n_s_per_m)  # fmt: skip
+        self.damping = [c0] * 6
+        self._command = [c0] * 6
         self._blend = 1.0 - math.exp(-dt_s / params.damper_time_constant_s)
 
     def force(self, length_m, rate_m_s, command):
-        command = np.asarray(command, dtype=float)
-        self._command = np.where(np.isnan(command), self._command, command)
-        target = np.clip(self._command, self.p.damping_min_n_s_per_m, self.p.damping_max_n_s_per_m)
-        self.damping += (target - self.damping) * self._blend
-        self.damper_force_n = -self.damping * rate_m_s
-        return self.spring(length_m) + self.damper_force_n
+        self._command = self._held(self._command, command)
+        low, high, blend = self.p.damping_min_n_s_per_m, self.p.damping_max_n_s_per_m, self._blend
+        self.damping = [
+            c + (_clip(target, low, high) - c) * blend
+            for c, target in zip(self.damping, self._command, strict=True)
+        ]
+        self.damper_force_n = [-c * v for c, v in zip(self.damping, rate_m_s, strict=True)]
+        return [f + d for f, d in zip(self.springs(length_m), self.damper_force_n, strict=True)]
 
 
 class Active(SuspensionElement):
@@ -107,30 +119,31 @@ class Active(SuspensionElement):
         super().__init__(
             params, static_length_m, static_force_n, params.active_spring_stiffness_n_per_m, dt_s
         )
-        self.actuator_n = np.zeros(6)
-        self._command = np.zeros(6)
+        self.actuator_n = [0.0] * 6
+        self._command = [0.0] * 6
         self._blend = 1.0 - math.exp(-dt_s / params.actuator_time_constant_s)
         self._max_change = params.actuator_rate_limit_n_per_s * dt_s
         self.push_n, self.pull_n = capacity_n
 
     def force(self, length_m, rate_m_s, command):
-        command = np.asarray(command, dtype=float)
-        self._command = np.where(np.isnan(command), self._command, command)
-        change = np.clip(
-            (self._command - self.actuator_n) * self._blend, -self._max_change, self._max_change
-        )
-        self.actuator_n = np.clip(self.actuator_n + change, -self.pull_n, self.push_n)  # no wind-up
-        self.damper_force_n = -self.p.active_damping_n_s_per_m * rate_m_s
-        total = self.spring(length_m) + self.damper_force_n + self.actuator_n
-        return np.clip(total, -self.pull_n, self.push_n)
+        self._command = self._held(self._command, command)
+        step, push, pull = self._max_change, self.push_n, self.pull_n
+        self.actuator_n = [  # first-order lag, rate limit, and no wind-up past the capacity
+            _clip(a + _clip((c - a) * self._blend, -step, step), -pull, push)
+            for a, c in zip(self.actuator_n, self._command, strict=True)
+        ]
+        c = self.p.active_damping_n_s_per_m
+        self.damper_force_n = [-c * v for v in rate_m_s]
+        parts = zip(self.springs(length_m), self.damper_force_n, self.actuator_n, strict=True)
+        return [_clip(f + d + a, -pull, push) for f, d, a in parts]
 
 
 def make_element(
     kind: str,
     params: SuspensionParams,
     cylinder: CylinderParams,
-    static_length_m: np.ndarray,
-    static_force_n: np.ndarray,
+    static_length_m: Sequence[float],
+    static_force_n: Sequence[float],
     dt_s: float,
 ) -> SuspensionElement | None:
     """The element of `kind` (None for unsuspended, whose arms are fixed)."""

@@ -47,6 +47,7 @@ class TerrainProfile:
         object.__setattr__(
             self, "_tracks", (self.z_m[:, LEFT].tolist(), self.z_m[:, RIGHT].tolist())
         )
+        object.__setattr__(self, "_grid", self.x_m)
 
     @property
     def x_m(self) -> np.ndarray:
@@ -68,6 +69,10 @@ class TerrainProfile:
         i, frac = self._cell(x_m)
         z0 = self.z_m[i, track]
         return z0 + frac * (self.z_m[i + 1, track] - z0)
+
+    def track_heights(self, x_m: np.ndarray, track: int) -> np.ndarray:
+        """Heights at any array of x on one track (np.interp: the fast vector path)."""
+        return np.interp(x_m, self._grid, self.z_m[:, track])
 
     def slopes(self, x_m: np.ndarray, track: int | np.ndarray) -> np.ndarray:
         """dz/dx of the linear interpolant at x on the given track(s)."""

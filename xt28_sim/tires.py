@@ -82,36 +82,43 @@ class SlipForces:
         self.ux = [0.0] * 6
         self.uy = [0.0] * 6
 
-    def __call__(
-        self, i: int, vx: float, vy: float, roll_speed: float, normal: float
-    ) -> tuple[float, float]:
-        """Slip forces of wheel i, moving at (vx, vy) with its tread at `roll_speed`."""
-        p, dt = self.p, self.dt
-        sigma = p.relaxation_length_m
-        decay = (vx if vx > 0.0 else -vx) / sigma
-        if decay * dt > 1e-9:
-            keep = math.exp(-decay * dt)
-            gain = (1.0 - keep) / decay
-        else:
-            keep, gain = 1.0, dt
-        limit = p.friction_coefficient * normal
-        if limit <= 0.0:  # airborne: the carcass relaxes freely
-            self.ux[i] *= keep
-            self.uy[i] *= keep
-            return 0.0, 0.0
+    def forces(
+        self, vx: list[float], vy: list[float], roll_speed: list[float], normal: list[float]
+    ) -> tuple[list[float], list[float]]:
+        """Slip forces of the six wheels, moving at (vx, vy) with their treads at roll_speed."""
+        p, dt, ux_all, uy_all = self.p, self.dt, self.ux, self.uy
+        sigma, mu = p.relaxation_length_m, p.friction_coefficient
         cx, cy = p.longitudinal_slip_stiffness_n, p.cornering_stiffness_n_per_rad
-        slide_x, slide_y = 3.0 * limit * sigma / cx, 3.0 * limit * sigma / cy
-        ux = self.ux[i] * keep + (roll_speed - vx) * gain
-        uy = self.uy[i] * keep - vy * gain
-        ux = slide_x if ux > slide_x else (-slide_x if ux < -slide_x else ux)
-        uy = slide_y if uy > slide_y else (-slide_y if uy < -slide_y else uy)
-        self.ux[i], self.uy[i] = ux, uy
-        fx, fy = fiala(ux / sigma, cx, limit), fiala(uy / sigma, cy, limit)
-        total = math.hypot(fx, fy)
-        if total > limit:
-            scale = limit / total
-            return fx * scale, fy * scale
-        return fx, fy
+        exp, hypot = math.exp, math.hypot
+        fxs, fys = [], []
+        for i in range(6):
+            v = vx[i]
+            decay = (v if v > 0.0 else -v) / sigma
+            if decay * dt > 1e-9:
+                keep = exp(-decay * dt)
+                gain = (1.0 - keep) / decay
+            else:
+                keep, gain = 1.0, dt
+            limit = mu * normal[i]
+            if limit <= 0.0:  # airborne: the carcass relaxes freely
+                ux_all[i] *= keep
+                uy_all[i] *= keep
+                fxs.append(0.0)
+                fys.append(0.0)
+                continue
+            slide_x, slide_y = 3.0 * limit * sigma / cx, 3.0 * limit * sigma / cy
+            ux = ux_all[i] * keep + (roll_speed[i] - v) * gain
+            uy = uy_all[i] * keep - vy[i] * gain
+            ux = slide_x if ux > slide_x else (-slide_x if ux < -slide_x else ux)
+            uy = slide_y if uy > slide_y else (-slide_y if uy < -slide_y else uy)
+            ux_all[i], uy_all[i] = ux, uy
+            fx, fy = fiala(ux / sigma, cx, limit), fiala(uy / sigma, cy, limit)
+            total = hypot(fx, fy)
+            if total > limit:
+                fx, fy = fx * limit / total, fy * limit / total
+            fxs.append(fx)
+            fys.append(fy)
+        return fxs, fys
 
 
 class PointTire:
@@ -125,8 +132,8 @@ class PointTire:
     def forces(self, centres, velocities, spins) -> TireForces:
         p = self.p
         r0, k, c = p.radius_m, p.vertical_stiffness_n_per_m, p.vertical_damping_n_s_per_m
-        height_slope, slip = self.terrain.height_slope, self.slip
-        fxs, fys, normals, xs, grounds = [], [], [], [], []
+        height_slope = self.terrain.height_slope
+        normals, xs, grounds, vxs, vys, rolls = [], [], [], [], [], []
         for i in range(6):
             x, _, z = centres[i]
             vx, vy, vz = velocities[i]
@@ -134,17 +141,17 @@ class PointTire:
             deflection = r0 - (z - ground)
             if deflection > 0.0:
                 normal = k * deflection + c * (slope * vx - vz)
-                normal = normal if normal > 0.0 else 0.0
-                radius = r0 - deflection
+                normals.append(normal if normal > 0.0 else 0.0)
+                rolls.append(spins[i] * (r0 - deflection))
             else:
-                normal, radius = 0.0, r0
-            fx, fy = slip(i, vx, vy, spins[i] * radius, normal)
-            fxs.append(fx)
-            fys.append(fy)
-            normals.append(normal)
+                normals.append(0.0)
+                rolls.append(spins[i] * r0)
             xs.append(x)
             grounds.append(ground)
-        return TireForces(fxs, fys, normals, xs, grounds, normals)
+            vxs.append(vx)
+            vys.append(vy)
+        fx, fy = self.slip.forces(vxs, vys, rolls, normals)
+        return TireForces(fx, fy, normals, xs, grounds, normals)
 
 
 class EnvelopingTire:
@@ -183,8 +190,11 @@ class EnvelopingTire:
         velocity = np.array(velocities)
         x, z = centre[:, :1], centre[:, 2:]
         rho = np.full((6, self.angles.size), r0)
+        ground = np.empty_like(rho)
         for _ in range(self.ITERATIONS):
-            ground = self.terrain.heights(x + rho * self.sin, self.tracks)
+            tips = x + rho * self.sin
+            for track in (LEFT, RIGHT):  # rows alternate left, right (TRACKS)
+                ground[track::2] = self.terrain.track_heights(tips[track::2], track)
             rho = np.minimum((z - ground) / self.cos, r0)
         cx = x + rho * self.sin
         slope = self.terrain.slopes(cx, self.tracks)
@@ -196,26 +206,29 @@ class EnvelopingTire:
         total = f.sum(axis=1)
         weight = f / np.maximum(total, 1e-9)[:, None]  # force-weighted contact centroid
         at_x, at_z = (weight * cx).sum(axis=1), (weight * (z - rho * self.cos)).sum(axis=1)
-        out = TireForces([], [], [], [], [], [])
+        fz_list, fxn_list = fz_sum.tolist(), fx_sum.tolist()
+        normals = [math.hypot(a, b) for a, b in zip(fz_list, fxn_list, strict=True)]
+        loaded = (total > 0.0).tolist()
+        dxs = (at_x - x[:, 0]).tolist()
+        dzs = (at_z - z[:, 0]).tolist()
+        rolls = [spins[i] * (math.hypot(dxs[i], dzs[i]) if loaded[i] else r0) for i in range(6)]
+        slips, fys = self.slip.forces(velocity[:, 0].tolist(), velocity[:, 1].tolist(), rolls,
+                                      normals)  # fmt: skip
+        out = TireForces([], fys, [], [], [], normals)
         for i in range(6):
             cx_i, _, cz_i = centres[i]
-            fz, fxn = float(fz_sum[i]), float(fx_sum[i])
-            normal = math.hypot(fz, fxn)
-            vx, vy, _ = velocities[i]
-            if total[i] <= 0.0:
-                self.slip(i, vx, vy, spins[i] * r0, 0.0)
-                values = (0.0, 0.0, 0.0, cx_i, cz_i - r0, 0.0)
+            if not loaded[i]:
+                values = (0.0, 0.0, cx_i, cz_i - r0)
             else:
-                dx, dz = float(at_x[i]) - cx_i, float(at_z[i]) - cz_i
-                tx, tz = fz / normal, -fxn / normal  # mean contact tangent, up the slope
-                slip, fy = self.slip(i, vx, vy, spins[i] * math.hypot(dx, dz), normal)
+                dx, dz, fz, fxn, slip = dxs[i], dzs[i], fz_list[i], fxn_list[i], slips[i]
+                tx, tz = fz / normals[i], -fxn / normals[i]  # mean contact tangent, up the slope
                 fx, fz_total = fxn + slip * tx, fz + slip * tz
                 # The radial forces pass through the centre; the slip force acts at the contact
                 # centroid. Apply the sum at the centroid's height, shifted to keep the moment.
                 moment = dz * slip * tx - dx * slip * tz
                 shift = (dz * fx - moment) / fz_total if abs(fz_total) > 1e-6 else dx
-                values = (fx, fy, fz_total, cx_i + shift, cz_i + dz, normal)
-            for column, value in zip(out.__dict__.values(), values, strict=True):
+                values = (fx, fz_total, cx_i + shift, cz_i + dz)
+            for column, value in zip((out.fx, out.fz, out.at_x, out.at_z), values, strict=True):
                 column.append(value)
         return out
 
