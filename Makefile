@@ -4,6 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.xt28-installed
 DEMO   := build/demo
+RUNS   := bags/demo
 
 .PHONY: demo test lint format bench constraints clean
 
@@ -15,6 +16,11 @@ $(STAMP): setup.py setup.cfg constraints.txt
 	touch $@
 
 demo: $(STAMP)
+	$(BIN)/xt28 simulate --terrain track --speed 0.5 --duration 30 --suspension unsuspended \
+	  --tire point --out $(RUNS)/track_unsuspended
+	$(BIN)/xt28 simulate --terrain track --speed 0.5 --duration 30 --suspension passive \
+	  --tire point --out $(RUNS)/track_passive
+	$(BIN)/xt28 summary $(RUNS)/track_unsuspended $(RUNS)/track_passive
 	$(BIN)/python -m xt28_metrics.synthetic_ride $(DEMO)/ride.csv
 	$(BIN)/xt28 metrics $(DEMO)/ride.csv --columns ax,ay,az \
 	  --wheel-loads load_fl,load_fr,load_ml,load_mr,load_rl,load_rr

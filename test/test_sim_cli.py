@@ -30,6 +30,11 @@ def test_simulate_writes_metrics_and_timeseries(tmp_path, capsys):
     assert n == 4000 and series["truth_wheel_load_n"].shape == (n, 6)
     assert series["seat_specific_force_m_s2"][:, 2].mean() == pytest.approx(9.81, rel=0.02)
     assert "finished" in capsys.readouterr().err
+    assert main(["summary", str(out)]) == 0
+    table = capsys.readouterr().out.splitlines()
+    assert "a_v" in table[0] and table[1].split()[:2] == ["run", "finished"]
+    assert float(table[1].split()[2]) == pytest.approx(report["a_v"], abs=1e-3)
+    assert main(["summary", str(tmp_path)]) == 2  # no metrics.json there
 
 
 @pytest.mark.parametrize(

@@ -9,12 +9,13 @@ from typing import NoReturn
 
 from xt28_metrics import cli as metrics_cli
 from xt28_metrics.errors import InputError
-from xt28_sim import simulate_cli, terrain_cli
+from xt28_sim import simulate_cli, summary_cli, terrain_cli
 
 SUBCOMMANDS = {
     "metrics": (metrics_cli, "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),
     "terrain": (terrain_cli, "write an ISO 8608 terrain or the test track as a profile CSV"),
     "simulate": (simulate_cli, "one run of the XT28 over a terrain: metrics.json, timeseries.npz"),
+    "summary": (summary_cli, "a table of runs' metrics (xt28 simulate output folders)"),
 }
 
 
