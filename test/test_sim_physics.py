@@ -114,3 +114,25 @@ def test_same_inputs_give_bit_identical_runs(params):
     assert a.report == b.report
     for key, value in a.timeseries.items():
         np.testing.assert_array_equal(value, b.timeseries[key], err_msg=key)
+
+
+def test_one_simulator_runs_new_parameters_in_the_same_process(params):
+    simulator = Simulator()
+    track = load_test_track()
+    soft = params.replace(**{"suspension.spring_stiffness_n_per_m": 0.6e6})
+    first = simulator.run(RunConfig(params, track, 0.5, 5.0))
+    other = simulator.run(RunConfig(soft, track, 0.5, 5.0))
+    again = simulator.run(RunConfig(params, track, 0.5, 5.0))
+    assert other.report["a_v"] != first.report["a_v"]
+    assert again.report == first.report
+
+
+def test_viewer_shapes_build(params):
+    """--gui adds visual shapes; they build in the headless server too."""
+    from xt28_sim.plant import XT28Plant
+
+    plant = XT28Plant(params, load_test_track(), "passive", "point", 0.5, 3.0)
+    try:
+        assert all(plant._visual(part, True) >= 0 for part in ("chassis", "arm", "wheel"))
+    finally:
+        plant.close()

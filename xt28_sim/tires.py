@@ -155,16 +155,17 @@ class PointTire:
 
 
 class EnvelopingTire:
-    """Radial springs over the lower rim, each deflecting against the profile along its radius.
+    """Radial springs over the lower rim; each force is normal to the local surface it touches.
 
     Each spring's free length is the tyre radius; its distance to the ground along its ray is
-    found by fixed-point iteration on the profile. A compressed spring pushes along its radius:
-    normal to the tyre's surface where it touches, which is the ground's normal wherever the two
-    surfaces touch smoothly and the only defined direction at an edge (a step, a log's corner),
-    so a step is felt over the footprint and pushes the wheel back as it climbs. The spring
-    stiffness is set so that on level ground the tyre carries the nominal static load at the same
-    deflection as the point tyre; the damping so that its vertical damping there equals the
-    point tyre's. Slip forces act at the contact centroid along its mean tangent.
+    found by fixed-point iteration on the profile, which gives its contact point. The local
+    surface is the envelope through neighbouring springs' contact points: on a smooth profile
+    its normal is the ground's, and at an edge (a step, a log's corner) the envelope bridges the
+    edge, so a step is met over the footprint and pushes the wheel back as it climbs. The forces
+    sum into vertical and longitudinal components and a moment about the wheel centre. Spring
+    stiffness: on level ground the tyre carries the nominal static load at the same deflection as
+    the point tyre; damping: its vertical damping there equals the point tyre's. Slip forces act
+    at the contact centroid along the mean contact tangent.
     """
 
     ITERATIONS = 3
@@ -180,8 +181,8 @@ class EnvelopingTire:
         self.tracks = np.repeat(np.array(TRACKS)[:, None], self.angles.size, axis=1)
         deflection = nominal_load_n / params.vertical_stiffness_n_per_m
         level = np.maximum(params.radius_m - (params.radius_m - deflection) / self.cos, 0.0)
-        self.spring_n_per_m = nominal_load_n / np.sum(level * self.cos)
-        self.damping_n_s_per_m = params.vertical_damping_n_s_per_m / np.count_nonzero(level)
+        self.spring_n_per_m = nominal_load_n / level.sum()
+        self.damping_n_s_per_m = params.vertical_damping_n_s_per_m / np.sum((level > 0) / self.cos)
         self.slip = SlipForces(params, dt_s)
 
     def forces(self, centres, velocities, spins) -> TireForces:
@@ -196,22 +197,24 @@ class EnvelopingTire:
             for track in (LEFT, RIGHT):  # rows alternate left, right (TRACKS)
                 ground[track::2] = self.terrain.track_heights(tips[track::2], track)
             rho = np.minimum((z - ground) / self.cos, r0)
-        cx = x + rho * self.sin
-        slope = self.terrain.slopes(cx, self.tracks)
+        dx, dz = rho * self.sin, -rho * self.cos  # contact points from the centre
+        slope = self.terrain.slopes(x + dx, self.tracks)
         deflection = r0 - rho
         rate = (slope * velocity[:, :1] - velocity[:, 2:]) / self.cos
         f = self.spring_n_per_m * deflection + self.damping_n_s_per_m * rate
         f = np.where(deflection > 0.0, np.maximum(f, 0.0), 0.0)
-        fz_sum, fx_sum = (f * self.cos).sum(axis=1), -(f * self.sin).sum(axis=1)
+        tx, tz = np.gradient(dx, axis=1), np.gradient(dz, axis=1)  # along the envelope
+        scale = f / np.hypot(tx, tz)
+        fx_parts, fz_parts = -tz * scale, tx * scale  # f times the envelope's upward normal
+        fx_sum, fz_sum = fx_parts.sum(axis=1), fz_parts.sum(axis=1)
+        moment = (dz * fx_parts - dx * fz_parts).sum(axis=1)
         total = f.sum(axis=1)
         weight = f / np.maximum(total, 1e-9)[:, None]  # force-weighted contact centroid
-        at_x, at_z = (weight * cx).sum(axis=1), (weight * (z - rho * self.cos)).sum(axis=1)
-        fz_list, fxn_list = fz_sum.tolist(), fx_sum.tolist()
+        at_dx, at_dz = (weight * dx).sum(axis=1).tolist(), (weight * dz).sum(axis=1).tolist()
+        fz_list, fxn_list, moments = fz_sum.tolist(), fx_sum.tolist(), moment.tolist()
         normals = [math.hypot(a, b) for a, b in zip(fz_list, fxn_list, strict=True)]
         loaded = (total > 0.0).tolist()
-        dxs = (at_x - x[:, 0]).tolist()
-        dzs = (at_z - z[:, 0]).tolist()
-        rolls = [spins[i] * (math.hypot(dxs[i], dzs[i]) if loaded[i] else r0) for i in range(6)]
+        rolls = [spins[i] * (math.hypot(at_dx[i], at_dz[i]) if loaded[i] else r0) for i in range(6)]
         slips, fys = self.slip.forces(velocity[:, 0].tolist(), velocity[:, 1].tolist(), rolls,
                                       normals)  # fmt: skip
         out = TireForces([], fys, [], [], [], normals)
@@ -220,14 +223,14 @@ class EnvelopingTire:
             if not loaded[i]:
                 values = (0.0, 0.0, cx_i, cz_i - r0)
             else:
-                dx, dz, fz, fxn, slip = dxs[i], dzs[i], fz_list[i], fxn_list[i], slips[i]
-                tx, tz = fz / normals[i], -fxn / normals[i]  # mean contact tangent, up the slope
-                fx, fz_total = fxn + slip * tx, fz + slip * tz
-                # The radial forces pass through the centre; the slip force acts at the contact
-                # centroid. Apply the sum at the centroid's height, shifted to keep the moment.
-                moment = dz * slip * tx - dx * slip * tz
-                shift = (dz * fx - moment) / fz_total if abs(fz_total) > 1e-6 else dx
-                values = (fx, fz_total, cx_i + shift, cz_i + dz)
+                sx, sz, slip = at_dx[i], at_dz[i], slips[i]
+                ux, uz = fz_list[i] / normals[i], -fxn_list[i] / normals[i]  # mean tangent
+                fx, fz = fxn_list[i] + slip * ux, fz_list[i] + slip * uz
+                # One force at the centroid's height, placed so that its moment about the
+                # centre is the springs' plus the slip force's at the centroid.
+                total_moment = moments[i] + sz * slip * ux - sx * slip * uz
+                shift = (sz * fx - total_moment) / fz if abs(fz) > 1e-6 else sx
+                values = (fx, fz, cx_i + shift, cz_i + sz)
             for column, value in zip((out.fx, out.fz, out.at_x, out.at_z), values, strict=True):
                 column.append(value)
         return out
