@@ -202,8 +202,8 @@ class EnvelopingTire:
         deflection = r0 - rho
         rate = (slope * velocity[:, :1] - velocity[:, 2:]) / self.cos
         f = self.spring_n_per_m * deflection + self.damping_n_s_per_m * rate
-        f = np.where(deflection > 0.0, np.maximum(f, 0.0), 0.0)
-        tx, tz = np.gradient(dx, axis=1), np.gradient(dz, axis=1)  # along the envelope
+        f = np.maximum(f, 0.0) * (deflection > 0.0)
+        tx, tz = _along(dx), _along(dz)  # tangent of the envelope through the contact points
         scale = f / np.hypot(tx, tz)
         fx_parts, fz_parts = -tz * scale, tx * scale  # f times the envelope's upward normal
         fx_sum, fz_sum = fx_parts.sum(axis=1), fz_parts.sum(axis=1)
@@ -234,6 +234,15 @@ class EnvelopingTire:
             for column, value in zip((out.fx, out.fz, out.at_x, out.at_z), values, strict=True):
                 column.append(value)
         return out
+
+
+def _along(a: np.ndarray) -> np.ndarray:
+    """Differences along each row: central inside, one-sided at the ends (twice np.gradient)."""
+    d = np.empty_like(a)
+    d[:, 1:-1] = a[:, 2:] - a[:, :-2]
+    d[:, 0] = 2.0 * (a[:, 1] - a[:, 0])
+    d[:, -1] = 2.0 * (a[:, -1] - a[:, -2])
+    return d
 
 
 def make_tire(
