@@ -76,5 +76,5 @@ limits:
   unstable_speed_m_s: {value: 50.0, status: assumed, source: "no body of a forwarder moves this fast"}
 
 numerics:
-  physics_step_s: {value: 0.001, status: assumed, source: "1 kHz: the metrics agree with those at half this step within 1.0 % on the track and class F (at 2 ms class F's VDV is 2.0 % off: lift-off and landing are resolved to a step); test_sim_physics"}
+  physics_step_s: {value: 0.001, status: assumed, source: "1 kHz: the metrics agree with those at half this step within 1.0 % on the track and class F (at 2 ms class F's VDV is 2.0 % off: forces are held over each step, a first-order coupling); test_sim_physics"}
   control_steps: {value: 4, status: assumed, source: "250 Hz control"}
