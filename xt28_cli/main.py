@@ -7,9 +7,10 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
+from xt28_cli import simulate as simulate_cli
 from xt28_metrics import cli as metrics_cli
 from xt28_metrics.errors import InputError
-from xt28_sim import simulate_cli, summary_cli, terrain_cli
+from xt28_sim import summary_cli, terrain_cli
 
 SUBCOMMANDS = {
     "metrics": (metrics_cli, "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),

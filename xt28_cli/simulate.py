@@ -1,4 +1,7 @@
-"""`xt28 simulate`: one run of the XT28 over a terrain; writes metrics.json and timeseries.npz."""
+"""`xt28 simulate`: one run of the XT28 over a terrain; writes metrics.json and timeseries.npz.
+
+It lives in the umbrella package because it joins the simulator and the controllers.
+"""
 
 from __future__ import annotations
 
@@ -9,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from xt28_control.controller import SuspensionController
+from xt28_control.gains import STRATEGIES
 from xt28_metrics.errors import InputError
 from xt28_sim.controller import NoOpController
 from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
@@ -18,8 +23,10 @@ from xt28_sim.suspension import KINDS
 from xt28_sim.terrain_profile import TerrainProfile
 from xt28_sim.test_track import load_test_track
 
-CONTROLLERS = {"none": NoOpController}
-"""Controllers by name; xt28_control adds EGH and L-EGH."""
+CONTROLLERS = {"none": NoOpController} | {
+    name: (lambda strategy=name: SuspensionController(strategy)) for name in STRATEGIES
+}
+"""Controllers by name: none (no commands) and the xt28_control strategies with default gains."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

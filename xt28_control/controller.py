@@ -1,0 +1,83 @@
+"""The suspension controller: estimator, law and realisation behind the simulator's seam.
+
+Realisations of a desired vertical corner force f (pushing body up, wheel down):
+- the cylinder force that gives it is F = f / t, with t = dL/dq / x_w the arm's transmission
+  (tyre-load change per unit cylinder force) at the measured arm angle;
+- `semi_active`: the damper can only resist the cylinder's motion: where F and the cylinder rate
+  dL/dt have opposite signs the command is c = -F / (dL/dt), clipped to [c_min, c_max]; elsewhere
+  c_min. So the command never asks for energy (F dL/dt <= 0 for the damper, always);
+- `active`: F itself, clamped to the cylinder's capacity and to the force rate limit per period.
+Inputs that cannot be used (NaN, inf, wrong sizes) give the safe command: semi-active a fixed mid
+damping, active zero actuator force.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from xt28_control.estimator import CornerEstimator
+from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
+from xt28_control.laws import allocation_matrix, corner_forces
+from xt28_metrics.errors import InputError
+from xt28_sim.controller import ControllerContext
+from xt28_sim.sensors import SensorReadings
+from xt28_sim.suspension import cylinder_capacity_n
+
+
+class SuspensionController:
+    """A strategy realised for the run's suspension (semi_active or active)."""
+
+    def __init__(self, strategy: str, gains: ControlGains = DEFAULT_GAINS) -> None:
+        if strategy not in STRATEGIES:
+            raise InputError(f"unknown strategy {strategy!r} ({', '.join(STRATEGIES)})")
+        self.strategy = strategy
+        self.gains = gains.validated()
+        self.safe_commands = 0
+        """Control steps answered with the safe command (bad input)."""
+
+    def reset(self, context: ControllerContext) -> None:
+        if self.strategy != "passive" and context.suspension not in MODES:
+            raise InputError(
+                f"strategy {self.strategy} needs a semi_active or active suspension, "
+                f"not {context.suspension}"
+            )
+        p = context.params
+        self.mode = context.suspension
+        self.period = context.control_period_s
+        self.estimator = CornerEstimator(context.geometry, context.static.arm_q_rad,
+                                         self.period, self.gains.highpass_hz)  # fmt: skip
+        self.allocation = allocation_matrix(context.static.wheel_x_m, context.geometry.corner_y_m)
+        self.c_min = p.suspension.damping_min_n_s_per_m
+        self.c_max = p.suspension.damping_max_n_s_per_m
+        self.push, self.pull = cylinder_capacity_n(p.cylinder)
+        self.last_force = np.zeros(6)
+        self.safe_commands = 0
+
+    def safe_command(self) -> np.ndarray:
+        if self.mode == "semi_active":
+            return np.full(6, 0.5 * (self.c_min + self.c_max))
+        return np.zeros(6)
+
+    def step(self, readings: SensorReadings) -> np.ndarray:
+        if self.strategy == "passive":
+            return np.full(6, np.nan)
+        try:
+            states = self.estimator.update(readings)
+        except InputError:
+            self.safe_commands += 1
+            self.last_force = np.zeros(6)
+            return self.safe_command()
+        vertical = corner_forces(self.strategy, self.gains, states, self.allocation)
+        transmission = states.lever_m / states.wheel_offset_x_m
+        force = vertical / transmission
+        if self.mode == "semi_active":
+            return self._damping(force, states.lever_m * np.asarray(readings.arm_rate_rad_s))
+        step = self.gains.force_rate_limit_n_per_s * self.period
+        force = np.clip(force, self.last_force - step, self.last_force + step)
+        self.last_force = np.clip(force, -self.pull, self.push)
+        return self.last_force
+
+    def _damping(self, force: np.ndarray, cylinder_rate: np.ndarray) -> np.ndarray:
+        dissipative = force * cylinder_rate < 0.0
+        wanted = -force / np.where(dissipative, cylinder_rate, 1.0)
+        return np.where(dissipative, np.clip(wanted, self.c_min, self.c_max), self.c_min)
