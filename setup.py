@@ -43,6 +43,7 @@ setup(
     entry_points={
         "console_scripts": [
             "xt28 = xt28_cli.main:main",
+            "controller_node = xt28_control.controller_node:main",
         ],
     },
 )

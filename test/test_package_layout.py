@@ -37,9 +37,11 @@ def test_python_packages_and_folders():
 def test_umbrella_command_is_a_console_script():
     scripts = {e.name: e.value for e in metadata.entry_points(group="console_scripts")}
     assert scripts.get("xt28") == "xt28_cli.main:main"
+    assert scripts.get("controller_node") == "xt28_control.controller_node:main"
 
 
 def test_core_packages_never_import_rclpy():
-    for package in ("xt28_metrics", "xt28_cli"):
+    for package in ("xt28_metrics", "xt28_sim", "xt28_control", "xt28_cli"):
         for source in (ROOT / package).rglob("*.py"):
-            assert "rclpy" not in source.read_text(), source
+            if not source.name.endswith("_node.py"):  # nodes are the thin ROS wrappers
+                assert "rclpy" not in source.read_text(), source

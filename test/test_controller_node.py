@@ -1,0 +1,205 @@
+"""controller_node with real rclpy nodes in one process: parameters, lifecycle, watchdog on wall
+and sim time, NaN refusal, e-stop latch and reset."""
+
+import time
+
+import pytest
+import rclpy
+from builtin_interfaces.msg import Time as TimeMsg
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.lifecycle import TransitionCallbackReturn
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import Bool
+from std_srvs.srv import Trigger
+
+from xt28_control.controller_node import ARM_JOINTS, LATCHED_QOS, SENSOR_QOS, ControllerNode
+from xt28_sim.geometry import Geometry
+from xt28_sim.params import load_params
+
+STATIC_Q = Geometry(load_params()).static_state().arm_q_rad.tolist()
+MID_DAMPING = 0.5 * (5e3 + 300e3)
+
+
+class Rig:
+    """The node under test, a harness node that plays the machine, and an executor."""
+
+    def __init__(self, context, **parameters):
+        overrides = [Parameter(k, value=v) for k, v in parameters.items()]
+        self.node = ControllerNode(context=context, parameter_overrides=overrides)
+        self.harness = rclpy.create_node("harness", context=context)
+        h = self.harness
+        self.imu_pub = h.create_publisher(Imu, "chassis/imu", SENSOR_QOS)
+        self.arms_pub = h.create_publisher(JointState, "arms/joint_states", SENSOR_QOS)
+        self.estop_pub = h.create_publisher(Bool, "estop", LATCHED_QOS)
+        self.clock_pub = h.create_publisher(Clock, "/clock", 10)
+        self.commands: list[tuple[float, JointState]] = []
+        self.diagnostics: list[str] = []
+
+        def on_command(message):
+            self.commands.append((time.monotonic(), message))
+
+        def on_diagnostics(message):
+            self.diagnostics.extend(s.message for s in message.status)
+
+        for topic in ("cylinders/damping_command", "cylinders/force_command"):
+            h.create_subscription(JointState, topic, on_command, SENSOR_QOS)
+        h.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
+        self.reset_client = h.create_client(Trigger, "/xt28_controller/reset")
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.harness)
+
+    def spin(self, seconds, until=None):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.002)
+            if until is not None and until():
+                return True
+        return until is None
+
+    def publish_sensors(self, stamp_s, angle=None, nan=False):
+        stamp = TimeMsg(sec=int(stamp_s), nanosec=round((stamp_s % 1) * 1e9))
+        imu = Imu()
+        imu.header.stamp, imu.header.frame_id = stamp, "chassis_imu"
+        imu.orientation.w = 1.0
+        imu.linear_acceleration.z = float("nan") if nan else 9.81
+        self.imu_pub.publish(imu)
+        arms = JointState(name=ARM_JOINTS, position=angle or STATIC_Q, velocity=[0.0] * 6)
+        arms.header.stamp = stamp
+        self.arms_pub.publish(arms)
+
+    def wall_now(self):
+        return self.node.get_clock().now().nanoseconds * 1e-9
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.harness.destroy_node()
+
+
+@pytest.fixture
+def context():
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.shutdown(context=ctx)
+
+
+@pytest.fixture
+def rig(context):
+    r = Rig(context, rate_hz=50.0, watchdog_s=0.02)
+    yield r
+    r.close()
+
+
+def start(rig):
+    assert rig.node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+    assert rig.node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+
+
+def test_bad_parameters_are_refused_with_a_reason(rig):
+    node = rig.node
+    for name, value in (("gains.sky_damping_n_s_per_m", -5.0), ("strategy", "fuzzy"),
+                        ("mode", "hydraulic"), ("rate_hz", 0.0)):  # fmt: skip
+        result = node.set_parameters([Parameter(name, value=value)])[0]
+        assert not result.successful and result.reason, name
+    assert node.get_parameter("strategy").value == "l_egh"
+    assert node.get_parameter("gains.sky_damping_n_s_per_m").value == 40e3
+    assert node.set_parameters([Parameter("gains.sky_damping_n_s_per_m", value=1e4)])[0].successful
+
+
+def test_lifecycle_and_commanding_on_wall_time(rig):
+    start(rig)
+    for _ in range(20):
+        rig.publish_sensors(rig.wall_now())
+        rig.spin(0.02)
+    assert rig.commands, "no commands while active with fresh sensors"
+    assert "commanding" in rig.diagnostics
+    assert rig.node.trigger_deactivate() == TransitionCallbackReturn.SUCCESS
+    rig.spin(0.1)
+    last = rig.commands[-1][1]
+    assert list(last.effort) == [MID_DAMPING] * 6  # the safe command on deactivation
+    count = len(rig.commands)
+    rig.spin(0.2)
+    assert len(rig.commands) == count  # and silence after it
+    assert rig.node.trigger_cleanup() == TransitionCallbackReturn.SUCCESS
+
+
+def test_watchdog_on_wall_time_within_two_periods(rig):
+    start(rig)
+    for _ in range(25):
+        rig.publish_sensors(rig.wall_now())
+        rig.spin(0.01)
+    stopped = time.monotonic()
+
+    def safe_times():
+        return [t for t, m in rig.commands if t > stopped and list(m.effort) == [MID_DAMPING] * 6]
+
+    assert rig.spin(1.0, until=safe_times)
+    latency = min(safe_times())
+    assert latency - stopped <= 2 * 0.02 + 0.01  # two 20 ms periods, and one timer's jitter
+    assert rig.spin(0.5, until=lambda: any(d.startswith("watchdog") for d in rig.diagnostics))
+
+
+def test_watchdog_and_lockstep_on_sim_time(context):
+    rig = Rig(context, rate_hz=50.0, watchdog_s=0.02, use_sim_time=True)
+    try:
+        start(rig)
+        t = 100.0
+        for _ in range(10):
+            rig.clock_pub.publish(Clock(clock=TimeMsg(sec=int(t), nanosec=round((t % 1) * 1e9))))
+            rig.spin(0.01)
+            rig.publish_sensors(t)
+            rig.spin(0.01)
+            t += 0.02
+        answered = [m for _, m in rig.commands if list(m.effort) != [MID_DAMPING] * 6]
+        assert answered, "no lockstep answers"
+        stamp = answered[-1].header.stamp
+        assert stamp.sec + stamp.nanosec * 1e-9 == pytest.approx(t - 0.02)  # answers that step
+        stop_sim = t
+        for _ in range(10):  # the clock runs on, the sensors are silent
+            rig.clock_pub.publish(Clock(clock=TimeMsg(sec=int(t), nanosec=round((t % 1) * 1e9))))
+            rig.spin(0.01)
+            t += 0.01
+        assert any(d.startswith("watchdog") for d in rig.diagnostics)
+        assert list(rig.commands[-1][1].effort) == [MID_DAMPING] * 6
+        assert t - stop_sim <= 0.1 + 1e-9
+    finally:
+        rig.close()
+
+
+def test_nan_sensor_data_is_refused(rig):
+    start(rig)
+    for _ in range(10):
+        rig.publish_sensors(rig.wall_now(), nan=True)
+        rig.spin(0.02)
+    assert rig.commands and all(list(m.effort) == [MID_DAMPING] * 6 for _, m in rig.commands)
+    assert any(d.startswith("refused") for d in rig.diagnostics)
+
+
+def test_estop_latches_until_reset(rig):
+    start(rig)
+
+    def run(seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            rig.publish_sensors(rig.wall_now())
+            rig.spin(0.005)
+
+    run(0.2)
+    rig.estop_pub.publish(Bool(data=True))
+    run(0.2)
+    assert "e-stop latched" in rig.diagnostics
+    assert list(rig.commands[-1][1].effort) == [MID_DAMPING] * 6
+    rig.estop_pub.publish(Bool(data=False))
+    run(0.2)
+    assert list(rig.commands[-1][1].effort) == [MID_DAMPING] * 6  # still latched
+    assert rig.reset_client.wait_for_service(timeout_sec=2.0)
+    future = rig.reset_client.call_async(Trigger.Request())
+    assert rig.spin(2.0, until=future.done)
+    assert future.result().success
+    run(0.3)
+    assert rig.diagnostics[-1] == "commanding"
