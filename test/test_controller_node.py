@@ -203,3 +203,23 @@ def test_estop_latches_until_reset(rig):
     assert future.result().success
     run(0.3)
     assert rig.diagnostics[-1] == "commanding"
+
+
+def test_parameters_from_a_params_file(tmp_path):
+    path = tmp_path / "controller.yaml"
+    path.write_text(
+        "xt28_controller:\n  ros__parameters:\n    strategy: egh\n    mode: active\n"
+        "    rate_hz: 100.0\n    gains.sky_damping_n_s_per_m: 12000.0\n"
+    )
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=["--ros-args", "--params-file", str(path)])
+    try:
+        node = ControllerNode(context=ctx)
+        assert node.get_parameter("strategy").value == "egh"
+        assert node.get_parameter("mode").value == "active"
+        assert node.get_parameter("gains.sky_damping_n_s_per_m").value == 12000.0
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        assert node.supervisor.controller.gains.sky_damping_n_s_per_m == 12000.0
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)

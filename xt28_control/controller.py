@@ -6,6 +6,7 @@ Realisations of a desired vertical corner force f (pushing body up, wheel down):
 - `semi_active`: the damper can only resist the cylinder's motion: where F and the cylinder rate
   dL/dt have opposite signs the command is c = -F / (dL/dt), clipped to [c_min, c_max]; elsewhere
   c_min. So the command never asks for energy (F dL/dt <= 0 for the damper, always);
+  The damping command is also rate-limited (`damping_rate_limit_n_s_per_m_per_s`);
 - `active`: F itself, clamped to the cylinder's capacity and to the force rate limit per period.
 Inputs that cannot be used (NaN, inf, wrong sizes) give the safe command: semi-active a fixed mid
 damping, active zero actuator force.
@@ -51,6 +52,7 @@ class SuspensionController:
         self.c_max = p.suspension.damping_max_n_s_per_m
         self.push, self.pull = cylinder_capacity_n(p.cylinder)
         self.last_force = np.zeros(6)
+        self.last_damping = self.safe_command() if self.mode == "semi_active" else np.zeros(6)
         self.safe_commands = 0
 
     def safe_command(self) -> np.ndarray:
@@ -66,12 +68,16 @@ class SuspensionController:
         except InputError:
             self.safe_commands += 1
             self.last_force = np.zeros(6)
+            self.last_damping = self.safe_command()
             return self.safe_command()
         vertical = corner_forces(self.strategy, self.gains, states, self.allocation)
         transmission = states.lever_m / states.wheel_offset_x_m
         force = vertical / transmission
         if self.mode == "semi_active":
-            return self._damping(force, states.lever_m * np.asarray(readings.arm_rate_rad_s))
+            damping = self._damping(force, states.lever_m * np.asarray(readings.arm_rate_rad_s))
+            step = self.gains.damping_rate_limit_n_s_per_m_per_s * self.period
+            self.last_damping = np.clip(damping, self.last_damping - step, self.last_damping + step)
+            return self.last_damping
         step = self.gains.force_rate_limit_n_per_s * self.period
         force = np.clip(force, self.last_force - step, self.last_force + step)
         self.last_force = np.clip(force, -self.pull, self.push)

@@ -39,6 +39,7 @@ class ControlGains:
     roll_damping_n_m_s_per_rad: float = _g(0.0, 1e8, "level: roll damper")
     highpass_hz: float = _g(0.01, 2.0, "corner of the drift-free integrators")
     force_rate_limit_n_per_s: float = _g(1e3, 1e10, "largest change of a force command")
+    damping_rate_limit_n_s_per_m_per_s: float = _g(1e3, 1e12, "largest change of a damping command")
 
     def validated(self) -> ControlGains:
         for f in dataclasses.fields(self):
@@ -70,6 +71,7 @@ DEFAULT_GAINS = ControlGains(
     roll_damping_n_m_s_per_rad=0.16e6,
     highpass_hz=0.1,
     force_rate_limit_n_per_s=2e6,
+    damping_rate_limit_n_s_per_m_per_s=50e6,
 ).validated()
 """Starting values: sky-hook near half the body's critical damping per corner, light ground-hook,
 level loops of the same order as the suspension's own pitch and roll stiffness and damping."""
