@@ -99,10 +99,8 @@ class XT28Plant:
         self._travel = params.geometry.arm_travel_rad
         self._no_contact = [False] * 6
         # Cylinder length and lever on a fine grid of q (error below 1e-7 m): the fast path.
-        grid = np.linspace(-1.2, 1.2, 4801)
-        self._q_inv_step = 1.0 / (grid[1] - grid[0])
-        length, lever = self.geometry.cylinder(grid)
-        self._length_list, self._lever_list = length.tolist(), lever.tolist()
+        self._q_grid = np.linspace(-1.2, 1.2, 4801)
+        self._length_table, self._lever_table = self.geometry.cylinder(self._q_grid)
         self.log: list[PlantState] = []
         self.last: PlantState | None = None
         self._rolling_radius = params.tire.radius_m - (
@@ -325,16 +323,9 @@ class XT28Plant:
 
     def _cylinder(self, q: list[float]) -> tuple[list[float], list[float]]:
         """Cylinder lengths and levers at arm angles q, from the tables (linear interpolation)."""
-        lengths, levers = [], []
-        table_l, table_d, q0, inv_step = self._length_list, self._lever_list, -1.2, self._q_inv_step
-        last = len(table_l) - 2
-        for angle in q:
-            u = (angle - q0) * inv_step
-            i = min(max(int(u), 0), last)
-            frac = u - i
-            lengths.append(table_l[i] + frac * (table_l[i + 1] - table_l[i]))
-            levers.append(table_d[i] + frac * (table_d[i + 1] - table_d[i]))
-        return lengths, levers
+        angles = np.array(q)
+        return (np.interp(angles, self._q_grid, self._length_table).tolist(),
+                np.interp(angles, self._q_grid, self._lever_table).tolist())  # fmt: skip
 
     def _bump_stops(self, q: list[float], rate: list[float]) -> list[float]:
         """One-sided stiff torques past the arm travel; counts each new contact."""
