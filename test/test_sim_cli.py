@@ -45,9 +45,11 @@ def test_simulate_writes_metrics_and_timeseries(tmp_path, capsys):
         (["--duration", "100"], "too short for the run"),
         (["--speed", "-1"], "speed must be"),
         (["--profile", "missing.csv"], "no such file"),
+        (["--gui"], "needs a display"),
     ],
 )
-def test_bad_runs_are_one_line_errors(tmp_path, capsys, extra, message):
+def test_bad_runs_are_one_line_errors(tmp_path, capsys, monkeypatch, extra, message):
+    monkeypatch.delenv("DISPLAY", raising=False)
     args = ["simulate", "--speed", "0.5", "--duration", "2", "--out", str(tmp_path / "r"), *extra]
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()

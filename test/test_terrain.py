@@ -108,14 +108,15 @@ def test_csv_round_trip_and_uneven_spacing(tmp_path):
     x = np.array([0.0, 0.01, 0.03, 0.04, 0.08])
     uneven = TerrainProfile.from_samples(x, x, -x)
     assert uneven.step_m == pytest.approx(0.01)
-    np.testing.assert_allclose(uneven.heights(np.array([0.02, 0.06]), LEFT), [0.02, 0.06])
+    np.testing.assert_allclose(uneven.track_heights(np.array([0.02, 0.06]), LEFT), [0.02, 0.06])
 
 
 def test_heights_and_slopes_interpolate():
     p = TerrainProfile(0.0, 0.05, np.array([[0.0, 1.0], [0.1, 1.0], [0.3, 0.0]]))
-    np.testing.assert_allclose(p.heights(np.array([0.025, 0.075]), LEFT), [0.05, 0.2])
+    np.testing.assert_allclose(p.track_heights(np.array([0.025, 0.075]), LEFT), [0.05, 0.2])
     np.testing.assert_allclose(p.slopes(np.array([0.025, 0.075]), RIGHT), [0.0, -20.0])
-    np.testing.assert_allclose(p.heights(np.array([-5.0, 9.0]), LEFT), [0.0, 0.3])
+    assert p.height_slope(0.075, RIGHT) == pytest.approx((0.5, -20.0))
+    np.testing.assert_allclose(p.track_heights(np.array([-5.0, 9.0]), LEFT), [0.0, 0.3])
 
 
 def write(tmp_path, text):

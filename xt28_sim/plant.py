@@ -15,12 +15,14 @@ what the machine's sensors would show.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
 import pybullet
 from scipy.spatial.transform import Rotation
 
+from xt28_metrics.errors import InputError
 from xt28_sim.geometry import G_M_S2, Geometry, StaticState
 from xt28_sim.params import MachineParams
 from xt28_sim.suspension import SuspensionElement, make_element
@@ -92,6 +94,8 @@ class XT28Plant:
             self.static.cylinder_force_n,
             self.dt,
         )
+        if gui and not os.environ.get("DISPLAY"):
+            raise InputError("--gui needs a display: DISPLAY is not set")
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         self._zeros, self._nan = [0.0] * 6, [math.nan] * 6
         self._static_q = self.static.arm_q_rad.tolist()

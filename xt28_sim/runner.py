@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -75,7 +75,6 @@ class RunResult:
     bump_stop_contacts: int
     wheel_lift_offs: int
     timeseries: dict[str, np.ndarray] | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def default_start_m(config: RunConfig) -> float:

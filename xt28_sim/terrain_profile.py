@@ -64,12 +64,6 @@ class TerrainProfile:
         i = np.minimum(u.astype(np.intp), last - 1)
         return i, u - i
 
-    def heights(self, x_m: np.ndarray, track: int | np.ndarray) -> np.ndarray:
-        """Linearly interpolated heights at x on the given track(s); flat beyond the ends."""
-        i, frac = self._cell(x_m)
-        z0 = self.z_m[i, track]
-        return z0 + frac * (self.z_m[i + 1, track] - z0)
-
     def track_heights(self, x_m: np.ndarray, track: int) -> np.ndarray:
         """Heights at any array of x on one track (np.interp: the fast vector path)."""
         return np.interp(x_m, self._grid, self.z_m[:, track])
