@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -113,6 +114,8 @@ class XT28Plant:
         self.bump_stop_active = [False] * 6
         self.bump_stop_contacts = 0
         self._build(x_start_m, start_offset, gui)
+        if gui:
+            self._show_terrain()
 
     # -- construction ---------------------------------------------------------------------
 
@@ -348,6 +351,35 @@ class XT28Plant:
         self.bump_stop_contacts += new
         self.bump_stop_active = touching
         return torques
+
+    def _show_terrain(self, max_points: int = 4000) -> None:
+        """Both wheel tracks as visual strips for the viewer (no collision: the tyres are ours)."""
+        t = self.terrain
+        stride = max(1, t.z_m.shape[0] // max_points)
+        x = t.x_m[::stride]
+        half = 0.5 * self.params.tire.width_m
+        for track, y in ((0, 0.5), (1, -0.5)):
+            y_mid = y * self.params.geometry.track_width_m
+            z = t.z_m[::stride, track]
+            vertices = [[xi, y_mid + side * half, zi] for xi, zi in zip(x, z, strict=True)
+                        for side in (-1.0, 1.0)]  # fmt: skip
+            indices = []
+            for i in range(len(x) - 1):
+                a = 2 * i
+                indices += [a, a + 2, a + 1, a + 1, a + 2, a + 3]
+            shape = pybullet.createVisualShape(pybullet.GEOM_MESH, vertices=vertices,
+                                               indices=indices, rgbaColor=[0.45, 0.35, 0.2, 1],
+                                               physicsClientId=self.client)  # fmt: skip
+            pybullet.createMultiBody(0.0, -1, shape, [0.0, 0.0, 0.0], physicsClientId=self.client)
+
+    def show(self, sim_time_s: float, wall_start_s: float) -> None:
+        """Viewer: follow the machine and pace the run to the wall clock."""
+        position = self.last.base_position_m if self.last is not None else (0.0, 0.0, 1.0)
+        pybullet.resetDebugVisualizerCamera(9.0, 35.0, -20.0, list(position),
+                                            physicsClientId=self.client)  # fmt: skip
+        ahead = sim_time_s - (time.perf_counter() - wall_start_s)
+        if ahead > 0.0:
+            time.sleep(ahead)
 
     def close(self) -> None:
         if pybullet.isConnected(self.client):

@@ -151,6 +151,8 @@ class Simulator:
                 if recorder is not None:
                     recorder.add(sensor_block, truth)
                 done = first + len(states)
+                if config.gui:
+                    plant.show(done * dt, started)
         try:
             seat_result = seat.result()
         except SignalError:
