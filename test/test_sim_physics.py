@@ -136,3 +136,11 @@ def test_viewer_shapes_build(params):
         assert all(plant._visual(part, True) >= 0 for part in ("chassis", "arm", "wheel"))
     finally:
         plant.close()
+
+
+def test_hub_motors_hold_the_speed_and_the_run_stays_straight(params):
+    ts = simulate(params, load_test_track(), 0.5, 30.0).timeseries
+    velocity = ts["truth_chassis_velocity_m_s"][:, 0]
+    assert velocity.mean() == pytest.approx(0.5, rel=0.01)
+    assert abs(ts["truth_chassis_position_m"][-1, 1]) < 0.05  # lateral drift, m
+    assert abs(ts["truth_chassis_rpy_rad"][-1, 2]) < 0.01  # heading, rad
