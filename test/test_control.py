@@ -54,10 +54,11 @@ def test_sky_hook_opposes_body_motion_and_ground_hook_wheel_motion():
 def test_allocation_reproduces_heave_and_moments(params):
     g = Geometry(params)
     a = allocation_matrix(g.static_state().wheel_x_m, g.corner_y_m)
+    share = np.linalg.pinv(a)
     for request in ([5e4, 0, 0], [0, 2e5, 0], [0, 0, -1e5], [3e4, -1e5, 4e4]):
-        forces = allocate(a, *request)
+        forces = allocate(share, *request)
         np.testing.assert_allclose(a @ forces, request, atol=1e-6)
-    pitch_only = allocate(a, 0.0, 1e5, 0.0)
+    pitch_only = allocate(share, 0.0, 1e5, 0.0)
     assert pitch_only[0] < 0 < pitch_only[4]  # nose-down moment: down at the front, up at rear
 
 

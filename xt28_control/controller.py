@@ -47,7 +47,8 @@ class SuspensionController:
         self.period = context.control_period_s
         self.estimator = CornerEstimator(context.geometry, context.static.arm_q_rad,
                                          self.period, self.gains.highpass_hz)  # fmt: skip
-        self.allocation = allocation_matrix(context.static.wheel_x_m, context.geometry.corner_y_m)
+        allocation = allocation_matrix(context.static.wheel_x_m, context.geometry.corner_y_m)
+        self.share = np.linalg.pinv(allocation)
         self.c_min = p.suspension.damping_min_n_s_per_m
         self.c_max = p.suspension.damping_max_n_s_per_m
         self.push, self.pull = cylinder_capacity_n(p.cylinder)
@@ -70,7 +71,7 @@ class SuspensionController:
             self.last_force = np.zeros(6)
             self.last_damping = self.safe_command()
             return self.safe_command()
-        vertical = corner_forces(self.strategy, self.gains, states, self.allocation)
+        vertical = corner_forces(self.strategy, self.gains, states, self.share)
         transmission = states.lever_m / states.wheel_offset_x_m
         force = vertical / transmission
         if self.mode == "semi_active":

@@ -23,9 +23,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from xt28_metrics.errors import InputError
+from xt28_sim import quaternion
 from xt28_sim.geometry import G_M_S2, Geometry
 from xt28_sim.sensors import SensorReadings
 
@@ -72,24 +72,23 @@ class CornerEstimator:
         f = _vector(r.chassis_specific_force_m_s2, 3, "chassis specific force")
         w = _vector(r.chassis_angular_rate_rad_s, 3, "chassis angular rate")
         quat = _vector(r.chassis_orientation_xyzw, 4, "chassis orientation")
-        rotation = Rotation.from_quat(quat)
-        matrix = rotation.as_matrix()
+        matrix = quaternion.to_matrix(quat / np.linalg.norm(quat))
         vertical_acceleration = (matrix @ f)[2] - G_M_S2
         # Leaky (high-passed) integration of the IMU point's vertical motion.
         self.velocity += (vertical_acceleration - self.leak * self.velocity) * self.dt
         self.displacement += (self.velocity - self.leak * self.displacement) * self.dt
         omega = matrix @ w
         pivot = self.pivot_from_imu @ matrix.T  # world offsets IMU -> pivots
-        body_v = self.velocity + np.cross(omega, pivot)[:, 2]
+        body_v = self.velocity + quaternion.cross(omega, pivot)[:, 2]
         body_z = self.displacement + pivot[:, 2] - self.pivot_from_imu[:, 2]
         wx, wz = self.geometry.wheel_offset(q)
         arm = np.column_stack([wx, np.zeros(6), wz]) @ matrix.T  # pivot -> wheel, world
         # d(wheel offset)/dq: the offset turned by a quarter about +y.
         arm_rate = np.column_stack([wz, np.zeros(6), -wx]) * q_rate[:, None] @ matrix.T
-        wheel_v = body_v + np.cross(omega, arm)[:, 2] + arm_rate[:, 2]
+        wheel_v = body_v + quaternion.cross(omega, arm)[:, 2] + arm_rate[:, 2]
         wheel_z = body_z + arm[:, 2] - self.static_wheel_z
         _, lever = self.geometry.cylinder(q)
-        roll, pitch, _ = rotation.as_euler("xyz")
+        roll, pitch, _ = quaternion.roll_pitch_yaw(matrix)
         rise = -(wz - self.static_wheel_z)
         return CornerStates(
             body_velocity_m_s=body_v,

@@ -31,9 +31,12 @@ def allocation_matrix(corner_x_m: np.ndarray, corner_y_m: np.ndarray) -> np.ndar
     return np.vstack([np.ones(6), -np.asarray(corner_x_m), np.asarray(corner_y_m)])
 
 
-def allocate(a: np.ndarray, heave_n: float, pitch_n_m: float, roll_n_m: float) -> np.ndarray:
-    """Six corner forces that produce the requested heave force and moments (minimum norm)."""
-    return np.linalg.pinv(a) @ np.array([heave_n, pitch_n_m, roll_n_m])
+def allocate(share: np.ndarray, heave_n: float, pitch_n_m: float, roll_n_m: float) -> np.ndarray:
+    """Six corner forces that produce the requested heave force and moments (minimum norm).
+
+    `share` is the pseudo-inverse of the allocation matrix (6x3), computed once.
+    """
+    return share @ np.array([heave_n, pitch_n_m, roll_n_m])
 
 
 def egh_forces(strategy: str, g: ControlGains, s: CornerStates) -> np.ndarray:
@@ -48,7 +51,7 @@ def egh_forces(strategy: str, g: ControlGains, s: CornerStates) -> np.ndarray:
     return force
 
 
-def level_forces(g: ControlGains, s: CornerStates, a: np.ndarray) -> np.ndarray:
+def level_forces(g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndarray:
     """Corner forces of the heave, pitch and roll PD loops (restoring level and ride height)."""
     heave = (
         -g.heave_stiffness_n_per_m * s.ride_height_m
@@ -62,12 +65,12 @@ def level_forces(g: ControlGains, s: CornerStates, a: np.ndarray) -> np.ndarray:
         -g.roll_stiffness_n_m_per_rad * s.roll_rad
         - g.roll_damping_n_m_s_per_rad * s.roll_rate_rad_s
     )
-    return allocate(a, heave, pitch, roll)
+    return allocate(share, heave, pitch, roll)
 
 
-def corner_forces(strategy: str, g: ControlGains, s: CornerStates, a: np.ndarray) -> np.ndarray:
-    """Desired vertical corner forces of a strategy (zeros for passive)."""
+def corner_forces(strategy: str, g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndarray:
+    """Desired vertical corner forces of a strategy (zeros for passive); `share` as `allocate`."""
     force = egh_forces(strategy, g, s)
     if strategy == "l_egh":
-        force = force + level_forces(g, s, a)
+        force = force + level_forces(g, s, share)
     return force

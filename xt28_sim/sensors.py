@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from xt28_sim import quaternion
 from xt28_sim.geometry import G_M_S2
 from xt28_sim.plant import PlantState, XT28Plant
 
@@ -106,7 +107,9 @@ class SensorModel:
             "chassis": np.array(plant.params.sensors.chassis_imu_position_m) - com,
         }
         self._origin = -com
-        self._principal = Rotation.from_matrix(plant.inertial_rotation).inv()
+        self._principal_inverse = quaternion.conjugate(
+            Rotation.from_matrix(plant.inertial_rotation).as_quat()
+        )
 
     def process(
         self, states: list[PlantState], first_step: int, before: PlantState | None = None
@@ -117,11 +120,12 @@ class SensorModel:
         it the first acceleration is zero.
         """
         block = states if before is None else [before, *states]
-        rotation = Rotation.from_quat([s.base_inertial_quaternion for s in block]) * self._principal
-        matrix = rotation.as_matrix()
+        quat = quaternion.multiply(
+            np.array([s.base_inertial_quaternion for s in block]), self._principal_inverse
+        )  # chassis in world
+        matrix = quaternion.to_matrix(quat)
         velocity = np.array([s.base_velocity_m_s for s in block])
         angular = np.array([s.base_angular_velocity_rad_s for s in block])
-        quat = rotation.as_quat()
         skip = 0 if before is None else 1
         imus = {
             key: self._imu(offset, matrix, velocity, angular, quat, skip)
@@ -140,13 +144,13 @@ class SensorModel:
         truth = GroundTruthBlock(
             wheel_load_n=np.array([s.tire.normal_n for s in states]),
             chassis_position_m=position + matrix[skip:] @ self._origin,
-            chassis_rpy_rad=rotation[skip:].as_euler("xyz"),
+            chassis_rpy_rad=quaternion.roll_pitch_yaw(matrix[skip:]),
             chassis_velocity_m_s=velocity[skip:],
         )
         return sensors, truth
 
     def _imu(self, offset, matrix, velocity, angular, quat, skip) -> ImuBlock:
-        point_velocity = velocity + np.cross(angular, matrix @ offset)
+        point_velocity = velocity + quaternion.cross(angular, matrix @ offset)
         acceleration = np.diff(point_velocity, axis=0, prepend=point_velocity[:1]) / self.dt
         to_body = np.transpose(matrix[skip:], (0, 2, 1))
         return ImuBlock(
