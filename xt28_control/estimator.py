@@ -68,52 +68,56 @@ class CornerEstimator:
         self.displacement = 0.0
 
     def update(self, r: SensorReadings) -> CornerStates:
-        q, q_rate = _six(r.arm_angle_rad, "arm angles"), _six(r.arm_rate_rad_s, "arm rates")
-        f = _vector(r.chassis_specific_force_m_s2, 3, "chassis specific force")
-        w = _vector(r.chassis_angular_rate_rad_s, 3, "chassis angular rate")
-        quat = _vector(r.chassis_orientation_xyzw, 4, "chassis orientation")
-        matrix = quaternion.to_matrix(quat / np.linalg.norm(quat))
-        vertical_acceleration = (matrix @ f)[2] - G_M_S2
+        values = _checked(r)
+        q, q_rate, f, w, quat = values[:6], values[6:12], values[12:15], values[15:18], values[18:]
+        m = quaternion.to_matrix(quat / math.sqrt(quat @ quat))
+        vertical_acceleration = m[2] @ f - G_M_S2
         # Leaky (high-passed) integration of the IMU point's vertical motion.
         self.velocity += (vertical_acceleration - self.leak * self.velocity) * self.dt
         self.displacement += (self.velocity - self.leak * self.displacement) * self.dt
-        omega = matrix @ w
-        pivot = self.pivot_from_imu @ matrix.T  # world offsets IMU -> pivots
-        body_v = self.velocity + quaternion.cross(omega, pivot)[:, 2]
+        wx_, wy_, _ = m @ w  # angular velocity, world
+        pivot = self.pivot_from_imu @ m.T  # world offsets IMU -> pivots
+        # Only vertical components are needed: (omega x r)_z = omega_x r_y - omega_y r_x.
+        body_v = self.velocity + wx_ * pivot[:, 1] - wy_ * pivot[:, 0]
         body_z = self.displacement + pivot[:, 2] - self.pivot_from_imu[:, 2]
-        wx, wz = self.geometry.wheel_offset(q)
-        arm = np.column_stack([wx, np.zeros(6), wz]) @ matrix.T  # pivot -> wheel, world
-        # d(wheel offset)/dq: the offset turned by a quarter about +y.
-        arm_rate = np.column_stack([wz, np.zeros(6), -wx]) * q_rate[:, None] @ matrix.T
-        wheel_v = body_v + quaternion.cross(omega, arm)[:, 2] + arm_rate[:, 2]
-        wheel_z = body_z + arm[:, 2] - self.static_wheel_z
-        _, lever = self.geometry.cylinder(q)
-        roll, pitch, _ = quaternion.roll_pitch_yaw(matrix)
-        rise = -(wz - self.static_wheel_z)
+        ax, az = self.geometry.wheel_offset(q)  # pivot -> wheel centre, chassis x and z
+        arm_x, arm_y, arm_z = (
+            m[0, 0] * ax + m[0, 2] * az,
+            m[1, 0] * ax + m[1, 2] * az,
+            (m[2, 0] * ax + m[2, 2] * az),
+        )
+        # d(wheel offset)/dq is the offset turned a quarter about +y: (az, -ax).
+        arm_rate_z = (m[2, 0] * az - m[2, 2] * ax) * q_rate
+        wheel_v = body_v + wx_ * arm_y - wy_ * arm_x + arm_rate_z
+        wheel_z = body_z + arm_z - self.static_wheel_z
+        _, lever = self.geometry.cylinder_tabled(q)
+        rise = self.static_wheel_z - az
         return CornerStates(
             body_velocity_m_s=body_v,
             body_displacement_m=body_z,
             wheel_velocity_m_s=wheel_v,
             wheel_displacement_m=wheel_z,
-            pitch_rad=float(pitch),
-            roll_rad=float(roll),
-            pitch_rate_rad_s=float(omega[1]),
-            roll_rate_rad_s=float(omega[0]),
-            ride_height_m=float(rise.mean()),
-            ride_height_rate_m_s=float(np.mean(wx * q_rate)),
+            pitch_rad=-math.asin(max(-1.0, min(1.0, m[2, 0]))),
+            roll_rad=math.atan2(m[2, 1], m[2, 2]),
+            pitch_rate_rad_s=float(wy_),
+            roll_rate_rad_s=float(wx_),
+            ride_height_m=float(rise.sum()) / 6.0,
+            ride_height_rate_m_s=float((ax * q_rate).sum()) / 6.0,
             lever_m=lever,
-            wheel_offset_x_m=wx,
+            wheel_offset_x_m=ax,
         )
 
 
-def _vector(value, size: int, name: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
-    if a.shape != (size,):
-        raise InputError(f"{name}: expected {size} values, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise InputError(f"{name}: contains NaN or infinite values")
-    return a
-
-
-def _six(value, name: str) -> np.ndarray:
-    return _vector(value, 6, name)
+def _checked(r: SensorReadings) -> np.ndarray:
+    """The readings the estimator uses, in one array; wrong sizes or non-finite values raise."""
+    parts = (("arm angles", r.arm_angle_rad, 6), ("arm rates", r.arm_rate_rad_s, 6),
+             ("chassis specific force", r.chassis_specific_force_m_s2, 3),
+             ("chassis angular rate", r.chassis_angular_rate_rad_s, 3),
+             ("chassis orientation", r.chassis_orientation_xyzw, 4))  # fmt: skip
+    for name, value, size in parts:
+        if np.shape(value) != (size,):
+            raise InputError(f"{name}: expected {size} values, got shape {np.shape(value)}")
+    values = np.concatenate([np.asarray(v, dtype=float) for _, v, _ in parts])
+    if not np.isfinite(values).all():
+        raise InputError("sensor readings contain NaN or infinite values")
+    return values

@@ -121,6 +121,14 @@ class Geometry:
         length = np.hypot(rx, rz)
         return length, -(rx * dpx + rz * dpz) / length
 
+    def cylinder_tabled(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`cylinder` by interpolation in a 0.5 mrad table (error below 1e-7 m): the fast path."""
+        if not hasattr(self, "_table"):
+            grid = np.linspace(-1.2, 1.2, 4801)
+            self._table = (grid, *self.cylinder(grid))
+        grid, length, lever = self._table
+        return np.interp(q_rad, grid, length), np.interp(q_rad, grid, lever)
+
     def unsprung_moment_n_m(self, q_rad: np.ndarray) -> np.ndarray:
         """Gravity torque of wheel and arm about the pivot, in the +q (wheel up) sense."""
         x, _ = self.wheel_offset(q_rad)

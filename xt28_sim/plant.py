@@ -103,9 +103,6 @@ class XT28Plant:
         self._integral = [0.0] * 6
         self._travel = params.geometry.arm_travel_rad
         self._no_contact = [False] * 6
-        # Cylinder length and lever on a fine grid of q (error below 1e-7 m): the fast path.
-        self._q_grid = np.linspace(-1.2, 1.2, 4801)
-        self._length_table, self._lever_table = self.geometry.cylinder(self._q_grid)
         self.log: list[PlantState] = []
         self.last: PlantState | None = None
         self._rolling_radius = params.tire.radius_m - (
@@ -294,7 +291,7 @@ class XT28Plant:
             arm_q, arm_rate, force = self._static_q, self._zeros, self._nan
         else:
             arm_q, arm_rate = [j[0] for j in joints[:6]], [j[1] for j in joints[:6]]
-            length, lever = self._cylinder(arm_q)
+            length, lever = (v.tolist() for v in self.geometry.cylinder_tabled(np.array(arm_q)))
             rate = [dl * w for dl, w in zip(lever, arm_rate, strict=True)]
             force = self.element.force(length, rate, command)
             arm_torque = [f * dl for f, dl in zip(force, lever, strict=True)]
@@ -327,12 +324,6 @@ class XT28Plant:
             else:
                 torques.append(limit if raw > 0.0 else -limit)
         return torques
-
-    def _cylinder(self, q: list[float]) -> tuple[list[float], list[float]]:
-        """Cylinder lengths and levers at arm angles q, from the tables (linear interpolation)."""
-        angles = np.array(q)
-        return (np.interp(angles, self._q_grid, self._length_table).tolist(),
-                np.interp(angles, self._q_grid, self._lever_table).tolist())  # fmt: skip
 
     def _bump_stops(self, q: list[float], rate: list[float]) -> list[float]:
         """One-sided stiff torques past the arm travel; counts each new contact."""

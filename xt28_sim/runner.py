@@ -133,7 +133,7 @@ class Simulator:
         previous = None  # the state before plant.last, for the IMUs' acceleration
         for k in range(n_steps):
             if active and k % control_steps == 0 and plant.last is not None:
-                readings, _ = sensors.process([plant.last], k - 1, previous)
+                readings, _ = sensors.process([plant.last], k - 1, previous, truth=False)
                 command = np.asarray(controller.step(readings.latest()), dtype=float)
             previous = plant.last
             plant.step(command)
