@@ -30,10 +30,11 @@ setup(
         "pybullet>=3.2.6",
         "PyYAML>=6",
         "matplotlib>=3.8",
+        "mcap>=1.2",
     ],
     extras_require={
         "ros": ROS_WHEELS,
-        "dev": ["pytest>=8", "ruff>=0.6"],
+        "dev": ["pytest>=8", "ruff>=0.6", "rosbags>=0.10"],  # rosbags: tests read our bags
     },
     zip_safe=True,
     maintainer="xt28 developers",

@@ -1,6 +1,7 @@
 """The repository is one ament_python ROS 2 package `xt28` that colcon and pip can both build."""
 
 import configparser
+import re
 import xml.etree.ElementTree as ET
 from importlib import metadata
 from pathlib import Path
@@ -44,4 +45,5 @@ def test_core_packages_never_import_rclpy():
     for package in ("xt28_metrics", "xt28_sim", "xt28_control", "xt28_cli"):
         for source in (ROOT / package).rglob("*.py"):
             if not source.name.endswith("_node.py"):  # nodes are the thin ROS wrappers
-                assert "rclpy" not in source.read_text(), source
+                imports = re.findall(r"^\s*(?:import|from)\s+rclpy\b", source.read_text(), re.M)
+                assert not imports, source

@@ -1,0 +1,123 @@
+"""rosbag2 bags with MCAP storage: conventions, round trips through rclpy, mcap and rosbags,
+damaged bags."""
+
+import pytest
+from mcap.reader import make_reader
+from rclpy.serialization import deserialize_message, serialize_message
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_typestore
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+
+from xt28_sim.rosbag import (
+    BagError,
+    BagWriter,
+    Qos,
+    Topic,
+    message_definition,
+    read_messages,
+    read_metadata,
+)
+
+TOPICS = [
+    Topic("/clock", "rosgraph_msgs/msg/Clock", Qos(depth=1)),
+    Topic("chassis/imu", "sensor_msgs/msg/Imu"),
+    Topic("arms/joint_states", "sensor_msgs/msg/JointState", Qos(reliability="best_effort")),
+]
+
+
+def messages(n=50):
+    for k in range(n):
+        t_ns = 1_000_000_000 + k * 4_000_000
+        stamp = Clock().clock.__class__(sec=t_ns // 10**9, nanosec=t_ns % 10**9)
+        imu = Imu()
+        imu.header.stamp, imu.header.frame_id = stamp, "chassis_imu"
+        imu.linear_acceleration.z = 9.81 + 0.01 * k
+        imu.orientation.w = 1.0
+        arms = JointState(name=[f"arm_{i}" for i in range(6)], position=[0.01 * k] * 6,
+                          velocity=[0.1] * 6, effort=[5e4] * 6)  # fmt: skip
+        arms.header.stamp = stamp
+        yield (
+            t_ns,
+            [("/clock", Clock(clock=stamp)), ("chassis/imu", imu), ("arms/joint_states", arms)],
+        )
+
+
+def write_bag(folder, compression="zstd", chunk_size_bytes=256 * 1024):
+    writer = BagWriter(
+        folder, TOPICS, {"seed": 7, "version": "test"}, compression, chunk_size_bytes
+    )
+    for t_ns, batch in messages():
+        for topic, message in batch:
+            writer.write(topic, serialize_message(message), t_ns)
+    return writer.close(status="finished")
+
+
+@pytest.mark.parametrize("compression", ["zstd", "lz4", "none"])
+def test_round_trip_and_rosbag2_conventions(tmp_path, compression):
+    folder = write_bag(tmp_path / "run1", compression)
+    assert (folder / "run1_0.mcap").is_file() and (folder / "metadata.yaml").is_file()
+    read = list(read_messages(folder))
+    assert len(read) == 150
+    imus = [deserialize_message(m.data, Imu) for m in read if m.topic == "chassis/imu"]
+    assert imus[10].linear_acceleration.z == pytest.approx(9.91)
+    with (folder / "run1_0.mcap").open("rb") as stream:
+        reader = make_reader(stream)
+        header = reader.get_header()
+        summary = reader.get_summary()
+        assert header.profile == "ros2"
+        assert {s.encoding for s in summary.schemas.values()} == {"ros2msg"}
+        schema = next(s for s in summary.schemas.values() if s.name == "sensor_msgs/msg/Imu")
+        assert schema.data.decode() == message_definition("sensor_msgs/msg/Imu")
+        assert "=" * 80 + "\nMSG: std_msgs/Header" in schema.data.decode()
+        for channel in summary.channels.values():
+            assert channel.message_encoding == "cdr"
+            assert channel.metadata["topic_type_hash"].startswith("RIHS01_")
+            assert "reliability" in channel.metadata["offered_qos_profiles"]
+        assert summary.statistics.message_count == 150
+        names = [m.name for m in reader.iter_metadata()]
+        assert names == ["rosbag2"]
+    meta = read_metadata(folder)
+    assert meta["storage_identifier"] == "mcap" and meta["message_count"] == 150
+    assert meta["custom_data"] == {"seed": "7", "version": "test", "status": "finished"}
+    assert meta["duration"]["nanoseconds"] == 49 * 4_000_000
+
+
+def test_rosbags_library_reads_the_bag(tmp_path):
+    folder = write_bag(tmp_path / "run2")
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with Reader(folder) as reader:
+        assert reader.message_count == 150
+        joints = [
+            store.deserialize_cdr(raw, connection.msgtype)
+            for connection, _, raw in reader.messages()
+            if connection.topic == "arms/joint_states"
+        ]
+    assert joints[20].position.tolist() == pytest.approx([0.2] * 6)
+    assert list(joints[0].name) == [f"arm_{i}" for i in range(6)]
+
+
+def test_truncated_bag_yields_what_it_holds(tmp_path):
+    folder = write_bag(tmp_path / "run3", "none", chunk_size_bytes=2048)
+    path = folder / "run3_0.mcap"
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    (folder / "metadata.yaml").unlink()
+    got = []
+    with pytest.raises(BagError, match="damaged bag"):
+        for message in read_messages(folder):
+            got.append(message)
+    assert 0 < len(got) < 150
+
+
+def test_bad_types_topics_and_paths(tmp_path):
+    with pytest.raises(BagError, match="unknown message type"):
+        BagWriter(tmp_path / "b", [Topic("x", "sensor_msgs/msg/Nope")], {})
+    with pytest.raises(BagError, match="pkg/msg/Type"):
+        message_definition("Imu")
+    writer = BagWriter(tmp_path / "c", TOPICS[:1], {})
+    with pytest.raises(BagError, match="not declared"):
+        writer.write("other", b"", 0)
+    writer.close()
+    with pytest.raises(BagError, match="no such bag"):
+        list(read_messages(tmp_path / "missing"))
