@@ -2,11 +2,12 @@
 
 Physics steps at `numerics.physics_step_s`; every `numerics.control_steps` physics steps the
 controller gets the readings of the latest step and its six commands are held until the next
-control step. Every 0.2 s of simulated time the block of states just stepped becomes sensor
-readings and ground truth: the seat IMU (its specific force less the static 1 g on z, as a
-seat-pad accelerometer reports it) streams into the ISO 2631-1 metrics and the tyre loads into
-Nt, about the design static loads; the block is checked for the end states and, if asked,
-recorded. Nothing is kept per step beyond a block unless the run records.
+control step. Every 0.2 s of simulated time (a whole number of control steps) the block of
+states just stepped becomes sensor readings and ground truth: the seat IMU at every physics step
+(its specific force less the static 1 g on z, as a seat-pad accelerometer reports it) streams
+into the ISO 2631-1 metrics and the tyre loads at the control rate (as they are published and
+recorded) into Nt, about the design static loads; the block is checked for the end states and,
+if asked, recorded. Nothing is kept per step beyond a block unless the run records.
 
 End states: `finished`; `tipped_over` when roll or pitch passes the limits; `unstable` when a
 value is NaN or infinite or a body moves faster than any forwarder could.
@@ -124,7 +125,7 @@ class Simulator:
         checks = _EndStates(params)
         recorder = _Recorder() if config.record else None
         n_steps = round(config.duration_s / dt)
-        block = max(1, round(BLOCK_S / dt))
+        block = control_steps * max(1, round(BLOCK_S / (dt * control_steps)))
         command = np.full(6, np.nan)
         before = None
         status = "finished"
@@ -147,7 +148,7 @@ class Simulator:
                     break
                 specific = sensor_block.seat_imu.specific_force_m_s2
                 seat.update(specific - np.array([0.0, 0.0, G_M_S2]))
-                wheels.update(truth.wheel_load_n)
+                wheels.update(truth.wheel_load_n[::control_steps])  # the control-rate samples
                 if recorder is not None:
                     recorder.add(sensor_block, truth)
                 done = first + len(states)
