@@ -173,7 +173,7 @@ ERROR_CASES = {
                     "no data rows"),
     "bad exposure": (lambda p: [bad_csv(p, "s.csv", lambda x: x), "--columns", "az",
                                 "--exposure-hours", "-3"], "exposure time must be positive"),
-    "directory": (lambda p: [p], "cannot read"),
+    "directory": (lambda p: [p], "no such bag"),  # a folder is read as a bag
     "not text": (lambda p: [binary_file(p / "v.csv")], "cannot read"),
     "usage": (lambda p: [bad_csv(p, "u.csv", lambda x: x), "--fs", "fast"],
               "argument --fs: invalid float value: 'fast'"),

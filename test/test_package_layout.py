@@ -44,6 +44,7 @@ def test_umbrella_command_is_a_console_script():
 def test_core_packages_never_import_rclpy():
     for package in ("xt28_metrics", "xt28_sim", "xt28_control", "xt28_cli"):
         for source in (ROOT / package).rglob("*.py"):
-            if not source.name.endswith("_node.py"):  # nodes are the thin ROS wrappers
+            if not (source.name.endswith("_node.py") or source.name.startswith("ros_")):
+                # ROS-side modules: nodes (thin wrappers) and ros_*.py (messages, bags)
                 imports = re.findall(r"^\s*(?:import|from)\s+rclpy\b", source.read_text(), re.M)
                 assert not imports, source

@@ -121,3 +121,30 @@ def test_bad_types_topics_and_paths(tmp_path):
     writer.close()
     with pytest.raises(BagError, match="no such bag"):
         list(read_messages(tmp_path / "missing"))
+
+
+def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, capsys):
+    import json
+
+    from xt28_cli.main import main
+
+    out = tmp_path / "run"
+    args = ["simulate", "--terrain", "track", "--speed", "0.5", "--duration", "6",
+            "--suspension", "semi_active", "--controller", "egh", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    report = json.loads((out / "metrics.json").read_text())
+    capsys.readouterr()
+    assert main(["metrics", str(out / "bag")]) == 0
+    again = json.loads(capsys.readouterr().out)
+    for key in ("a_v", "vdv_max", "a8", "nt_n"):
+        assert again[key] == pytest.approx(report[key], rel=1e-9), key
+    meta = read_metadata(out / "bag")
+    counts = {
+        t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]
+    }
+    assert counts["seat/imu"] == 6000 and counts["arms/joint_states"] == 1500
+    assert meta["custom_data"]["status"] == "finished"
+    assert json.loads(meta["custom_data"]["run"])["controller"] == "egh"
+    with Reader(out / "bag") as reader:
+        assert reader.message_count == sum(counts.values())
+    assert main(["metrics", str(tmp_path / "nothing.mcap")]) == 2

@@ -47,7 +47,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--exposure-hours", type=float, default=8.0, metavar="H")
     parser.add_argument("--gui", action="store_true", help="watch the run in pybullet's viewer")
-    parser.add_argument("--no-timeseries", action="store_true", help="write metrics.json only")
+    parser.add_argument("--no-timeseries", action="store_true", help="no timeseries.npz")
+    parser.add_argument("--no-bag", action="store_true", help="no rosbag2 MCAP bag (DIR/bag)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
 
 
@@ -97,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
         suspension=args.suspension,
         tire=args.tire,
         controller=CONTROLLERS[args.controller](),
-        record=not args.no_timeseries,
+        record=not (args.no_timeseries and args.no_bag),
         gui=args.gui,
         exposure_hours=args.exposure_hours,
     )
@@ -109,8 +110,20 @@ def run(args: argparse.Namespace) -> int:
     (args.out / "metrics.json").write_text(
         json.dumps(results_json(result, config, described, args.controller), indent=2) + "\n"
     )
-    if result.timeseries is not None:
+    if result.timeseries is not None and not args.no_timeseries:
         np.savez_compressed(args.out / "timeseries.npz", **result.timeseries)
+    if result.timeseries is not None and not args.no_bag:
+        from xt28_sim.ros_recording import write_run_bag  # ROS messages: only when recording
+
+        described_run = results_json(result, config, described, args.controller)
+        write_run_bag(
+            args.out / "bag",
+            result.timeseries,
+            params.numerics.control_steps,
+            result.static_wheel_load_n,
+            {"params": described_run["params"], "run": described_run["run"]},
+            result.status,
+        )
     summary = (
         f"{result.status}: {result.sim_time_s:g} s simulated in {result.wall_time_s:.1f} s, "
         f"a_v {result.report.get('a_v', float('nan')):.3f} m/s², "

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -27,7 +28,11 @@ def _names(text: str) -> list[str]:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("csv", metavar="FILE.csv", help="CSV with a header row; accelerations m/s²")
+    parser.add_argument(
+        "csv",
+        metavar="FILE.csv|BAG",
+        help="CSV with a header row (accelerations m/s²), or a run's bag folder or .mcap file",
+    )
     parser.add_argument(
         "--fs", type=float, metavar="HZ", help="sampling rate; not needed with a time column 't'"
     )
@@ -102,7 +107,15 @@ def report_from_csv(args: argparse.Namespace) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print the report as one JSON object."""
-    json.dump(report_from_csv(args), sys.stdout, indent=2)
+    """Print the report as one JSON object (of a CSV signal, or of a recorded run's bag)."""
+    source = Path(args.csv)
+    if source.is_dir() or source.suffix == ".mcap":
+        # A bag holds ROS messages: reading it needs the ROS side (imported only then).
+        from xt28_sim.ros_recording import metrics_from_bag
+
+        report = metrics_from_bag(source, args.exposure_hours)
+    else:
+        report = report_from_csv(args)
+    json.dump(report, sys.stdout, indent=2)
     sys.stdout.write("\n")
     return 0

@@ -75,6 +75,8 @@ class RunResult:
     """The xt28_metrics report (null metrics if the run ended too early for them)."""
     bump_stop_contacts: int
     wheel_lift_offs: int
+    static_wheel_load_n: np.ndarray
+    """The design static loads Nt is taken about."""
     timeseries: dict[str, np.ndarray] | None = None
 
 
@@ -170,6 +172,7 @@ class Simulator:
             report=report,
             bump_stop_contacts=plant.bump_stop_contacts,
             wheel_lift_offs=checks.lift_offs,
+            static_wheel_load_n=plant.static.wheel_load_n,
             timeseries=recorder.arrays() if recorder is not None else None,
         )
 
