@@ -45,28 +45,36 @@ WHEELS = [f"wheel_{c}" for c in CORNERS]
 SEAT_AXES = ("seat_x", "seat_y", "seat_z")
 
 
-def _stamp(t_ns: int) -> Time:
-    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+class _Messages:
+    """One message object per topic, refilled and serialised for each sample (cheaper than new)."""
 
+    def __init__(self) -> None:
+        self.clock = Clock()
+        self.seat, self.chassis = Imu(), Imu()
+        self.seat.header.frame_id, self.chassis.header.frame_id = "seat_imu", "chassis_imu"
+        self.arms = JointState(name=ARMS)
+        self.loads = JointState(name=WHEELS, position=[0.0] * 6, velocity=[0.0] * 6)
+        self.arms.header.frame_id = self.loads.header.frame_id = "base_link"
 
-def _imu(frame: str, stamp: Time, quat, rate, force) -> bytes:
-    m = Imu()
-    m.header.stamp, m.header.frame_id = stamp, frame
-    m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w = (float(v) for v in quat)
-    w = m.angular_velocity
-    w.x, w.y, w.z = (float(v) for v in rate)
-    m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = (
-        float(v) for v in force
-    )
-    return serialize_message(m)
+    @staticmethod
+    def stamp(t_ns: int) -> Time:
+        return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
 
+    @staticmethod
+    def imu(m: Imu, stamp: Time, quat, rate, force) -> bytes:
+        m.header.stamp = stamp
+        o, w, a = m.orientation, m.angular_velocity, m.linear_acceleration
+        o.x, o.y, o.z, o.w = quat
+        w.x, w.y, w.z = rate
+        a.x, a.y, a.z = force
+        return serialize_message(m)
 
-def _joints(names, stamp: Time, position, velocity, effort, frame: str = "base_link") -> bytes:
-    m = JointState(name=names, position=np.asarray(position, dtype=float).tolist(),
-                   velocity=np.asarray(velocity, dtype=float).tolist(),
-                   effort=np.asarray(effort, dtype=float).tolist())  # fmt: skip
-    m.header.stamp, m.header.frame_id = stamp, frame
-    return serialize_message(m)
+    @staticmethod
+    def joints(m: JointState, stamp: Time, **arrays) -> bytes:
+        m.header.stamp = stamp
+        for key, values in arrays.items():
+            setattr(m, key, values)
+        return serialize_message(m)
 
 
 def write_run_bag(
@@ -87,24 +95,30 @@ def write_run_bag(
             "static_wheel_load_n": json.dumps([float(v) for v in static_wheel_load_n]),
         },
     )
-    ts = timeseries
-    zeros = np.zeros(6)
+    ts = {key: value.tolist() for key, value in timeseries.items()}  # floats, not numpy scalars
+    out = _Messages()
     try:
         for k, t_s in enumerate(ts["t_s"]):
-            t_ns = round(float(t_s) * 1e9)
-            stamp = _stamp(t_ns)
+            t_ns = round(t_s * 1e9)
+            stamp = out.stamp(t_ns)
             quat = ts["chassis_orientation_xyzw"][k]
-            seat = _imu("seat_imu", stamp, quat, ts["seat_angular_rate_rad_s"][k],
-                        ts["seat_specific_force_m_s2"][k])  # fmt: skip
+            seat = out.imu(out.seat, stamp, quat, ts["seat_angular_rate_rad_s"][k],
+                           ts["seat_specific_force_m_s2"][k])  # fmt: skip
             writer.write("seat/imu", seat, t_ns)
             if k % control_steps:
                 continue
-            chassis = _imu("chassis_imu", stamp, quat, ts["chassis_angular_rate_rad_s"][k],
-                           ts["chassis_specific_force_m_s2"][k])  # fmt: skip
-            arms = _joints(ARMS, stamp, ts["arm_angle_rad"][k], ts["arm_rate_rad_s"][k],
-                           ts["cylinder_force_n"][k])  # fmt: skip
-            loads = _joints(WHEELS, stamp, zeros, zeros, ts["truth_wheel_load_n"][k])
-            writer.write("/clock", serialize_message(Clock(clock=stamp)), t_ns)
+            out.clock.clock = stamp
+            chassis = out.imu(out.chassis, stamp, quat, ts["chassis_angular_rate_rad_s"][k],
+                              ts["chassis_specific_force_m_s2"][k])  # fmt: skip
+            arms = out.joints(
+                out.arms,
+                stamp,
+                position=ts["arm_angle_rad"][k],
+                velocity=ts["arm_rate_rad_s"][k],
+                effort=ts["cylinder_force_n"][k],
+            )
+            loads = out.joints(out.loads, stamp, effort=ts["truth_wheel_load_n"][k])
+            writer.write("/clock", serialize_message(out.clock), t_ns)
             writer.write("chassis/imu", chassis, t_ns)
             writer.write("arms/joint_states", arms, t_ns)
             writer.write("truth/wheel_loads", loads, t_ns)
