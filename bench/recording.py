@@ -1,7 +1,7 @@
 """Benchmark: the cost of recording a run to a rosbag2 MCAP bag, per message, one core.
 
 Simulates the test track (passive, point tyre, 30 s), then times writing its bag (message
-construction, rclpy serialisation, MCAP with zstd) and reports µs per message and the
+encoding, MCAP with zstd) and reports µs per message and the
 real-time factor of the run with and without recording. Goal (issue 5): at most 10 µs per
 message and a recorded run at least 40 x real time. Run: `python bench/recording.py`.
 """
@@ -17,8 +17,8 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
 from xt28_sim.params import load_params  # noqa: E402
-from xt28_sim.ros_recording import write_run_bag  # noqa: E402
 from xt28_sim.rosbag import read_metadata  # noqa: E402
+from xt28_sim.run_bag import write_run_bag  # noqa: E402
 from xt28_sim.runner import RunConfig, Simulator  # noqa: E402
 from xt28_sim.test_track import load_test_track  # noqa: E402
 

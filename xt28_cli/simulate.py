@@ -113,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
     if result.timeseries is not None and not args.no_timeseries:
         np.savez_compressed(args.out / "timeseries.npz", **result.timeseries)
     if result.timeseries is not None and not args.no_bag:
-        from xt28_sim.ros_recording import write_run_bag  # ROS messages: only when recording
+        from xt28_sim.run_bag import write_run_bag
 
         described_run = results_json(result, config, described, args.controller)
         write_run_bag(

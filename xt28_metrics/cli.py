@@ -110,8 +110,7 @@ def run(args: argparse.Namespace) -> int:
     """Print the report as one JSON object (of a CSV signal, or of a recorded run's bag)."""
     source = Path(args.csv)
     if source.is_dir() or source.suffix == ".mcap":
-        # A bag holds ROS messages: reading it needs the ROS side (imported only then).
-        from xt28_sim.ros_recording import metrics_from_bag
+        from xt28_sim.run_bag import metrics_from_bag  # the simulator's bag layout
 
         report = metrics_from_bag(source, args.exposure_hours)
     else:

@@ -1,9 +1,8 @@
 """A run as ROS 2 messages in a rosbag2 MCAP bag, and the metrics back from such a bag.
 
-ROS-side (it builds sensor_msgs messages and serialises them with rclpy, exactly as a node would
-publish them); the bag format itself is `rosbag`. Topics, types and frames follow
-docs/interfaces.md; the ground truth goes on topics of its own (`truth/...`) that controllers do
-not use:
+The messages are encoded with `cdr` (no rclpy; the bytes rclpy writes, padding aside), in the
+bag format of `rosbag`. Topics, types and frames follow docs/interfaces.md; the ground truth goes
+on topics of its own (`truth/...`) that controllers do not use:
 
 | topic | type | rate |
 |---|---|---|
@@ -24,12 +23,9 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-from builtin_interfaces.msg import Time
-from rclpy.serialization import deserialize_message, serialize_message
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu, JointState
 
 from xt28_metrics import WheelLoads, WholeBodyVibration, metrics_report, seat_axes
+from xt28_sim import cdr
 from xt28_sim.geometry import CORNERS, G_M_S2
 from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, read_messages, read_metadata
 
@@ -43,38 +39,6 @@ TOPICS = [
 ARMS = [f"arm_{c}" for c in CORNERS]
 WHEELS = [f"wheel_{c}" for c in CORNERS]
 SEAT_AXES = ("seat_x", "seat_y", "seat_z")
-
-
-class _Messages:
-    """One message object per topic, refilled and serialised for each sample (cheaper than new)."""
-
-    def __init__(self) -> None:
-        self.clock = Clock()
-        self.seat, self.chassis = Imu(), Imu()
-        self.seat.header.frame_id, self.chassis.header.frame_id = "seat_imu", "chassis_imu"
-        self.arms = JointState(name=ARMS)
-        self.loads = JointState(name=WHEELS, position=[0.0] * 6, velocity=[0.0] * 6)
-        self.arms.header.frame_id = self.loads.header.frame_id = "base_link"
-
-    @staticmethod
-    def stamp(t_ns: int) -> Time:
-        return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
-
-    @staticmethod
-    def imu(m: Imu, stamp: Time, quat, rate, force) -> bytes:
-        m.header.stamp = stamp
-        o, w, a = m.orientation, m.angular_velocity, m.linear_acceleration
-        o.x, o.y, o.z, o.w = quat
-        w.x, w.y, w.z = rate
-        a.x, a.y, a.z = force
-        return serialize_message(m)
-
-    @staticmethod
-    def joints(m: JointState, stamp: Time, **arrays) -> bytes:
-        m.header.stamp = stamp
-        for key, values in arrays.items():
-            setattr(m, key, values)
-        return serialize_message(m)
 
 
 def write_run_bag(
@@ -96,29 +60,25 @@ def write_run_bag(
         },
     )
     ts = {key: value.tolist() for key, value in timeseries.items()}  # floats, not numpy scalars
-    out = _Messages()
+    zeros = [0.0] * 6
     try:
         for k, t_s in enumerate(ts["t_s"]):
             t_ns = round(t_s * 1e9)
-            stamp = out.stamp(t_ns)
+            sec, nanosec = divmod(t_ns, 1_000_000_000)
             quat = ts["chassis_orientation_xyzw"][k]
-            seat = out.imu(out.seat, stamp, quat, ts["seat_angular_rate_rad_s"][k],
+            seat = cdr.imu(sec, nanosec, "seat_imu", quat, ts["seat_angular_rate_rad_s"][k],
                            ts["seat_specific_force_m_s2"][k])  # fmt: skip
             writer.write("seat/imu", seat, t_ns)
             if k % control_steps:
                 continue
-            out.clock.clock = stamp
-            chassis = out.imu(out.chassis, stamp, quat, ts["chassis_angular_rate_rad_s"][k],
+            chassis = cdr.imu(sec, nanosec, "chassis_imu", quat,
+                              ts["chassis_angular_rate_rad_s"][k],
                               ts["chassis_specific_force_m_s2"][k])  # fmt: skip
-            arms = out.joints(
-                out.arms,
-                stamp,
-                position=ts["arm_angle_rad"][k],
-                velocity=ts["arm_rate_rad_s"][k],
-                effort=ts["cylinder_force_n"][k],
-            )
-            loads = out.joints(out.loads, stamp, effort=ts["truth_wheel_load_n"][k])
-            writer.write("/clock", serialize_message(out.clock), t_ns)
+            arms = cdr.joint_state(sec, nanosec, "base_link", ARMS, ts["arm_angle_rad"][k],
+                                   ts["arm_rate_rad_s"][k], ts["cylinder_force_n"][k])  # fmt: skip
+            loads = cdr.joint_state(sec, nanosec, "base_link", WHEELS, zeros, zeros,
+                                    ts["truth_wheel_load_n"][k])  # fmt: skip
+            writer.write("/clock", cdr.clock(sec, nanosec), t_ns)
             writer.write("chassis/imu", chassis, t_ns)
             writer.write("arms/joint_states", arms, t_ns)
             writer.write("truth/wheel_loads", loads, t_ns)
@@ -134,12 +94,11 @@ def metrics_from_bag(folder: str | Path, exposure_hours: float = 8.0) -> dict:
     seat, loads, stamps = [], [], []
     for message in read_messages(folder, {"seat/imu", "truth/wheel_loads"}):
         if message.topic == "seat/imu":
-            imu = deserialize_message(message.data, Imu)
-            a = imu.linear_acceleration
-            seat.append((a.x, a.y, a.z - G_M_S2))
+            ax, ay, az = cdr.read_imu(message.data).linear_acceleration
+            seat.append((ax, ay, az - G_M_S2))
             stamps.append(message.log_time_ns)
         else:
-            loads.append(deserialize_message(message.data, JointState).effort)
+            loads.append(cdr.read_joint_state(message.data).effort)
     if len(stamps) < 2:
         raise BagError(f"{folder}: no seat/imu messages to compute metrics from")
     fs_hz = 1e9 * (len(stamps) - 1) / (stamps[-1] - stamps[0])

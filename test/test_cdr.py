@@ -1,0 +1,54 @@
+"""Hand-written CDR against rclpy: ours decodes with rclpy, rclpy's decodes with ours."""
+
+import math
+
+import pytest
+from builtin_interfaces.msg import Time
+from rclpy.serialization import deserialize_message, serialize_message
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+
+from xt28_sim import cdr
+
+
+@pytest.mark.parametrize("frame", ["", "seat_imu", "a", "chassis_imu_long"])
+def test_imu_both_ways(frame):
+    raw = cdr.imu(
+        12, 345_000_000, frame, (0.1, -0.2, 0.3, 0.9), (1.5, -2.5, 3.5), (0.01, 0.02, 9.81)
+    )
+    m = deserialize_message(raw, Imu)
+    assert (m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id) == (
+        12,
+        345_000_000,
+        frame,
+    )
+    assert (m.orientation.x, m.orientation.w) == (0.1, 0.9)
+    assert (m.angular_velocity.y, m.linear_acceleration.z) == (-2.5, 9.81)
+    assert list(m.orientation_covariance) == [0.0] * 9
+    assert len(raw) == len(serialize_message(m))
+    back = cdr.read_imu(serialize_message(m))
+    assert back == cdr.ImuSample(12, 345_000_000, frame, (0.1, -0.2, 0.3, 0.9), (1.5, -2.5, 3.5),
+                                 (0.01, 0.02, 9.81))  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "names",
+    [["arm_fl"], [f"arm_{c}" for c in ("fl", "fr", "ml", "mr", "rl", "rr")], ["a", "bcde", "fg"]],
+)
+def test_joint_state_both_ways(names):
+    n = len(names)
+    position, velocity, effort = [0.1 * i for i in range(n)], [-1.0] * n, [math.nan] * n
+    raw = cdr.joint_state(7, 8, "base_link", names, position, velocity, effort)
+    m = deserialize_message(raw, JointState)
+    assert list(m.name) == names and list(m.position) == position and list(m.velocity) == velocity
+    assert all(math.isnan(v) for v in m.effort)
+    assert len(raw) == len(serialize_message(m))
+    back = cdr.read_joint_state(serialize_message(m))
+    assert back.names == tuple(names) and back.position == tuple(position)
+    assert back.frame == "base_link" and (back.sec, back.nanosec) == (7, 8)
+
+
+def test_clock():
+    m = deserialize_message(cdr.clock(5, 6), Clock)
+    assert (m.clock.sec, m.clock.nanosec) == (5, 6)
+    assert cdr.clock(5, 6) == serialize_message(Clock(clock=Time(sec=5, nanosec=6)))
