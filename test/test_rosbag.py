@@ -145,6 +145,14 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
     assert counts["seat/imu"] == 6000 and counts["arms/joint_states"] == 1500
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "egh"
+    store = get_typestore(Stores.ROS2_JAZZY)
     with Reader(out / "bag") as reader:
         assert reader.message_count == sum(counts.values())
+        decoded = {}
+        for connection, _, raw in reader.messages():
+            decoded.setdefault(connection.topic, store.deserialize_cdr(raw, connection.msgtype))
+    assert decoded["seat/imu"].header.frame_id == "seat_imu"
+    assert decoded["seat/imu"].linear_acceleration.z == pytest.approx(9.81, rel=0.05)
+    assert decoded["truth/wheel_loads"].name[0] == "wheel_fl"
+    assert decoded["truth/wheel_loads"].effort[0] == pytest.approx(34050, rel=0.05)
     assert main(["metrics", str(tmp_path / "nothing.mcap")]) == 2
