@@ -31,7 +31,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         bag = write_run_bag(Path(tmp) / "bag", result.timeseries, params.numerics.control_steps,
-                            result.static_wheel_load_n, {}, result.status)  # fmt: skip
+                            result.static_wheel_load_n, {}, result.status, "passive")  # fmt: skip
         elapsed = time.perf_counter() - start
         count = read_metadata(bag)["message_count"]
         size = sum(f.stat().st_size for f in bag.iterdir())

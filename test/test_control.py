@@ -195,3 +195,25 @@ def test_active_l_egh_beats_passive_in_a_v(params, terrain):
                                        controller=SuspensionController("l_egh")))  # fmt: skip
     passive = Simulator().run(RunConfig(params, profile, speed, duration, "passive", "point"))
     assert active.report["a_v"] < passive.report["a_v"]
+
+
+def test_recorded_controller_run_is_reproduced_from_its_bag(tmp_path):
+    from xt28_cli.main import main
+    from xt28_control.regression import check_controller
+
+    out = tmp_path / "run"
+    args = ["simulate", "--terrain", "track", "--speed", "0.5", "--duration", "4",
+            "--suspension", "active", "--controller", "l_egh", "--no-timeseries",
+            "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    check = check_controller(out / "bag")
+    assert check["commands"] == 999 and check["reproduced"]
+    assert check["max_relative_difference"] <= 1e-9
+    changed = check_controller(out / "bag", gains={"sky_damping_n_s_per_m": 10e3})
+    assert not changed["reproduced"]  # the check sees a different controller
+    passive = tmp_path / "passive"
+    assert (
+        main([*args[:7], "--suspension", "passive", "--no-timeseries", "--out", str(passive)]) == 0
+    )
+    with pytest.raises(InputError, match="no controller commands"):
+        check_controller(passive / "bag")

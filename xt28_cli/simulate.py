@@ -6,6 +6,7 @@ It lives in the umbrella package because it joins the simulator and the controll
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -87,6 +88,11 @@ def results_json(result: RunResult, config: RunConfig, described: dict, controll
     }
 
 
+def _gains_of(controller) -> dict:
+    gains = getattr(controller, "gains", None)
+    return {} if gains is None else {"controller_gains": dataclasses.asdict(gains)}
+
+
 def run(args: argparse.Namespace) -> int:
     params = load_params(args.params, args.set)
     terrain, described = terrain_of(args)
@@ -121,8 +127,10 @@ def run(args: argparse.Namespace) -> int:
             result.timeseries,
             params.numerics.control_steps,
             result.static_wheel_load_n,
-            {"params": described_run["params"], "run": described_run["run"]},
+            {"params": described_run["params"], "run": described_run["run"]}
+            | _gains_of(config.controller),
             result.status,
+            config.suspension,
         )
     summary = (
         f"{result.status}: {result.sim_time_s:g} s simulated in {result.wall_time_s:.1f} s, "

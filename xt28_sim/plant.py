@@ -51,6 +51,8 @@ class PlantState:
     """Hub speed relative to the arm, as the motor's encoder sees it."""
     cylinder_force_n: list[float]
     tire: TireForces
+    command: np.ndarray
+    """The controller's command held during this step (NaN: none)."""
 
 
 def _principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -306,7 +308,7 @@ class XT28Plant:
         )
         pybullet.stepSimulation(physicsClientId=c)
         self.last = PlantState(
-            pos, quat, velocity, angular, arm_q, arm_rate, wheel_speed, force, tire
+            pos, quat, velocity, angular, arm_q, arm_rate, wheel_speed, force, tire, command
         )
         self.log.append(self.last)
 

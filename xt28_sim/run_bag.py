@@ -10,6 +10,7 @@ on topics of its own (`truth/...`) that controllers do not use:
 | seat/imu | sensor_msgs/Imu (frame seat_imu) | physics |
 | chassis/imu | sensor_msgs/Imu (frame chassis_imu) | control |
 | arms/joint_states | sensor_msgs/JointState (q, q rate, cylinder force) | control |
+| cylinders/damping_command or force_command | sensor_msgs/JointState (effort) | control |
 | truth/wheel_loads | sensor_msgs/JointState (effort: tyre normal loads, N) | control |
 
 Log times are sim time. custom_data: `params` and `run` (JSON), `status`, `version`,
@@ -41,6 +42,10 @@ WHEELS = [f"wheel_{c}" for c in CORNERS]
 SEAT_AXES = ("seat_x", "seat_y", "seat_z")
 
 
+COMMAND_TOPICS = {"semi_active": "cylinders/damping_command", "active": "cylinders/force_command"}
+CYLINDERS = [f"cylinder_{c}" for c in CORNERS]
+
+
 def write_run_bag(
     folder: Path,
     timeseries: dict[str, np.ndarray],
@@ -48,11 +53,20 @@ def write_run_bag(
     static_wheel_load_n: np.ndarray,
     custom_data: dict[str, object],
     status: str,
+    suspension: str,
 ) -> Path:
-    """Write the bag of a recorded run (`RunResult.timeseries`) into `folder`."""
+    """Write the bag of a recorded run (`RunResult.timeseries`) into `folder`.
+
+    The controller's inputs (chassis/imu, arms/joint_states) are the samples it read: the last
+    physics step before each control step; each command is stamped with the sample it answers.
+    """
+    command_topic = COMMAND_TOPICS.get(suspension)
+    topics = TOPICS + (
+        [Topic(command_topic, "sensor_msgs/msg/JointState")] if command_topic else []
+    )
     writer = BagWriter(
         folder,
-        TOPICS,
+        topics,
         {
             **{k: json.dumps(v) if not isinstance(v, str) else v for k, v in custom_data.items()},
             "version": metadata.version("xt28"),
@@ -61,6 +75,7 @@ def write_run_bag(
     )
     ts = {key: value.tolist() for key, value in timeseries.items()}  # floats, not numpy scalars
     zeros = [0.0] * 6
+    last = len(ts["t_s"]) - 1
     try:
         for k, t_s in enumerate(ts["t_s"]):
             t_ns = round(t_s * 1e9)
@@ -69,19 +84,25 @@ def write_run_bag(
             seat = cdr.imu(sec, nanosec, "seat_imu", quat, ts["seat_angular_rate_rad_s"][k],
                            ts["seat_specific_force_m_s2"][k])  # fmt: skip
             writer.write("seat/imu", seat, t_ns)
-            if k % control_steps:
+            phase = k % control_steps
+            if phase == 0:
+                loads = cdr.joint_state(sec, nanosec, "base_link", WHEELS, zeros, zeros,
+                                        ts["truth_wheel_load_n"][k])  # fmt: skip
+                writer.write("/clock", cdr.clock(sec, nanosec), t_ns)
+                writer.write("truth/wheel_loads", loads, t_ns)
+            if phase != control_steps - 1:
                 continue
             chassis = cdr.imu(sec, nanosec, "chassis_imu", quat,
                               ts["chassis_angular_rate_rad_s"][k],
                               ts["chassis_specific_force_m_s2"][k])  # fmt: skip
             arms = cdr.joint_state(sec, nanosec, "base_link", ARMS, ts["arm_angle_rad"][k],
                                    ts["arm_rate_rad_s"][k], ts["cylinder_force_n"][k])  # fmt: skip
-            loads = cdr.joint_state(sec, nanosec, "base_link", WHEELS, zeros, zeros,
-                                    ts["truth_wheel_load_n"][k])  # fmt: skip
-            writer.write("/clock", cdr.clock(sec, nanosec), t_ns)
             writer.write("chassis/imu", chassis, t_ns)
             writer.write("arms/joint_states", arms, t_ns)
-            writer.write("truth/wheel_loads", loads, t_ns)
+            if command_topic and k < last:  # the command computed from this sample
+                command = cdr.joint_state(sec, nanosec, "", CYLINDERS, zeros, zeros,
+                                          ts["command"][k + 1])  # fmt: skip
+                writer.write(command_topic, command, t_ns)
     finally:
         writer.close(status=status)
     return folder

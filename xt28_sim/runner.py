@@ -152,7 +152,7 @@ class Simulator:
                 seat.update(specific - np.array([0.0, 0.0, G_M_S2]))
                 wheels.update(truth.wheel_load_n[::control_steps])  # the control-rate samples
                 if recorder is not None:
-                    recorder.add(sensor_block, truth)
+                    recorder.add(sensor_block, truth, [s.command for s in states])
                 done = first + len(states)
                 if config.gui:
                     plant.show(done * dt, started)
@@ -213,8 +213,9 @@ class _Recorder:
     def __init__(self) -> None:
         self.parts: dict[str, list[np.ndarray]] = {}
 
-    def add(self, sensors: SensorBlock, truth: GroundTruthBlock) -> None:
+    def add(self, sensors: SensorBlock, truth: GroundTruthBlock, commands: list) -> None:
         columns = {
+            "command": np.array(commands, dtype=float),
             "t_s": sensors.t_s,
             "seat_specific_force_m_s2": sensors.seat_imu.specific_force_m_s2,
             "seat_angular_rate_rad_s": sensors.seat_imu.angular_rate_rad_s,
