@@ -211,9 +211,11 @@ def test_recorded_controller_run_is_reproduced_from_its_bag(tmp_path):
     assert check["max_relative_difference"] <= 1e-9
     changed = check_controller(out / "bag", gains={"sky_damping_n_s_per_m": 10e3})
     assert not changed["reproduced"]  # the check sees a different controller
+    assert main(["replay", str(out / "bag"), "--check-controller"]) == 0
     passive = tmp_path / "passive"
     assert (
         main([*args[:7], "--suspension", "passive", "--no-timeseries", "--out", str(passive)]) == 0
     )
     with pytest.raises(InputError, match="no controller commands"):
         check_controller(passive / "bag")
+    assert main(["replay", str(passive / "bag"), "--check-controller"]) == 2

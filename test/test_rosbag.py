@@ -1,6 +1,8 @@
 """rosbag2 bags with MCAP storage: conventions, round trips through rclpy, mcap and rosbags,
 damaged bags."""
 
+import time
+
 import pytest
 from mcap.reader import make_reader
 from rclpy.serialization import deserialize_message, serialize_message
@@ -156,3 +158,36 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
     assert decoded["truth/wheel_loads"].name[0] == "wheel_fl"
     assert decoded["truth/wheel_loads"].effort[0] == pytest.approx(34050, rel=0.05)
     assert main(["metrics", str(tmp_path / "nothing.mcap")]) == 2
+
+
+def test_replay_publishes_the_recorded_messages(tmp_path):
+    import threading
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from xt28_sim.replay_node import replay
+
+    folder = write_bag(tmp_path / "run4")
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        listener = rclpy.create_node("listener", context=context)
+        player = rclpy.create_node("player", context=context)
+        imus, clocks = [], []
+        listener.create_subscription(Imu, "chassis/imu", imus.append, 100)
+        listener.create_subscription(Clock, "/clock", clocks.append, 10)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(listener)
+        spinning = threading.Thread(target=executor.spin, daemon=True)
+        spinning.start()
+        time.sleep(0.5)  # discovery
+        assert replay(player, folder, rate=1.0) == 150
+        deadline = time.monotonic() + 5.0
+        while len(imus) < 50 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        executor.shutdown()
+        assert len(imus) == 50 and clocks
+        assert imus[10].linear_acceleration.z == pytest.approx(9.91)
+    finally:
+        rclpy.shutdown(context=context)
