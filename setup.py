@@ -45,6 +45,7 @@ setup(
         "console_scripts": [
             "xt28 = xt28_cli.main:main",
             "controller_node = xt28_control.controller_node:main",
+            "metrics_node = xt28_metrics.metrics_node:main",
         ],
     },
 )

@@ -39,6 +39,7 @@ def test_umbrella_command_is_a_console_script():
     scripts = {e.name: e.value for e in metadata.entry_points(group="console_scripts")}
     assert scripts.get("xt28") == "xt28_cli.main:main"
     assert scripts.get("controller_node") == "xt28_control.controller_node:main"
+    assert scripts.get("metrics_node") == "xt28_metrics.metrics_node:main"
 
 
 def test_core_packages_never_import_rclpy():

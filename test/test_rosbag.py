@@ -191,3 +191,55 @@ def test_replay_publishes_the_recorded_messages(tmp_path):
         assert imus[10].linear_acceleration.z == pytest.approx(9.91)
     finally:
         rclpy.shutdown(context=context)
+
+
+def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path):
+    import json
+    import threading
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+    from std_srvs.srv import Trigger
+
+    from xt28_cli.main import main
+    from xt28_metrics.metrics_node import MetricsNode
+    from xt28_sim.replay_node import replay
+
+    out = tmp_path / "run"
+    args = ["simulate", "--terrain", "track", "--speed", "0.5", "--duration", "3",
+            "--suspension", "passive", "--no-timeseries", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    expected = json.loads((out / "metrics.json").read_text())
+    static = json.loads(read_metadata(out / "bag")["custom_data"]["static_wheel_load_n"])
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = MetricsNode(
+            context=context, parameter_overrides=[Parameter("static_wheel_load_n", value=static)]
+        )
+        player = rclpy.create_node("player", context=context)
+        client = player.create_client(Trigger, "/xt28_metrics/summary")
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        spinning = threading.Thread(target=executor.spin, daemon=True)
+        spinning.start()
+        time.sleep(0.5)  # discovery
+        replay(player, out / "bag", rate=2.0)
+        deadline = time.monotonic() + 10.0
+        while node.live.seat_samples < 3000 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert (node.live.seat_samples, node.live.wheel_samples) == (3000, 750)
+        assert client.wait_for_service(timeout_sec=5.0)
+        future = client.call_async(Trigger.Request())
+        caller = SingleThreadedExecutor(context=context)
+        caller.add_node(player)
+        while not future.done() and time.monotonic() < deadline + 5.0:
+            caller.spin_once(timeout_sec=0.05)
+        caller.shutdown()
+        executor.shutdown()
+        summary = json.loads(future.result().message)
+    finally:
+        rclpy.shutdown(context=context)
+    for key in ("a_v", "vdv_max", "nt_n"):
+        assert summary[key] == pytest.approx(expected[key], rel=1e-9), key

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
-G_M_S2 = 9.81
+from xt28_metrics.gravity import G_M_S2
+
 STATIC_WHEEL_LOAD_N = 27_000.0 * G_M_S2 / 6.0
 WHEELS = ("fl", "fr", "ml", "mr", "rl", "rr")
 SPEED_M_S = 0.5

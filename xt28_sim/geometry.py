@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from xt28_metrics.gravity import G_M_S2
 from xt28_sim.params import MachineParams, ParameterError
 
-G_M_S2 = 9.81
 CORNERS = ("fl", "fr", "ml", "mr", "rl", "rr")
 
 

@@ -1,0 +1,104 @@
+"""`metrics_node`: ISO 2631-1 and terrain-friendliness metrics of a running (or replayed) run.
+
+Subscribes to `seat/imu` (sensor_msgs/Imu; specific force, gravity removed on z) and
+`truth/wheel_loads` (sensor_msgs/JointState, effort = tyre loads); streams them into
+`LiveMetrics`; publishes live values on /diagnostics every `diagnostics_period_s` and, on the
+`~/summary` service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics` JSON, in the
+response's message and on `metrics/summary` (std_msgs/String, latched).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from xt28_metrics.errors import InputError
+from xt28_metrics.gravity import G_M_S2
+from xt28_metrics.live import LiveMetrics
+
+
+class MetricsNode(Node):
+    def __init__(self, **kwargs) -> None:
+        super().__init__("xt28_metrics", **kwargs)
+        describe = ParameterDescriptor
+        self.declare_parameter("seat_rate_hz", 1000.0, describe(description="seat IMU rate, Hz"))
+        static_doc = "six static loads Nt is taken about ([0.0]: each wheel's mean)"
+        self.declare_parameter("static_wheel_load_n", [0.0], describe(description=static_doc))
+        self.declare_parameter("exposure_hours", 8.0, describe(description="daily exposure, h"))
+        self.declare_parameter("queue_depth", 10000, describe(description="subscription depth"))
+        self.declare_parameter("diagnostics_period_s", 1.0, describe(description="live values"))
+        static = list(self.get_parameter("static_wheel_load_n").value)
+        self.live = LiveMetrics(
+            self.get_parameter("seat_rate_hz").value,
+            static if len(static) == 6 else None,
+            self.get_parameter("exposure_hours").value,
+        )
+        depth = int(self.get_parameter("queue_depth").value)
+        qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(Imu, "seat/imu", self._on_seat, qos)
+        self.create_subscription(JointState, "truth/wheel_loads", self._on_loads, qos)
+        self.create_service(Trigger, "~/summary", self._on_summary)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.summary_pub = self.create_publisher(String, "metrics/summary", latched)
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_timer(self.get_parameter("diagnostics_period_s").value, self._diagnose)
+
+    def _on_seat(self, m: Imu) -> None:
+        a = m.linear_acceleration
+        self.live.add_seat((a.x, a.y, a.z - G_M_S2))
+
+    def _on_loads(self, m: JointState) -> None:
+        self.live.add_wheel_loads(list(m.effort))
+
+    def _report(self) -> dict | None:
+        try:
+            return self.live.report()
+        except InputError:
+            return None  # less than a second of seat data yet
+
+    def _on_summary(self, request, response):
+        report = self._report()
+        response.success = report is not None
+        response.message = json.dumps(report) if report else "less than 1 s of seat data"
+        if report is not None:
+            self.summary_pub.publish(String(data=response.message))
+        return response
+
+    def _diagnose(self) -> None:
+        report = self._report()
+        values = [] if report is None else [
+            KeyValue(key=k, value=f"{report[k]:.6g}")
+            for k in ("a_v", "vdv_max", "a8", "nt_n") if report.get(k) is not None
+        ]  # fmt: skip
+        status = DiagnosticStatus(level=DiagnosticStatus.OK, name="xt28 metrics",
+                                  message="streaming" if values else "waiting for 1 s of data",
+                                  values=values)  # fmt: skip
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self.diagnostics_pub.publish(array)
+
+
+def main(args: list[str] | None = None) -> int:
+    rclpy.init(args=args)
+    node = MetricsNode()
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
