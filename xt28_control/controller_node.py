@@ -18,7 +18,6 @@ import math
 import sys
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.lifecycle import Node as LifecycleNode
@@ -33,6 +32,7 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_metrics.errors import InputError
+from xt28_metrics.ros_spin import run_node
 from xt28_sim.controller import ControllerContext
 from xt28_sim.geometry import CORNERS, Geometry
 from xt28_sim.params import load_params
@@ -267,16 +267,7 @@ def _ranged(description: str, low: float, high: float) -> ParameterDescriptor:
 
 
 def main(args: list[str] | None = None) -> int:
-    rclpy.init(args=args)
-    node = ControllerNode()
-    try:
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(ControllerNode, args)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import sys
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
@@ -24,6 +23,7 @@ from std_srvs.srv import Trigger
 from xt28_metrics.errors import InputError
 from xt28_metrics.gravity import G_M_S2
 from xt28_metrics.live import LiveMetrics
+from xt28_metrics.ros_spin import run_node
 
 
 class MetricsNode(Node):
@@ -88,16 +88,7 @@ class MetricsNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    rclpy.init(args=args)
-    node = MetricsNode()
-    try:
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(MetricsNode, args)
 
 
 if __name__ == "__main__":
