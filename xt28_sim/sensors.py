@@ -18,13 +18,16 @@ is exact for pybullet's semi-implicit Euler integrator.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from xt28_sim import quaternion
 from xt28_sim.geometry import G_M_S2
-from xt28_sim.plant import PlantState, XT28Plant
+
+if TYPE_CHECKING:  # the plant (and pybullet) only for type hints: controllers on the machine
+    from xt28_sim.plant import PlantState, XT28Plant  # do not load the simulator
 
 GRAVITY = np.array([0.0, 0.0, -G_M_S2])
 
