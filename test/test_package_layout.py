@@ -49,3 +49,13 @@ def test_core_packages_never_import_rclpy():
                 # ROS-side modules: nodes (thin wrappers) and ros_*.py (messages, bags)
                 imports = re.findall(r"^\s*(?:import|from)\s+rclpy\b", source.read_text(), re.M)
                 assert not imports, source
+
+
+def test_controller_node_does_not_load_the_simulator():
+    """On the machine the controller runs without pybullet."""
+    import subprocess
+    import sys
+
+    code = "import sys, xt28_control.controller_node; print('pybullet' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip().splitlines()[-1] == "False"
