@@ -16,7 +16,9 @@ from xt28_metrics.terrain_friendliness import WheelLoads
 from xt28_metrics.whole_body import WholeBodyVibration, seat_axes
 
 SEAT_AXES = ("seat_x", "seat_y", "seat_z")
+"""The seat signals of a run: seat IMU x, y, z (the simulator's report keys)."""
 WHEEL_NAMES = ("fl", "fr", "ml", "mr", "rl", "rr")
+"""The six corners, front to rear, left before right (the simulator's order too)."""
 CHUNK = 200
 
 

@@ -19,9 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from xt28_metrics.gravity import G_M_S2
+from xt28_metrics.live import WHEEL_NAMES
 from xt28_sim.params import MachineParams, ParameterError
 
-CORNERS = ("fl", "fr", "ml", "mr", "rl", "rr")
+CORNERS = WHEEL_NAMES
 
 
 @dataclass(frozen=True)

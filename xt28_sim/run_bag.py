@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_metrics import WheelLoads, WholeBodyVibration, metrics_report, seat_axes
+from xt28_metrics.live import LiveMetrics
 from xt28_sim import cdr
 from xt28_sim.geometry import CORNERS, G_M_S2
 from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, read_messages, read_metadata
@@ -39,7 +39,6 @@ TOPICS = [
 ]
 ARMS = [f"arm_{c}" for c in CORNERS]
 WHEELS = [f"wheel_{c}" for c in CORNERS]
-SEAT_AXES = ("seat_x", "seat_y", "seat_z")
 
 
 COMMAND_TOPICS = {"semi_active": "cylinders/damping_command", "active": "cylinders/force_command"}
@@ -122,12 +121,9 @@ def metrics_from_bag(folder: str | Path, exposure_hours: float = 8.0) -> dict:
             loads.append(cdr.read_joint_state(message.data).effort)
     if len(stamps) < 2:
         raise BagError(f"{folder}: no seat/imu messages to compute metrics from")
-    fs_hz = 1e9 * (len(stamps) - 1) / (stamps[-1] - stamps[0])
-    vibration = WholeBodyVibration(seat_axes(SEAT_AXES), fs_hz)
-    vibration.update(np.array(seat))
-    wheels = None
-    if loads:
-        tracker = WheelLoads(CORNERS, static_n=static)
-        tracker.update(np.array(loads))
-        wheels = tracker.result()
-    return metrics_report(vibration.result(), fs_hz, exposure_hours, wheels)
+    live = LiveMetrics(1e9 * (len(stamps) - 1) / (stamps[-1] - stamps[0]), static, exposure_hours)
+    for sample in seat:
+        live.add_seat(sample)
+    for sample in loads:
+        live.add_wheel_loads(sample)
+    return live.report()

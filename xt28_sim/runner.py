@@ -24,6 +24,7 @@ import numpy as np
 
 from xt28_metrics import SignalError, WheelLoads, WholeBodyVibration, metrics_report, seat_axes
 from xt28_metrics.errors import InputError
+from xt28_metrics.live import SEAT_AXES
 from xt28_sim.controller import Controller, ControllerContext, NoOpController
 from xt28_sim.geometry import CORNERS, G_M_S2
 from xt28_sim.params import MachineParams
@@ -33,7 +34,6 @@ from xt28_sim.suspension import KINDS
 from xt28_sim.terrain_profile import TerrainProfile
 
 BLOCK_S = 0.2
-SEAT_AXES = ("seat_x", "seat_y", "seat_z")
 START_MARGIN_M = 0.04
 """The rear tyres start this far inside the profile's first point."""
 
