@@ -29,7 +29,7 @@ from xt28_sim.controller import Controller, ControllerContext, NoOpController
 from xt28_sim.geometry import CORNERS, G_M_S2
 from xt28_sim.params import MachineParams
 from xt28_sim.plant import XT28Plant
-from xt28_sim.sensors import GroundTruthBlock, SensorBlock, SensorModel
+from xt28_sim.sensors import GroundTruthBlock, SensorBlock, SensorModel, SensorReadings
 from xt28_sim.suspension import KINDS
 from xt28_sim.terrain_profile import TerrainProfile
 
@@ -85,18 +85,34 @@ def default_start_m(config: RunConfig) -> float:
     return config.terrain.x0_m - rear_x + config.params.tire.radius_m + START_MARGIN_M
 
 
-class Simulator:
-    """Runs simulations one after another in the same process, rebuilding the plant each time."""
+@dataclass(frozen=True)
+class Block:
+    """Consecutive physics steps checked and streamed into the metrics: what gets published."""
 
-    def run(self, config: RunConfig) -> RunResult:
+    first_step: int
+    sensors: SensorBlock
+    truth: GroundTruthBlock
+    commands: np.ndarray
+    """(n, 6) the commands held during each step."""
+
+
+class RunSession:
+    """One run stepped from outside, a control period at a time: the plant side of the seam.
+
+    The in-process `Simulator` and the ROS simulator node drive the same session, so a run in
+    the node graph and in one process are the same computation.
+    """
+
+    def __init__(self, config: RunConfig) -> None:
         config.validate()
-        started = time.perf_counter()
+        self.config = config
+        self.started = time.perf_counter()
         params = config.params
         x_start = default_start_m(config) if config.x_start_m is None else config.x_start_m
         reach = max(params.geometry.wheel_x_m) + params.tire.radius_m
         travel = config.speed_m_s * config.duration_s * 1.05 + 0.5
         config.terrain.require_covers(x_start - reach, x_start + travel + reach)
-        plant = XT28Plant(
+        self.plant = XT28Plant(
             params,
             config.terrain,
             config.suspension,
@@ -106,75 +122,119 @@ class Simulator:
             gui=config.gui,
             start_offset=config.start_offset,
         )
-        try:
-            return self._loop(config, plant, started)
-        finally:
-            plant.close()
+        self.dt = self.plant.dt
+        self.control_steps = params.numerics.control_steps
+        self.context = ControllerContext(
+            config.suspension, self.dt * self.control_steps, params, self.plant.geometry,
+            self.plant.static,
+        )  # fmt: skip
+        self.sensors = SensorModel(self.plant)
+        self._seat = WholeBodyVibration(seat_axes(SEAT_AXES), 1.0 / self.dt)
+        self._wheels = WheelLoads(CORNERS, static_n=self.plant.static.wheel_load_n)
+        self._checks = _EndStates(params)
+        self._recorder = _Recorder() if config.record else None
+        self.n_steps = round(config.duration_s / self.dt)
+        self._block = self.control_steps * max(1, round(BLOCK_S / (self.dt * self.control_steps)))
+        self.step_index = 0
+        """Physics steps done; the next control step's readings are of step `step_index - 1`."""
+        self.status = "finished"
+        self.steps_checked = 0
+        self._before = None  # the state before the block being filled
+        self._previous = None  # the state before plant.last, for the IMUs' acceleration
 
-    def _loop(self, config: RunConfig, plant: XT28Plant, started: float) -> RunResult:
-        params = config.params
-        dt = plant.dt
-        sensors = SensorModel(plant)
-        controller = config.controller or NoOpController()
-        control_steps = params.numerics.control_steps
-        controller.reset(
-            ControllerContext(
-                config.suspension, dt * control_steps, params, plant.geometry, plant.static
-            )
+    @property
+    def done(self) -> bool:
+        return self.step_index >= self.n_steps or self.status != "finished"
+
+    def readings(self) -> SensorReadings | None:
+        """What the sensors show at this control step (the latest physics step); None at first."""
+        if self.plant.last is None:
+            return None
+        readings, _ = self.sensors.process(
+            [self.plant.last], self.step_index - 1, self._previous, truth=False
         )
-        seat = WholeBodyVibration(seat_axes(SEAT_AXES), 1.0 / dt)
-        wheels = WheelLoads(CORNERS, static_n=plant.static.wheel_load_n)
-        checks = _EndStates(params)
-        recorder = _Recorder() if config.record else None
-        n_steps = round(config.duration_s / dt)
-        block = control_steps * max(1, round(BLOCK_S / (dt * control_steps)))
-        command = np.full(6, np.nan)
-        before = None
-        status = "finished"
-        done = 0
-        active = not isinstance(controller, NoOpController)
-        previous = None  # the state before plant.last, for the IMUs' acceleration
-        for k in range(n_steps):
-            if active and k % control_steps == 0 and plant.last is not None:
-                readings, _ = sensors.process([plant.last], k - 1, previous, truth=False)
-                command = np.asarray(controller.step(readings.latest()), dtype=float)
-            previous = plant.last
+        return readings.latest()
+
+    def advance(self, command: np.ndarray) -> list[Block]:
+        """Hold `command` for one control period (or to the run's end); the blocks completed."""
+        command = np.asarray(command, dtype=float)
+        plant, blocks = self.plant, []
+        for _ in range(min(self.control_steps, self.n_steps - self.step_index)):
+            self._previous = plant.last
             plant.step(command)
-            if len(plant.log) == block or k == n_steps - 1:
-                states, first = plant.log, k + 1 - len(plant.log)
-                sensor_block, truth = sensors.process(states, first, before)
-                before, plant.log = states[-1], []
-                status = checks(sensor_block, truth)
-                if status != "finished":
-                    done = first + len(states)
+            self.step_index += 1
+            if len(plant.log) == self._block or self.step_index == self.n_steps:
+                block = self._close_block()
+                if block is None:
                     break
-                specific = sensor_block.seat_imu.specific_force_m_s2
-                seat.update(specific - np.array([0.0, 0.0, G_M_S2]))
-                wheels.update(truth.wheel_load_n[::control_steps])  # the control-rate samples
-                if recorder is not None:
-                    recorder.add(sensor_block, truth, [s.command for s in states])
-                done = first + len(states)
-                if config.gui:
-                    plant.show(done * dt, started)
+                blocks.append(block)
+        return blocks
+
+    def _close_block(self) -> Block | None:
+        states, first = self.plant.log, self.step_index - len(self.plant.log)
+        sensor_block, truth = self.sensors.process(states, first, self._before)
+        self._before, self.plant.log = states[-1], []
+        self.status = self._checks(sensor_block, truth)
+        self.steps_checked = first + len(states)
+        if self.status != "finished":
+            return None
+        specific = sensor_block.seat_imu.specific_force_m_s2
+        self._seat.update(specific - np.array([0.0, 0.0, G_M_S2]))
+        self._wheels.update(truth.wheel_load_n[:: self.control_steps])  # control-rate samples
+        block = Block(first, sensor_block, truth, np.array([s.command for s in states]))
+        if self._recorder is not None:
+            self._recorder.add(block)
+        if self.config.gui:
+            self.plant.show(self.steps_checked * self.dt, self.started)
+        return block
+
+    def result(self) -> RunResult:
+        """The run's outcome and metrics (over the steps that passed the end-state checks)."""
         try:
-            seat_result = seat.result()
+            seat_result = self._seat.result()
         except SignalError:
             seat_result = None
-        sim_time = done * dt
+        sim_time = self.steps_checked * self.dt
+        rate = 1.0 / self.dt
         if seat_result is None:
-            report = {"fs_hz": 1.0 / dt, "duration_s": sim_time, "error": "ended within 1 s"}
+            report = {"fs_hz": rate, "duration_s": sim_time, "error": "ended within 1 s"}
         else:
-            report = metrics_report(seat_result, 1.0 / dt, config.exposure_hours, wheels.result())
+            report = metrics_report(
+                seat_result, rate, self.config.exposure_hours, self._wheels.result()
+            )
         return RunResult(
-            status=status,
+            status=self.status,
             sim_time_s=sim_time,
-            wall_time_s=time.perf_counter() - started,
+            wall_time_s=time.perf_counter() - self.started,
             report=report,
-            bump_stop_contacts=plant.bump_stop_contacts,
-            wheel_lift_offs=checks.lift_offs,
-            static_wheel_load_n=plant.static.wheel_load_n,
-            timeseries=recorder.arrays() if recorder is not None else None,
+            bump_stop_contacts=self.plant.bump_stop_contacts,
+            wheel_lift_offs=self._checks.lift_offs,
+            static_wheel_load_n=self.plant.static.wheel_load_n,
+            timeseries=self._recorder.arrays() if self._recorder is not None else None,
         )
+
+    def close(self) -> None:
+        self.plant.close()
+
+
+class Simulator:
+    """Runs simulations one after another in the same process, rebuilding the plant each time."""
+
+    def run(self, config: RunConfig) -> RunResult:
+        session = RunSession(config)
+        try:
+            controller = config.controller or NoOpController()
+            controller.reset(session.context)
+            active = not isinstance(controller, NoOpController)
+            command = np.full(6, np.nan)
+            while not session.done:
+                readings = session.readings() if active else None
+                if readings is not None:
+                    command = np.asarray(controller.step(readings), dtype=float)
+                session.advance(command)
+            return session.result()
+        finally:
+            session.close()
 
 
 class _EndStates:
@@ -213,9 +273,10 @@ class _Recorder:
     def __init__(self) -> None:
         self.parts: dict[str, list[np.ndarray]] = {}
 
-    def add(self, sensors: SensorBlock, truth: GroundTruthBlock, commands: list) -> None:
+    def add(self, block: Block) -> None:
+        sensors, truth = block.sensors, block.truth
         columns = {
-            "command": np.array(commands, dtype=float),
+            "command": block.commands,
             "t_s": sensors.t_s,
             "seat_specific_force_m_s2": sensors.seat_imu.specific_force_m_s2,
             "seat_angular_rate_rad_s": sensors.seat_imu.angular_rate_rad_s,
