@@ -52,3 +52,22 @@ def test_clock():
     m = deserialize_message(cdr.clock(5, 6), Clock)
     assert (m.clock.sec, m.clock.nanosec) == (5, 6)
     assert cdr.clock(5, 6) == serialize_message(Clock(clock=Time(sec=5, nanosec=6)))
+
+
+@pytest.mark.parametrize("frame", ["", "map", "odom_xyz"])
+def test_pose_stamped_both_ways(frame):
+    from geometry_msgs.msg import PoseStamped
+
+    raw = cdr.pose_stamped(3, 4, frame, (1.0, -2.0, 0.5), (0.0, 0.1, 0.0, 0.995))
+    m = deserialize_message(raw, PoseStamped)
+    assert (m.header.stamp.sec, m.header.frame_id, m.pose.position.y) == (3, frame, -2.0)
+    assert (m.pose.orientation.y, m.pose.orientation.w) == (0.1, 0.995)
+    assert len(raw) == len(serialize_message(m))
+    back = cdr.read_pose_stamped(serialize_message(m))
+    assert back == cdr.PoseSample(3, 4, frame, (1.0, -2.0, 0.5), (0.0, 0.1, 0.0, 0.995))
+
+
+def test_stamp_of_any_stamped_message():
+    assert cdr.stamp_ns(cdr.clock(5, 6)) == 5_000_000_006
+    assert cdr.stamp_ns(cdr.imu(1, 2, "x", (0, 0, 0, 1), (0, 0, 0), (0, 0, 0))) == 1_000_000_002
+    assert cdr.stamp_ns(cdr.joint_state(0, 9, "", ["a"], [0.0], [0.0], [0.0])) == 9

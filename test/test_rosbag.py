@@ -144,7 +144,9 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
     counts = {
         t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]
     }
-    assert counts["seat/imu"] == 6000 and counts["arms/joint_states"] == 1500
+    # the controller reads the step before each control step: 1499 after the first
+    assert counts["seat/imu"] == 6000 and counts["arms/joint_states"] == 1499
+    assert counts["truth/chassis_pose"] == counts["truth/wheel_loads"] == 1500
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "egh"
     store = get_typestore(Stores.ROS2_JAZZY)

@@ -17,12 +17,11 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import STRATEGIES
 from xt28_metrics.errors import InputError
 from xt28_sim.controller import NoOpController
-from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
-from xt28_sim.params import load_params
-from xt28_sim.runner import RunConfig, RunResult, Simulator
+from xt28_sim.iso8608 import CLASS_GD_N0_M3
+from xt28_sim.run_bag import RunBagRecorder
+from xt28_sim.run_options import RunOptions, recorded_params, results_json, run_description
+from xt28_sim.runner import RunConfig, Simulator
 from xt28_sim.suspension import KINDS
-from xt28_sim.terrain_profile import TerrainProfile
-from xt28_sim.test_track import load_test_track
 
 CONTROLLERS = {"none": NoOpController} | {
     name: (lambda strategy=name: SuspensionController(strategy)) for name in STRATEGIES
@@ -53,89 +52,70 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, required=True, metavar="DIR")
 
 
-def terrain_of(args: argparse.Namespace) -> tuple[TerrainProfile, dict]:
-    """The terrain the options name, and how to describe it in the results."""
-    if args.profile is not None:
-        return TerrainProfile.from_csv(args.profile), {"profile": str(args.profile)}
-    if args.terrain == "track":
-        return load_test_track(), {"terrain": "track"}
-    length = max(100.0, args.speed * args.duration + 20.0)
-    spec = Iso8608Spec(length_m=length, gd_n0_m3=CLASS_GD_N0_M3[args.road_class], seed=args.seed)
-    described = {"terrain": "iso8608", "class": args.road_class, "seed": args.seed}
-    return generate(spec), described | {"length_m": length}
+def options_of(args: argparse.Namespace) -> RunOptions:
+    """The run the command-line options describe."""
+    return RunOptions(
+        speed_m_s=args.speed,
+        duration_s=args.duration,
+        terrain=args.terrain,
+        road_class=args.road_class,
+        seed=args.seed,
+        profile=str(args.profile) if args.profile else "",
+        suspension=args.suspension,
+        tire=args.tire,
+        params_file=str(args.params) if args.params else "",
+        overrides=list(args.set),
+        exposure_hours=args.exposure_hours,
+    )
 
 
-def results_json(result: RunResult, config: RunConfig, described: dict, controller: str) -> dict:
-    """metrics.json: the metrics report, the run's outcome, its set-up and its parameters."""
-    return result.report | {
-        "status": result.status,
-        "sim_time_s": result.sim_time_s,
-        "wall_time_s": result.wall_time_s,
-        "bump_stop_contacts": result.bump_stop_contacts,
-        "wheel_lift_offs": result.wheel_lift_offs,
-        "run": described
-        | {
-            "speed_m_s": config.speed_m_s,
-            "duration_s": config.duration_s,
-            "suspension": config.suspension,
-            "tire": config.tire,
-            "controller": controller,
-        },
-        "params": {
-            key: {"value": value, "status": config.params.provenance[key][0]}
-            for key, value in config.params.flat().items()
-        },
-    }
+def make_out_dir(out: Path) -> None:
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create {out}: {exc}") from None
 
 
-def _gains_of(controller) -> dict:
+def bag_set_up(config: RunConfig, described: dict, controller_name: str, gains: dict) -> dict:
+    """The custom data of a run's bag: its description, parameters and controller gains."""
+    return {
+        "run": run_description(config, described, controller_name),
+        "params": recorded_params(config),
+    } | ({"controller_gains": gains} if gains else {})
+
+
+def write_outputs(out: Path, results: dict, timeseries: dict | None) -> None:
+    """metrics.json and, if recorded, timeseries.npz."""
+    (out / "metrics.json").write_text(json.dumps(results, indent=2) + "\n")
+    if timeseries is not None:
+        np.savez_compressed(out / "timeseries.npz", **timeseries)
+
+
+def summary_line(results: dict, out: Path) -> str:
+    return (
+        f"{results['status']}: {results['sim_time_s']:g} s simulated in "
+        f"{results['wall_time_s']:.1f} s, a_v {results.get('a_v') or float('nan'):.3f} m/s², "
+        f"Nt {(results.get('nt_n') or float('nan')) / 1e3:.2f} kN -> {out}/metrics.json"
+    )
+
+
+def gains_of(controller) -> dict:
     gains = getattr(controller, "gains", None)
-    return {} if gains is None else {"controller_gains": dataclasses.asdict(gains)}
+    return {} if gains is None else dataclasses.asdict(gains)
 
 
 def run(args: argparse.Namespace) -> int:
-    params = load_params(args.params, args.set)
-    terrain, described = terrain_of(args)
-    config = RunConfig(
-        params=params,
-        terrain=terrain,
-        speed_m_s=args.speed,
-        duration_s=args.duration,
-        suspension=args.suspension,
-        tire=args.tire,
-        controller=CONTROLLERS[args.controller](),
-        record=not (args.no_timeseries and args.no_bag),
-        gui=args.gui,
-        exposure_hours=args.exposure_hours,
+    controller = CONTROLLERS[args.controller]()
+    config, described = options_of(args).build(
+        controller=controller, record=not args.no_timeseries, gui=args.gui
     )
-    try:
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create {args.out}: {exc}") from None
-    result = Simulator().run(config)
-    (args.out / "metrics.json").write_text(
-        json.dumps(results_json(result, config, described, args.controller), indent=2) + "\n"
-    )
-    if result.timeseries is not None and not args.no_timeseries:
-        np.savez_compressed(args.out / "timeseries.npz", **result.timeseries)
-    if result.timeseries is not None and not args.no_bag:
-        from xt28_sim.run_bag import write_run_bag
-
-        described_run = results_json(result, config, described, args.controller)
-        write_run_bag(
-            args.out / "bag",
-            result.timeseries,
-            params.numerics.control_steps,
-            result.static_wheel_load_n,
-            {"params": described_run["params"], "run": described_run["run"]}
-            | _gains_of(config.controller),
-            result.status,
-            config.suspension,
-        )
-    summary = (
-        f"{result.status}: {result.sim_time_s:g} s simulated in {result.wall_time_s:.1f} s, "
-        f"a_v {result.report.get('a_v', float('nan')):.3f} m/s², "
-        f"Nt {result.report.get('nt_n', float('nan')) / 1e3:.2f} kN -> {args.out}/metrics.json"
-    )
-    print(summary, file=sys.stderr)
+    make_out_dir(args.out)
+    recorder = None
+    if not args.no_bag:
+        set_up = bag_set_up(config, described, args.controller, gains_of(controller))
+        recorder = RunBagRecorder(args.out / "bag", set_up)
+    result = Simulator().run(config, recorder)
+    results = results_json(result, config, described, args.controller)
+    write_outputs(args.out, results, result.timeseries)
+    print(summary_line(results, args.out), file=sys.stderr)
     return 0

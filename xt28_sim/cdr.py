@@ -1,11 +1,11 @@
 """CDR (little endian, XCDR1 as ROS 2 Jazzy's rmw writes it) for the few messages a run records.
 
-Hand-written for speed and to need no rclpy: rosgraph_msgs/Clock, sensor_msgs/Imu and
-sensor_msgs/JointState. Layout as Fast-CDR 2 writes it: a 4-byte encapsulation header, then the
-fields with each primitive aligned to its size from the start of the payload, and sequences of
-float64 aligned to 8 before their elements. Padding bytes are zero (rclpy leaves them
-uninitialised, so compare decoded values, not bytes). The test suite checks every encoder against
-rclpy's deserializer and every decoder against rclpy's serializer.
+Hand-written for speed and to need no rclpy: rosgraph_msgs/Clock, sensor_msgs/Imu,
+sensor_msgs/JointState and geometry_msgs/PoseStamped. Layout as Fast-CDR 2 writes it: a 4-byte
+encapsulation header, then the fields with each primitive aligned to its size from the start of
+the payload, and sequences of float64 aligned to 8 before their elements. Padding bytes are zero
+(rclpy leaves them uninitialised, so compare decoded values, not bytes). The test suite checks
+every encoder against rclpy's deserializer and every decoder against rclpy's serializer.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ _TIME = struct.Struct("<iI")
 _U32 = struct.Struct("<I")
 _IMU_BODY = struct.Struct("<37d")
 _ZERO_COVARIANCE = (0.0,) * 9
+_POSE = struct.Struct("<7d")
 
 
 def _pad(length: int, alignment: int) -> int:
@@ -67,6 +68,29 @@ def joint_state(sec: int, nanosec: int, frame: str, names, position, velocity, e
     for values in (position, velocity, effort):
         _doubles(out, values)
     return bytes(out)
+
+
+def pose_stamped(sec: int, nanosec: int, frame: str, position, orientation_xyzw) -> bytes:
+    out = bytearray(ENCAPSULATION)
+    _header(out, sec, nanosec, frame)
+    out += b"\x00" * _pad(len(out) - 4, 8)
+    out += _POSE.pack(*position, *orientation_xyzw)
+    return bytes(out)
+
+
+def stamp_ns(data: bytes) -> int:
+    """The stamp of a message that starts with a header or a time (Clock), in ns."""
+    sec, nanosec = _TIME.unpack_from(data, 4)
+    return sec * 1_000_000_000 + nanosec
+
+
+@dataclass(frozen=True)
+class PoseSample:
+    sec: int
+    nanosec: int
+    frame: str
+    position: tuple[float, ...]
+    orientation_xyzw: tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -136,3 +160,12 @@ def read_joint_state(data: bytes) -> JointStateSample:
     names = tuple(r.string() for _ in range(count))
     position, velocity, effort = r.doubles(), r.doubles(), r.doubles()
     return JointStateSample(sec, nanosec, frame, names, position, velocity, effort)
+
+
+def read_pose_stamped(data: bytes) -> PoseSample:
+    r = _Reader(data)
+    sec, nanosec = r.unpack(_TIME)
+    frame = r.string()
+    r.align(8)
+    v = r.unpack(_POSE)
+    return PoseSample(sec, nanosec, frame, v[0:3], v[3:7])

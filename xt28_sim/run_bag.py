@@ -1,20 +1,25 @@
-"""A run as ROS 2 messages in a rosbag2 MCAP bag, and the metrics back from such a bag.
+"""A run as ROS 2 messages: the one encoding the simulator node publishes and the bags record.
 
-The messages are encoded with `cdr` (no rclpy; the bytes rclpy writes, padding aside), in the
-bag format of `rosbag`. Topics, types and frames follow docs/interfaces.md; the ground truth goes
-on topics of its own (`truth/...`) that controllers do not use:
+Messages are encoded with `cdr` (no rclpy; the bytes rclpy writes, padding aside). Topics, types
+and frames follow docs/interfaces.md; the ground truth goes on topics of its own (`truth/...`)
+that controllers do not use:
 
 | topic | type | rate |
 |---|---|---|
-| /clock | rosgraph_msgs/Clock | control |
-| seat/imu | sensor_msgs/Imu (frame seat_imu) | physics |
+| /clock | rosgraph_msgs/Clock | control (the controller's sample time) |
 | chassis/imu | sensor_msgs/Imu (frame chassis_imu) | control |
 | arms/joint_states | sensor_msgs/JointState (q, q rate, cylinder force) | control |
 | cylinders/damping_command or force_command | sensor_msgs/JointState (effort) | control |
+| seat/imu | sensor_msgs/Imu (frame seat_imu) | physics |
 | truth/wheel_loads | sensor_msgs/JointState (effort: tyre normal loads, N) | control |
+| truth/chassis_pose | geometry_msgs/PoseStamped (world: machine origin, orientation) | control |
 
-Log times are sim time. custom_data: `params` and `run` (JSON), `status`, `version`,
-`static_wheel_load_n` (the loads Nt is taken about).
+The controller's inputs (/clock, chassis/imu, arms/joint_states) are the last physics step before
+each control step, published as the step comes; a command is stamped with the sample it
+answers. Seat and truth topics come a block (0.2 s) at a time, after the block is checked, so
+their queues hold a block. Log times are the messages' stamps (sim time). custom_data: `params`
+and `run` (JSON), `controller_gains`, `status`, `version`, `static_wheel_load_n` (the loads Nt is
+taken about).
 """
 
 from __future__ import annotations
@@ -29,82 +34,127 @@ from xt28_metrics.live import LiveMetrics
 from xt28_sim import cdr
 from xt28_sim.geometry import CORNERS, G_M_S2
 from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, read_messages, read_metadata
+from xt28_sim.runner import Block
+from xt28_sim.sensors import SensorReadings
 
+CONTROL_QOS = Qos(depth=10)
+BLOCK_QOS = Qos(depth=1000)
+"""Deep enough for the seat IMU's block (200 samples) with room to spare."""
 TOPICS = [
     Topic("/clock", "rosgraph_msgs/msg/Clock", Qos(depth=1)),
-    Topic("seat/imu", "sensor_msgs/msg/Imu"),
-    Topic("chassis/imu", "sensor_msgs/msg/Imu"),
-    Topic("arms/joint_states", "sensor_msgs/msg/JointState"),
-    Topic("truth/wheel_loads", "sensor_msgs/msg/JointState"),
+    Topic("chassis/imu", "sensor_msgs/msg/Imu", CONTROL_QOS),
+    Topic("arms/joint_states", "sensor_msgs/msg/JointState", CONTROL_QOS),
+    Topic("seat/imu", "sensor_msgs/msg/Imu", BLOCK_QOS),
+    Topic("truth/wheel_loads", "sensor_msgs/msg/JointState", BLOCK_QOS),
+    Topic("truth/chassis_pose", "geometry_msgs/msg/PoseStamped", BLOCK_QOS),
 ]
+COMMAND_TOPICS = {"semi_active": "cylinders/damping_command", "active": "cylinders/force_command"}
 ARMS = [f"arm_{c}" for c in CORNERS]
 WHEELS = [f"wheel_{c}" for c in CORNERS]
-
-
-COMMAND_TOPICS = {"semi_active": "cylinders/damping_command", "active": "cylinders/force_command"}
 CYLINDERS = [f"cylinder_{c}" for c in CORNERS]
+ZEROS = [0.0] * 6
+Message = tuple[str, bytes, int]
+"""(topic, CDR bytes, stamp in ns)."""
 
 
-def write_run_bag(
-    folder: Path,
-    timeseries: dict[str, np.ndarray],
-    control_steps: int,
-    static_wheel_load_n: np.ndarray,
-    custom_data: dict[str, object],
-    status: str,
-    suspension: str,
-) -> Path:
-    """Write the bag of a recorded run (`RunResult.timeseries`) into `folder`.
+def run_topics(suspension: str, commanded: bool) -> list[Topic]:
+    """The topics of a run; the command topic if a controller commands the suspension."""
+    topic = COMMAND_TOPICS.get(suspension) if commanded else None
+    return TOPICS + ([Topic(topic, "sensor_msgs/msg/JointState", CONTROL_QOS)] if topic else [])
 
-    The controller's inputs (chassis/imu, arms/joint_states) are the samples it read: the last
-    physics step before each control step; each command is stamped with the sample it answers.
-    """
-    command_topic = COMMAND_TOPICS.get(suspension)
-    topics = TOPICS + (
-        [Topic(command_topic, "sensor_msgs/msg/JointState")] if command_topic else []
-    )
-    writer = BagWriter(
-        folder,
-        topics,
-        {
-            **{k: json.dumps(v) if not isinstance(v, str) else v for k, v in custom_data.items()},
-            "version": metadata.version("xt28"),
-            "static_wheel_load_n": json.dumps([float(v) for v in static_wheel_load_n]),
-        },
-    )
-    ts = {key: value.tolist() for key, value in timeseries.items()}  # floats, not numpy scalars
-    zeros = [0.0] * 6
-    last = len(ts["t_s"]) - 1
-    try:
-        for k, t_s in enumerate(ts["t_s"]):
-            t_ns = round(t_s * 1e9)
-            sec, nanosec = divmod(t_ns, 1_000_000_000)
-            quat = ts["chassis_orientation_xyzw"][k]
-            seat = cdr.imu(sec, nanosec, "seat_imu", quat, ts["seat_angular_rate_rad_s"][k],
-                           ts["seat_specific_force_m_s2"][k])  # fmt: skip
-            writer.write("seat/imu", seat, t_ns)
-            phase = k % control_steps
-            if phase == 0:
-                loads = cdr.joint_state(sec, nanosec, "base_link", WHEELS, zeros, zeros,
-                                        ts["truth_wheel_load_n"][k])  # fmt: skip
-                writer.write("/clock", cdr.clock(sec, nanosec), t_ns)
-                writer.write("truth/wheel_loads", loads, t_ns)
-            if phase != control_steps - 1:
-                continue
-            chassis = cdr.imu(sec, nanosec, "chassis_imu", quat,
-                              ts["chassis_angular_rate_rad_s"][k],
-                              ts["chassis_specific_force_m_s2"][k])  # fmt: skip
-            arms = cdr.joint_state(sec, nanosec, "base_link", ARMS, ts["arm_angle_rad"][k],
-                                   ts["arm_rate_rad_s"][k], ts["cylinder_force_n"][k])  # fmt: skip
-            writer.write("chassis/imu", chassis, t_ns)
-            writer.write("arms/joint_states", arms, t_ns)
-            if command_topic and k < last:  # the command computed from this sample
-                command = cdr.joint_state(sec, nanosec, "", CYLINDERS, zeros, zeros,
-                                          ts["command"][k + 1])  # fmt: skip
-                writer.write(command_topic, command, t_ns)
-    finally:
-        writer.close(status=status)
-    return folder
+
+def _stamp(t_s: float) -> tuple[int, int, int]:
+    t_ns = round(t_s * 1e9)
+    sec, nanosec = divmod(t_ns, 1_000_000_000)
+    return sec, nanosec, t_ns
+
+
+def reading_messages(r: SensorReadings) -> list[Message]:
+    """/clock, chassis/imu and arms/joint_states of one control step's readings."""
+    sec, nanosec, t_ns = _stamp(r.t_s)
+    return [
+        ("/clock", cdr.clock(sec, nanosec), t_ns),
+        ("chassis/imu", cdr.imu(sec, nanosec, "chassis_imu", r.chassis_orientation_xyzw.tolist(),
+                                r.chassis_angular_rate_rad_s.tolist(),
+                                r.chassis_specific_force_m_s2.tolist()), t_ns),
+        ("arms/joint_states", cdr.joint_state(sec, nanosec, "base_link", ARMS,
+                                              r.arm_angle_rad.tolist(), r.arm_rate_rad_s.tolist(),
+                                              r.cylinder_force_n.tolist()), t_ns),
+    ]  # fmt: skip
+
+
+def command_message(suspension: str, t_s: float, command) -> Message:
+    """A controller's six commands as the controller node publishes them (position, velocity 0)."""
+    sec, nanosec, t_ns = _stamp(t_s)
+    data = cdr.joint_state(sec, nanosec, "", CYLINDERS, ZEROS, ZEROS, [float(v) for v in command])
+    return COMMAND_TOPICS[suspension], data, t_ns
+
+
+def block_messages(block: Block, control_steps: int) -> list[Message]:
+    """seat/imu of every step, truth/wheel_loads and truth/chassis_pose at the control rate."""
+    s, truth = block.sensors, block.truth
+    seat = s.seat_imu
+    quat, rate, force = (a.tolist() for a in (seat.orientation_xyzw, seat.angular_rate_rad_s,
+                                              seat.specific_force_m_s2))  # fmt: skip
+    loads, position = truth.wheel_load_n.tolist(), truth.chassis_position_m.tolist()
+    out = []
+    for j, t_s in enumerate(s.t_s.tolist()):
+        sec, nanosec, t_ns = _stamp(t_s)
+        out.append(
+            ("seat/imu", cdr.imu(sec, nanosec, "seat_imu", quat[j], rate[j], force[j]), t_ns)
+        )
+        if (block.first_step + j) % control_steps == 0:
+            out.append(
+                (
+                    "truth/wheel_loads",
+                    cdr.joint_state(sec, nanosec, "base_link", WHEELS, ZEROS, ZEROS, loads[j]),
+                    t_ns,
+                )
+            )
+            out.append(
+                (
+                    "truth/chassis_pose",
+                    cdr.pose_stamped(sec, nanosec, "world", position[j], quat[j]),
+                    t_ns,
+                )
+            )
+    return out
+
+
+def bag_custom_data(custom_data: dict[str, object], static_wheel_load_n) -> dict[str, str]:
+    """A run's custom data as the bag keeps it (JSON for structures), with the version."""
+    return {k: v if isinstance(v, str) else json.dumps(v) for k, v in custom_data.items()} | {
+        "version": metadata.version("xt28"),
+        "static_wheel_load_n": json.dumps([float(v) for v in static_wheel_load_n]),
+    }
+
+
+class RunBagRecorder:
+    """Records a run in process, as it runs, to a bag folder (`Simulator.run`'s observer)."""
+
+    def __init__(self, folder: Path, custom_data: dict[str, object]) -> None:
+        self.folder, self.custom_data = Path(folder), custom_data
+        self.writer: BagWriter | None = None
+
+    def start(self, session, commanded: bool) -> None:
+        self.suspension = session.config.suspension
+        self.control_steps = session.control_steps
+        custom = bag_custom_data(self.custom_data, session.plant.static.wheel_load_n)
+        self.writer = BagWriter(self.folder, run_topics(self.suspension, commanded), custom)
+
+    def on_control(self, readings: SensorReadings, command) -> None:
+        for message in reading_messages(readings):
+            self.writer.write(*message)
+        if command is not None:
+            self.writer.write(*command_message(self.suspension, readings.t_s, command))
+
+    def on_block(self, block: Block) -> None:
+        for message in block_messages(block, self.control_steps):
+            self.writer.write(*message)
+
+    def close(self, status: str) -> None:
+        if self.writer is not None:
+            self.writer.close(status=status)
 
 
 def metrics_from_bag(folder: str | Path, exposure_hours: float = 8.0) -> dict:
@@ -114,16 +164,19 @@ def metrics_from_bag(folder: str | Path, exposure_hours: float = 8.0) -> dict:
     seat, loads, stamps = [], [], []
     for message in read_messages(folder, {"seat/imu", "truth/wheel_loads"}):
         if message.topic == "seat/imu":
-            ax, ay, az = cdr.read_imu(message.data).linear_acceleration
+            imu = cdr.read_imu(message.data)
+            ax, ay, az = imu.linear_acceleration
             seat.append((ax, ay, az - G_M_S2))
-            stamps.append(message.log_time_ns)
+            stamps.append(imu.sec * 1_000_000_000 + imu.nanosec)
         else:
-            loads.append(cdr.read_joint_state(message.data).effort)
+            loads.append(cdr.read_joint_state(message.data))
     if len(stamps) < 2:
         raise BagError(f"{folder}: no seat/imu messages to compute metrics from")
+    order = np.argsort(stamps, kind="stable")  # a graph recorder writes in arrival order
+    stamps = np.asarray(stamps)[order]
     live = LiveMetrics(1e9 * (len(stamps) - 1) / (stamps[-1] - stamps[0]), static, exposure_hours)
-    for sample in seat:
-        live.add_seat(sample)
-    for sample in loads:
-        live.add_wheel_loads(sample)
+    for i in order:
+        live.add_seat(seat[i])
+    for sample in sorted(loads, key=lambda m: (m.sec, m.nanosec)):
+        live.add_wheel_loads(sample.effort)
     return live.report()

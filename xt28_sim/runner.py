@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -217,23 +217,45 @@ class RunSession:
         self.plant.close()
 
 
+class RunObserver(Protocol):
+    """Sees a run as it goes (a bag recorder): what the controller read and answered, blocks."""
+
+    def start(self, session: RunSession, commanded: bool) -> None: ...
+
+    def on_control(self, readings: SensorReadings, command: np.ndarray | None) -> None: ...
+
+    def on_block(self, block: Block) -> None: ...
+
+    def close(self, status: str) -> None: ...
+
+
 class Simulator:
     """Runs simulations one after another in the same process, rebuilding the plant each time."""
 
-    def run(self, config: RunConfig) -> RunResult:
+    def run(self, config: RunConfig, observer: RunObserver | None = None) -> RunResult:
         session = RunSession(config)
+        status = "failed"
         try:
             controller = config.controller or NoOpController()
             controller.reset(session.context)
             active = not isinstance(controller, NoOpController)
+            if observer is not None:
+                observer.start(session, active)
             command = np.full(6, np.nan)
             while not session.done:
-                readings = session.readings() if active else None
-                if readings is not None:
+                readings = session.readings() if active or observer else None
+                if readings is not None and active:
                     command = np.asarray(controller.step(readings), dtype=float)
-                session.advance(command)
+                if readings is not None and observer is not None:
+                    observer.on_control(readings, command if active else None)
+                for block in session.advance(command):
+                    if observer is not None:
+                        observer.on_block(block)
+            status = session.status
             return session.result()
         finally:
+            if observer is not None:
+                observer.close(status)
             session.close()
 
 

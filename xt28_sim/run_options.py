@@ -1,0 +1,113 @@
+"""What a run is, in the terms a user gives it (CLI options, node parameters), and its results.
+
+`xt28 simulate`, `xt28 run` and the simulator node's parameters all map onto `RunOptions`, so a
+run is described, built and reported the same way in one process and in the node graph.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from xt28_metrics.errors import InputError
+from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
+from xt28_sim.params import load_params
+from xt28_sim.runner import RunConfig, RunResult
+from xt28_sim.terrain_profile import TerrainProfile
+from xt28_sim.test_track import load_test_track
+
+TERRAINS = ("track", "iso8608")
+TIRES = ("point", "enveloping")
+
+
+@dataclass
+class RunOptions:
+    """A run: terrain, speed, duration, suspension, tyre and machine parameters."""
+
+    speed_m_s: float
+    duration_s: float
+    terrain: str = "track"
+    """track (the shipped test track) or iso8608 (a generated profile)."""
+    road_class: str = "F"
+    """ISO 8608 class A-H."""
+    seed: int = 0
+    """ISO 8608 terrain seed."""
+    profile: str = ""
+    """A measured profile (CSV x,z_left,z_right) instead of `terrain`; '' for none."""
+    suspension: str = "passive"
+    tire: str = "point"
+    params_file: str = ""
+    """A machine parameter YAML; '' for the shipped one."""
+    overrides: list[str] = field(default_factory=list)
+    """KEY=VALUE machine parameter overrides."""
+    exposure_hours: float = 8.0
+
+    def terrain_profile(self) -> tuple[TerrainProfile, dict]:
+        """The terrain the options name, and how to describe it in the results."""
+        if self.profile:
+            return TerrainProfile.from_csv(Path(self.profile)), {"profile": self.profile}
+        if self.terrain == "track":
+            return load_test_track(), {"terrain": "track"}
+        if self.terrain != "iso8608":
+            raise InputError(f"terrain must be one of {TERRAINS}, got {self.terrain!r}")
+        if self.road_class not in CLASS_GD_N0_M3:
+            raise InputError(f"ISO 8608 class must be one of {sorted(CLASS_GD_N0_M3)}")
+        length = max(100.0, self.speed_m_s * self.duration_s + 20.0)
+        gd = CLASS_GD_N0_M3[self.road_class]
+        spec = Iso8608Spec(length_m=length, gd_n0_m3=gd, seed=self.seed)
+        described = {"terrain": "iso8608", "class": self.road_class, "seed": self.seed}
+        return generate(spec), described | {"length_m": length}
+
+    def build(self, **config) -> tuple[RunConfig, dict]:
+        """The RunConfig (`config`: controller, record, gui) and the run's description."""
+        if self.tire not in TIRES:
+            raise InputError(f"tire must be one of {TIRES}, got {self.tire!r}")
+        params = load_params(Path(self.params_file) if self.params_file else None, self.overrides)
+        terrain, described = self.terrain_profile()
+        run = RunConfig(
+            params=params,
+            terrain=terrain,
+            speed_m_s=self.speed_m_s,
+            duration_s=self.duration_s,
+            suspension=self.suspension,
+            tire=self.tire,
+            exposure_hours=self.exposure_hours,
+            **config,
+        )
+        run.validate()
+        return run, described
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+def results_json(result: RunResult, config: RunConfig, described: dict, controller: str) -> dict:
+    """metrics.json: the metrics report, the run's outcome, its set-up and its parameters."""
+    return result.report | {
+        "status": result.status,
+        "sim_time_s": result.sim_time_s,
+        "wall_time_s": result.wall_time_s,
+        "bump_stop_contacts": result.bump_stop_contacts,
+        "wheel_lift_offs": result.wheel_lift_offs,
+        "run": run_description(config, described, controller),
+        "params": recorded_params(config),
+    }
+
+
+def run_description(config: RunConfig, described: dict, controller: str) -> dict:
+    return described | {
+        "speed_m_s": config.speed_m_s,
+        "duration_s": config.duration_s,
+        "suspension": config.suspension,
+        "tire": config.tire,
+        "controller": controller,
+    }
+
+
+def recorded_params(config: RunConfig) -> dict:
+    """Every machine parameter with its value and whether it is sourced or assumed."""
+    return {
+        key: {"value": value, "status": config.params.provenance[key][0]}
+        for key, value in config.params.flat().items()
+    }
