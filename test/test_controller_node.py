@@ -145,7 +145,7 @@ def test_watchdog_on_wall_time_within_two_periods(rig):
 
 
 def test_watchdog_and_lockstep_on_sim_time(context):
-    rig = Rig(context, rate_hz=50.0, watchdog_s=0.02, use_sim_time=True)
+    rig = Rig(context, rate_hz=50.0, watchdog_s=0.02, use_sim_time=True, lockstep=True)
     try:
         start(rig)
         t = 100.0

@@ -6,9 +6,10 @@ docs/interfaces.md. Lifecycle: `configure` reads the parameters and creates the 
 `activate` starts commanding, `deactivate` sends the safe command and stops, an error latches
 the safe state (cleared by `~/reset`).
 
-Time: with `use_sim_time` the node answers each sensor step at once (lockstep with the
-simulator) and its watchdog timer runs on /clock; on wall time it commands from its own timer at
-`rate_hz`, as on the machine.
+Time: by default the node commands from its own timer at `rate_hz`, as on the machine (on the
+wall clock, or on /clock with `use_sim_time`). With `lockstep` it answers each sensor step at
+once (co-simulation with the simulator node) and its timer only sends the safe command when the
+watchdog or a latch calls for it.
 """
 
 from __future__ import annotations
@@ -89,6 +90,8 @@ class ControllerNode(LifecycleNode):
         self.declare_parameter(
             "machine_params", "", text(description="machine YAML ('' = shipped)")
         )
+        lockstep_doc = "answer each sensor step at once (co-simulation) instead of on the timer"
+        self.declare_parameter("lockstep", False, text(description=lockstep_doc))
         for f in dataclasses.fields(ControlGains):
             self.declare_parameter(
                 f"gains.{f.name}",
@@ -105,7 +108,7 @@ class ControllerNode(LifecycleNode):
     # -- parameters ----------------------------------------------------------------------------
 
     def _settings(self, overrides: dict | None = None) -> dict:
-        names = ["strategy", "mode", "rate_hz", "watchdog_s", "machine_params"]
+        names = ["strategy", "mode", "rate_hz", "watchdog_s", "machine_params", "lockstep"]
         names += [f"gains.{n}" for n in GAIN_NAMES]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         gains = DEFAULT_GAINS.replace(**{n: float(values[f"gains.{n}"]) for n in GAIN_NAMES})
@@ -215,8 +218,8 @@ class ControllerNode(LifecycleNode):
         if self.imu is None:
             return
         self.supervisor.sensors(readings_from(self.imu, message))
-        if self.active and self.get_parameter("use_sim_time").value:
-            self._publish(self.supervisor.command(self._now_s()))  # lockstep: answer this step
+        if self.active and self.get_parameter("lockstep").value:
+            self._publish(self.supervisor.command(self._now_s()))  # answer this step
 
     def _on_estop(self, message: Bool) -> None:
         self.supervisor.estop(bool(message.data))
@@ -228,12 +231,18 @@ class ControllerNode(LifecycleNode):
         return response
 
     def _tick(self) -> None:
-        self._publish(self.supervisor.command(self._now_s()))
+        decision = self.supervisor.command(self._now_s())
+        if decision.level != 0 or not self.get_parameter("lockstep").value:
+            self._publish(decision)
 
     def _publish(self, decision: Decision) -> None:
         if self.supervisor.controller.strategy == "passive" and decision.level == 0:
             return
-        command = JointState(name=CYLINDERS, effort=[float(v) for v in decision.command])
+        zeros = [0.0] * len(CYLINDERS)  # unused, filled: some bag decoders need full arrays
+        command = JointState(
+            name=CYLINDERS, position=zeros, velocity=zeros,
+            effort=[float(v) for v in decision.command],
+        )  # fmt: skip
         if decision.stamp_s is not None:
             command.header.stamp = Time(nanoseconds=round(decision.stamp_s * 1e9)).to_msg()
         else:

@@ -7,7 +7,9 @@ Pure Python, so the ROS node and the tests share it. Each control tick asks `com
   command (status WARN), until usable data arrives;
 - while the e-stop is latched, or after `fault()` (a lifecycle error), the safe command (status
   ERROR) until `reset()`, which only clears when the e-stop is released;
-- otherwise the controller's command for the latest readings (status OK).
+- otherwise the controller's command for the latest readings (status OK): the controller steps
+  once per new reading; a tick without a new one holds the last command, so its estimator
+  integrates each sample once, however the timer and the sensors beat.
 The safe command: semi-active a fixed mid damping, active zero actuator force.
 """
 
@@ -37,11 +39,12 @@ class Supervisor:
         self.controller = controller
         self.watchdog_s = watchdog_s
         self.readings: SensorReadings | None = None
+        self._held: np.ndarray | None = None  # the command for `readings`, once computed
         self.estop_asserted = False
         self.latched: str | None = None
 
     def sensors(self, readings: SensorReadings) -> None:
-        self.readings = readings
+        self.readings, self._held = readings, None
 
     def estop(self, asserted: bool) -> None:
         self.estop_asserted = asserted
@@ -69,8 +72,11 @@ class Supervisor:
         age = now_s - self.readings.t_s
         if age > self.watchdog_s:
             return Decision(safe, WARN, f"watchdog: sensor data {age:.3f} s old", stamp)
-        before = self.controller.safe_commands
-        command = self.controller.step(self.readings)
-        if self.controller.safe_commands != before:
+        if self._held is None:
+            before = self.controller.safe_commands
+            command = np.asarray(self.controller.step(self.readings), dtype=float)
+            self._refused = self.controller.safe_commands != before
+            self._held = command
+        if self._refused:
             return Decision(safe, WARN, "refused: sensor data with NaN, inf or wrong sizes", stamp)
-        return Decision(np.asarray(command, dtype=float), OK, "commanding", stamp)
+        return Decision(self._held, OK, "commanding", stamp)
