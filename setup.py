@@ -46,6 +46,8 @@ setup(
             "xt28 = xt28_cli.main:main",
             "controller_node = xt28_control.controller_node:main",
             "metrics_node = xt28_metrics.metrics_node:main",
+            "sim_node = xt28_sim.sim_node:main",
+            "recorder_node = xt28_sim.recorder_node:main",
         ],
     },
 )

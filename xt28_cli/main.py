@@ -7,6 +7,7 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
+from xt28_cli import graph as graph_cli
 from xt28_cli import replay as replay_cli
 from xt28_cli import simulate as simulate_cli
 from xt28_metrics import cli as metrics_cli
@@ -17,6 +18,7 @@ SUBCOMMANDS = {
     "metrics": (metrics_cli, "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),
     "terrain": (terrain_cli, "write an ISO 8608 terrain or the test track as a profile CSV"),
     "simulate": (simulate_cli, "one run of the XT28 over a terrain: metrics.json, timeseries.npz"),
+    "run": (graph_cli, "one run in the ROS 2 node graph (lockstep or real time): as simulate"),
     "summary": (summary_cli, "a table of runs' metrics (xt28 simulate output folders)"),
     "replay": (replay_cli, "publish a recorded run's bag, or re-check its controller"),
 }

@@ -27,6 +27,7 @@ from __future__ import annotations
 import json
 from importlib import metadata
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -34,10 +35,14 @@ from xt28_metrics.live import LiveMetrics
 from xt28_sim import cdr
 from xt28_sim.geometry import CORNERS, G_M_S2
 from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, read_messages, read_metadata
-from xt28_sim.runner import Block
 from xt28_sim.sensors import SensorReadings
 
+if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
+    from xt28_sim.runner import Block
+
 CONTROL_QOS = Qos(depth=10)
+LATCHED_QOS = Qos(depth=1, durability="transient_local")
+"""sim/result and recorder/done: a late subscriber still gets them."""
 BLOCK_QOS = Qos(depth=1000)
 """Deep enough for the seat IMU's block (200 samples) with room to spare."""
 TOPICS = [

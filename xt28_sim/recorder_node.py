@@ -1,0 +1,103 @@
+"""`recorder_node`: records a run in the node graph to a rosbag2 MCAP bag, as `xt28 simulate`.
+
+Subscribes to the run's topics serialised (the bytes as published, never decoded) and writes
+them with `BagWriter`, log time = the message's stamp (sim time), in arrival order. When
+`sim/result` arrives, it waits until it holds every message the simulator says it published (and
+the commands the simulator accepted), then closes the bag with the run's custom data and status
+and announces the folder on `recorder/done` (latched). Messages still missing after
+`drain_timeout_s` are named in the log and the bag is closed with status `incomplete`.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from xt28_metrics.ros_spin import run_node
+from xt28_sim import cdr
+from xt28_sim.replay_node import message_class, qos_of
+from xt28_sim.rosbag import BagWriter
+from xt28_sim.run_bag import LATCHED_QOS, bag_custom_data, run_topics
+
+
+class RecorderNode(Node):
+    def __init__(self, **kwargs) -> None:
+        super().__init__("xt28_recorder", **kwargs)
+        text = ParameterDescriptor
+        self.declare_parameter("bag", "bag", text(description="bag folder to write"))
+        self.declare_parameter("suspension", "passive", text(description="the run's suspension"))
+        self.declare_parameter("commanded", False, text(description="a controller commands"))
+        self.declare_parameter("custom_data", "{}", text(description="JSON added to custom_data"))
+        self.declare_parameter("compression", "zstd", text(description="zstd, lz4 or none"))
+        self.declare_parameter("drain_timeout_s", 10.0, text(description="wait for stragglers"))
+        value = self.get_parameter
+        topics = run_topics(value("suspension").value, value("commanded").value)
+        self.extra = json.loads(value("custom_data").value)
+        self.writer = BagWriter(value("bag").value, topics, {}, value("compression").value)
+        self.folder = str(self.writer.folder)
+        for topic in topics:
+            self.create_subscription(
+                message_class(topic.type),
+                topic.name,
+                lambda data, name=topic.name: self._on_message(name, data),
+                qos_of(topic.qos.yaml()),
+                raw=True,
+            )
+        self.create_subscription(String, "sim/result", self._on_result, qos_of(LATCHED_QOS.yaml()))
+        self.done_pub = self.create_publisher(String, "recorder/done", qos_of(LATCHED_QOS.yaml()))
+        self.result: dict | None = None
+        self.closed = False
+        self.create_timer(0.1, self._check)
+
+    def _on_message(self, topic: str, data: bytes) -> None:
+        if not self.closed:
+            self.writer.write(topic, data, cdr.stamp_ns(data))
+            if self.result is not None:
+                self._check()
+
+    def _on_result(self, message: String) -> None:
+        self.result = json.loads(message.data)
+        self.result_wall = time.monotonic()
+        self._check()
+
+    def missing(self) -> dict[str, int]:
+        expected = (self.result or {}).get("published", {})
+        have = self.writer.counts
+        return {t: n - have[t] for t, n in expected.items() if have[t] < n}
+
+    def _check(self) -> None:
+        if self.result is None or self.closed:
+            return
+        missing = self.missing()
+        late = time.monotonic() - self.result_wall > self.get_parameter("drain_timeout_s").value
+        if missing and not late:
+            return
+        status = self.result["status"]
+        if missing:
+            self.get_logger().error(f"closing without {missing} messages")
+            status = "incomplete"
+        custom = self.result.get("custom_data", {}) | self.extra
+        static = custom.pop("static_wheel_load_n", [])
+        self.writer.custom_data |= bag_custom_data(custom, static)
+        self.writer.close(status=status)
+        self.closed = True
+        self.done_pub.publish(String(data=json.dumps({"bag": self.folder, "status": status})))
+
+    def destroy_node(self) -> None:
+        if not self.closed:  # interrupted: keep what was recorded
+            self.writer.close(status="interrupted")
+            self.closed = True
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(RecorderNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

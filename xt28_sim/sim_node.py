@@ -1,0 +1,335 @@
+"""`sim_node`: the XT28 simulator as a ROS 2 node, publishing what the machine's sensors would.
+
+A thin wrapper around `RunSession` (the same computation as `xt28 simulate`). Topics and their
+encoding are `run_bag`'s (docs/interfaces.md): /clock, chassis/imu, arms/joint_states at the
+control rate; seat/imu and truth/* a block (0.2 s) at a time. Commands come in on
+cylinders/damping_command or cylinders/force_command.
+
+Modes: `lockstep` publishes each control step's readings and waits for the command stamped with
+them (no command within `command_timeout_s`: the run fails with a message saying so), then
+integrates: deterministic. `realtime` steps paced to the wall clock and applies whatever command
+came last, as on the machine. With `controller` 'none' nothing is waited for.
+
+Services: `~/reset` builds a new run from the current parameters (set them first through the
+standard parameter services), `~/start` runs it. At the end the node publishes `sim/result`
+(std_msgs/String, latched): the metrics.json of the run plus the bag's custom data and how many
+messages went out per topic, so a recorder knows when it has them all.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import sys
+import time
+from collections import Counter
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from xt28_metrics.errors import InputError
+from xt28_metrics.ros_spin import run_node
+from xt28_sim.faults import FaultInjector, SensorFaults
+from xt28_sim.replay_node import message_class, qos_of
+from xt28_sim.run_bag import (
+    COMMAND_TOPICS,
+    CONTROL_QOS,
+    LATCHED_QOS,
+    block_messages,
+    reading_messages,
+    run_topics,
+)
+from xt28_sim.run_options import RunOptions, recorded_params, results_json, run_description
+from xt28_sim.runner import RunSession
+
+MODES = ("lockstep", "realtime")
+OPTION_DOCS = {
+    "speed_m_s": "forward speed, m/s",
+    "duration_s": "simulated time, s",
+    "terrain": "track or iso8608",
+    "road_class": "ISO 8608 class A-H",
+    "seed": "ISO 8608 terrain seed",
+    "profile": "measured profile CSV x,z_left,z_right ('' for none)",
+    "suspension": "unsuspended, passive, semi_active or active",
+    "tire": "point or enveloping",
+    "params_file": "machine parameter YAML ('' for the shipped one)",
+    "overrides": "machine parameter overrides KEY=VALUE",
+    "exposure_hours": "daily exposure for A(8) and the 8 h VDV, h",
+}
+
+
+class SimNode(Node):
+    def __init__(self, **kwargs) -> None:
+        super().__init__("xt28_sim", **kwargs)
+        text = ParameterDescriptor
+        defaults = RunOptions(speed_m_s=0.5, duration_s=30.0)
+        for name, doc in OPTION_DOCS.items():
+            value = [""] if name == "overrides" else getattr(defaults, name)
+            self.declare_parameter(name, value, text(description=doc))  # [""]: a typed empty list
+        self.declare_parameter("mode", "lockstep", text(description=f"one of {MODES}"))
+        self.declare_parameter(
+            "controller", "none", text(description="the controller in the loop ('none': none)")
+        )
+        self.declare_parameter(
+            "command_timeout_s", 2.0, text(description="lockstep: longest wait for a command, s")
+        )
+        self.declare_parameter(
+            "timeseries_file", "", text(description="write the run's time series here (.npz)")
+        )
+        self.declare_parameter("autostart", False, text(description="start a run at once"))
+        for f in dataclasses.fields(SensorFaults):
+            self.declare_parameter(
+                f"faults.{f.name}", f.default, text(description="sensor fault (see faults.py)")
+            )
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self.session: RunSession | None = None
+        self.result_pub = self.create_publisher(String, "sim/result", qos_of(LATCHED_QOS.yaml()))
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self._outputs = {
+            topic.name: self.create_publisher(
+                message_class(topic.type), topic.name, qos_of(topic.qos.yaml())
+            )
+            for topic in run_topics("passive", commanded=False)
+        }
+        self._commands = [
+            self.create_subscription(
+                JointState, topic, self._on_command, qos_of(CONTROL_QOS.yaml())
+            )
+            for topic in COMMAND_TOPICS.values()
+        ]
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.create_service(Trigger, "~/start", self._on_start)
+        # Lockstep steps from a zero-period timer, running while no command is awaited: other
+        # callbacks get their turn between control steps (the EventsExecutor has no guard
+        # conditions).
+        self._wake = self.create_timer(0.0, self._step)
+        self._wake.cancel()
+        self._watch = self.create_timer(0.05, self._check_timeout)
+        self._pacer = None
+        self.running = False
+        if self.get_parameter("autostart").value:
+            ok, message = self.reset()
+            ok = ok and self.start()[0]
+            if not ok:
+                self.get_logger().error(message)
+
+    # -- parameters ----------------------------------------------------------------------------
+
+    def _settings(self, overrides: dict | None = None) -> dict:
+        names = [*OPTION_DOCS, "mode", "controller", "command_timeout_s", "timeseries_file"]
+        names += [f"faults.{f.name}" for f in dataclasses.fields(SensorFaults)]
+        values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
+        options = RunOptions(**{n: values[n] for n in OPTION_DOCS})
+        options.overrides = [o for o in options.overrides if o]
+        faults = SensorFaults(
+            **{f.name: values[f"faults.{f.name}"] for f in dataclasses.fields(SensorFaults)}
+        ).validated()
+        if values["mode"] not in MODES:
+            raise InputError(f"mode must be one of {MODES}, got {values['mode']!r}")
+        if not 0.0 < float(values["command_timeout_s"]) <= 600.0:
+            raise InputError("command_timeout_s must be in (0, 600]")
+        if not (math.isfinite(options.speed_m_s) and 0.0 <= options.speed_m_s <= 10.0):
+            raise InputError(f"speed_m_s must be in [0, 10], got {options.speed_m_s}")
+        if not (math.isfinite(options.duration_s) and options.duration_s > 0.0):
+            raise InputError(f"duration_s must be positive, got {options.duration_s}")
+        return values | {"options": options, "faults": faults}
+
+    def _check_parameters(self, parameters) -> SetParametersResult:
+        if self.running:
+            return SetParametersResult(successful=False, reason="a run is going: reset after it")
+        try:
+            self._settings({p.name: p.value for p in parameters})
+        except (InputError, TypeError, ValueError) as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    # -- runs ----------------------------------------------------------------------------------
+
+    def reset(self) -> tuple[bool, str]:
+        """A new run from the current parameters (the previous one is dropped)."""
+        if self.running:
+            return False, "a run is going"
+        self._close()
+        try:
+            settings = self._settings()
+            options = settings["options"]
+            config, described = options.build(record=bool(settings["timeseries_file"]))
+            self.session = RunSession(config)
+        except InputError as exc:
+            return False, f"reset refused: {exc}"
+        self.settings, self.described = settings, described
+        self.injector = FaultInjector(settings["faults"])
+        controller = settings["controller"]
+        self.commanded = controller != "none" and config.suspension in COMMAND_TOPICS
+        self.command = np.full(6, np.nan)
+        self.published: Counter[str] = Counter()
+        self.accepted = 0
+        self.waiting_ns: int | None = None
+        self.failure = ""
+        self._diagnose(DiagnosticStatus.OK, "ready")
+        return True, f"ready: {options.suspension} on {described}, {options.duration_s:g} s"
+
+    def start(self) -> tuple[bool, str]:
+        if self.session is None:
+            return False, "no run: call ~/reset first"
+        if self.running:
+            return False, "already running"
+        if self.commanded:
+            topic = COMMAND_TOPICS[self.session.config.suspension]
+            if self.count_publishers(topic) == 0:
+                return False, f"no controller publishes on {topic}"
+        self.running = True
+        self.started_wall = time.monotonic()
+        self._diagnose(DiagnosticStatus.OK, "running")
+        if self.settings["mode"] == "realtime":
+            self._pacer = self.create_timer(self.session.context.control_period_s, self._pace)
+        else:
+            self._wake.reset()
+        return True, "started"
+
+    def _on_reset(self, request, response):
+        response.success, response.message = self.reset()
+        return response
+
+    def _on_start(self, request, response):
+        response.success, response.message = self.start()
+        return response
+
+    def _publish(self, messages) -> None:
+        for topic, data, _ in messages:
+            self._outputs[topic].publish(data)
+            self.published[topic] += 1
+
+    def _control_step(self) -> bool:
+        """Publish this control step's readings; True if a command must be waited for."""
+        readings = self.session.readings()
+        if readings is None:
+            return False
+        delivered = self.injector.apply(readings)
+        if delivered is None:
+            return False
+        self._publish(reading_messages(delivered))
+        if self.commanded and self.settings["mode"] == "lockstep":
+            self.waiting_ns = round(delivered.t_s * 1e9)
+            self.waiting_since = time.monotonic()
+            return True
+        return False
+
+    def _advance(self) -> None:
+        for block in self.session.advance(self.command):
+            self._publish(block_messages(block, self.session.control_steps))
+
+    def _step(self) -> None:
+        """Lockstep: run until a command is awaited (then `_on_command` carries on) or the end."""
+        if not self.running or self.waiting_ns is not None:
+            self._wake.cancel()
+        elif self.session.done:
+            self._finish()
+        elif self._control_step():
+            self._wake.cancel()  # until the command comes
+        else:
+            self._advance()
+
+    def _pace(self) -> None:
+        """Realtime: the control steps due by the wall clock, each with the latest command."""
+        period = self.session.context.control_period_s
+        due = math.floor((time.monotonic() - self.started_wall) / period) + 1
+        steps = self.session.step_index // self.session.control_steps
+        if due - steps > 10:
+            self.get_logger().warning(f"{due - steps} control steps behind the wall clock")
+        for _ in range(max(0, due - steps)):
+            if self.session.done:
+                self._finish()
+                return
+            self._control_step()
+            self._advance()
+
+    def _on_command(self, message: JointState) -> None:
+        if not self.running:
+            return
+        stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+        if len(message.effort) != 6:
+            self.get_logger().warning(f"command with {len(message.effort)} values ignored")
+            return
+        if self.settings["mode"] == "realtime":
+            self.command = np.array(message.effort, dtype=float)
+            self.accepted += 1
+        elif stamp == self.waiting_ns:
+            self.command = np.array(message.effort, dtype=float)
+            self.accepted += 1
+            self.waiting_ns = None
+            self._advance()
+            self._wake.reset()
+
+    def _check_timeout(self) -> None:
+        if not self.running or self.waiting_ns is None:
+            return
+        waited = time.monotonic() - self.waiting_since
+        if waited > self.settings["command_timeout_s"]:
+            self.failure = (
+                f"no command for the step at t = {self.waiting_ns * 1e-9:.3f} s within "
+                f"{self.settings['command_timeout_s']:g} s: is the controller active and in "
+                f"lockstep?"
+            )
+            self.get_logger().error(self.failure)
+            self._finish()
+
+    def _finish(self) -> None:
+        self.running, self.waiting_ns = False, None
+        self._wake.cancel()
+        if self._pacer is not None:
+            self.destroy_timer(self._pacer)
+            self._pacer = None
+        session, settings = self.session, self.settings
+        result = session.result()
+        if self.failure:
+            result = dataclasses.replace(result, status="failed")
+        config, controller = session.config, settings["controller"]
+        report = results_json(result, config, self.described, controller)
+        if settings["timeseries_file"] and result.timeseries is not None:
+            np.savez_compressed(settings["timeseries_file"], **result.timeseries)
+        report["failure"] = self.failure or None
+        report["custom_data"] = {
+            "run": run_description(config, self.described, controller),
+            "params": recorded_params(config),
+            "static_wheel_load_n": [float(v) for v in result.static_wheel_load_n],
+        }
+        report["published"] = dict(self.published)
+        if self.commanded:
+            report["published"][COMMAND_TOPICS[config.suspension]] = self.accepted
+        self.result_pub.publish(String(data=json.dumps(report)))
+        level = DiagnosticStatus.OK if result.status == "finished" else DiagnosticStatus.ERROR
+        self._diagnose(level, f"{result.status}: {self.failure}" if self.failure else result.status)
+        self._close()
+
+    def _close(self) -> None:
+        if self.session is not None:
+            self.session.close()
+            self.session = None
+
+    def _diagnose(self, level: bytes, message: str) -> None:
+        report = DiagnosticArray()
+        report.header.stamp = self.get_clock().now().to_msg()
+        report.status = [
+            DiagnosticStatus(level=level, name="xt28 simulator", message=message,
+                             hardware_id="xt28_sim")
+        ]  # fmt: skip
+        self.diagnostics_pub.publish(report)
+
+    def destroy_node(self) -> None:
+        self._close()
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(SimNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
