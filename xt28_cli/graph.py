@@ -117,18 +117,21 @@ def run(args: argparse.Namespace) -> int:
     context = rclpy.Context()
     rclpy.init(context=context, args=[], domain_id=None)
     processes: list[subprocess.Popen] = []
-    nodes = []
+    launcher = rclpy.create_node("xt28_launcher", context=context)
+    nodes = [launcher]
+    executor = None
     try:
-        launcher = rclpy.create_node("xt28_launcher", context=context)
         if args.processes:
             processes = start_processes(parameters, args.out / "graph_params.yaml")
         else:
-            nodes = make_nodes(parameters, context, gui=args.gui)
+            nodes += make_nodes(parameters, context, gui=args.gui)
         executor = make_executor(context, args.executor if not args.processes else "single")
-        for node in [launcher, *nodes]:
+        for node in nodes:
             executor.add_node(node)
         results = Launcher(launcher, executor, parameters).run(args.mode == "lockstep")
     finally:
+        if executor is not None:
+            executor.shutdown()  # it holds the nodes: without this they outlive the run in DDS
         for node in nodes:
             node.destroy_node()
         stop_processes(processes)

@@ -24,6 +24,9 @@ from xt28_sim.replay_node import message_class, qos_of
 from xt28_sim.rosbag import BagWriter
 from xt28_sim.run_bag import LATCHED_QOS, bag_custom_data, run_topics
 
+RECORDER_DEPTH = 2000
+"""Subscription queue, messages: a recorder that falls behind catches up instead of dropping."""
+
 
 class RecorderNode(Node):
     def __init__(self, **kwargs) -> None:
@@ -41,11 +44,13 @@ class RecorderNode(Node):
         self.writer = BagWriter(value("bag").value, topics, {}, value("compression").value)
         self.folder = str(self.writer.folder)
         for topic in topics:
+            qos = qos_of(topic.qos.yaml())
+            qos.depth = max(qos.depth, RECORDER_DEPTH)
             self.create_subscription(
                 message_class(topic.type),
                 topic.name,
                 lambda data, name=topic.name: self._on_message(name, data),
-                qos_of(topic.qos.yaml()),
+                qos,
                 raw=True,
             )
         self.create_subscription(String, "sim/result", self._on_result, qos_of(LATCHED_QOS.yaml()))

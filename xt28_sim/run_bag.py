@@ -46,7 +46,7 @@ LATCHED_QOS = Qos(depth=1, durability="transient_local")
 BLOCK_QOS = Qos(depth=1000)
 """Deep enough for the seat IMU's block (200 samples) with room to spare."""
 TOPICS = [
-    Topic("/clock", "rosgraph_msgs/msg/Clock", Qos(depth=1)),
+    Topic("/clock", "rosgraph_msgs/msg/Clock", CONTROL_QOS),
     Topic("chassis/imu", "sensor_msgs/msg/Imu", CONTROL_QOS),
     Topic("arms/joint_states", "sensor_msgs/msg/JointState", CONTROL_QOS),
     Topic("seat/imu", "sensor_msgs/msg/Imu", BLOCK_QOS),
@@ -185,3 +185,22 @@ def metrics_from_bag(folder: str | Path, exposure_hours: float = 8.0) -> dict:
     for sample in sorted(loads, key=lambda m: (m.sec, m.nanosec)):
         live.add_wheel_loads(sample.effort)
     return live.report()
+
+
+DECODERS = {
+    "rosgraph_msgs/msg/Clock": cdr.stamp_ns,
+    "sensor_msgs/msg/Imu": cdr.read_imu,
+    "sensor_msgs/msg/JointState": cdr.read_joint_state,
+    "geometry_msgs/msg/PoseStamped": cdr.read_pose_stamped,
+}
+
+
+def decode_run_bag(folder: str | Path) -> dict[str, list]:
+    """A run bag's messages decoded, per topic in stamp order: what two bags compare by."""
+    topics: dict[str, list] = {}
+    for message in read_messages(folder):
+        decode = DECODERS.get(message.type)
+        if decode is None:
+            raise BagError(f"{folder}: {message.topic} has type {message.type}, not a run's")
+        topics.setdefault(message.topic, []).append((message.log_time_ns, decode(message.data)))
+    return {topic: sorted(values, key=lambda v: v[0]) for topic, values in topics.items()}

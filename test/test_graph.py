@@ -1,0 +1,192 @@
+"""The node graph (`xt28 run`): parity with `xt28 simulate`, both modes, one process and one per
+node, the recorder's bag, lockstep timeouts, the simulator node's parameters and services."""
+
+import json
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from mcap.reader import make_reader
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_typestore
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from xt28_cli.main import main
+from xt28_control.regression import check_controller
+from xt28_sim.replay_node import qos_of
+from xt28_sim.rosbag import bag_file, read_metadata
+from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag
+
+METRICS = ("a_v", "vdv_max", "a8", "nt_n")
+
+
+def run_both(tmp_path, *options, graph=()):
+    common = ["--speed", "0.5", "--duration", "2", *options]
+    assert main(["simulate", *common, "--out", str(tmp_path / "simulate")]) == 0
+    assert main(["run", *common, *graph, "--out", str(tmp_path / "graph")]) == 0
+    return [json.loads((tmp_path / d / "metrics.json").read_text()) for d in ("simulate", "graph")]
+
+
+def assert_same_metrics(a, b):
+    for key in METRICS:
+        assert b[key] == pytest.approx(a[key], rel=1e-9, abs=0.0), key
+    assert a["status"] == b["status"] == "finished"
+
+
+def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
+    simulated, graph = run_both(tmp_path, "--suspension", "active", "--controller", "l_egh")
+    assert_same_metrics(simulated, graph)
+    node_summary = json.loads((tmp_path / "graph" / "metrics_node.json").read_text())
+    assert_same_metrics(simulated, node_summary | {"status": "finished"})
+    ours, theirs = decode_run_bag(tmp_path / "simulate/bag"), decode_run_bag(tmp_path / "graph/bag")
+    assert sorted(ours) == sorted(theirs)
+    for topic in ours:
+        assert theirs[topic] == ours[topic], topic  # decoded values, stamps and log times
+    assert len(theirs["seat/imu"]) == 2000 and len(theirs["cylinders/force_command"]) == 499
+    meta = read_metadata(tmp_path / "graph/bag")
+    assert meta["custom_data"]["status"] == "finished"
+    assert json.loads(meta["custom_data"]["run"])["controller"] == "l_egh"
+    with bag_file(tmp_path / "graph/bag").open("rb") as stream:  # the mcap library reads it
+        summary = make_reader(stream).get_summary()
+        assert summary.statistics.message_count == sum(len(v) for v in theirs.values())
+    store = get_typestore(Stores.ROS2_JAZZY)  # and so does rosbags
+    with Reader(tmp_path / "graph/bag") as reader:
+        for connection, _, raw in reader.messages():
+            store.deserialize_cdr(raw, connection.msgtype)
+    assert check_controller(tmp_path / "graph/bag")["max_relative_difference"] == 0.0
+
+
+def test_one_process_per_node_matches_simulate(tmp_path):
+    simulated, graph = run_both(tmp_path, "--suspension", "semi_active", "--controller", "egh",
+                                graph=["--processes"])  # fmt: skip
+    assert_same_metrics(simulated, graph)
+    assert (tmp_path / "graph" / "graph_params.yaml").is_file()
+    assert decode_run_bag(tmp_path / "graph/bag") == decode_run_bag(tmp_path / "simulate/bag")
+
+
+def test_single_threaded_executor_and_no_controller(tmp_path):
+    simulated, graph = run_both(tmp_path, "--suspension", "passive", graph=["--executor", "single"])
+    assert_same_metrics(simulated, graph)
+    ours, theirs = (np.load(tmp_path / d / "timeseries.npz") for d in ("simulate", "graph"))
+    assert sorted(ours) == sorted(theirs)
+    assert all(np.array_equal(ours[k], theirs[k], equal_nan=True) for k in ours)
+
+
+def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
+    start = time.monotonic()
+    args = ["run", "--speed", "0.5", "--duration", "2", "--suspension", "semi_active",
+            "--controller", "egh", "--mode", "realtime", "--out", str(tmp_path)]  # fmt: skip
+    assert main(args) == 0
+    assert time.monotonic() - start >= 2.0
+    result = json.loads((tmp_path / "metrics.json").read_text())
+    assert result["status"] == "finished" and result["wall_time_s"] >= 1.9
+    bag = decode_run_bag(tmp_path / "bag")
+    assert len(bag["seat/imu"]) == 2000
+    assert 200 <= len(bag["cylinders/damping_command"]) <= 700  # its own timer, not lockstep
+    assert read_metadata(tmp_path / "bag")["custom_data"]["status"] == "finished"
+
+
+def test_bad_runs_are_refused_before_anything_starts(tmp_path, capsys):
+    base = ["run", "--speed", "0.5", "--duration", "1", "--out", str(tmp_path)]
+    assert main([*base, "--controller", "egh"]) == 2  # passive: nothing to command
+    assert "semi_active or active" in capsys.readouterr().err
+    assert main([*base, "--profile", str(tmp_path / "missing.csv")]) == 2
+    assert "missing.csv" in capsys.readouterr().err
+    assert main([*base, "--set", "chassis.mass_kg=-5"]) == 2
+    assert "mass" in capsys.readouterr().err
+
+
+class SimRig:
+    """A simulator node, a recorder and a stand-in controller in one executor."""
+
+    def __init__(self, tmp_path, **parameters):
+        from xt28_sim.recorder_node import RecorderNode
+        from xt28_sim.sim_node import SimNode
+
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        values = {"speed_m_s": 0.5, "duration_s": 2.0, "suspension": "active",
+                  "controller": "stand_in", "command_timeout_s": 0.3} | parameters  # fmt: skip
+        overrides = [Parameter(k, value=v) for k, v in values.items()]
+        self.sim = SimNode(context=self.context, parameter_overrides=overrides)
+        recording = {"bag": str(tmp_path / "bag"), "suspension": "active", "commanded": True,
+                     "drain_timeout_s": 2.0}  # fmt: skip
+        overrides = [Parameter(k, value=v) for k, v in recording.items()]
+        self.recorder = RecorderNode(context=self.context, parameter_overrides=overrides)
+        self.harness = rclpy.create_node("stand_in", context=self.context)
+        self.results = []
+        self.harness.create_subscription(String, "sim/result", self.results.append,
+                                         qos_of(LATCHED_QOS.yaml()))  # fmt: skip
+        self.executor = SingleThreadedExecutor(context=self.context)
+        for node in (self.sim, self.recorder, self.harness):
+            self.executor.add_node(node)
+
+    def spin(self, until, seconds=20.0):
+        end = time.monotonic() + seconds
+        while not until() and time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.01)
+        return until()
+
+    def close(self):
+        self.executor.shutdown()
+        for node in (self.sim, self.recorder, self.harness):
+            node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
+    rig = SimRig(tmp_path)
+    try:
+        ok, message = rig.sim.reset()
+        assert ok, message
+        ok, message = rig.sim.start()
+        assert not ok and "no controller publishes on cylinders/force_command" in message
+        answered = []
+        commands = rig.harness.create_publisher(JointState, "cylinders/force_command", 10)
+
+        def answer(arms):  # answers ten steps, then falls silent
+            if len(answered) < 10:
+                answered.append(arms.header.stamp)
+                commands.publish(JointState(header=arms.header, name=["c"] * 6,
+                                            position=[0.0] * 6, velocity=[0.0] * 6,
+                                            effort=[0.0] * 6))  # fmt: skip
+
+        rig.harness.create_subscription(JointState, "arms/joint_states", answer, 10)
+        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_command") > 0)
+        assert rig.sim.start()[0]
+        assert rig.spin(lambda: rig.results and rig.recorder.closed)
+        result = json.loads(rig.results[-1].data)
+        assert result["status"] == "failed"
+        assert "no command for the step at t = 0.043 s within 0.3 s" in result["failure"]
+        meta = read_metadata(tmp_path / "bag")
+        assert meta["custom_data"]["status"] == "failed"
+        assert (
+            decode_run_bag(tmp_path / "bag")["cylinders/force_command"][9][1].effort == (0.0,) * 6
+        )
+    finally:
+        rig.close()
+
+
+def test_sim_node_parameters_are_validated_and_reset_reports_bad_runs(tmp_path):
+    rig = SimRig(tmp_path, controller="none")
+    try:
+        bad = [("speed_m_s", -1.0), ("mode", "fast"), ("duration_s", 0.0),
+               ("faults.dropout_probability", 1.5), ("faults.stuck_channel", "x")]  # fmt: skip
+        for name, value in bad:
+            result = rig.sim.set_parameters([Parameter(name, value=value)])[0]
+            assert not result.successful and result.reason, name
+        assert rig.sim.start() == (False, "no run: call ~/reset first")
+        rig.sim.set_parameters([Parameter("profile", value=str(tmp_path / "none.csv"))])
+        ok, message = rig.sim.reset()
+        assert not ok and "none.csv" in message
+        rig.sim.set_parameters([Parameter("profile", value=""), Parameter("duration_s", value=1.0)])
+        assert rig.sim.reset()[0] and rig.sim.start()[0]
+        assert not rig.sim.set_parameters([Parameter("speed_m_s", value=1.0)])[0].successful
+        assert rig.spin(lambda: rig.results)
+        assert json.loads(rig.results[-1].data)["status"] == "finished"
+    finally:
+        rig.close()
