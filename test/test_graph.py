@@ -90,6 +90,18 @@ def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
     assert read_metadata(tmp_path / "bag")["custom_data"]["status"] == "finished"
 
 
+def test_faulty_sensors_reach_the_controller_and_the_run_goes_on(tmp_path):
+    args = ["run", "--speed", "0.5", "--duration", "2", "--suspension", "active",
+            "--controller", "l_egh", "--fault", "dropout_probability=0.2", "--fault",
+            "delay_steps=2", "--fault", "accel_noise_m_s2=0.3", "--out", str(tmp_path)]  # fmt: skip
+    assert main(args) == 0
+    assert json.loads((tmp_path / "metrics.json").read_text())["status"] == "finished"
+    bag = decode_run_bag(tmp_path / "bag")
+    commands, imus = bag["cylinders/force_command"], bag["chassis/imu"]
+    assert len(commands) == len(imus) and 300 < len(imus) < 450  # a fifth dropped
+    assert len(bag["seat/imu"]) == 2000  # the metrics' sensors are not faulted
+
+
 def test_bad_runs_are_refused_before_anything_starts(tmp_path, capsys):
     base = ["run", "--speed", "0.5", "--duration", "1", "--out", str(tmp_path)]
     assert main([*base, "--controller", "egh"]) == 2  # passive: nothing to command
@@ -98,6 +110,10 @@ def test_bad_runs_are_refused_before_anything_starts(tmp_path, capsys):
     assert "missing.csv" in capsys.readouterr().err
     assert main([*base, "--set", "chassis.mass_kg=-5"]) == 2
     assert "mass" in capsys.readouterr().err
+    assert main([*base, "--fault", "delay=3"]) == 2
+    assert "no fault 'delay'" in capsys.readouterr().err
+    assert main([*base, "--fault", "dropout_probability=2"]) == 2
+    assert "dropout_probability" in capsys.readouterr().err
 
 
 class SimRig:

@@ -34,6 +34,7 @@ from std_srvs.srv import Trigger
 from xt28_cli import simulate
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_metrics.errors import InputError
+from xt28_sim.faults import SensorFaults
 from xt28_sim.geometry import Geometry
 from xt28_sim.replay_node import qos_of
 from xt28_sim.run_bag import COMMAND_TOPICS, LATCHED_QOS
@@ -57,6 +58,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--processes", action="store_true", help="one process per node")
     parser.add_argument("--command-timeout", type=float, default=2.0, metavar="S",
                         help="lockstep: longest wait for a command")  # fmt: skip
+    parser.add_argument("--fault", action="append", default=[], metavar="NAME=VALUE",
+                        help="a fault of the controller's sensors (faults.py)")  # fmt: skip
     parser.add_argument("--executor", choices=("events", "single"), default="events",
                         help="one process: the executor (events falls back to single)")  # fmt: skip
 
@@ -74,13 +77,17 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
         raise InputError("--gui needs the simulator in this process (no --processes)")
     numerics = config.params.numerics
     period = numerics.physics_step_s * numerics.control_steps
-    sim = options.as_dict() | {
-        "overrides": options.overrides or [""],
-        "mode": args.mode,
-        "controller": args.controller,
-        "command_timeout_s": args.command_timeout,
-        "timeseries_file": "" if args.no_timeseries else str(args.out / "timeseries.npz"),
-    }
+    sim = (
+        options.as_dict()
+        | {
+            "overrides": options.overrides or [""],
+            "mode": args.mode,
+            "controller": args.controller,
+            "command_timeout_s": args.command_timeout,
+            "timeseries_file": "" if args.no_timeseries else str(args.out / "timeseries.npz"),
+        }
+        | fault_parameters(args.fault)
+    )
     static = Geometry(config.params).static_state().wheel_load_n
     parameters = {
         "xt28_sim": sim,
@@ -109,6 +116,24 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
             "machine_params": options.params_file,
         }
     return parameters
+
+
+def fault_parameters(settings: list[str]) -> dict[str, object]:
+    """`--fault NAME=VALUE` as the simulator node's faults.* parameters, checked."""
+    kinds = {f.name: type(f.default) for f in dataclasses.fields(SensorFaults)}
+    values = {}
+    for setting in settings:
+        name, _, text = setting.partition("=")
+        if name not in kinds:
+            raise InputError(f"--fault {setting}: no fault {name!r} ({', '.join(kinds)})")
+        try:
+            values[name] = kinds[name](text)
+        except ValueError:
+            raise InputError(
+                f"--fault {setting}: {text!r} is not a {kinds[name].__name__}"
+            ) from None
+    SensorFaults(**values).validated()
+    return {f"faults.{name}": value for name, value in values.items()}
 
 
 def run(args: argparse.Namespace) -> int:

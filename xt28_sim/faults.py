@@ -97,7 +97,9 @@ class FaultInjector:
         if not f.stuck_channel or r.t_s < f.stuck_after_s:
             self._stuck = r
             return r
-        held = self._stuck or r
+        if self._stuck is None:  # stuck from the first sample
+            self._stuck = r
+        held = self._stuck
         if f.stuck_channel == "chassis_imu":
             return dataclasses.replace(
                 r,

@@ -1,0 +1,69 @@
+"""Sensor fault injection: noise, delay, dropouts and a stuck sensor, seeded."""
+
+import numpy as np
+import pytest
+
+from xt28_metrics.errors import InputError
+from xt28_sim.faults import FaultInjector, SensorFaults
+from xt28_sim.sensors import SensorReadings
+
+
+def reading(k):
+    t = k * 0.004
+    three, six = np.full(3, float(k)), np.full(6, float(k))
+    return SensorReadings(t, three, three, np.ones(4), three, three, np.array([0, 0, 0, 1.0]),
+                          six, six, six, six)  # fmt: skip
+
+
+def delivered(faults, n=2000):
+    injector = FaultInjector(faults)
+    return [injector.apply(reading(k)) for k in range(n)]
+
+
+def test_no_faults_passes_readings_through_untouched():
+    r = reading(3)
+    assert FaultInjector(SensorFaults()).apply(r) is r
+
+
+def test_noise_has_the_asked_spread_and_repeats_with_its_seed():
+    faults = SensorFaults(accel_noise_m_s2=0.5, rate_noise_rad_s=0.01, arm_angle_noise_rad=0.002)
+    out = delivered(faults)
+    error = np.array([r.chassis_specific_force_m_s2 - r.t_s / 0.004 for r in out])
+    assert error.std() == pytest.approx(0.5, rel=0.05) and abs(error.mean()) < 0.03
+    arms = np.array([r.arm_angle_rad - r.t_s / 0.004 for r in out])
+    assert arms.std() == pytest.approx(0.002, rel=0.05)
+    again = delivered(faults)
+    assert all(
+        np.array_equal(a.arm_angle_rad, b.arm_angle_rad) for a, b in zip(out, again, strict=True)
+    )
+    other = delivered(SensorFaults(accel_noise_m_s2=0.5, seed=1))
+    assert not np.array_equal(
+        out[5].chassis_specific_force_m_s2, other[5].chassis_specific_force_m_s2
+    )
+
+
+def test_delay_hands_over_old_samples_and_dropouts_lose_their_share():
+    out = delivered(SensorFaults(delay_steps=3), 10)
+    assert out[:3] == [None] * 3 and [r.t_s for r in out[3:]] == [k * 0.004 for k in range(7)]
+    dropped = delivered(SensorFaults(dropout_probability=0.2), 5000)
+    assert sum(r is None for r in dropped) / 5000 == pytest.approx(0.2, abs=0.02)
+
+
+def test_a_stuck_sensor_holds_its_last_value():
+    out = delivered(SensorFaults(stuck_channel="arm_mr", stuck_after_s=0.02), 20)
+    held = [r.arm_angle_rad for r in out[5:]]
+    assert all(a[3] == 4.0 for a in held)  # sample 4 is the last before 0.02 s
+    assert [a[0] for a in held] == [float(k) for k in range(5, 20)]  # the others move on
+    imu = delivered(SensorFaults(stuck_channel="chassis_imu", stuck_after_s=0.0), 5)
+    assert all(r.chassis_angular_rate_rad_s[0] == 0.0 for r in imu)
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [{"accel_noise_m_s2": -1.0}, {"delay_steps": -1}, {"dropout_probability": 1.0},
+     {"stuck_channel": "seat_imu"}, {"rate_noise_rad_s": float("nan")}],
+)  # fmt: skip
+def test_bad_faults_are_named(bad):
+    name = next(iter(bad))
+    with pytest.raises(InputError, match=name):
+        SensorFaults(**bad).validated()
