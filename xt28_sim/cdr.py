@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import struct
 from dataclasses import dataclass
+from functools import cache
 
 ENCAPSULATION = b"\x00\x01\x00\x00"
 _TIME = struct.Struct("<iI")
@@ -36,38 +37,50 @@ def _header(out: bytearray, sec: int, nanosec: int, frame: str) -> None:
     _string(out, frame)
 
 
-def _doubles(out: bytearray, values) -> None:
-    out += b"\x00" * _pad(len(out) - 4, 4)
-    out += _U32.pack(len(values))
-    out += b"\x00" * _pad(len(out) - 4, 8)
-    out += struct.pack(f"<{len(values)}d", *values)
-
-
 def clock(sec: int, nanosec: int) -> bytes:
     return ENCAPSULATION + _TIME.pack(sec, nanosec)
+
+
+@cache
+def _after_stamp(frame: str, names: tuple[str, ...] | None, n: int) -> tuple[bytes, struct.Struct]:
+    """What follows a header's stamp for a frame (and joint names), and the float64 layout.
+
+    Both only depend on the frame, the names and the sequence length, so they are built once.
+    """
+    out = bytearray(ENCAPSULATION + _TIME.pack(0, 0))
+    _string(out, frame)
+    if names is None:  # Imu: 37 float64 aligned to 8
+        out += b"\x00" * _pad(len(out) - 4, 8)
+        return bytes(out[12:]), _IMU_BODY
+    out += b"\x00" * _pad(len(out) - 4, 4)
+    out += _U32.pack(len(names))
+    for name in names:
+        _string(out, name)
+    fmt, length = "<", len(out) - 4
+    for _ in range(3):  # position, velocity, effort: count, padding to 8, values
+        pad = _pad(length, 4)
+        length += pad + 4
+        fmt += f"{pad}xI{_pad(length, 8)}x{n}d"
+        length += _pad(length, 8) + 8 * n
+    return bytes(out[12:]), struct.Struct(fmt)
 
 
 def imu(sec: int, nanosec: int, frame: str, orientation_xyzw, angular_velocity,
         linear_acceleration) -> bytes:  # fmt: skip
     """sensor_msgs/Imu with zero (unknown) covariances, as REP 145 allows."""
-    out = bytearray(ENCAPSULATION)
-    _header(out, sec, nanosec, frame)
-    out += b"\x00" * _pad(len(out) - 4, 8)
-    out += _IMU_BODY.pack(*orientation_xyzw, *_ZERO_COVARIANCE, *angular_velocity,
-                          *_ZERO_COVARIANCE, *linear_acceleration, *_ZERO_COVARIANCE)  # fmt: skip
-    return bytes(out)
+    middle, body = _after_stamp(frame, None, 0)
+    values = body.pack(*orientation_xyzw, *_ZERO_COVARIANCE, *angular_velocity,
+                       *_ZERO_COVARIANCE, *linear_acceleration, *_ZERO_COVARIANCE)  # fmt: skip
+    return b"".join((ENCAPSULATION, _TIME.pack(sec, nanosec), middle, values))
 
 
 def joint_state(sec: int, nanosec: int, frame: str, names, position, velocity, effort) -> bytes:
-    out = bytearray(ENCAPSULATION)
-    _header(out, sec, nanosec, frame)
-    out += b"\x00" * _pad(len(out) - 4, 4)
-    out += _U32.pack(len(names))
-    for name in names:
-        _string(out, name)
-    for values in (position, velocity, effort):
-        _doubles(out, values)
-    return bytes(out)
+    n = len(names)
+    if not len(position) == len(velocity) == len(effort) == n:
+        raise ValueError("position, velocity and effort must each have one value per name")
+    middle, body = _after_stamp(frame, tuple(names), n)
+    return b"".join((ENCAPSULATION, _TIME.pack(sec, nanosec), middle,
+                     body.pack(n, *position, n, *velocity, n, *effort)))  # fmt: skip
 
 
 def pose_stamped(sec: int, nanosec: int, frame: str, position, orientation_xyzw) -> bytes:

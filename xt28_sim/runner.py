@@ -155,6 +155,14 @@ class RunSession:
         )
         return readings.latest()
 
+    def control_readings(self, block: Block) -> list[SensorReadings]:
+        """The block's samples that control steps read (what `readings()` gave at each), for
+        recording a run that no controller reads live: the same values, without the per-step
+        cost."""
+        cs, first = self.control_steps, block.first_step
+        rows = range((cs - 1 - first) % cs, len(block.sensors.t_s), cs)
+        return [block.sensors.row(j) for j in rows if first + j + 1 < self.n_steps]
+
     def advance(self, command: np.ndarray) -> list[Block]:
         """Hold `command` for one control period (or to the run's end); the blocks completed."""
         command = np.asarray(command, dtype=float)
@@ -243,14 +251,17 @@ class Simulator:
                 observer.start(session, active)
             command = np.full(6, np.nan)
             while not session.done:
-                readings = session.readings() if active or observer else None
-                if readings is not None and active:
+                readings = session.readings() if active else None
+                if readings is not None:
                     command = np.asarray(controller.step(readings), dtype=float)
-                if readings is not None and observer is not None:
-                    observer.on_control(readings, command if active else None)
-                for block in session.advance(command):
                     if observer is not None:
-                        observer.on_block(block)
+                        observer.on_control(readings, command)
+                for block in session.advance(command):
+                    if observer is None:
+                        continue
+                    for passive in [] if active else session.control_readings(block):
+                        observer.on_control(passive, None)
+                    observer.on_block(block)
             status = session.status
             return session.result()
         finally:

@@ -56,18 +56,22 @@ class SensorBlock:
 
     def latest(self) -> SensorReadings:
         """The last sample, as a controller receives it."""
+        return self.row(-1)
+
+    def row(self, j: int) -> SensorReadings:
+        """Sample `j` of the block, as a controller would receive it."""
         return SensorReadings(
-            t_s=float(self.t_s[-1]),
-            seat_specific_force_m_s2=self.seat_imu.specific_force_m_s2[-1],
-            seat_angular_rate_rad_s=self.seat_imu.angular_rate_rad_s[-1],
-            seat_orientation_xyzw=self.seat_imu.orientation_xyzw[-1],
-            chassis_specific_force_m_s2=self.chassis_imu.specific_force_m_s2[-1],
-            chassis_angular_rate_rad_s=self.chassis_imu.angular_rate_rad_s[-1],
-            chassis_orientation_xyzw=self.chassis_imu.orientation_xyzw[-1],
-            arm_angle_rad=self.arm_angle_rad[-1],
-            arm_rate_rad_s=self.arm_rate_rad_s[-1],
-            cylinder_force_n=self.cylinder_force_n[-1],
-            wheel_speed_rad_s=self.wheel_speed_rad_s[-1],
+            t_s=float(self.t_s[j]),
+            seat_specific_force_m_s2=self.seat_imu.specific_force_m_s2[j],
+            seat_angular_rate_rad_s=self.seat_imu.angular_rate_rad_s[j],
+            seat_orientation_xyzw=self.seat_imu.orientation_xyzw[j],
+            chassis_specific_force_m_s2=self.chassis_imu.specific_force_m_s2[j],
+            chassis_angular_rate_rad_s=self.chassis_imu.angular_rate_rad_s[j],
+            chassis_orientation_xyzw=self.chassis_imu.orientation_xyzw[j],
+            arm_angle_rad=self.arm_angle_rad[j],
+            arm_rate_rad_s=self.arm_rate_rad_s[j],
+            cylinder_force_n=self.cylinder_force_n[j],
+            wheel_speed_rad_s=self.wheel_speed_rad_s[j],
         )
 
 

@@ -207,22 +207,30 @@ class SimNode(Node):
             self.published[topic] += 1
 
     def _control_step(self) -> bool:
-        """Publish this control step's readings; True if a command must be waited for."""
-        readings = self.session.readings()
-        if readings is None:
-            return False
-        delivered = self.injector.apply(readings)
-        if delivered is None:
-            return False
-        self._publish(reading_messages(delivered))
-        if self.commanded and self.settings["mode"] == "lockstep":
+        """Publish this control step's readings; True if a command must be waited for.
+
+        Without a controller the readings go out with their block instead (`_advance`).
+        """
+        readings = self.session.readings() if self.commanded else None
+        delivered = None if readings is None else self._deliver(readings)
+        if delivered is not None and self.settings["mode"] == "lockstep":
             self.waiting_ns = round(delivered.t_s * 1e9)
             self.waiting_since = time.monotonic()
             return True
         return False
 
+    def _deliver(self, readings):
+        """Publish readings through the sensor faults; what arrived (None: nothing)."""
+        delivered = self.injector.apply(readings)
+        if delivered is not None:
+            self._publish(reading_messages(delivered))
+        return delivered
+
     def _advance(self) -> None:
         for block in self.session.advance(self.command):
+            if not self.commanded:
+                for readings in self.session.control_readings(block):
+                    self._deliver(readings)
             self._publish(block_messages(block, self.session.control_steps))
 
     def _step(self) -> None:
