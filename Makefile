@@ -40,6 +40,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/metrics_throughput.py
 	$(BIN)/python bench/sim_realtime.py
 	$(BIN)/python bench/recording.py
+	$(BIN)/python bench/graph.py
 
 # Re-pin every dependency from a fresh resolve of setup.py (run after changing dependencies).
 constraints:
