@@ -40,6 +40,8 @@ def test_umbrella_command_is_a_console_script():
     assert scripts.get("xt28") == "xt28_cli.main:main"
     assert scripts.get("controller_node") == "xt28_control.controller_node:main"
     assert scripts.get("metrics_node") == "xt28_metrics.metrics_node:main"
+    assert scripts.get("sim_node") == "xt28_sim.sim_node:main"
+    assert scripts.get("recorder_node") == "xt28_sim.recorder_node:main"
 
 
 def test_core_packages_never_import_rclpy():

@@ -19,6 +19,8 @@ from xt28_sim.test_track import load_test_track
 
 TERRAINS = ("track", "iso8608")
 TIRES = ("point", "enveloping")
+SIM_MODES = ("lockstep", "realtime")
+"""How the simulator node steps: waiting for each command, or paced to the wall clock."""
 
 
 @dataclass

@@ -45,10 +45,10 @@ from xt28_sim.run_bag import (
     reading_messages,
     run_topics,
 )
+from xt28_sim.run_options import SIM_MODES as MODES
 from xt28_sim.run_options import RunOptions, recorded_params, results_json, run_description
 from xt28_sim.runner import RunSession
 
-MODES = ("lockstep", "realtime")
 OPTION_DOCS = {
     "speed_m_s": "forward speed, m/s",
     "duration_s": "simulated time, s",
@@ -83,6 +83,7 @@ class SimNode(Node):
             "timeseries_file", "", text(description="write the run's time series here (.npz)")
         )
         self.declare_parameter("autostart", False, text(description="start a run at once"))
+        self.declare_parameter("gui", False, text(description="show the run in pybullet's viewer"))
         for f in dataclasses.fields(SensorFaults):
             self.declare_parameter(
                 f"faults.{f.name}", f.default, text(description="sensor fault (see faults.py)")
@@ -159,7 +160,9 @@ class SimNode(Node):
         try:
             settings = self._settings()
             options = settings["options"]
-            config, described = options.build(record=bool(settings["timeseries_file"]))
+            config, described = options.build(
+                record=bool(settings["timeseries_file"]), gui=self.get_parameter("gui").value
+            )
             self.session = RunSession(config)
         except InputError as exc:
             return False, f"reset refused: {exc}"
