@@ -19,7 +19,7 @@ from xt28_cli.main import main
 from xt28_control.regression import check_controller
 from xt28_sim.replay_node import qos_of
 from xt28_sim.rosbag import bag_file, read_metadata
-from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag
+from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
 
 METRICS = ("a_v", "vdv_max", "a8", "nt_n")
 
@@ -58,6 +58,9 @@ def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
         for connection, _, raw in reader.messages():
             store.deserialize_cdr(raw, connection.msgtype)
     assert check_controller(tmp_path / "graph/bag")["max_relative_difference"] == 0.0
+    assert_same_metrics(
+        simulated, metrics_from_bag(tmp_path / "graph/bag") | {"status": "finished"}
+    )
 
 
 def test_one_process_per_node_matches_simulate(tmp_path):
