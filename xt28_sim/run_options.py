@@ -92,6 +92,10 @@ def results_json(result: RunResult, config: RunConfig, described: dict, controll
         "wall_time_s": result.wall_time_s,
         "bump_stop_contacts": result.bump_stop_contacts,
         "wheel_lift_offs": result.wheel_lift_offs,
+        "peak_roll_rad": result.peak_roll_rad,
+        "peak_pitch_rad": result.peak_pitch_rad,
+        "min_wheel_load_n": result.min_wheel_load_n,
+        "actuator_saturation": result.actuator_saturation,
         "run": run_description(config, described, controller),
         "params": recorded_params(config),
     }

@@ -77,6 +77,13 @@ class RunResult:
     wheel_lift_offs: int
     static_wheel_load_n: np.ndarray
     """The design static loads Nt is taken about."""
+    peak_roll_rad: float = 0.0
+    """Largest |roll| and |pitch| of the chassis over the checked steps (tip-over margin)."""
+    peak_pitch_rad: float = 0.0
+    min_wheel_load_n: float = 0.0
+    """Smallest tyre normal load of any wheel over the checked steps."""
+    actuator_saturation: float = 0.0
+    """Share of corner-steps with a cylinder at its push or pull capacity."""
     timeseries: dict[str, np.ndarray] | None = None
 
 
@@ -218,6 +225,14 @@ class RunSession:
             bump_stop_contacts=self.plant.bump_stop_contacts,
             wheel_lift_offs=self._checks.lift_offs,
             static_wheel_load_n=self.plant.static.wheel_load_n,
+            peak_roll_rad=self._checks.peak_roll,
+            peak_pitch_rad=self._checks.peak_pitch,
+            min_wheel_load_n=self._checks.min_load if self.steps_checked else 0.0,
+            actuator_saturation=(
+                self.plant.element.saturated_steps / (6 * self.step_index)
+                if self.plant.element is not None and self.step_index
+                else 0.0
+            ),
             timeseries=self._recorder.arrays() if self._recorder is not None else None,
         )
 
@@ -277,6 +292,8 @@ class _EndStates:
         self.limits = params.limits
         self.loaded = np.ones(6, dtype=bool)
         self.lift_offs = 0
+        self.peak_roll = self.peak_pitch = 0.0
+        self.min_load = math.inf
 
     def __call__(self, sensors: SensorBlock, truth: GroundTruthBlock) -> str:
         values = (
@@ -291,6 +308,9 @@ class _EndStates:
         if np.max(np.abs(truth.chassis_velocity_m_s)) > self.limits.unstable_speed_m_s:
             return "unstable"
         roll, pitch = np.abs(truth.chassis_rpy_rad[:, 0]), np.abs(truth.chassis_rpy_rad[:, 1])
+        self.peak_roll = max(self.peak_roll, float(roll.max()))
+        self.peak_pitch = max(self.peak_pitch, float(pitch.max()))
+        self.min_load = min(self.min_load, float(truth.wheel_load_n.min()))
         if roll.max() > self.limits.tip_roll_rad or pitch.max() > self.limits.tip_pitch_rad:
             return "tipped_over"
         loaded = truth.wheel_load_n > 0.0

@@ -57,6 +57,8 @@ class SuspensionElement:
         self.dt = dt_s
         self.damper_force_n = [0.0] * 6
         """Force of the dissipative part in the last step (for energy checks)."""
+        self.saturated_steps = 0
+        """Corner-steps at the cylinder's push or pull capacity (an actuator limit)."""
 
     def springs(self, length_m: Sequence[float]) -> list[float]:
         k = self.k
@@ -135,7 +137,9 @@ class Active(SuspensionElement):
         c = self.p.active_damping_n_s_per_m
         self.damper_force_n = [-c * v for v in rate_m_s]
         parts = zip(self.springs(length_m), self.damper_force_n, self.actuator_n, strict=True)
-        return [_clip(f + d + a, -pull, push) for f, d, a in parts]
+        total = [f + d + a for f, d, a in parts]
+        self.saturated_steps += sum(1 for f in total if f >= push or f <= -pull)
+        return [_clip(f, -pull, push) for f in total]
 
 
 def make_element(
