@@ -23,7 +23,10 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
     ],
     python_requires=">=3.11",
-    package_data={"xt28_sim": ["data/*.csv", "data/*.md", "data/*.yaml"]},
+    package_data={
+        "xt28_sim": ["data/*.csv", "data/*.md", "data/*.yaml"],
+        "xt28_opt": ["data/*.yaml"],
+    },
     install_requires=[
         "numpy>=1.26",
         "scipy>=1.11",
@@ -31,6 +34,8 @@ setup(
         "PyYAML>=6",
         "matplotlib>=3.8",
         "mcap>=1.2",
+        "pymoo>=0.6.2",
+        "distributed>=2024.1",  # Dask clusters for parallel studies
     ],
     extras_require={
         "ros": ROS_WHEELS,
@@ -48,6 +53,7 @@ setup(
             "metrics_node = xt28_metrics.metrics_node:main",
             "sim_node = xt28_sim.sim_node:main",
             "recorder_node = xt28_sim.recorder_node:main",
+            "optimizer_node = xt28_opt.optimizer_node:main",
         ],
     },
 )

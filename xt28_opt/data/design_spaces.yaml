@@ -1,0 +1,53 @@
+# Design variables of the suspensions the study optimises (the seed paper's §2: spring and damper
+# of the passive system; spring, damping range and controller gains of the semi-active one;
+# controller gains, level-controller gains and the parallel spring and damper of the active one).
+# One value serves all six corners (shared, as the machine's arms are alike).
+#
+# `target` is a machine parameter of xt28_sim/data/xt28.yaml (group.name) or a controller gain
+# (gains.<name>, see xt28_control/gains.py); `low` and `high` bound it, in the target's SI unit.
+# `scale: log` searches it on a logarithmic scale (for ranges over a decade or more).
+
+passive:
+  suspension: passive
+  strategy: none
+  variables:
+    - {target: suspension.spring_stiffness_n_per_m, low: 3.0e+5, high: 3.0e+6, scale: log}
+    - {target: suspension.damping_n_s_per_m, low: 1.0e+4, high: 3.0e+5, scale: log}
+
+semi_active_egh:
+  suspension: semi_active
+  strategy: egh
+  variables: &semi_active_egh
+    - {target: suspension.spring_stiffness_n_per_m, low: 3.0e+5, high: 3.0e+6, scale: log}
+    - {target: suspension.damping_min_n_s_per_m, low: 1.0e+3, high: 3.0e+4, scale: log}
+    - {target: suspension.damping_max_n_s_per_m, low: 5.0e+4, high: 5.0e+5, scale: log}
+    - {target: gains.sky_damping_n_s_per_m, low: 0.0, high: 2.0e+5}
+    - {target: gains.ground_damping_n_s_per_m, low: 0.0, high: 5.0e+4}
+
+semi_active_l_egh:
+  suspension: semi_active
+  strategy: l_egh
+  variables:
+    - *semi_active_egh
+    - &level
+      - {target: gains.pitch_stiffness_n_m_per_rad, low: 0.0, high: 5.0e+6}
+      - {target: gains.pitch_damping_n_m_s_per_rad, low: 0.0, high: 3.0e+6}
+      - {target: gains.roll_stiffness_n_m_per_rad, low: 0.0, high: 3.0e+6}
+      - {target: gains.roll_damping_n_m_s_per_rad, low: 0.0, high: 1.0e+6}
+
+active_egh:
+  suspension: active
+  strategy: egh
+  variables: &active_egh
+    - {target: suspension.active_spring_stiffness_n_per_m, low: 1.0e+5, high: 2.0e+6, scale: log}
+    - {target: suspension.active_damping_n_s_per_m, low: 0.0, high: 1.0e+5}
+    - {target: gains.sky_damping_n_s_per_m, low: 0.0, high: 2.0e+5}
+    - {target: gains.ground_damping_n_s_per_m, low: 0.0, high: 5.0e+4}
+
+active_l_egh:
+  suspension: active
+  strategy: l_egh
+  variables:
+    - *active_egh
+    - {target: gains.heave_stiffness_n_per_m, low: 0.0, high: 5.0e+5}
+    - *level

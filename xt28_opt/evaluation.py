@@ -1,0 +1,145 @@
+"""One evaluation of a design: a recorded simulation, its objectives and its constraints.
+
+`evaluate(task)` is the function workers run (a top-level function of picklable data, so local
+processes and Dask workers take it alike). It never raises for a bad design: a run that tips
+over, goes unstable or cannot be built is an infeasible point with its reason.
+
+Objectives (minimised): the seat's ISO 2631-1 a_v (m/s²) and the terrain-friendliness sum Nt
+(kN). Constraints (feasible when <= 0), from `ConstraintLimits`:
+- `tip`: peak |roll| or |pitch| as a share of the tip-over limit, less `tip_fraction`;
+- `wheel_load`: the largest share of time any wheel is unloaded, less `unloaded_fraction`;
+- `actuator`: the share of corner-steps with a cylinder at its push or pull capacity, less
+  `saturation_fraction`.
+A run that does not finish violates all three by at least 1.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+
+from xt28_control.controller import SuspensionController
+from xt28_metrics.errors import InputError
+from xt28_opt.design_space import DesignSpace
+from xt28_sim.run_bag import RunBagRecorder
+from xt28_sim.run_options import RunOptions, recorded_params, run_description
+from xt28_sim.runner import RunResult, Simulator
+
+OBJECTIVES = ("a_v_m_s2", "nt_kn")
+CONSTRAINTS = ("tip", "wheel_load", "actuator")
+FAILED_OBJECTIVES = (1e3, 1e4)
+"""Objectives given to a run without metrics (never compared: it is infeasible)."""
+
+
+@dataclass(frozen=True)
+class ConstraintLimits:
+    tip_fraction: float = 0.5
+    """Peak roll or pitch allowed, as a share of the machine's tip-over limits."""
+    unloaded_fraction: float = 0.02
+    """Share of time a wheel may be off the ground."""
+    saturation_fraction: float = 0.01
+    """Share of corner-steps a cylinder may sit at its capacity."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """Everything a worker needs: the design space, the run, the point, where to record."""
+
+    space: DesignSpace
+    options: RunOptions
+    """The run (its suspension is the space's)."""
+    x: tuple[float, ...]
+    limits: ConstraintLimits = ConstraintLimits()
+    bag: str = ""
+    """Bag folder ('' for none)."""
+
+    @property
+    def run_id(self) -> str:
+        """Content address of the run: the same design and run give the same id."""
+        key = json.dumps([self.space.name, self.options.as_dict(), [repr(v) for v in self.x]])
+        return hashlib.sha1(key.encode()).hexdigest()[:12]
+
+
+def build(task: Task):
+    """The RunConfig, description and controller of a task's run."""
+    options = dataclasses.replace(task.options, suspension=task.space.suspension)
+    config, described = options.build()
+    params, gains = task.space.apply(task.space.values(task.x), config.params)
+    controller = None
+    if task.space.strategy != "none":
+        controller = SuspensionController(task.space.strategy, gains)
+    return dataclasses.replace(config, params=params, controller=controller), described, gains
+
+
+def evaluate(task: Task) -> dict:
+    """Run a design; a table row (see `study_table.COLUMNS`) whatever happens."""
+    started = time.perf_counter()
+    row = {
+        "run_id": task.run_id,
+        "problem": task.space.name,
+        "bag": task.bag,
+        "x": json.dumps([repr(v) for v in task.x]),
+        "values": json.dumps(task.space.values(task.x)),
+    }
+    try:
+        config, described, gains = build(task)
+        recorder = None
+        if task.bag:
+            set_up = {
+                "run": run_description(config, described, task.space.strategy),
+                "params": recorded_params(config),
+            }
+            if config.controller is not None:
+                set_up["controller_gains"] = dataclasses.asdict(gains)
+            recorder = RunBagRecorder(Path(task.bag), set_up)
+        result = Simulator().run(config, recorder)
+        row |= scores(result, config.params.limits, task.limits)
+    except InputError as exc:
+        row |= failed("rejected", str(exc))
+    except Exception as exc:  # a crash of one design must not end the study
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        row |= failed("failed", f"{type(exc).__name__}: {exc} ({where.filename}:{where.lineno})")
+    row["wall_time_s"] = time.perf_counter() - started
+    return row
+
+
+def scores(result: RunResult, machine_limits, limits: ConstraintLimits) -> dict:
+    report = result.report
+    if "a_v" not in report:
+        return failed(result.status, report.get("error", "no metrics"))
+    tip = max(
+        result.peak_roll_rad / machine_limits.tip_roll_rad,
+        result.peak_pitch_rad / machine_limits.tip_pitch_rad,
+    )
+    unloaded = max(w["unloaded_fraction"] for w in report["wheels"].values())
+    constraints = [
+        tip - limits.tip_fraction,
+        unloaded - limits.unloaded_fraction,
+        result.actuator_saturation - limits.saturation_fraction,
+    ]
+    reason = ""
+    if result.status != "finished":
+        constraints = [max(g, 1.0) for g in constraints]
+        reason = f"the run ended {result.status} at {result.sim_time_s:g} s"
+    return {
+        "status": result.status,
+        "reason": reason,
+        **dict(zip(OBJECTIVES, (report["a_v"], report["nt_n"] / 1e3), strict=True)),
+        **dict(zip((f"g_{c}" for c in CONSTRAINTS), constraints, strict=True)),
+        "vdv": report["vdv_max"],
+    }
+
+
+def failed(status: str, reason: str) -> dict:
+    return {
+        "status": status,
+        "reason": reason,
+        **dict(zip(OBJECTIVES, FAILED_OBJECTIVES, strict=True)),
+        **{f"g_{c}": 1.0 for c in CONSTRAINTS},
+        "vdv": float("nan"),
+    }

@@ -1,0 +1,105 @@
+"""The study table: every evaluation of a study, one CSV row each, appended as it completes.
+
+Rows are never rewritten, so a killed study loses nothing it finished; on resume the rows are
+read back and a design already evaluated (same run id) is not run again. Floats are written with
+`repr`, so values read back are the values computed, bit for bit.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+from xt28_metrics.errors import InputError
+
+COLUMNS = (
+    "run_id",
+    "problem",
+    "generation",
+    "status",
+    "reason",
+    "a_v_m_s2",
+    "nt_kn",
+    "vdv",
+    "g_tip",
+    "g_wheel_load",
+    "g_actuator",
+    "wall_time_s",
+    "bag",
+    "x",
+    "values",
+)
+NUMERIC = {
+    "generation",
+    "a_v_m_s2",
+    "nt_kn",
+    "vdv",
+    "g_tip",
+    "g_wheel_load",
+    "g_actuator",
+    "wall_time_s",
+}
+
+
+def _text(value) -> str:
+    if isinstance(value, float):
+        return repr(value)
+    return "" if value is None else str(value)
+
+
+class StudyTable:
+    def __init__(
+        self,
+        path: str | Path,
+        columns: tuple[str, ...] = COLUMNS,
+        numeric: frozenset[str] | set[str] = NUMERIC,
+    ) -> None:
+        self.path, self.columns, self.numeric = Path(path), columns, numeric
+        if self.path.is_file():
+            self._drop_torn_line()
+        self.rows: list[dict] = self._read() if self.path.is_file() else []
+        if not self.path.is_file():
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            with self.path.open("w", newline="") as stream:
+                csv.writer(stream).writerow(columns)
+
+    def _drop_torn_line(self) -> None:
+        """A kill in the middle of a write leaves a line without its end: it goes."""
+        data = self.path.read_bytes()
+        if data and not data.endswith(b"\n"):
+            with self.path.open("r+b") as stream:
+                stream.truncate(data.rfind(b"\n") + 1)
+
+    def _read(self) -> list[dict]:
+        with self.path.open(newline="") as stream:
+            reader = csv.DictReader(stream)
+            if tuple(reader.fieldnames or ()) != self.columns:
+                raise InputError(f"{self.path}: not a study table of this version (columns differ)")
+            rows = []
+            for line, row in enumerate(reader, start=2):
+                if None in row or None in row.values():
+                    raise InputError(f"{self.path}:{line}: a row with the wrong number of cells")
+                try:
+                    rows.append(
+                        {k: float(v) if k in self.numeric and v else v for k, v in row.items()}
+                    )
+                except ValueError:
+                    raise InputError(
+                        f"{self.path}:{line}: a number column does not hold a number"
+                    ) from None
+        return rows
+
+    def append(self, row: dict) -> None:
+        with self.path.open("a", newline="") as stream:
+            csv.writer(stream).writerow([_text(row.get(c)) for c in self.columns])
+            stream.flush()
+        self.rows.append({c: row.get(c) for c in self.columns})
+
+    def by_run_id(self) -> dict[str, dict]:
+        return {row["run_id"]: row for row in self.rows}
+
+    def find(self, run_id: str) -> dict:
+        for row in self.rows:
+            if row["run_id"] == run_id:
+                return row
+        raise InputError(f"{self.path}: no run {run_id!r}")
