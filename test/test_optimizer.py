@@ -125,9 +125,12 @@ def test_the_dask_path_gives_the_serial_result(tmp_path):
 
     settings = NsgaSettings(pop_size=12, n_gen=3, seed=5)
     serial = zdt1_optimization(tmp_path / "one", settings).run(Evaluator())
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as cluster, Evaluator(dask_address=cluster.scheduler_address) as dask:
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Evaluator(dask_address=cluster.scheduler_address) as dask,
+    ):
         assert dask.where.startswith("Dask cluster tcp://")
         remote = zdt1_optimization(tmp_path / "dask", settings).run(dask)
     assert [r["run_id"] for r in remote.front] == [r["run_id"] for r in serial.front]
