@@ -9,7 +9,9 @@ from typing import NoReturn
 
 from xt28_cli import graph as graph_cli
 from xt28_cli import replay as replay_cli
+from xt28_cli import rerun as rerun_cli
 from xt28_cli import simulate as simulate_cli
+from xt28_cli import study as study_cli
 from xt28_metrics import cli as metrics_cli
 from xt28_metrics.errors import InputError
 from xt28_sim import summary_cli, terrain_cli
@@ -21,6 +23,8 @@ SUBCOMMANDS = {
     "run": (graph_cli, "one run in the ROS 2 node graph (lockstep or real time): as simulate"),
     "summary": (summary_cli, "a table of runs' metrics (xt28 simulate output folders)"),
     "replay": (replay_cli, "publish a recorded run's bag, or re-check its controller"),
+    "study": (study_cli, "the paper's study: NSGA-II fronts, verification, Table 1, report"),
+    "rerun": (rerun_cli, "run one evaluation of a study again from its table row"),
 }
 
 

@@ -20,7 +20,7 @@ import hashlib
 import json
 import time
 import traceback
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from xt28_control.controller import SuspensionController
@@ -28,7 +28,7 @@ from xt28_metrics.errors import InputError
 from xt28_opt.design_space import DesignSpace
 from xt28_sim.run_bag import RunBagRecorder
 from xt28_sim.run_options import RunOptions, recorded_params, run_description
-from xt28_sim.runner import RunResult, Simulator
+from xt28_sim.runner import RunConfig, RunResult, Simulator
 
 OBJECTIVES = ("a_v_m_s2", "nt_kn")
 CONSTRAINTS = ("tip", "wheel_load", "actuator")
@@ -54,9 +54,11 @@ class Task:
     options: RunOptions
     """The run (its suspension is the space's)."""
     x: tuple[float, ...]
-    limits: ConstraintLimits = ConstraintLimits()
+    limits: ConstraintLimits = field(default_factory=ConstraintLimits)
     bag: str = ""
     """Bag folder ('' for none)."""
+    problem: str = ""
+    """The study's name for the problem (terrain/space); the space's name if ''."""
 
     @property
     def run_id(self) -> str:
@@ -65,15 +67,25 @@ class Task:
         return hashlib.sha1(key.encode()).hexdigest()[:12]
 
 
-def build(task: Task):
-    """The RunConfig, description and controller of a task's run."""
+def simulate(task: Task, timeseries: bool = False) -> tuple[RunResult, RunConfig]:
+    """Run a task's design (recorded to its bag if it has one)."""
     options = dataclasses.replace(task.options, suspension=task.space.suspension)
-    config, described = options.build()
+    config, described = options.build(record=timeseries)
     params, gains = task.space.apply(task.space.values(task.x), config.params)
     controller = None
     if task.space.strategy != "none":
         controller = SuspensionController(task.space.strategy, gains)
-    return dataclasses.replace(config, params=params, controller=controller), described, gains
+    config = dataclasses.replace(config, params=params, controller=controller)
+    recorder = None
+    if task.bag:
+        set_up = {
+            "run": run_description(config, described, task.space.strategy),
+            "params": recorded_params(config),
+        }
+        if controller is not None:
+            set_up["controller_gains"] = dataclasses.asdict(gains)
+        recorder = RunBagRecorder(Path(task.bag), set_up)
+    return Simulator().run(config, recorder), config
 
 
 def evaluate(task: Task) -> dict:
@@ -81,23 +93,13 @@ def evaluate(task: Task) -> dict:
     started = time.perf_counter()
     row = {
         "run_id": task.run_id,
-        "problem": task.space.name,
+        "problem": task.problem or task.space.name,
         "bag": task.bag,
         "x": json.dumps([repr(v) for v in task.x]),
         "values": json.dumps(task.space.values(task.x)),
     }
     try:
-        config, described, gains = build(task)
-        recorder = None
-        if task.bag:
-            set_up = {
-                "run": run_description(config, described, task.space.strategy),
-                "params": recorded_params(config),
-            }
-            if config.controller is not None:
-                set_up["controller_gains"] = dataclasses.asdict(gains)
-            recorder = RunBagRecorder(Path(task.bag), set_up)
-        result = Simulator().run(config, recorder)
+        result, config = simulate(task)
         row |= scores(result, config.params.limits, task.limits)
     except InputError as exc:
         row |= failed("rejected", str(exc))

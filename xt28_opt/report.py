@@ -1,0 +1,256 @@
+"""The study's report: Pareto fronts (CSV, PNG as the paper's Figures 4 and 5), the verification
+table (the paper's Table 1), time series of the verified designs, the terrain PSDs, the
+hypervolume history, and an HTML page that puts them together."""
+
+from __future__ import annotations
+
+import csv
+import html
+import json
+from pathlib import Path
+
+import numpy as np
+
+from xt28_opt.study import StudyResult, table1
+from xt28_sim.terrain_plot import plot_terrain
+
+LABELS = {
+    "passive": "passive",
+    "semi_active_egh": "semi-active EGH",
+    "semi_active_l_egh": "semi-active L-EGH",
+    "active_egh": "active EGH",
+    "active_l_egh": "active L-EGH",
+}
+FIGURE4 = ("passive", "semi_active_l_egh", "active_l_egh")
+SYSTEM_LABELS = {
+    "unsuspended": "Unsuspended",
+    "passive": "Passive",
+    "semi_active": "Semi-active",
+    "active": "Active",
+}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _points(rows: list[dict]) -> np.ndarray:
+    return np.array([[float(r["a_v_m_s2"]), float(r["nt_kn"])] for r in rows]).reshape(-1, 2)
+
+
+def write_report(result: StudyResult, out: Path | None = None) -> Path:
+    """Every figure, table and the HTML page into `out` (default: the study's report/)."""
+    out = Path(out or result.folder / "report")
+    out.mkdir(parents=True, exist_ok=True)
+    plt = _pyplot()
+    figures = []
+    for terrain, fronts in result.optimizations.items():
+        _front_csv(out / f"fronts_{terrain}.csv", fronts)
+        base = result.baselines[terrain]
+        figures.append(
+            _fronts(
+                plt,
+                out / f"fronts_{terrain}.png",
+                terrain,
+                fronts,
+                base,
+                FIGURE4,
+                "Pareto fronts (point tyre)",
+            )
+        )
+        pairs = [
+            p
+            for p in (("semi_active_egh", "semi_active_l_egh"), ("active_egh", "active_l_egh"))
+            if set(p) <= set(fronts)
+        ]
+        if pairs:
+            figures.append(_egh(plt, out / f"egh_vs_legh_{terrain}.png", terrain, fronts, pairs))
+        figures.append(
+            _series(plt, out / f"timeseries_{terrain}.png", terrain, result.verified[terrain])
+        )
+        options = result.config.terrains[terrain]
+        profile, _ = options.terrain_profile()
+        plot_terrain(profile, out / f"terrain_{terrain}.png")
+        figures.append((f"terrain_{terrain}.png", f"{terrain}: profile and PSD"))
+    figures.append(_hypervolume(plt, out / "hypervolume.png", result))
+    rows = table1(result)
+    (out / "table1.md").write_text(table1_markdown(rows))
+    _html(out / "report.html", result, rows, figures)
+    return out
+
+
+def _front_csv(path: Path, fronts) -> None:
+    with path.open("w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["problem", "run_id", "a_v_m_s2", "nt_kn", "vdv", "values"])
+        for name, result in fronts.items():
+            for r in sorted(result.front, key=lambda r: float(r["a_v_m_s2"])):
+                writer.writerow(
+                    [name, r["run_id"], r["a_v_m_s2"], r["nt_kn"], r["vdv"], r["values"]]
+                )
+
+
+def _fronts(plt, path, terrain, fronts, base, names, title):
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for i, name in enumerate(n for n in names if n in fronts):
+        points = _points(sorted(fronts[name].front, key=lambda r: float(r["a_v_m_s2"])))
+        ax.plot(points[:, 0], points[:, 1], "o-", color=f"C{i}", label=LABELS[name], ms=4)
+    ax.plot([base["a_v"]], [base["nt_n"] / 1e3], "kx", ms=9, label="unsuspended (reference)")
+    ax.set(xlabel="a_v (m/s²)", ylabel="Nt (kN)", title=f"{title}: {terrain}")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path.name, f"{terrain}: Pareto fronts of the three suspensions (Figure 4)"
+
+
+def _egh(plt, path, terrain, fronts, pairs):
+    fig, axes = plt.subplots(1, len(pairs), figsize=(6 * len(pairs), 4.5), squeeze=False)
+    for ax, pair in zip(axes[0], pairs, strict=True):
+        for i, name in enumerate(pair):
+            points = _points(sorted(fronts[name].front, key=lambda r: float(r["a_v_m_s2"])))
+            ax.plot(points[:, 0], points[:, 1], "o-", color=f"C{i + 3}", label=LABELS[name])
+        ax.set(xlabel="a_v (m/s²)", ylabel="Nt (kN)", title=terrain)
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path.name, f"{terrain}: EGH against L-EGH (Figure 5)"
+
+
+def _series(plt, path, terrain, verified):
+    fig, (ax_a, ax_f) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for i, (system, v) in enumerate(verified.items()):
+        data = np.load(v.timeseries)
+        t = data["t_s"]
+        ax_a.plot(
+            t,
+            data["seat_specific_force_m_s2"][:, 2] - 9.81,
+            lw=0.6,
+            color=f"C{i}",
+            label=SYSTEM_LABELS[system],
+        )
+        ax_f.plot(t, data["truth_wheel_load_n"][:, 0] / 1e3, lw=0.6, color=f"C{i}")
+    ax_a.set(ylabel="seat z acceleration (m/s²)", title=f"{terrain}: verified designs")
+    ax_f.set(xlabel="t (s)", ylabel="front-left wheel load (kN)")
+    ax_a.legend(loc="upper right", fontsize=8)
+    for ax in (ax_a, ax_f):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path.name, f"{terrain}: seat acceleration and a wheel load of the verified designs"
+
+
+def _hypervolume(plt, path, result):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for terrain, fronts in result.optimizations.items():
+        for name, r in fronts.items():
+            gens = [h["generation"] for h in r.history]
+            ax.plot(
+                gens,
+                [h["hypervolume"] for h in r.history],
+                "o-",
+                ms=3,
+                label=f"{terrain} {LABELS[name]}",
+            )
+    ax.set(xlabel="generation", ylabel="hypervolume (m/s² kN, against unsuspended)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path.name, "hypervolume of each front after every generation"
+
+
+def _fmt(value, digits=3) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def table1_markdown(rows: dict) -> str:
+    lines = []
+    for terrain, systems in rows.items():
+        lines += [
+            f"### {terrain}",
+            "",
+            "| system | Nt (kN) | a_v (m/s²) | VDV (m/s^1.75) | VDV 8 h | Directive 2002/44/EC "
+            "| status |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for system, e in systems.items():
+            red = e.get("reduction_pct", {})
+
+            def cell(key, scale=1.0, digits=3, e=e, red=red):
+                value = e.get(key)
+                text = _fmt(None if value is None else value / scale, digits)
+                return text + (f" (-{red[key]:.1f} %)" if key in red else "")
+
+            lines.append(
+                f"| {SYSTEM_LABELS[system]} | {cell('nt_n', 1e3)} | {cell('a_v')} | "
+                f"{cell('vdv_max')} | {_fmt(e.get('vdv_8h'))} | "
+                f"{e['directive_2002_44']} | {e['status']} |"
+            )
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _html(path, result, rows, figures) -> None:
+    config = result.config
+    parts = [
+        "<!doctype html><html><head><meta charset='utf-8'>",
+        f"<title>xt28 study {html.escape(config.name)}</title>",
+        "<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto;line-height:1.4}"
+        "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px}"
+        "img{max-width:100%}</style></head><body>",
+        f"<h1>XT28 suspension study: {html.escape(config.name)}</h1>",
+        "<p>NSGA-II on the point tyre, population "
+        f"{config.nsga.pop_size}, {config.nsga.n_gen} generations, seed {config.nsga.seed}; the "
+        f"design in the middle of each front verified with the {config.verify_tire} tyre "
+        "(after Baez et al., Table 1). Reductions are against the unsuspended machine.</p>",
+        "<h2>Verification (Table 1)</h2>",
+    ]
+    for terrain, systems in rows.items():
+        parts.append(
+            f"<h3>{html.escape(terrain)}</h3><table><tr><th>system</th><th>Nt (kN)"
+            "</th><th>a_v (m/s²)</th><th>VDV</th><th>VDV 8 h</th><th>Directive "
+            "2002/44/EC</th><th>status</th></tr>"
+        )
+        for system, e in systems.items():
+            red = e.get("reduction_pct", {})
+
+            def cell(key, scale=1.0, e=e, red=red):
+                value = e.get(key)
+                text = _fmt(None if value is None else value / scale)
+                return text + (f" (-{red[key]:.1f} %)" if key in red else "")
+
+            parts.append(
+                f"<tr><td>{SYSTEM_LABELS[system]}</td><td>{cell('nt_n', 1e3)}</td>"
+                f"<td>{cell('a_v')}</td><td>{cell('vdv_max')}</td>"
+                f"<td>{_fmt(e.get('vdv_8h'))}</td>"
+                f"<td>{html.escape(e['directive_2002_44'])}</td>"
+                f"<td>{html.escape(e['status'])}</td></tr>"
+            )
+        parts.append("</table>")
+        for system, e in systems.items():
+            if e.get("rejected_first"):
+                parts.append(
+                    f"<p>{SYSTEM_LABELS[system]}: designs rejected with the detailed "
+                    f"tyre first: {html.escape(json.dumps(e['rejected_first']))}</p>"
+                )
+    parts.append("<h2>Figures</h2>")
+    for name, caption in figures:
+        parts.append(
+            f"<figure><img src='{name}'><figcaption>{html.escape(caption)}</figcaption></figure>"
+        )
+    parts.append(
+        "<p>Every evaluation: <code>study.csv</code>; machine-readable table: "
+        "<code>table1.json</code>; fronts: <code>fronts_*.csv</code>.</p></body></html>"
+    )
+    path.write_text("\n".join(parts))

@@ -1,0 +1,292 @@
+"""The paper's study end to end (§2-3): optimise, pick the middle of each front, verify, compare.
+
+For each terrain: the unsuspended machine gives the reference point of the hypervolume (a design
+counts when it beats the machine without suspension); each problem (passive; semi-active and
+active with EGH and L-EGH) is optimised with NSGA-II on the point tyre; for each system of the
+paper's Table 1 the design with the median fitness (the middle of its front, by a_v) is
+re-simulated with the detailed (enveloping) tyre and must finish within the same constraints,
+else the next design towards either end of the front is tried and the rejection recorded (the
+paper's active optimum tipped over there); the unsuspended machine is simulated with the same
+tyre. Everything lands in the study folder: study.json (the config), study.csv (every
+evaluation), checkpoints/, bags/, verify/, table1.json.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from xt28_metrics.errors import InputError
+from xt28_opt import bag_budget
+from xt28_opt.design_space import DesignSpace, load_design_spaces
+from xt28_opt.evaluation import CONSTRAINTS, OBJECTIVES, Task, evaluate, scores, simulate
+from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
+from xt28_opt.parallel import Evaluator
+from xt28_opt.study_config import SYSTEMS, StudyConfig
+from xt28_opt.study_table import StudyTable
+
+UNSUSPENDED = DesignSpace("unsuspended", "unsuspended", "none", ())
+
+
+@dataclass
+class Verified:
+    """A system's verified design on one terrain (the paper's Table 1 row)."""
+
+    system: str
+    problem: str
+    run_id: str
+    values: dict[str, float]
+    report: dict
+    status: str
+    rejected: list[dict] = field(default_factory=list)
+    """Designs tried first that failed with the detailed tyre, and why."""
+    timeseries: str = ""
+
+
+@dataclass
+class StudyResult:
+    config: StudyConfig
+    folder: Path
+    baselines: dict[str, dict]
+    """Terrain -> the unsuspended machine's metrics with the optimiser's tyre."""
+    optimizations: dict[str, dict[str, OptimizationResult]]
+    verified: dict[str, dict[str, Verified]]
+
+
+class Study:
+    def __init__(
+        self,
+        config: StudyConfig,
+        folder: Path,
+        progress: Callable[[Progress], None] | None = None,
+        note: Callable[[str], None] | None = None,
+    ) -> None:
+        self.config, self.folder = config.validated(), Path(folder)
+        self.spaces = load_design_spaces(config.design_spaces or None)
+        missing = sorted(set(config.problems) - set(self.spaces))
+        if missing:
+            raise InputError(f"no design space {missing[0]!r} in the design-space file")
+        self.progress = progress or (lambda p: None)
+        self.note = note or (lambda text: None)
+
+    # -- set-up and resume --------------------------------------------------------------------
+
+    def _open(self, resume: bool) -> StudyTable:
+        saved = self.folder / "study.json"
+        if saved.is_file():
+            if not resume:
+                raise InputError(
+                    f"{self.folder} holds a study: --resume it or choose another --out"
+                )
+            if json.loads(saved.read_text()) != json.loads(self.config.fingerprint()):
+                raise InputError(f"{saved}: the study there has other settings; not resumed")
+        elif resume:
+            raise InputError(f"{self.folder}: no study to resume")
+        self.folder.mkdir(parents=True, exist_ok=True)
+        saved.write_text(json.dumps(self.config.as_dict(), indent=2, sort_keys=True) + "\n")
+        return StudyTable(self.folder / "study.csv")
+
+    def task(self, terrain: str, space: DesignSpace, x, bag: bool = True, **changes) -> Task:
+        options = dataclasses.replace(self.config.terrains[terrain], **changes)
+        task = Task(
+            space,
+            options,
+            tuple(float(v) for v in x),
+            self.config.limits,
+            problem=f"{terrain}/{space.name}",
+        )
+        if bag:
+            task = dataclasses.replace(
+                task, bag=str(self.folder / "bags" / terrain / space.name / task.run_id)
+            )
+        return task
+
+    # -- the study ----------------------------------------------------------------------------
+
+    def run(self, evaluator: Evaluator, resume: bool = False) -> StudyResult:
+        table = self._open(resume)
+        self.note(f"study {self.config.name} in {self.folder}: evaluations on {evaluator.where}")
+        baselines = {t: self.baseline(t) for t in self.config.terrains}
+        optimizations: dict[str, dict[str, OptimizationResult]] = {}
+        for terrain in self.config.terrains:
+            optimizations[terrain] = {}
+            reference = [baselines[terrain]["a_v"], baselines[terrain]["nt_n"] / 1e3]
+            for name in self.config.problems:
+                optimizations[terrain][name] = self.optimize(
+                    terrain, self.spaces[name], table, reference, evaluator, resume
+                )
+        verified = {t: self.verify(t, optimizations[t], evaluator) for t in self.config.terrains}
+        result = StudyResult(self.config, self.folder, baselines, optimizations, verified)
+        (self.folder / "table1.json").write_text(json.dumps(table1(result), indent=2) + "\n")
+        return result
+
+    def baseline(self, terrain: str, tire: str = "point") -> dict:
+        task = self.task(terrain, UNSUSPENDED, (), bag=False, tire=tire)
+        result, _ = simulate(task)
+        if "a_v" not in result.report:
+            raise InputError(
+                f"{terrain}: the unsuspended machine gave no metrics ({result.status})"
+            )
+        return result.report | {"status": result.status}
+
+    def optimize(self, terrain, space, table, reference, evaluator, resume) -> OptimizationResult:
+        problem = f"{terrain}/{space.name}"
+        budget = self.config.bag_budget_gb * 1e9
+
+        def progress(p: Progress) -> None:
+            self.progress(p)
+            if p.hypervolume is not None:  # a generation is done: keep the bags in budget
+                bag_budget.enforce(
+                    self.folder / "bags", table.rows, budget, OBJECTIVES, self._log_drop
+                )
+
+        optimization = Optimization(
+            name=problem,
+            bounds=space.bounds(),
+            tasks_for=lambda xs: [self.task(terrain, space, x) for x in xs],
+            worker=evaluate,
+            objectives=OBJECTIVES,
+            constraints=[f"g_{c}" for c in CONSTRAINTS],
+            table=table,
+            checkpoint=self.folder / "checkpoints" / f"{terrain}__{space.name}.pkl",
+            settings=self.config.nsga,
+            reference_point=reference,
+            progress=progress,
+        )
+        done = optimization.checkpoint.is_file()
+        return optimization.run(evaluator, resume=resume or done)
+
+    def _log_drop(self, text: str) -> None:
+        with (self.folder / "drops.log").open("a") as log:
+            log.write(text + "\n")
+        self.note(text)
+
+    def verify(
+        self, terrain: str, fronts: dict[str, OptimizationResult], evaluator: Evaluator
+    ) -> dict[str, Verified]:
+        """Each system's middle design (then the next towards the ends) with the detailed tyre.
+
+        Rounds of one candidate per system still open run in parallel on the evaluator.
+        """
+        tire, folder = self.config.verify_tire, self.folder / "verify" / terrain
+        queues: dict[str, list[tuple[DesignSpace, dict | None]]] = {
+            "unsuspended": [(UNSUSPENDED, None)]
+        }
+        for system, candidates in SYSTEMS.items():
+            name = next((c for c in candidates if c in fronts), None)
+            if name is None:
+                continue
+            front = sorted(fronts[name].front, key=lambda r: float(r["a_v_m_s2"]))
+            if not front:
+                self.note(f"{terrain}/{name}: no feasible design to verify")
+            middle = (len(front) - 1) / 2.0
+            order = sorted(range(len(front)), key=lambda i: abs(i - middle))
+            queues[system] = [(self.spaces[name], front[i]) for i in order]
+        out: dict[str, Verified] = {}
+        rejected: dict[str, list[dict]] = {system: [] for system in queues}
+        while any(queues.values()):
+            jobs = []
+            for system, queue in queues.items():
+                if queue:
+                    space, row = queue.pop(0)
+                    x = [float(v) for v in json.loads(row["x"])] if row else []
+                    task = self.task(terrain, space, x, bag=False, tire=tire)
+                    where = folder / system / (row["run_id"] if row else "unsuspended")
+                    jobs.append((system, row, VerifyJob(task, str(where))))
+            done = evaluator.map(verify_design, [job for _, _, job in jobs], lambda i, r: None)
+            for (system, row, job), (report, status) in zip(jobs, done, strict=True):
+                values = job.task.space.values(job.task.x)
+                run_id = row["run_id"] if row else ""
+                if status == "finished":
+                    out[system] = Verified(
+                        system,
+                        job.task.space.name,
+                        run_id,
+                        values,
+                        report,
+                        status,
+                        rejected[system],
+                        job.series,
+                    )
+                    queues[system] = []
+                    continue
+                rejected[system].append({"run_id": run_id, "reason": status})
+                self.note(
+                    f"{terrain}/{system}: design {run_id} failed with the {tire} tyre "
+                    f"({status}); trying the next towards the ends"
+                )
+                if not queues[system]:
+                    self.note(
+                        f"{terrain}/{system}: no design of the front passed with the {tire} tyre"
+                    )
+        return {system: out[system] for system in queues if system in out}
+
+
+@dataclass(frozen=True)
+class VerifyJob:
+    task: Task
+    folder: str
+    """Where its bag and time series go."""
+
+    @property
+    def series(self) -> str:
+        return str(Path(self.folder) / "timeseries.npz")
+
+
+def verify_design(job: VerifyJob) -> tuple[dict, str]:
+    """A worker's verification run: its metrics report and status ('finished' or the reason)."""
+    task = dataclasses.replace(job.task, bag=str(Path(job.folder) / "bag"))
+    result, config = simulate(task, timeseries=True)
+    checked = scores(result, config.params.limits, task.limits)
+    status = result.status
+    violated = [c for c in CONSTRAINTS if checked[f"g_{c}"] > 0.0]
+    if status == "finished" and violated and task.space.suspension != "unsuspended":
+        status = "violates " + ", ".join(violated)
+    keep = ("t_s", "seat_specific_force_m_s2", "truth_wheel_load_n")
+    np.savez_compressed(job.series, **{k: result.timeseries[k] for k in keep})
+    return result.report, status
+
+
+def table1(result: StudyResult) -> dict:
+    """{terrain: {system: nt_n, a_v, vdv_max, vdv_8h, status, reductions, directive, ...}}."""
+    out = {}
+    for terrain, systems in result.verified.items():
+        base = systems.get("unsuspended")
+        out[terrain] = {}
+        for system, v in systems.items():
+            r = v.report
+            entry = {
+                "nt_n": r.get("nt_n"),
+                "a_v": r.get("a_v"),
+                "vdv_max": r.get("vdv_max"),
+                "vdv_8h": r.get("vdv_exposure"),
+                "status": v.status,
+                "directive_2002_44": directive_status(r),
+                "parameters": v.values,
+                "problem": v.problem,
+                "run_id": v.run_id,
+                "rejected_first": v.rejected,
+            }
+            if base is not None and system != "unsuspended" and "a_v" in r:
+                entry["reduction_pct"] = {
+                    k: 100.0 * (1.0 - r[k] / base.report[k]) for k in ("nt_n", "a_v", "vdv_max")
+                }
+            out[terrain][system] = entry
+    return out
+
+
+def directive_status(report: dict) -> str:
+    """Directive 2002/44/EC for the 8 h day: both A(8) and VDV against action and limit."""
+    eu = report.get("eu_2002_44")
+    if not eu:
+        return "no metrics"
+    if eu["a8_limit"] or eu["vdv_limit"]:
+        return "above the exposure limit value"
+    if eu["a8_action"] or eu["vdv_action"]:
+        return "above the exposure action value"
+    return "below the action value"
