@@ -108,14 +108,18 @@ TRACK = {"terrain": "track", "speed_m_s": 0.5, "duration_s": 30.0}
 
 
 def preset(name: str) -> StudyConfig:
-    """`quick`: 8 x 4 per problem, class F 12 s; `full`: 40 x 25, class F 40 s."""
+    """`quick`: 8 x 4 per problem, class F 12 s; `full`: 40 x 25, class F 40 s.
+
+    Class F at the XT28's 6 km/h starts on 5 m of level ground and fades in over 5 m (the
+    simulator's defaults are 10 and 10), so that most of a short run is rough.
+    """
     if name == "quick":
         return StudyConfig.from_dict({
             "name": "quick",
             "nsga": {"pop_size": 8, "n_gen": 4, "seed": 1},
             "terrains": {"track": TRACK, "iso8608_F": {
                 "terrain": "iso8608", "road_class": "F", "seed": 7, "speed_m_s": 1.667,
-                "duration_s": 12.0}},
+                "duration_s": 12.0, "level_m": 5.0, "fade_m": 5.0}},
         })  # fmt: skip
     if name == "full":
         return StudyConfig.from_dict({
@@ -123,7 +127,7 @@ def preset(name: str) -> StudyConfig:
             "nsga": {"pop_size": 40, "n_gen": 25, "seed": 1},
             "terrains": {"track": TRACK, "iso8608_F": {
                 "terrain": "iso8608", "road_class": "F", "seed": 7, "speed_m_s": 1.667,
-                "duration_s": 40.0}},
+                "duration_s": 40.0, "level_m": 5.0, "fade_m": 5.0}},
             "bag_budget_gb": 20.0,
         })  # fmt: skip
     raise InputError(f"unknown study preset {name!r} (quick, full)")

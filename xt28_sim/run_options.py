@@ -35,6 +35,10 @@ class RunOptions:
     """ISO 8608 class A-H."""
     seed: int = 0
     """ISO 8608 terrain seed."""
+    level_m: float = 10.0
+    """ISO 8608: level ground at the start, m."""
+    fade_m: float = 10.0
+    """ISO 8608: raised-cosine fade-in of the roughness after the level start, m."""
     profile: str = ""
     """A measured profile (CSV x,z_left,z_right) instead of `terrain`; '' for none."""
     suspension: str = "passive"
@@ -57,8 +61,11 @@ class RunOptions:
             raise InputError(f"ISO 8608 class must be one of {sorted(CLASS_GD_N0_M3)}")
         length = max(100.0, self.speed_m_s * self.duration_s + 20.0)
         gd = CLASS_GD_N0_M3[self.road_class]
-        spec = Iso8608Spec(length_m=length, gd_n0_m3=gd, seed=self.seed)
-        described = {"terrain": "iso8608", "class": self.road_class, "seed": self.seed}
+        spec = Iso8608Spec(
+            length_m=length, gd_n0_m3=gd, seed=self.seed, level_m=self.level_m, fade_m=self.fade_m
+        )
+        described = {"terrain": "iso8608", "class": self.road_class, "seed": self.seed,
+                     "level_m": self.level_m, "fade_m": self.fade_m}  # fmt: skip
         return generate(spec), described | {"length_m": length}
 
     def build(self, **config) -> tuple[RunConfig, dict]:

@@ -55,6 +55,8 @@ OPTION_DOCS = {
     "terrain": "track or iso8608",
     "road_class": "ISO 8608 class A-H",
     "seed": "ISO 8608 terrain seed",
+    "level_m": "ISO 8608: level ground at the start, m",
+    "fade_m": "ISO 8608: fade-in of the roughness after the level start, m",
     "profile": "measured profile CSV x,z_left,z_right ('' for none)",
     "suspension": "unsuspended, passive, semi_active or active",
     "tire": "point or enveloping",

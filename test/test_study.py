@@ -1,0 +1,213 @@
+"""The study: evaluations as infeasible points with reasons, NSGA-II against random search on a
+short simulation, the whole study on a small budget (outputs, rerun, resume, bag budget), and
+the error paths."""
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from xt28_cli.main import main
+from xt28_metrics.errors import InputError
+from xt28_opt import bag_budget
+from xt28_opt.design_space import DesignSpace, DesignVariable, load_design_spaces
+from xt28_opt.evaluation import OBJECTIVES, Task, evaluate
+from xt28_opt.optimizer import NsgaSettings, Optimization
+from xt28_opt.parallel import Evaluator
+from xt28_opt.study_config import StudyConfig
+from xt28_opt.study_table import StudyTable
+from xt28_sim.rosbag import read_metadata
+from xt28_sim.run_options import RunOptions
+
+SHORT = RunOptions(speed_m_s=1.0, duration_s=4.0, terrain="track")  # the first obstacles
+SPACES = load_design_spaces()
+
+
+def middle(space):
+    low, high = space.bounds()
+    return tuple((0.5 * (low + high)).tolist())
+
+
+def test_a_design_is_scored_and_a_bad_one_is_an_infeasible_point_with_its_reason(monkeypatch):
+    space = SPACES["semi_active_l_egh"]
+    good = evaluate(Task(space, SHORT, middle(space)))
+    assert good["status"] == "finished" and good["reason"] == ""
+    assert 0.1 < good["a_v_m_s2"] < 5.0 and 1.0 < good["nt_kn"] < 200.0
+    assert all(good[f"g_{c}"] < 0.0 for c in ("tip", "wheel_load", "actuator"))
+    values = json.loads(good["values"])
+    assert values["suspension.damping_max_n_s_per_m"] == pytest.approx(10**5.199, rel=1e-3)
+
+    bad_space = DesignSpace(
+        "bad",
+        "semi_active",
+        "egh",
+        (
+            DesignVariable("suspension.damping_min_n_s_per_m", 4e5, 6e5),
+            DesignVariable("suspension.damping_max_n_s_per_m", 5e4, 1e5),
+        ),
+    )
+    bad = evaluate(Task(bad_space, SHORT, (5e5, 6e4)))  # c_min above c_max
+    assert bad["status"] == "rejected" and "damping_min" in bad["reason"]
+    assert all(bad[f"g_{c}"] >= 1.0 for c in ("tip", "wheel_load", "actuator"))
+
+    from xt28_sim import runner
+
+    def crash(self, config, observer=None):
+        raise RuntimeError("solver blew up")
+
+    monkeypatch.setattr(runner.Simulator, "run", crash)
+    crashed = evaluate(Task(space, SHORT, middle(space)))
+    assert crashed["status"] == "failed" and "solver blew up" in crashed["reason"]
+
+
+def test_nsga2_beats_random_search_with_the_same_budget(tmp_path):
+    space = SPACES["active_l_egh"]
+    options = SHORT
+    settings = NsgaSettings(pop_size=8, n_gen=5, seed=2)
+    base = evaluate(
+        Task(
+            dataclasses.replace(space, suspension="unsuspended", strategy="none", variables=()),
+            options,
+            (),
+        )
+    )
+    reference = (base["a_v_m_s2"], base["nt_kn"])
+
+    def optimization(name):
+        return Optimization(
+            name=name,
+            bounds=space.bounds(),
+            tasks_for=lambda xs: [
+                Task(space, options, tuple(map(float, x)), problem=name) for x in xs
+            ],
+            worker=evaluate,
+            objectives=OBJECTIVES,
+            constraints=("g_tip", "g_wheel_load", "g_actuator"),
+            table=StudyTable(tmp_path / f"{name}.csv"),
+            checkpoint=tmp_path / f"{name}.pkl",
+            settings=settings,
+            reference_point=reference,
+        )
+
+    with Evaluator(workers=2) as evaluator:
+        nsga = optimization("nsga").run(evaluator)
+        random = optimization("random")
+        low, high = space.bounds()
+        xs = np.random.default_rng(2).uniform(low, high, (8 * 5, len(low)))
+        rows = evaluator.map(evaluate, random.tasks_for(xs), lambda i, r: None)
+    feasible = np.array(
+        [
+            [r[k] for k in OBJECTIVES]
+            for r in rows
+            if all(r[g] <= 0 for g in ("g_tip", "g_wheel_load", "g_actuator"))
+        ]
+    )
+    random_hv = random.hypervolume(feasible)
+    nsga_hv = nsga.history[-1]["hypervolume"]
+    assert nsga.history[-1]["evaluations"] == len(rows) == 40
+    assert nsga_hv > random_hv > 0.0
+
+
+SMALL = {
+    "name": "small",
+    "nsga": {"pop_size": 4, "n_gen": 2, "seed": 3},
+    "terrains": {"track": {"terrain": "track", "speed_m_s": 1.0, "duration_s": 4.0}},
+    "problems": ["passive", "semi_active_egh", "semi_active_l_egh", "active_l_egh"],
+}
+
+
+@pytest.fixture(scope="module")
+def small_study(tmp_path_factory):
+    import yaml
+
+    folder = tmp_path_factory.mktemp("study")
+    config = folder / "small.yaml"
+    config.write_text(yaml.safe_dump(SMALL))
+    out = folder / "out"
+    assert main(["study", "--config", str(config), "--out", str(out), "--workers", "2"]) == 0
+    return config, out
+
+
+def test_the_study_writes_its_table_fronts_report_and_table1(small_study):
+    _, out = small_study
+    rows = StudyTable(out / "study.csv").rows
+    assert len(rows) == 4 * 2 * 4 and len({r["run_id"] for r in rows}) == len(rows)
+    assert {r["problem"] for r in rows} == {f"track/{p}" for p in SMALL["problems"]}
+    assert all(r["status"] == "finished" for r in rows)
+    first = rows[0]
+    assert read_metadata(first["bag"])["custom_data"]["status"] == "finished"  # every run a bag
+    table1 = json.loads((out / "table1.json").read_text())
+    assert set(table1) == {"track"}
+    assert set(table1["track"]) == {"unsuspended", "passive", "semi_active", "active"}
+    for system, entry in table1["track"].items():
+        assert {"nt_n", "a_v", "vdv_max", "vdv_8h", "status", "parameters"} <= set(entry)
+        assert entry["status"] == "finished" and entry["a_v"] > 0 and entry["nt_n"] > 0
+        if system != "unsuspended":  # the verified design is one of its front, with its values
+            assert entry["reduction_pct"]["a_v"] > 0.0  # better than without suspension
+            assert entry["parameters"] == json.loads(
+                next(r["values"] for r in rows if r["run_id"] == entry["run_id"])
+            )
+    assert table1["track"]["semi_active"]["problem"] == "semi_active_l_egh"
+    report = out / "report"
+    page = (report / "report.html").read_text()
+    for name in ("fronts_track.png", "egh_vs_legh_track.png", "timeseries_track.png",
+                 "terrain_track.png", "hypervolume.png"):  # fmt: skip
+        assert (report / name).stat().st_size > 10_000 and name in page
+    assert ("Table 1" in page and "below the action value" in page) or "action value" in page
+    fronts = (report / "fronts_track.csv").read_text().splitlines()
+    assert fronts[0].startswith("problem,run_id,a_v_m_s2,nt_kn")
+
+
+def test_a_finished_study_resumes_to_the_same_results_and_refuses_to_be_overwritten(small_study):
+    config, out = small_study
+    before = (out / "table1.json").read_text()
+    rows = len(StudyTable(out / "study.csv").rows)
+    assert main(["study", "--config", str(config), "--out", str(out), "--resume"]) == 0
+    assert (out / "table1.json").read_text() == before
+    assert len(StudyTable(out / "study.csv").rows) == rows  # nothing evaluated again
+    assert main(["study", "--config", str(config), "--out", str(out)]) == 2
+    assert main(["study", "--config", str(config), "--out", str(out), "--resume",
+                 "--seed", "9"]) == 2  # fmt: skip
+
+
+def test_rerun_reproduces_a_row_bit_for_bit_even_after_its_bag_was_dropped(small_study, capsys):
+    _, out = small_study
+    rows = StudyTable(out / "study.csv").rows
+    logged = []
+    dropped = bag_budget.enforce(out / "bags", rows, 1.0, OBJECTIVES, logged.append)
+    front = {r["run_id"] for r in rows} - bag_budget.dominated_run_ids(rows, OBJECTIVES)
+    assert dropped and not front & set(dropped)  # dominated ones only, never the front
+    assert len(logged) == len(dropped) and "dominated run" in logged[0]
+    assert dropped == [r["run_id"] for r in rows if r["run_id"] in dropped]  # oldest first
+    capsys.readouterr()
+    assert main(["rerun", str(out), dropped[0]]) == 0
+    answer = json.loads(capsys.readouterr().out)
+    assert answer["identical"] and answer["recorded"] == answer["rerun"]
+    assert (out / "rerun" / dropped[0] / "bag" / "metadata.yaml").is_file()
+    assert main(["rerun", str(out), "nosuchrun"]) == 2
+
+
+def test_bad_study_configs_are_named(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    for text, expected in [
+        ("nsga: {pop_size: 2}\nterrains: {t: {terrain: track}}", "population of 4"),
+        ("terrains: {t: {terrain: track}}\nproblems: [sporty]", "unknown problem 'sporty'"),
+        ("terrain: track", "unknown key 'terrain'"),
+        ("terrains: {}", "at least one terrain"),
+        ("terrains: {t: {terrain: track}}\nbag_budget_gb: -1", "bag budget"),
+        ("terrains: {t: {terrain: track, wheels: 8}}", "wheels"),
+    ]:
+        bad.write_text(text)
+        assert main(["study", "--config", str(bad), "--out", str(tmp_path / "o")]) == 2
+        assert expected in capsys.readouterr().err, text
+    assert main(["study", "--config", str(tmp_path / "none.yaml")]) == 2
+    assert main(["study", "--quick", "--out", str(tmp_path / "fresh"), "--resume"]) == 2
+    assert "no study to resume" in capsys.readouterr().err
+    with pytest.raises(InputError, match="bounds outside"):
+        (tmp_path / "spaces.yaml").write_text(
+            "x:\n  suspension: active\n  strategy: egh\n  variables:\n"
+            "    - {target: gains.highpass_hz, low: 0.0, high: 1.0}\n"
+        )
+        load_design_spaces(tmp_path / "spaces.yaml")
+    assert StudyConfig.from_dict({"terrains": {"t": {"terrain": "track"}}}).name == "study"
