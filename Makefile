@@ -3,7 +3,6 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.xt28-installed
-DEMO   := build/demo
 RUNS   := bags/demo
 
 .PHONY: demo test lint format bench constraints clean
@@ -16,14 +15,9 @@ $(STAMP): setup.py setup.cfg constraints.txt
 	touch $@
 
 demo: $(STAMP)
-	$(BIN)/xt28 simulate --terrain track --speed 0.5 --duration 30 --suspension unsuspended \
-	  --tire point --out $(RUNS)/track_unsuspended
-	$(BIN)/xt28 simulate --terrain track --speed 0.5 --duration 30 --suspension passive \
-	  --tire point --out $(RUNS)/track_passive
-	$(BIN)/xt28 summary $(RUNS)/track_unsuspended $(RUNS)/track_passive
-	$(BIN)/python -m xt28_metrics.synthetic_ride $(DEMO)/ride.csv
-	$(BIN)/xt28 metrics $(DEMO)/ride.csv --columns ax,ay,az \
-	  --wheel-loads load_fl,load_fr,load_ml,load_mr,load_rl,load_rr
+	rm -rf $(RUNS)/study_quick
+	$(BIN)/xt28 study --quick --workers 2 --out $(RUNS)/study_quick
+	@echo "report: $(RUNS)/study_quick/report/report.html"
 
 test: $(STAMP) lint
 	$(BIN)/python -m pytest

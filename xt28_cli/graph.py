@@ -45,8 +45,6 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
     commanded = args.controller != "none"
     if commanded and args.suspension not in COMMAND_TOPICS:
         raise InputError("a controller needs --suspension semi_active or active")
-    if commanded and options.overrides:
-        raise InputError("--set with a controller: put the values in a --params file")
     if args.gui and args.processes:
         raise InputError("--gui needs the simulator in this process (no --processes)")
     numerics = config.params.numerics
@@ -89,6 +87,7 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
             "lockstep": args.mode == "lockstep",
             "use_sim_time": True,
             "machine_params": options.params_file,
+            "overrides": options.overrides or [""],
         }
     return parameters
 
@@ -114,7 +113,7 @@ def fault_parameters(settings: list[str]) -> dict[str, object]:
 def run(args: argparse.Namespace) -> int:
     parameters = graph_parameters(args)
     simulate.make_out_dir(args.out)
-    from xt28_cli.ros_launch import run_graph  # rclpy only once the run is sound
+    from xt28_sim.ros_graph import run_graph  # rclpy only once the run is sound
 
     results = run_graph(parameters, args.out, args.processes, args.executor,
                         args.mode == "lockstep")  # fmt: skip

@@ -90,6 +90,9 @@ class ControllerNode(LifecycleNode):
         self.declare_parameter(
             "machine_params", "", text(description="machine YAML ('' = shipped)")
         )
+        self.declare_parameter(
+            "overrides", [""], text(description="machine parameter overrides KEY=VALUE")
+        )
         lockstep_doc = "answer each sensor step at once (co-simulation) instead of on the timer"
         self.declare_parameter("lockstep", False, text(description=lockstep_doc))
         for f in dataclasses.fields(ControlGains):
@@ -109,6 +112,7 @@ class ControllerNode(LifecycleNode):
 
     def _settings(self, overrides: dict | None = None) -> dict:
         names = ["strategy", "mode", "rate_hz", "watchdog_s", "machine_params", "lockstep"]
+        names += ["overrides"]
         names += [f"gains.{n}" for n in GAIN_NAMES]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         gains = DEFAULT_GAINS.replace(**{n: float(values[f"gains.{n}"]) for n in GAIN_NAMES})
@@ -125,14 +129,15 @@ class ControllerNode(LifecycleNode):
     def _check_parameters(self, parameters) -> SetParametersResult:
         try:
             settings = self._settings({p.name: p.value for p in parameters})
+            if self.supervisor is not None:
+                self._build(settings)  # a bad machine file or override is refused here
         except (InputError, TypeError, ValueError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
-        if self.supervisor is not None:
-            self._build(settings)
         return SetParametersResult(successful=True)
 
     def _build(self, settings: dict) -> None:
-        params = load_params(settings["machine_params"] or None)
+        overrides = [o for o in settings["overrides"] if o]
+        params = load_params(settings["machine_params"] or None, overrides)
         geometry = Geometry(params)
         controller = SuspensionController(settings["strategy"], settings["gains"])
         period = 1.0 / float(settings["rate_hz"])

@@ -100,7 +100,7 @@ def evaluate(task: Task) -> dict:
     }
     try:
         result, config = simulate(task)
-        row |= scores(result, config.params.limits, task.limits)
+        row |= scores(outcome(result), config.params.limits, task.limits)
     except InputError as exc:
         row |= failed("rejected", str(exc))
     except Exception as exc:  # a crash of one design must not end the study
@@ -110,30 +110,41 @@ def evaluate(task: Task) -> dict:
     return row
 
 
-def scores(result: RunResult, machine_limits, limits: ConstraintLimits) -> dict:
-    report = result.report
-    if "a_v" not in report:
-        return failed(result.status, report.get("error", "no metrics"))
+def outcome(result: RunResult) -> dict:
+    """A run's metrics and end state as metrics.json and the simulator node's result give them."""
+    return result.report | {
+        "status": result.status,
+        "sim_time_s": result.sim_time_s,
+        "peak_roll_rad": result.peak_roll_rad,
+        "peak_pitch_rad": result.peak_pitch_rad,
+        "actuator_saturation": result.actuator_saturation,
+    }
+
+
+def scores(results: dict, machine_limits, limits: ConstraintLimits) -> dict:
+    """Objectives and constraints of a run's results (`outcome`, or metrics.json's keys)."""
+    if "a_v" not in results:
+        return failed(results["status"], results.get("error", "no metrics"))
     tip = max(
-        result.peak_roll_rad / machine_limits.tip_roll_rad,
-        result.peak_pitch_rad / machine_limits.tip_pitch_rad,
+        results["peak_roll_rad"] / machine_limits.tip_roll_rad,
+        results["peak_pitch_rad"] / machine_limits.tip_pitch_rad,
     )
-    unloaded = max(w["unloaded_fraction"] for w in report["wheels"].values())
+    unloaded = max(w["unloaded_fraction"] for w in results["wheels"].values())
     constraints = [
         tip - limits.tip_fraction,
         unloaded - limits.unloaded_fraction,
-        result.actuator_saturation - limits.saturation_fraction,
+        results["actuator_saturation"] - limits.saturation_fraction,
     ]
     reason = ""
-    if result.status != "finished":
+    if results["status"] != "finished":
         constraints = [max(g, 1.0) for g in constraints]
-        reason = f"the run ended {result.status} at {result.sim_time_s:g} s"
+        reason = f"the run ended {results['status']} at {results['sim_time_s']:g} s"
     return {
-        "status": result.status,
+        "status": results["status"],
         "reason": reason,
-        **dict(zip(OBJECTIVES, (report["a_v"], report["nt_n"] / 1e3), strict=True)),
+        **dict(zip(OBJECTIVES, (results["a_v"], results["nt_n"] / 1e3), strict=True)),
         **dict(zip((f"g_{c}" for c in CONSTRAINTS), constraints, strict=True)),
-        "vdv": report["vdv_max"],
+        "vdv": results["vdv_max"],
     }
 
 

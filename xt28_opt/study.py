@@ -24,7 +24,15 @@ import numpy as np
 from xt28_metrics.errors import InputError
 from xt28_opt import bag_budget
 from xt28_opt.design_space import DesignSpace, load_design_spaces
-from xt28_opt.evaluation import CONSTRAINTS, OBJECTIVES, Task, evaluate, scores, simulate
+from xt28_opt.evaluation import (
+    CONSTRAINTS,
+    OBJECTIVES,
+    Task,
+    evaluate,
+    outcome,
+    scores,
+    simulate,
+)
 from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
 from xt28_opt.parallel import Evaluator
 from xt28_opt.study_config import SYSTEMS, StudyConfig
@@ -242,7 +250,7 @@ def verify_design(job: VerifyJob) -> tuple[dict, str]:
     """A worker's verification run: its metrics report and status ('finished' or the reason)."""
     task = dataclasses.replace(job.task, bag=str(Path(job.folder) / "bag"))
     result, config = simulate(task, timeseries=True)
-    checked = scores(result, config.params.limits, task.limits)
+    checked = scores(outcome(result), config.params.limits, task.limits)
     status = result.status
     violated = [c for c in CONSTRAINTS if checked[f"g_{c}"] > 0.0]
     if status == "finished" and violated and task.space.suspension != "unsuspended":

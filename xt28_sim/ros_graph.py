@@ -1,5 +1,8 @@
-"""The ROS side of `xt28 run`: the nodes in this process or one process each, and a launcher
-node that drives them through their interfaces only."""
+"""The node graph of a run: its nodes in this process or one process each, and a launcher node
+that drives them through their interfaces only (`xt28 run`, and the optimiser's graph mode).
+
+The nodes are named by module, so this module loads none of them (nor the controller package)
+until they are made."""
 
 from __future__ import annotations
 
