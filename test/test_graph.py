@@ -64,8 +64,11 @@ def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
 
 
 def test_one_process_per_node_matches_simulate(tmp_path):
-    simulated, graph = run_both(tmp_path, "--suspension", "semi_active", "--controller", "egh",
-                                graph=["--processes"])  # fmt: skip
+    simulated, graph = run_both(
+        tmp_path, "--suspension", "semi_active", "--controller", "egh",
+        "--set", "suspension.damping_max_n_s_per_m=250000",  # the controller clips to it too
+        graph=["--processes"],
+    )  # fmt: skip
     assert_same_metrics(simulated, graph)
     assert (tmp_path / "graph" / "graph_params.yaml").is_file()
     assert decode_run_bag(tmp_path / "graph/bag") == decode_run_bag(tmp_path / "simulate/bag")
