@@ -45,7 +45,7 @@ def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_
     """Run the graph once; the simulator's results with the metrics node's summary."""
     context = rclpy.Context()
     rclpy.init(context=context, args=[])
-    children: list[subprocess.Popen] = []
+    children: dict[str, subprocess.Popen] = {}
     launcher = rclpy.create_node("xt28_launcher", context=context)
     nodes = [launcher]
     executor = None
@@ -57,7 +57,7 @@ def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_
         executor = make_executor(context, executor_kind if not processes else "single")
         for node in nodes:
             executor.add_node(node)
-        return Launcher(launcher, executor, parameters).run(lockstep)
+        return Launcher(launcher, executor, parameters, children).run(lockstep)
     finally:
         if executor is not None:
             executor.shutdown()  # it holds the nodes: without this they outlive the run in DDS
@@ -88,24 +88,30 @@ def make_executor(context, kind: str):
     return SingleThreadedExecutor(context=context)
 
 
-def start_processes(parameters: dict[str, dict], params_file: Path) -> list[subprocess.Popen]:
-    params_file.write_text(
-        yaml.safe_dump({name: {"ros__parameters": v} for name, v in parameters.items()})
-    )
-    return [
-        subprocess.Popen(
+class _PlainDumper(yaml.SafeDumper):
+    """No YAML anchors and aliases: rcl's parameter-file parser refuses them."""
+
+    def ignore_aliases(self, data) -> bool:
+        return True
+
+
+def start_processes(parameters: dict[str, dict], params_file: Path) -> dict[str, subprocess.Popen]:
+    document = {name: {"ros__parameters": v} for name, v in parameters.items()}
+    params_file.write_text(yaml.dump(document, Dumper=_PlainDumper))
+    return {
+        name: subprocess.Popen(
             [sys.executable, "-m", NODES[name][0], "--ros-args", "--params-file", str(params_file)],
             env=os.environ.copy(),
         )
         for name in parameters
-    ]
+    }
 
 
-def stop_processes(processes: list[subprocess.Popen]) -> None:
-    for process in processes:
+def stop_processes(processes: dict[str, subprocess.Popen]) -> None:
+    for process in processes.values():
         if process.poll() is None:
             process.send_signal(signal.SIGINT)
-    for process in processes:
+    for process in processes.values():
         try:
             process.wait(timeout=10.0)
         except subprocess.TimeoutExpired:
@@ -115,8 +121,10 @@ def stop_processes(processes: list[subprocess.Popen]) -> None:
 class Launcher:
     """Brings the graph up through its ROS interfaces, starts the run, collects the results."""
 
-    def __init__(self, node, executor, parameters: dict[str, dict]) -> None:
+    def __init__(self, node, executor, parameters: dict[str, dict],
+                 processes: dict[str, subprocess.Popen] | None = None) -> None:  # fmt: skip
         self.node, self.executor, self.parameters = node, executor, parameters
+        self.processes = processes or {}
         self.latest: dict[str, dict] = {}
         for topic in ("sim/result", "recorder/done"):
             node.create_subscription(String, topic, lambda m, t=topic: self._got(t, m),
@@ -130,6 +138,10 @@ class Launcher:
         while not done():
             if time.monotonic() > end:
                 raise GraphError(f"timed out after {timeout_s:g} s waiting for {what}")
+            for name, process in self.processes.items():
+                if process.poll() is not None:
+                    raise GraphError(f"the {name} process exited ({process.returncode}) while "
+                                     f"waiting for {what}; its error is above")  # fmt: skip
             self.executor.spin_once(timeout_sec=0.05)
 
     def call(self, service_type, name: str, request, timeout_s: float = 30.0):
