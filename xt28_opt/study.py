@@ -116,7 +116,9 @@ class Study:
 
     # -- the study ----------------------------------------------------------------------------
 
-    def run(self, evaluator: Evaluator, resume: bool = False) -> StudyResult:
+    def run(self, evaluator: Evaluator, resume: bool = False,
+            verifier: Evaluator | None = None) -> StudyResult:  # fmt: skip
+        """The study; `verifier` runs the verification (default: `evaluator`)."""
         table = self._open(resume)
         self.note(f"study {self.config.name} in {self.folder}: evaluations on {evaluator.where}")
         baselines = {t: self.baseline(t) for t in self.config.terrains}
@@ -128,7 +130,8 @@ class Study:
                 optimizations[terrain][name] = self.optimize(
                     terrain, self.spaces[name], table, reference, evaluator, resume
                 )
-        verified = {t: self.verify(t, optimizations[t], evaluator) for t in self.config.terrains}
+        verifier = verifier or evaluator
+        verified = {t: self.verify(t, optimizations[t], verifier) for t in self.config.terrains}
         result = StudyResult(self.config, self.folder, baselines, optimizations, verified)
         (self.folder / "table1.json").write_text(json.dumps(table1(result), indent=2) + "\n")
         return result

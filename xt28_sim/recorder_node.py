@@ -5,7 +5,8 @@ them with `BagWriter`, log time = the message's stamp (sim time), in arrival ord
 `sim/result` arrives, it waits until it holds every message the simulator says it published (and
 the commands the simulator accepted), then closes the bag with the run's custom data and status
 and announces the folder on `recorder/done` (latched). Messages still missing after
-`drain_timeout_s` are named in the log and the bag is closed with status `incomplete`.
+`drain_timeout_s` are named in the log and the bag is closed with status `incomplete`. Setting
+`bag` (and `suspension`, `commanded`, `custom_data` with it) after that opens the next run's bag.
 """
 
 from __future__ import annotations
@@ -38,12 +39,8 @@ class RecorderNode(Node):
         self.declare_parameter("custom_data", "{}", text(description="JSON added to custom_data"))
         self.declare_parameter("compression", "zstd", text(description="zstd, lz4 or none"))
         self.declare_parameter("drain_timeout_s", 10.0, text(description="wait for stragglers"))
-        value = self.get_parameter
-        topics = run_topics(value("suspension").value, value("commanded").value)
-        self.extra = json.loads(value("custom_data").value)
-        self.writer = BagWriter(value("bag").value, topics, {}, value("compression").value)
-        self.folder = str(self.writer.folder)
-        for topic in topics:
+        every = {t.name: t for t in run_topics("active", True) + run_topics("semi_active", True)}
+        for topic in every.values():
             qos = qos_of(topic.qos.yaml())
             qos.depth = max(qos.depth, RECORDER_DEPTH)
             self.create_subscription(
@@ -55,13 +52,37 @@ class RecorderNode(Node):
             )
         self.create_subscription(String, "sim/result", self._on_result, qos_of(LATCHED_QOS.yaml()))
         self.done_pub = self.create_publisher(String, "recorder/done", qos_of(LATCHED_QOS.yaml()))
-        self.result: dict | None = None
-        self.closed = False
+        self.closed = True
+        self._open()
+        self.add_post_set_parameters_callback(self._on_parameters)
         self.create_timer(0.1, self._check)
 
+    def _open(self) -> None:
+        """Ready for the next run's bag, from the current parameters (written once data comes)."""
+        value = self.get_parameter
+        self.topics = run_topics(value("suspension").value, value("commanded").value)
+        self.names = {t.name for t in self.topics}
+        self.extra = json.loads(value("custom_data").value)
+        self.folder = value("bag").value
+        self.writer: BagWriter | None = None
+        self.result: dict | None = None
+        self.closed = False
+
+    def _bag(self) -> BagWriter:
+        if self.writer is None:
+            compression = self.get_parameter("compression").value
+            self.writer = BagWriter(self.folder, self.topics, {}, compression)
+        return self.writer
+
+    def _on_parameters(self, parameters) -> None:
+        """New settings before a run's first message, or a new `bag` once the last is closed:
+        the recorder takes the next run with them."""
+        if self.writer is None or (self.closed and any(p.name == "bag" for p in parameters)):
+            self._open()
+
     def _on_message(self, topic: str, data: bytes) -> None:
-        if not self.closed:
-            self.writer.write(topic, data, cdr.stamp_ns(data))
+        if not self.closed and topic in self.names:
+            self._bag().write(topic, data, cdr.stamp_ns(data))
             if self.result is not None:
                 self._check()
 
@@ -72,7 +93,7 @@ class RecorderNode(Node):
 
     def missing(self) -> dict[str, int]:
         expected = (self.result or {}).get("published", {})
-        have = self.writer.counts
+        have = self._bag().counts
         return {t: n - have[t] for t, n in expected.items() if have[t] < n}
 
     def _check(self) -> None:
@@ -88,13 +109,13 @@ class RecorderNode(Node):
             status = "incomplete"
         custom = self.result.get("custom_data", {}) | self.extra
         static = custom.pop("static_wheel_load_n", [])
-        self.writer.custom_data |= bag_custom_data(custom, static)
-        self.writer.close(status=status)
+        self._bag().custom_data |= bag_custom_data(custom, static)
+        self._bag().close(status=status)
         self.closed = True
         self.done_pub.publish(String(data=json.dumps({"bag": self.folder, "status": status})))
 
     def destroy_node(self) -> None:
-        if not self.closed:  # interrupted: keep what was recorded
+        if not self.closed and self.writer is not None:  # interrupted: keep what was recorded
             self.writer.close(status="interrupted")
             self.closed = True
         super().destroy_node()

@@ -18,7 +18,8 @@ from pathlib import Path
 import rclpy
 import yaml
 from lifecycle_msgs.msg import Transition
-from lifecycle_msgs.srv import ChangeState
+from lifecycle_msgs.srv import ChangeState, GetState
+from rcl_interfaces.srv import SetParametersAtomically
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from std_msgs.msg import String
@@ -125,6 +126,7 @@ class Launcher:
                  processes: dict[str, subprocess.Popen] | None = None) -> None:  # fmt: skip
         self.node, self.executor, self.parameters = node, executor, parameters
         self.processes = processes or {}
+        self._clients: dict[str, object] = {}
         self.latest: dict[str, dict] = {}
         for topic in ("sim/result", "recorder/done"):
             node.create_subscription(String, topic, lambda m, t=topic: self._got(t, m),
@@ -145,12 +147,32 @@ class Launcher:
             self.executor.spin_once(timeout_sec=0.05)
 
     def call(self, service_type, name: str, request, timeout_s: float = 30.0):
-        client = self.node.create_client(service_type, name)
+        client = self._clients.get(name)
+        if client is None:
+            client = self._clients[name] = self.node.create_client(service_type, name)
         self.spin_until(client.service_is_ready, timeout_s, f"the service {name}")
         future = client.call_async(request)
         self.spin_until(future.done, timeout_s, f"an answer from {name}")
-        self.node.destroy_client(client)
         return future.result()
+
+    def set_parameters(self, node: str, values: dict) -> None:
+        """Set a node's parameters at once (its validation refuses them all, with the reason)."""
+        request = SetParametersAtomically.Request(
+            parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()]
+        )
+        name = f"/{node}/set_parameters_atomically"
+        result = self.call(SetParametersAtomically, name, request).result
+        if not result.successful:
+            raise GraphError(f"{node} refused the parameters: {result.reason}")
+
+    def transition(self, node: str, *transitions: int) -> None:
+        for transition in transitions:
+            request = ChangeState.Request(transition=Transition(id=transition))
+            if not self.call(ChangeState, f"/{node}/change_state", request).success:
+                raise GraphError(f"{node} refused lifecycle transition {transition}")
+
+    def lifecycle_state(self, node: str) -> str:
+        return self.call(GetState, f"/{node}/get_state", GetState.Request()).current_state.label
 
     def trigger(self, name: str, timeout_s: float = 60.0) -> str:
         response = self.call(Trigger, name, Trigger.Request(), timeout_s)
@@ -158,20 +180,16 @@ class Launcher:
             raise GraphError(f"{name}: {response.message}")
         return response.message
 
-    def run(self, lockstep: bool) -> dict:
-        node = self.node
-        if "xt28_controller" in self.parameters:
-            for transition in (Transition.TRANSITION_CONFIGURE, Transition.TRANSITION_ACTIVATE):
-                request = ChangeState.Request(transition=Transition(id=transition))
-                if not self.call(ChangeState, "/xt28_controller/change_state", request).success:
-                    raise GraphError(f"the controller refused lifecycle transition {transition}")
-        self.trigger("/xt28_sim/reset")
-        sim = self.parameters["xt28_sim"]
-        subscribers, publishers = node.count_subscribers, node.count_publishers
-        # metrics and recorder on the seat and loads; controller and recorder on its inputs
-        expected = [(subscribers, "seat/imu", 2), (subscribers, "truth/wheel_loads", 2)]
-        if "xt28_controller" in self.parameters:
-            command = COMMAND_TOPICS[sim["suspension"]]
+    def wait_for_discovery(self, suspension: str, commanded: bool, metrics: bool) -> None:
+        """Until the simulator's topics reach the recorder (and metrics node, and controller)."""
+        subscribers, publishers = self.node.count_subscribers, self.node.count_publishers
+        listeners = 2 if metrics else 1
+        expected = [
+            (subscribers, "seat/imu", listeners),
+            (subscribers, "truth/wheel_loads", listeners),
+        ]
+        if commanded:
+            command = COMMAND_TOPICS[suspension]
             expected += [(subscribers, "arms/joint_states", 2), (publishers, command, 1),
                          (subscribers, command, 2)]  # fmt: skip
         self.spin_until(
@@ -179,6 +197,15 @@ class Launcher:
             30.0,
             "the nodes to discover each other",
         )
+
+    def run(self, lockstep: bool) -> dict:
+        if "xt28_controller" in self.parameters:
+            self.transition("xt28_controller", Transition.TRANSITION_CONFIGURE,
+                            Transition.TRANSITION_ACTIVATE)  # fmt: skip
+        self.trigger("/xt28_sim/reset")
+        sim = self.parameters["xt28_sim"]
+        commanded = "xt28_controller" in self.parameters
+        self.wait_for_discovery(sim["suspension"], commanded, metrics=True)
         self.trigger("/xt28_sim/start")
         limit = 60.0 + sim["duration_s"] * (2.0 if not lockstep else 20.0)
         self.spin_until(lambda: len(self.latest) == 2, limit, "the run and its bag")

@@ -23,7 +23,7 @@ import json
 import math
 import sys
 import time
-from collections import Counter
+from collections import Counter, deque
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -173,6 +173,7 @@ class SimNode(Node):
         controller = settings["controller"]
         self.commanded = controller != "none" and config.suspension in COMMAND_TOPICS
         self.command = np.full(6, np.nan)
+        self._outbox: deque[tuple[str, bytes]] = deque()
         self.published: Counter[str] = Counter()
         self.accepted = 0
         self.waiting_ns: int | None = None
@@ -207,9 +208,30 @@ class SimNode(Node):
         return response
 
     def _publish(self, messages) -> None:
+        """Lockstep: into the outbox, which `_drain` empties at the subscribers' pace."""
+        if self.settings["mode"] == "lockstep":
+            self._outbox.extend((topic, data) for topic, data, _ in messages)
+            return
         for topic, data, _ in messages:
-            self._outputs[topic].publish(data)
-            self.published[topic] += 1
+            self._send(topic, data)
+
+    def _send(self, topic: str, data: bytes) -> None:
+        self._outputs[topic].publish(data)
+        self.published[topic] += 1
+
+    def _drain(self, everything: bool = False) -> bool:
+        """Publish the outbox's next messages, at most one per topic (unless `everything`).
+
+        An executor takes about one message per subscription per turn, so a burst (a block's
+        200 seat samples) would overflow the subscribers' queues; paced like this, a lockstep
+        run loses nothing on any executor. True while messages still wait.
+        """
+        sent: set[str] = set()
+        while self._outbox and (everything or self._outbox[0][0] not in sent):
+            topic, data = self._outbox.popleft()
+            self._send(topic, data)
+            sent.add(topic)
+        return bool(self._outbox)
 
     def _control_step(self) -> bool:
         """Publish this control step's readings; True if a command must be waited for.
@@ -239,14 +261,17 @@ class SimNode(Node):
             self._publish(block_messages(block, self.session.control_steps))
 
     def _step(self) -> None:
-        """Lockstep: run until a command is awaited (then `_on_command` carries on) or the end."""
-        if not self.running or self.waiting_ns is not None:
+        """Lockstep, one turn: publish what waits, else the next control step, until a command
+        is awaited (`_on_command` carries on) or the run ends."""
+        if not self.running:
             self._wake.cancel()
+        elif self._drain():
+            return
+        elif self.waiting_ns is not None:
+            self._wake.cancel()  # the readings are out: until the command comes
         elif self.session.done:
             self._finish()
-        elif self._control_step():
-            self._wake.cancel()  # until the command comes
-        else:
+        elif not self._control_step():
             self._advance()
 
     def _pace(self) -> None:
@@ -294,6 +319,7 @@ class SimNode(Node):
             self._finish()
 
     def _finish(self) -> None:
+        self._drain(everything=True)
         self.running, self.waiting_ns = False, None
         self._wake.cancel()
         if self._pacer is not None:

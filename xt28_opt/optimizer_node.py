@@ -1,0 +1,145 @@
+"""`optimizer_node`: runs a study from a config and publishes its progress (a batch-job node).
+
+Parameters: `config` (a study YAML, or the preset `quick` / `full`), `out` (the study folder),
+`resume`, and where the runs go: `graph` true restarts them through the simulator, controller
+and recorder nodes' parameters, lifecycle and reset/start services (made in this process, see
+`ros_evaluator`), otherwise `workers` local processes or the Dask scheduler `dask`.
+
+Publishes `/diagnostics` (status `xt28 optimizer`: problem, generation, evaluations,
+hypervolume), `optimizer/front` (std_msgs/Float64MultiArray, one row per design of the current
+front: a_v m/s², Nt kN) and at the end `optimizer/done` (std_msgs/String, latched: the report's
+folder). Unlike the other nodes it works and exits: `main` runs the study and shuts down.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+
+from xt28_metrics.errors import InputError
+from xt28_opt.optimizer import Progress
+from xt28_opt.parallel import Evaluator
+from xt28_opt.progress_bar import ProgressBar
+from xt28_opt.report import write_report
+from xt28_opt.study import Study
+from xt28_opt.study_config import StudyConfig, preset
+from xt28_sim.replay_node import qos_of
+from xt28_sim.run_bag import LATCHED_QOS
+
+
+class OptimizerNode(Node):
+    def __init__(self, **kwargs) -> None:
+        super().__init__("xt28_optimizer", **kwargs)
+        text = ParameterDescriptor
+        self.declare_parameter("config", "quick", text(description="study YAML, quick or full"))
+        self.declare_parameter(
+            "out", "", text(description="study folder ('' for bags/study_<name>)")
+        )
+        self.declare_parameter("resume", False, text(description="continue a killed study"))
+        self.declare_parameter("graph", False, text(description="runs through the node graph"))
+        self.declare_parameter("workers", 2, text(description="local worker processes"))
+        self.declare_parameter("dask", "", text(description="Dask scheduler tcp://HOST:PORT"))
+        self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.front = self.create_publisher(Float64MultiArray, "optimizer/front", 10)
+        self.done = self.create_publisher(String, "optimizer/done", qos_of(LATCHED_QOS.yaml()))
+        self.bar = ProgressBar()
+
+    def config(self) -> StudyConfig:
+        name = self.get_parameter("config").value
+        return preset(name) if name in ("quick", "full") else StudyConfig.from_yaml(name)
+
+    def publish(self, p: Progress) -> None:
+        self.bar(p)
+        values = {
+            "problem": p.problem,
+            "generation": f"{p.generation}/{p.n_gen}",
+            "evaluations": f"{p.evaluations}/{p.pop_size}",
+        }
+        if p.hypervolume is not None:
+            values["hypervolume"] = f"{p.hypervolume:.6g}"
+            rows = p.front.tolist() if p.front is not None else []
+            message = Float64MultiArray(data=[v for row in rows for v in row])
+            message.layout.dim = [
+                MultiArrayDimension(label="designs", size=len(rows), stride=2 * len(rows)),
+                MultiArrayDimension(label="a_v_m_s2,nt_kn", size=2, stride=2),
+            ]
+            self.front.publish(message)
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.OK,
+            name="xt28 optimizer",
+            message="optimising",
+            values=[KeyValue(key=k, value=v) for k, v in values.items()],
+        )
+        report = DiagnosticArray(status=[status])
+        report.header.stamp = self.get_clock().now().to_msg()
+        self.diagnostics.publish(report)
+
+    def run_study(self) -> Path:
+        config = self.config()
+        out = Path(self.get_parameter("out").value or f"bags/study_{config.name}")
+        study = Study(config, out, progress=self.publish, note=self.bar.note)
+        dask = self.get_parameter("dask").value or None
+        workers = Evaluator(self.get_parameter("workers").value, dask)
+        graph = _Graph(self) if self.get_parameter("graph").value else None
+        try:  # in graph mode the verification runs (detailed tyre, time series) stay on workers
+            evaluator = graph.evaluator if graph is not None else workers
+            result = study.run(evaluator, self.get_parameter("resume").value, verifier=workers)
+        finally:
+            if graph is not None:
+                graph.close()
+            workers.close()
+        folder = write_report(result)
+        self.done.publish(String(data=json.dumps({"report": str(folder / "report.html")})))
+        return folder
+
+
+class _Graph:
+    """The simulator, controller and recorder nodes of graph mode, with their executor."""
+
+    def __init__(self, optimizer: OptimizerNode) -> None:
+        from rclpy.executors import SingleThreadedExecutor
+
+        from xt28_opt.ros_evaluator import GraphEvaluator, initial_parameters
+        from xt28_sim.params import load_params
+        from xt28_sim.ros_graph import Launcher, make_nodes
+
+        numerics = load_params().numerics
+        parameters = initial_parameters(numerics.physics_step_s * numerics.control_steps)
+        self.nodes = make_nodes(parameters, optimizer.context)
+        self.executor = SingleThreadedExecutor(context=optimizer.context)
+        for node in [optimizer, *self.nodes]:
+            self.executor.add_node(node)
+        self.evaluator = GraphEvaluator(Launcher(optimizer, self.executor, parameters))
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        for node in self.nodes:
+            node.destroy_node()
+
+
+def main(args: list[str] | None = None) -> int:
+    rclpy.init(args=args)
+    node = OptimizerNode()
+    code = 0
+    try:
+        node.get_logger().info(f"study done: {node.run_study()}")
+    except InputError as exc:
+        node.get_logger().error(str(exc))
+        code = 2
+    except KeyboardInterrupt:
+        code = 130
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,132 @@
+"""Evaluations through the node graph: the optimiser restarts runs as it would on a rig.
+
+For each design the simulator node gets the run and the design's machine values as parameters,
+the controller node its strategy and gains (cleaned up, reconfigured and activated, so each run
+starts from a fresh estimator), the recorder node the run's bag folder; then `~/reset` and
+`~/start`, and the result comes back on `sim/result`. The scores are those of an in-process
+evaluation (`evaluation.scores`), so both paths fill the same study table.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from collections.abc import Callable, Sequence
+
+from lifecycle_msgs.msg import Transition
+
+from xt28_control.gains import DEFAULT_GAINS
+from xt28_opt.evaluation import Task, failed, scores
+from xt28_sim.params import load_params
+from xt28_sim.ros_graph import GraphError, Launcher
+from xt28_sim.run_bag import COMMAND_TOPICS
+
+GRAPH_NODES = ("xt28_sim", "xt28_controller", "xt28_recorder")
+
+
+def initial_parameters(control_period_s: float) -> dict[str, dict]:
+    """The graph's nodes at rest: a lockstep simulator, a controller on sim time, a recorder."""
+    return {
+        "xt28_sim": {"mode": "lockstep", "controller": "none"},
+        "xt28_controller": {
+            "lockstep": True,
+            "use_sim_time": True,
+            "rate_hz": 1.0 / control_period_s,
+            "watchdog_s": 1.5 * control_period_s,
+        },
+        "xt28_recorder": {},
+    }
+
+
+class GraphEvaluator:
+    """An `Evaluator` whose runs go through the simulator and controller nodes, one at a time."""
+
+    where = "the ROS 2 node graph (simulator, controller and recorder nodes)"
+
+    def __init__(self, launcher: Launcher) -> None:
+        self.launcher = launcher
+
+    def map(self, f: Callable, tasks: Sequence[Task], on_result) -> list[dict]:
+        rows = []
+        for i, task in enumerate(tasks):
+            rows.append(self.evaluate(task))
+            on_result(i, rows[-1])
+        return rows
+
+    def evaluate(self, task: Task) -> dict:
+        started = time.perf_counter()
+        row = {
+            "run_id": task.run_id,
+            "problem": task.problem or task.space.name,
+            "bag": task.bag,
+            "x": json.dumps([repr(v) for v in task.x]),
+            "values": json.dumps(task.space.values(task.x)),
+        }
+        try:
+            results = self._run(task)
+            limits = load_params(task.options.params_file or None).limits
+            row |= scores(results, limits, task.limits)
+        except GraphError as exc:
+            row |= failed("failed", str(exc))
+        row["wall_time_s"] = time.perf_counter() - started
+        return row
+
+    def _run(self, task: Task) -> dict:
+        launcher, space = self.launcher, task.space
+        values = space.values(task.x)
+        machine = {k: v for k, v in values.items() if not k.startswith("gains.")}
+        gains = DEFAULT_GAINS.replace(
+            **{k.removeprefix("gains."): v for k, v in values.items() if k.startswith("gains.")}
+        )
+        options = dataclasses.replace(task.options, suspension=space.suspension)
+        overrides = [*options.overrides, *(f"{k}={v!r}" for k, v in machine.items())]
+        commanded = space.strategy != "none" and space.suspension in COMMAND_TOPICS
+        launcher.latest.clear()
+        typed = {  # ROS parameters are typed: 30 is not a double
+            k: float(v) if isinstance(v, int) and k.endswith(("_s", "_m", "_hours")) else v
+            for k, v in options.as_dict().items()
+        }
+        launcher.set_parameters(
+            "xt28_sim",
+            typed
+            | {
+                "overrides": overrides or [""],
+                "controller": space.strategy if commanded else "none",
+            },
+        )
+        if commanded:
+            state = launcher.lifecycle_state("xt28_controller")
+            if state == "active":
+                launcher.transition("xt28_controller", Transition.TRANSITION_DEACTIVATE)
+            if state in ("active", "inactive"):
+                launcher.transition("xt28_controller", Transition.TRANSITION_CLEANUP)
+            launcher.set_parameters(
+                "xt28_controller",
+                {
+                    "strategy": space.strategy,
+                    "mode": space.suspension,
+                    "machine_params": options.params_file,
+                    "overrides": overrides or [""],
+                    **{f"gains.{k}": float(v) for k, v in dataclasses.asdict(gains).items()},
+                },
+            )
+            launcher.transition(
+                "xt28_controller", Transition.TRANSITION_CONFIGURE, Transition.TRANSITION_ACTIVATE
+            )
+        custom = {"controller_gains": dataclasses.asdict(gains)} if commanded else {}
+        launcher.set_parameters(
+            "xt28_recorder",
+            {
+                "suspension": space.suspension,
+                "commanded": commanded,
+                "custom_data": json.dumps(custom),
+                "bag": task.bag,
+            },
+        )
+        launcher.trigger("/xt28_sim/reset")
+        launcher.wait_for_discovery(space.suspension, commanded, metrics=False)
+        launcher.trigger("/xt28_sim/start")
+        limit = 60.0 + 20.0 * options.duration_s
+        launcher.spin_until(lambda: len(launcher.latest) == 2, limit, "the run and its bag")
+        return launcher.latest["sim/result"]
