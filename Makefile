@@ -35,6 +35,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/sim_realtime.py
 	$(BIN)/python bench/recording.py
 	$(BIN)/python bench/graph.py
+	$(BIN)/python bench/study_workers.py
 
 # Re-pin every dependency from a fresh resolve of setup.py (run after changing dependencies).
 constraints:

@@ -104,16 +104,14 @@ class _Graph:
     """The simulator, controller and recorder nodes of graph mode, with their executor."""
 
     def __init__(self, optimizer: OptimizerNode) -> None:
-        from rclpy.executors import SingleThreadedExecutor
-
         from xt28_opt.ros_evaluator import GraphEvaluator, initial_parameters
         from xt28_sim.params import load_params
-        from xt28_sim.ros_graph import Launcher, make_nodes
+        from xt28_sim.ros_graph import Launcher, make_executor, make_nodes
 
         numerics = load_params().numerics
         parameters = initial_parameters(numerics.physics_step_s * numerics.control_steps)
         self.nodes = make_nodes(parameters, optimizer.context)
-        self.executor = SingleThreadedExecutor(context=optimizer.context)
+        self.executor = make_executor(optimizer.context, "events")
         for node in [optimizer, *self.nodes]:
             self.executor.add_node(node)
         self.evaluator = GraphEvaluator(Launcher(optimizer, self.executor, parameters))
