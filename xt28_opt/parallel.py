@@ -93,9 +93,13 @@ class Evaluator:
 
         return starmap
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        """Release the workers; `abort` stops them mid-task (an interrupted study)."""
         if self._pool is not None:
-            self._pool.close()
+            if abort:
+                self._pool.terminate()
+            else:
+                self._pool.close()
             self._pool.join()
             self._pool = None
         if self._client is not None:
@@ -105,8 +109,8 @@ class Evaluator:
     def __enter__(self) -> Evaluator:
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, kind, value, traceback) -> None:
+        self.close(abort=kind is not None)
 
 
 def _star(job: tuple) -> tuple[int, Any]:
