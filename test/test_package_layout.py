@@ -7,7 +7,7 @@ from importlib import metadata
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-REQUIRED_EXEC_DEPENDS = {
+REQUIRED_EXEC_DEPENDS = {"lifecycle_msgs", "rcl_interfaces",
     "rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "rosgraph_msgs", "std_srvs",
     "diagnostic_msgs", "python3-numpy", "python3-scipy", "python3-yaml", "python3-pybullet",
 }  # fmt: skip
@@ -42,6 +42,7 @@ def test_umbrella_command_is_a_console_script():
     assert scripts.get("metrics_node") == "xt28_metrics.metrics_node:main"
     assert scripts.get("sim_node") == "xt28_sim.sim_node:main"
     assert scripts.get("recorder_node") == "xt28_sim.recorder_node:main"
+    assert scripts.get("optimizer_node") == "xt28_opt.optimizer_node:main"
 
 
 def test_core_packages_never_import_rclpy():
