@@ -1,1 +1,7 @@
-"""xt28_opt: NSGA-II optimisation of the suspensions (issue 6)."""
+"""xt28_opt: NSGA-II optimisation of the XT28's suspensions and the seed paper's whole study.
+
+Pure Python cores (no rclpy): `design_space` (what may change), `evaluation` (one recorded run,
+its objectives and constraints), `optimizer` (NSGA-II with checkpoints), `parallel` (workers and
+Dask), `study` (fronts, verification, Table 1), `report`; `optimizer_node` and `ros_evaluator`
+are the ROS side. Guide: docs/optimiser.md.
+"""
