@@ -74,7 +74,8 @@ class Study:
         progress: Callable[[Progress], None] | None = None,
         note: Callable[[str], None] | None = None,
     ) -> None:
-        self.config, self.folder = config.validated(), Path(folder)
+        self.config = config.validated()
+        self.folder = Path(folder).resolve()  # workers (Dask too) may run elsewhere
         self.spaces = load_design_spaces(config.design_spaces or None)
         missing = sorted(set(config.problems) - set(self.spaces))
         if missing:
