@@ -81,3 +81,15 @@ def test_end_states():
     assert checks(*block(value=np.nan)) == "unstable"
     assert checks(*block(load=0.0)) == "finished"
     assert checks.lift_offs == 6  # six wheels left the ground
+
+
+def test_without_out_a_run_lands_in_bags_under_its_run_id(tmp_path, monkeypatch):
+    from xt28_cli.main import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["simulate", "--speed", "0.5", "--duration", "1.5", "--no-timeseries"]) == 0
+    (folder,) = (tmp_path / "bags").iterdir()
+    import re
+
+    assert re.fullmatch(r"\d{8}-\d{6}-passive-track-[0-9a-f]{6}", folder.name), folder.name
+    assert (folder / "metrics.json").is_file() and (folder / "bag" / "metadata.yaml").is_file()

@@ -39,8 +39,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
-    """Every node's parameters for this run, by node name."""
+    """Every node's parameters for this run, by node name (sets `args.out` if not given)."""
     options = simulate.options_of(args)
+    args.out = simulate.out_dir(args, options)
     config, _ = options.build()  # validates the run before anything starts
     commanded = args.controller != "none"
     if commanded and args.suspension not in COMMAND_TOPICS:

@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import hashlib
 import json
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -49,7 +51,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--gui", action="store_true", help="watch the run in pybullet's viewer")
     parser.add_argument("--no-timeseries", action="store_true", help="no timeseries.npz")
     parser.add_argument("--no-bag", action="store_true", help="no rosbag2 MCAP bag (DIR/bag)")
-    parser.add_argument("--out", type=Path, required=True, metavar="DIR")
+    parser.add_argument(
+        "--out", type=Path, metavar="DIR", help="default: bags/<run-id> (time, suspension, terrain)"
+    )
 
 
 def options_of(args: argparse.Namespace) -> RunOptions:
@@ -67,6 +71,15 @@ def options_of(args: argparse.Namespace) -> RunOptions:
         overrides=list(args.set),
         exposure_hours=args.exposure_hours,
     )
+
+
+def out_dir(args: argparse.Namespace, options: RunOptions) -> Path:
+    """--out, or bags/<run-id>: UTC time, suspension, terrain and a hash of the options."""
+    if args.out is not None:
+        return args.out
+    digest = hashlib.sha1(json.dumps(options.as_dict(), sort_keys=True).encode()).hexdigest()
+    stamp = time.strftime("%Y%m%d-%H%M%S", time.gmtime())
+    return Path("bags") / f"{stamp}-{options.suspension}-{options.terrain}-{digest[:6]}"
 
 
 def make_out_dir(out: Path) -> None:
@@ -106,7 +119,9 @@ def gains_of(controller) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     controller = CONTROLLERS[args.controller]()
-    config, described = options_of(args).build(
+    options = options_of(args)
+    args.out = out_dir(args, options)
+    config, described = options.build(
         controller=controller, record=not args.no_timeseries, gui=args.gui
     )
     make_out_dir(args.out)
