@@ -244,6 +244,20 @@ def _html(path, result, rows, figures) -> None:
                     f"<p>{SYSTEM_LABELS[system]}: designs rejected with the detailed "
                     f"tyre first: {html.escape(json.dumps(e['rejected_first']))}</p>"
                 )
+    parts.append("<h2>Verified designs</h2>")
+    for terrain, systems in rows.items():
+        for system, e in systems.items():
+            if not e["parameters"]:
+                continue
+            cells = "".join(
+                f"<tr><td><code>{html.escape(k)}</code></td><td>{v:.6g}</td></tr>"
+                for k, v in e["parameters"].items()
+            )
+            parts.append(
+                f"<h3>{html.escape(terrain)}: {SYSTEM_LABELS[system]} ({LABELS[e['problem']]}, "
+                f"run {html.escape(e['run_id'])})</h3><table><tr><th>parameter (SI)</th>"
+                f"<th>value</th></tr>{cells}</table>"
+            )
     parts.append("<h2>Figures</h2>")
     for name, caption in figures:
         parts.append(
