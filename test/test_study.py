@@ -211,3 +211,33 @@ def test_bad_study_configs_are_named(tmp_path, capsys):
         )
         load_design_spaces(tmp_path / "spaces.yaml")
     assert StudyConfig.from_dict({"terrains": {"t": {"terrain": "track"}}}).name == "study"
+
+
+def test_a_study_killed_mid_way_resumes_to_the_uninterrupted_result(small_study, tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    config, reference = small_study
+    out = tmp_path / "killed"
+    command = [sys.executable, "-m", "xt28_cli", "study", "--config", str(config),
+               "--out", str(out), "--workers", "1"]  # fmt: skip
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    table = out / "study.csv"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:  # kill in the second problem's first generation
+        if table.is_file() and len(table.read_text().splitlines()) >= 1 + 8 + 2:
+            break
+        time.sleep(0.02)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    before = {r["run_id"] for r in StudyTable(table).rows}
+    assert 8 < len(before) < 32
+    assert main(["study", "--config", str(config), "--out", str(out), "--resume"]) == 0
+    rows = StudyTable(table).rows
+    assert {r["run_id"] for r in rows} == {
+        r["run_id"] for r in StudyTable(reference / "study.csv").rows
+    }
+    assert len(rows) == 32  # the finished runs were not run again
+    assert (out / "table1.json").read_text() == (reference / "table1.json").read_text()
