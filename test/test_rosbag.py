@@ -238,9 +238,15 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path):
         caller.add_node(player)
         while not future.done() and time.monotonic() < deadline + 5.0:
             caller.spin_once(timeout_sec=0.05)
+        reset = player.create_client(Trigger, "/xt28_metrics/reset")
+        assert reset.wait_for_service(timeout_sec=5.0)
+        cleared = reset.call_async(Trigger.Request())
+        while not cleared.done() and time.monotonic() < deadline + 10.0:
+            caller.spin_once(timeout_sec=0.05)
         caller.shutdown()
         executor.shutdown()
         summary = json.loads(future.result().message)
+        assert cleared.result().success and node.live.seat_samples == 0  # ready for the next run
     finally:
         rclpy.shutdown(context=context)
     for key in ("a_v", "vdv_max", "nt_n"):

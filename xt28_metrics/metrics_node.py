@@ -4,7 +4,8 @@ Subscribes to `seat/imu` (sensor_msgs/Imu; specific force, gravity removed on z)
 `truth/wheel_loads` (sensor_msgs/JointState, effort = tyre loads); streams them into
 `LiveMetrics`; publishes live values on /diagnostics every `diagnostics_period_s` and, on the
 `~/summary` service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics` JSON, in the
-response's message and on `metrics/summary` (std_msgs/String, latched).
+response's message and on `metrics/summary` (std_msgs/String, latched). `~/reset` (Trigger)
+starts over for the next run.
 """
 
 from __future__ import annotations
@@ -36,21 +37,30 @@ class MetricsNode(Node):
         self.declare_parameter("exposure_hours", 8.0, describe(description="daily exposure, h"))
         self.declare_parameter("queue_depth", 10000, describe(description="subscription depth"))
         self.declare_parameter("diagnostics_period_s", 1.0, describe(description="live values"))
+        self._reset()
+        depth = int(self.get_parameter("queue_depth").value)
+        qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(Imu, "seat/imu", self._on_seat, qos)
+        self.create_subscription(JointState, "truth/wheel_loads", self._on_loads, qos)
+        self.create_service(Trigger, "~/summary", self._on_summary)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.summary_pub = self.create_publisher(String, "metrics/summary", latched)
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_timer(self.get_parameter("diagnostics_period_s").value, self._diagnose)
+
+    def _reset(self) -> None:
         static = list(self.get_parameter("static_wheel_load_n").value)
         self.live = LiveMetrics(
             self.get_parameter("seat_rate_hz").value,
             static if len(static) == 6 else None,
             self.get_parameter("exposure_hours").value,
         )
-        depth = int(self.get_parameter("queue_depth").value)
-        qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
-        self.create_subscription(Imu, "seat/imu", self._on_seat, qos)
-        self.create_subscription(JointState, "truth/wheel_loads", self._on_loads, qos)
-        self.create_service(Trigger, "~/summary", self._on_summary)
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.summary_pub = self.create_publisher(String, "metrics/summary", latched)
-        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.create_timer(self.get_parameter("diagnostics_period_s").value, self._diagnose)
+
+    def _on_reset(self, request, response):
+        self._reset()
+        response.success, response.message = True, "metrics cleared for the next run"
+        return response
 
     def _on_seat(self, m: Imu) -> None:
         a = m.linear_acceleration
