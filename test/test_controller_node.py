@@ -223,3 +223,27 @@ def test_parameters_from_a_params_file(tmp_path):
         node.destroy_node()
     finally:
         rclpy.shutdown(context=ctx)
+
+
+def test_lockstep_pairs_the_arms_with_the_imu_sample_of_their_stamp(context):
+    rig = Rig(context, rate_hz=50.0, watchdog_s=1.0, use_sim_time=True, lockstep=True)
+    try:
+        start(rig)
+        t = 7.0
+        rig.clock_pub.publish(Clock(clock=TimeMsg(sec=7, nanosec=0)))
+        rig.publish_sensors(t)
+        assert rig.spin(1.0, until=lambda: rig.commands)
+        answered = len(rig.commands)
+        stamp = TimeMsg(sec=7, nanosec=20_000_000)
+        arms = JointState(name=ARM_JOINTS, position=STATIC_Q, velocity=[0.0] * 6)
+        arms.header.stamp = stamp
+        rig.arms_pub.publish(arms)  # the arms of the next step before its IMU sample
+        rig.spin(0.3)
+        assert len(rig.commands) == answered  # no answer from the previous step's IMU
+        imu = Imu()
+        imu.header.stamp, imu.orientation.w, imu.linear_acceleration.z = stamp, 1.0, 9.81
+        rig.imu_pub.publish(imu)
+        assert rig.spin(1.0, until=lambda: len(rig.commands) > answered)
+        assert rig.commands[-1][1].header.stamp == stamp
+    finally:
+        rig.close()

@@ -53,6 +53,10 @@ def _seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
+def _stamp(header) -> tuple[int, int]:
+    return header.stamp.sec, header.stamp.nanosec
+
+
 def readings_from(imu: Imu, arms: JointState) -> SensorReadings:
     """SensorReadings from the chassis IMU and the arm joint states (what the law uses)."""
     order = [arms.name.index(n) if n in arms.name else -1 for n in ARM_JOINTS]
@@ -104,6 +108,7 @@ class ControllerNode(LifecycleNode):
         self.add_on_set_parameters_callback(self._check_parameters)
         self.supervisor: Supervisor | None = None
         self.imu: Imu | None = None
+        self._waiting_arms: JointState | None = None
         self.active = False
         self._last_status = None
         self._handles: list = []
@@ -218,11 +223,23 @@ class ControllerNode(LifecycleNode):
 
     def _on_imu(self, message: Imu) -> None:
         self.imu = message
+        waiting = self._waiting_arms
+        if waiting is not None and _stamp(waiting.header) == _stamp(message.header):
+            self._waiting_arms = None
+            self._use(waiting)
 
     def _on_arms(self, message: JointState) -> None:
-        if self.imu is None:
+        """Lockstep pairs the arms with the IMU sample of the same stamp (the two topics may
+        arrive in either order between processes); on the timer the latest IMU serves."""
+        lockstep = self.get_parameter("lockstep").value
+        if lockstep and (self.imu is None or _stamp(self.imu.header) != _stamp(message.header)):
+            self._waiting_arms = message  # its IMU sample is still on the way
             return
-        self.supervisor.sensors(readings_from(self.imu, message))
+        if self.imu is not None:
+            self._use(message)
+
+    def _use(self, arms: JointState) -> None:
+        self.supervisor.sensors(readings_from(self.imu, arms))
         if self.active and self.get_parameter("lockstep").value:
             self._publish(self.supervisor.command(self._now_s()))  # answer this step
 
