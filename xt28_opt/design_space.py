@@ -14,10 +14,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_metrics.errors import InputError
+from xt28_metrics.yaml_file import read_mapping
 from xt28_sim.params import MachineParams, load_params
 
 SHIPPED = Path(__file__).with_name("data") / "design_spaces.yaml"
@@ -87,14 +87,10 @@ def _flatten(entries) -> list:
 def load_design_spaces(path: str | Path | None = None) -> dict[str, DesignSpace]:
     """Every design space of a file, checked against the machine parameters and gain ranges."""
     path = Path(path) if path is not None else SHIPPED
-    try:
-        document = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise DesignSpaceError(f"{path}: no such design-space file") from None
-    except (OSError, yaml.YAMLError) as exc:
-        raise DesignSpaceError(f"{path}: cannot read: {exc}") from None
-    if not isinstance(document, dict) or not document:
-        raise DesignSpaceError(f"{path}: expected design spaces by name at the top level")
+    expected = "design spaces by name at the top level"
+    document = read_mapping(path, "design-space file", expected, DesignSpaceError)
+    if not document:
+        raise DesignSpaceError(f"{path}: expected {expected}")
     machine = load_params().flat()
     spaces = {}
     for name, entry in document.items():

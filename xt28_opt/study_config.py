@@ -12,9 +12,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from xt28_metrics.errors import InputError
+from xt28_metrics.yaml_file import read_mapping
 from xt28_opt.evaluation import ConstraintLimits
 from xt28_opt.optimizer import NsgaSettings
 from xt28_sim.run_options import RunOptions
@@ -89,14 +88,7 @@ class StudyConfig:
     @classmethod
     def from_yaml(cls, path: str | Path) -> StudyConfig:
         path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except FileNotFoundError:
-            raise InputError(f"{path}: no such study config") from None
-        except (OSError, yaml.YAMLError) as exc:
-            raise InputError(f"{path}: cannot read: {exc}") from None
-        if not isinstance(data, dict):
-            raise InputError(f"{path}: expected a mapping of study settings")
+        data = read_mapping(path, "study config", "a mapping of study settings")
         return cls.from_dict(data, str(path))
 
     def fingerprint(self) -> str:

@@ -22,6 +22,7 @@ from typing import Any
 import yaml
 
 from xt28_metrics.errors import InputError
+from xt28_metrics.yaml_file import read_mapping
 
 STATUSES = ("sourced", "assumed")
 DEFAULT_FILE = "xt28.yaml"
@@ -222,14 +223,7 @@ def load_params(
 ) -> MachineParams:
     """Load and validate a parameter file, then apply "group.name=value" overrides."""
     path = Path(path) if path is not None else default_params_path()
-    try:
-        document = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise ParameterError(f"{path}: no such file") from None
-    except (OSError, yaml.YAMLError) as exc:
-        raise ParameterError(f"{path}: cannot read: {exc}") from None
-    if not isinstance(document, dict):
-        raise ParameterError(f"{path}: expected groups of parameters at the top level")
+    document = read_mapping(path, "file", "groups of parameters at the top level", ParameterError)
     flat: dict[str, Any] = {}
     for group, entries in document.items():
         if not isinstance(entries, dict):
