@@ -51,9 +51,8 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
     numerics = config.params.numerics
     period = numerics.physics_step_s * numerics.control_steps
     sim = (
-        options.as_dict()
+        options.node_parameters()
         | {
-            "overrides": options.overrides or [""],
             "mode": args.mode,
             "controller": args.controller,
             "command_timeout_s": args.command_timeout,

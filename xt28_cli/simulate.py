@@ -21,8 +21,8 @@ from xt28_metrics.errors import InputError
 from xt28_sim.controller import NoOpController
 from xt28_sim.iso8608 import CLASS_GD_N0_M3
 from xt28_sim.run_bag import RunBagRecorder
-from xt28_sim.run_options import RunOptions, recorded_params, results_json, run_description
-from xt28_sim.runner import RunConfig, Simulator
+from xt28_sim.run_options import RunOptions, bag_set_up, results_json
+from xt28_sim.runner import Simulator
 from xt28_sim.suspension import KINDS
 
 CONTROLLERS = {"none": NoOpController} | {
@@ -87,14 +87,6 @@ def make_out_dir(out: Path) -> None:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(f"cannot create {out}: {exc}") from None
-
-
-def bag_set_up(config: RunConfig, described: dict, controller_name: str, gains: dict) -> dict:
-    """The custom data of a run's bag: its description, parameters and controller gains."""
-    return {
-        "run": run_description(config, described, controller_name),
-        "params": recorded_params(config),
-    } | ({"controller_gains": gains} if gains else {})
 
 
 def write_outputs(out: Path, results: dict, timeseries: dict | None) -> None:

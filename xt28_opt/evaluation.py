@@ -20,14 +20,16 @@ import hashlib
 import json
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from xt28_control.controller import SuspensionController
 from xt28_metrics.errors import InputError
 from xt28_opt.design_space import DesignSpace
+from xt28_sim.params import LimitParams
 from xt28_sim.run_bag import RunBagRecorder
-from xt28_sim.run_options import RunOptions, recorded_params, run_description
+from xt28_sim.run_options import RunOptions, bag_set_up
 from xt28_sim.runner import RunConfig, RunResult, Simulator
 
 OBJECTIVES = ("a_v_m_s2", "nt_kn")
@@ -78,18 +80,31 @@ def simulate(task: Task, timeseries: bool = False) -> tuple[RunResult, RunConfig
     config = dataclasses.replace(config, params=params, controller=controller)
     recorder = None
     if task.bag:
-        set_up = {
-            "run": run_description(config, described, task.space.strategy),
-            "params": recorded_params(config),
-        }
-        if controller is not None:
-            set_up["controller_gains"] = dataclasses.asdict(gains)
-        recorder = RunBagRecorder(Path(task.bag), set_up)
+        kept = dataclasses.asdict(gains) if controller is not None else {}
+        recorder = RunBagRecorder(
+            Path(task.bag), bag_set_up(config, described, task.space.strategy, kept)
+        )
     return Simulator().run(config, recorder), config
 
 
 def evaluate(task: Task) -> dict:
-    """Run a design; a table row (see `study_table.COLUMNS`) whatever happens."""
+    """Run a design in this process; a table row (see `study_table.COLUMNS`) whatever happens."""
+
+    def results() -> tuple[dict, LimitParams]:
+        result, config = simulate(task)
+        return outcome(result), config.params.limits
+
+    return scored_row(task, results)
+
+
+def scored_row(
+    task: Task,
+    results: Callable[[], tuple[dict, LimitParams]],
+    failures: tuple[type[Exception], ...] = (),
+) -> dict:
+    """A task's table row from `results()` (the run's results mapping and the machine's limits),
+    wherever the run went. A refused design (InputError) is an infeasible row with its reason, as
+    is a run that ends in one of `failures` or crashes: one design never ends the study."""
     started = time.perf_counter()
     row = {
         "run_id": task.run_id,
@@ -99,8 +114,10 @@ def evaluate(task: Task) -> dict:
         "values": json.dumps(task.space.values(task.x)),
     }
     try:
-        result, config = simulate(task)
-        row |= scores(outcome(result), config.params.limits, task.limits)
+        mapping, limits = results()
+        row |= scores(mapping, limits, task.limits)
+    except failures as exc:
+        row |= failed("failed", str(exc))
     except InputError as exc:
         row |= failed("rejected", str(exc))
     except Exception as exc:  # a crash of one design must not end the study
@@ -121,7 +138,7 @@ def outcome(result: RunResult) -> dict:
     }
 
 
-def scores(results: dict, machine_limits, limits: ConstraintLimits) -> dict:
+def scores(results: dict, machine_limits: LimitParams, limits: ConstraintLimits) -> dict:
     """Objectives and constraints of a run's results (`outcome`, or metrics.json's keys)."""
     if "a_v" not in results:
         return failed(results["status"], results.get("error", "no metrics"))

@@ -11,13 +11,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import time
 from collections.abc import Callable, Sequence
 
 from lifecycle_msgs.msg import Transition
 
 from xt28_control.gains import DEFAULT_GAINS
-from xt28_opt.evaluation import Task, failed, scores
+from xt28_opt.evaluation import Task, scored_row
 from xt28_sim.params import load_params
 from xt28_sim.ros_graph import GraphError, Launcher
 from xt28_sim.run_bag import COMMAND_TOPICS
@@ -55,22 +54,11 @@ class GraphEvaluator:
         return rows
 
     def evaluate(self, task: Task) -> dict:
-        started = time.perf_counter()
-        row = {
-            "run_id": task.run_id,
-            "problem": task.problem or task.space.name,
-            "bag": task.bag,
-            "x": json.dumps([repr(v) for v in task.x]),
-            "values": json.dumps(task.space.values(task.x)),
-        }
-        try:
-            results = self._run(task)
+        def results():
             limits = load_params(task.options.params_file or None).limits
-            row |= scores(results, limits, task.limits)
-        except GraphError as exc:
-            row |= failed("failed", str(exc))
-        row["wall_time_s"] = time.perf_counter() - started
-        return row
+            return self._run(task), limits
+
+        return scored_row(task, results, failures=(GraphError,))
 
     def _run(self, task: Task) -> dict:
         launcher, space = self.launcher, task.space
@@ -83,17 +71,10 @@ class GraphEvaluator:
         overrides = [*options.overrides, *(f"{k}={v!r}" for k, v in machine.items())]
         commanded = space.strategy != "none" and space.suspension in COMMAND_TOPICS
         launcher.latest.clear()
-        typed = {  # ROS parameters are typed: 30 is not a double
-            k: float(v) if isinstance(v, int) and k.endswith(("_s", "_m", "_hours")) else v
-            for k, v in options.as_dict().items()
-        }
         launcher.set_parameters(
             "xt28_sim",
-            typed
-            | {
-                "overrides": overrides or [""],
-                "controller": space.strategy if commanded else "none",
-            },
+            dataclasses.replace(options, overrides=overrides).node_parameters()
+            | {"controller": space.strategy if commanded else "none"},
         )
         if commanded:
             state = launcher.lifecycle_state("xt28_controller")

@@ -51,10 +51,10 @@ class StudyConfig:
         if self.verify_tire not in ("point", "enveloping"):
             raise InputError(f"verify_tire must be point or enveloping, got {self.verify_tire!r}")
         for name, options in self.terrains.items():
-            if not (options.duration_s > 0 and 0 <= options.speed_m_s <= 10):
-                raise InputError(
-                    f"terrain {name}: needs a positive duration and a speed in [0, 10]"
-                )
+            try:
+                options.checked()
+            except InputError as exc:
+                raise InputError(f"terrain {name}: {exc}") from None
         return self
 
     def as_dict(self) -> dict:

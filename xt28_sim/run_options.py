@@ -13,7 +13,7 @@ from pathlib import Path
 from xt28_metrics.errors import InputError
 from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
 from xt28_sim.params import load_params
-from xt28_sim.runner import RunConfig, RunResult
+from xt28_sim.runner import RunConfig, RunResult, check_speed_and_duration
 from xt28_sim.terrain_profile import TerrainProfile
 from xt28_sim.test_track import load_test_track
 
@@ -90,6 +90,20 @@ class RunOptions:
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
 
+    def checked(self) -> RunOptions:
+        """The cheap checks, before a terrain is built (speed, duration)."""
+        check_speed_and_duration(self.speed_m_s, self.duration_s)
+        return self
+
+    def node_parameters(self) -> dict:
+        """The options as the simulator node's parameters: typed (a whole number of seconds is
+        still a double) and `overrides` never empty (an empty list has no ROS type)."""
+        values = {
+            f.name: float(getattr(self, f.name)) if f.type == "float" else getattr(self, f.name)
+            for f in dataclasses.fields(self)
+        }
+        return values | {"overrides": list(self.overrides) or [""]}
+
 
 def results_json(result: RunResult, config: RunConfig, described: dict, controller: str) -> dict:
     """metrics.json: the metrics report, the run's outcome, its set-up and its parameters."""
@@ -124,3 +138,11 @@ def recorded_params(config: RunConfig) -> dict:
         key: {"value": value, "status": config.params.provenance[key][0]}
         for key, value in config.params.flat().items()
     }
+
+
+def bag_set_up(config: RunConfig, described: dict, controller: str, gains: dict) -> dict:
+    """The custom data of a run's bag: its description, parameters and controller gains."""
+    return {
+        "run": run_description(config, described, controller),
+        "params": recorded_params(config),
+    } | ({"controller_gains": gains} if gains else {})

@@ -60,10 +60,15 @@ class RunConfig:
     def validate(self) -> None:
         if self.suspension not in KINDS:
             raise InputError(f"unknown suspension {self.suspension!r} ({', '.join(KINDS)})")
-        if not (math.isfinite(self.speed_m_s) and 0.0 <= self.speed_m_s <= 10.0):
-            raise InputError(f"speed must be in [0, 10] m/s, got {self.speed_m_s}")
-        if not (math.isfinite(self.duration_s) and self.duration_s > 0.0):
-            raise InputError(f"duration must be positive, got {self.duration_s} s")
+        check_speed_and_duration(self.speed_m_s, self.duration_s)
+
+
+def check_speed_and_duration(speed_m_s: float, duration_s: float) -> None:
+    """A run's speed within what a forwarder drives, and a positive duration."""
+    if not (math.isfinite(speed_m_s) and 0.0 <= speed_m_s <= 10.0):
+        raise InputError(f"speed must be in [0, 10] m/s, got {speed_m_s}")
+    if not (math.isfinite(duration_s) and duration_s > 0.0):
+        raise InputError(f"duration must be positive, got {duration_s} s")
 
 
 @dataclass

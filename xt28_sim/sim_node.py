@@ -46,7 +46,7 @@ from xt28_sim.run_bag import (
     run_topics,
 )
 from xt28_sim.run_options import SIM_MODES as MODES
-from xt28_sim.run_options import RunOptions, recorded_params, results_json, run_description
+from xt28_sim.run_options import RunOptions, bag_set_up, results_json
 from xt28_sim.runner import RunSession
 
 OPTION_DOCS = {
@@ -130,6 +130,7 @@ class SimNode(Node):
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         options = RunOptions(**{n: values[n] for n in OPTION_DOCS})
         options.overrides = [o for o in options.overrides if o]
+        options.checked()
         faults = SensorFaults(
             **{f.name: values[f"faults.{f.name}"] for f in dataclasses.fields(SensorFaults)}
         ).validated()
@@ -137,10 +138,6 @@ class SimNode(Node):
             raise InputError(f"mode must be one of {MODES}, got {values['mode']!r}")
         if not 0.0 < float(values["command_timeout_s"]) <= 600.0:
             raise InputError("command_timeout_s must be in (0, 600]")
-        if not (math.isfinite(options.speed_m_s) and 0.0 <= options.speed_m_s <= 10.0):
-            raise InputError(f"speed_m_s must be in [0, 10], got {options.speed_m_s}")
-        if not (math.isfinite(options.duration_s) and options.duration_s > 0.0):
-            raise InputError(f"duration_s must be positive, got {options.duration_s}")
         return values | {"options": options, "faults": faults}
 
     def _check_parameters(self, parameters) -> SetParametersResult:
@@ -334,9 +331,7 @@ class SimNode(Node):
         if settings["timeseries_file"] and result.timeseries is not None:
             np.savez_compressed(settings["timeseries_file"], **result.timeseries)
         report["failure"] = self.failure or None
-        report["custom_data"] = {
-            "run": run_description(config, self.described, controller),
-            "params": recorded_params(config),
+        report["custom_data"] = bag_set_up(config, self.described, controller, {}) | {
             "static_wheel_load_n": [float(v) for v in result.static_wheel_load_n],
         }
         report["published"] = dict(self.published)
