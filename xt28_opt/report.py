@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_opt.study import StudyResult, table1
+from xt28_opt.study import StudyResult, by_a_v, table1
 from xt28_sim.terrain_plot import plot_terrain
 
 LABELS = {
@@ -39,8 +39,17 @@ def _pyplot():
     return plt
 
 
-def _points(rows: list[dict]) -> np.ndarray:
-    return np.array([[float(r["a_v_m_s2"]), float(r["nt_kn"])] for r in rows]).reshape(-1, 2)
+def _save(plt, fig, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _plot_front(ax, rows: list[dict], **style) -> None:
+    """A front as a line of its designs, in order of a_v."""
+    points = np.array([[float(r["a_v_m_s2"]), float(r["nt_kn"])] for r in by_a_v(rows)])
+    points = points.reshape(-1, 2)
+    ax.plot(points[:, 0], points[:, 1], "o-", **style)
 
 
 def write_report(result: StudyResult, out: Path | None = None) -> Path:
@@ -89,7 +98,7 @@ def _front_csv(path: Path, fronts) -> None:
         writer = csv.writer(stream)
         writer.writerow(["problem", "run_id", "a_v_m_s2", "nt_kn", "vdv", "values"])
         for name, result in fronts.items():
-            for r in sorted(result.front, key=lambda r: float(r["a_v_m_s2"])):
+            for r in by_a_v(result.front):
                 writer.writerow(
                     [name, r["run_id"], r["a_v_m_s2"], r["nt_kn"], r["vdv"], r["values"]]
                 )
@@ -98,15 +107,12 @@ def _front_csv(path: Path, fronts) -> None:
 def _fronts(plt, path, terrain, fronts, base, names, title):
     fig, ax = plt.subplots(figsize=(7, 5))
     for i, name in enumerate(n for n in names if n in fronts):
-        points = _points(sorted(fronts[name].front, key=lambda r: float(r["a_v_m_s2"])))
-        ax.plot(points[:, 0], points[:, 1], "o-", color=f"C{i}", label=LABELS[name], ms=4)
+        _plot_front(ax, fronts[name].front, color=f"C{i}", label=LABELS[name], ms=4)
     ax.plot([base["a_v"]], [base["nt_n"] / 1e3], "kx", ms=9, label="unsuspended (reference)")
     ax.set(xlabel="a_v (m/s²)", ylabel="Nt (kN)", title=f"{title}: {terrain}")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
     return path.name, f"{terrain}: Pareto fronts of the three suspensions (Figure 4)"
 
 
@@ -114,14 +120,11 @@ def _egh(plt, path, terrain, fronts, pairs):
     fig, axes = plt.subplots(1, len(pairs), figsize=(6 * len(pairs), 4.5), squeeze=False)
     for ax, pair in zip(axes[0], pairs, strict=True):
         for i, name in enumerate(pair):
-            points = _points(sorted(fronts[name].front, key=lambda r: float(r["a_v_m_s2"])))
-            ax.plot(points[:, 0], points[:, 1], "o-", color=f"C{i + 3}", label=LABELS[name])
+            _plot_front(ax, fronts[name].front, color=f"C{i + 3}", label=LABELS[name])
         ax.set(xlabel="a_v (m/s²)", ylabel="Nt (kN)", title=terrain)
         ax.grid(alpha=0.3)
         ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
     return path.name, f"{terrain}: EGH against L-EGH (Figure 5)"
 
 
@@ -143,9 +146,7 @@ def _series(plt, path, terrain, verified):
     ax_a.legend(loc="upper right", fontsize=8)
     for ax in (ax_a, ax_f):
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
     return path.name, f"{terrain}: seat acceleration and a wheel load of the verified designs"
 
 
@@ -164,14 +165,43 @@ def _hypervolume(plt, path, result):
     ax.set(xlabel="generation", ylabel="hypervolume (m/s² kN, against unsuspended)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
     return path.name, "hypervolume of each front after every generation"
 
 
 def _fmt(value, digits=3) -> str:
     return "-" if value is None else f"{value:.{digits}f}"
+
+
+TABLE1_HEADER = (
+    "system",
+    "Nt (kN)",
+    "a_v (m/s²)",
+    "VDV (m/s^1.75)",
+    "VDV 8 h",
+    "Directive 2002/44/EC",
+    "status",
+)
+
+
+def _cells(system: str, e: dict) -> list[str]:
+    """A row of Table 1: values with their reductions against the unsuspended machine."""
+    red = e.get("reduction_pct", {})
+
+    def cell(key: str, scale: float = 1.0) -> str:
+        value = e.get(key)
+        text = _fmt(None if value is None else value / scale)
+        return text + (f" (-{red[key]:.1f} %)" if key in red else "")
+
+    return [
+        SYSTEM_LABELS[system],
+        cell("nt_n", 1e3),
+        cell("a_v"),
+        cell("vdv_max"),
+        _fmt(e.get("vdv_8h")),
+        e["directive_2002_44"],
+        e["status"],
+    ]
 
 
 def table1_markdown(rows: dict) -> str:
@@ -180,23 +210,10 @@ def table1_markdown(rows: dict) -> str:
         lines += [
             f"### {terrain}",
             "",
-            "| system | Nt (kN) | a_v (m/s²) | VDV (m/s^1.75) | VDV 8 h | Directive 2002/44/EC "
-            "| status |",
-            "|---|---|---|---|---|---|---|",
+            "| " + " | ".join(TABLE1_HEADER) + " |",
+            "|" + "---|" * len(TABLE1_HEADER),
         ]
-        for system, e in systems.items():
-            red = e.get("reduction_pct", {})
-
-            def cell(key, scale=1.0, digits=3, e=e, red=red):
-                value = e.get(key)
-                text = _fmt(None if value is None else value / scale, digits)
-                return text + (f" (-{red[key]:.1f} %)" if key in red else "")
-
-            lines.append(
-                f"| {SYSTEM_LABELS[system]} | {cell('nt_n', 1e3)} | {cell('a_v')} | "
-                f"{cell('vdv_max')} | {_fmt(e.get('vdv_8h'))} | "
-                f"{e['directive_2002_44']} | {e['status']} |"
-            )
+        lines += ["| " + " | ".join(_cells(s, e)) + " |" for s, e in systems.items()]
         lines.append("")
     return "\n".join(lines)
 
@@ -217,26 +234,11 @@ def _html(path, result, rows, figures) -> None:
         "<h2>Verification (Table 1)</h2>",
     ]
     for terrain, systems in rows.items():
-        parts.append(
-            f"<h3>{html.escape(terrain)}</h3><table><tr><th>system</th><th>Nt (kN)"
-            "</th><th>a_v (m/s²)</th><th>VDV</th><th>VDV 8 h</th><th>Directive "
-            "2002/44/EC</th><th>status</th></tr>"
-        )
+        header = "".join(f"<th>{html.escape(h)}</th>" for h in TABLE1_HEADER)
+        parts.append(f"<h3>{html.escape(terrain)}</h3><table><tr>{header}</tr>")
         for system, e in systems.items():
-            red = e.get("reduction_pct", {})
-
-            def cell(key, scale=1.0, e=e, red=red):
-                value = e.get(key)
-                text = _fmt(None if value is None else value / scale)
-                return text + (f" (-{red[key]:.1f} %)" if key in red else "")
-
-            parts.append(
-                f"<tr><td>{SYSTEM_LABELS[system]}</td><td>{cell('nt_n', 1e3)}</td>"
-                f"<td>{cell('a_v')}</td><td>{cell('vdv_max')}</td>"
-                f"<td>{_fmt(e.get('vdv_8h'))}</td>"
-                f"<td>{html.escape(e['directive_2002_44'])}</td>"
-                f"<td>{html.escape(e['status'])}</td></tr>"
-            )
+            cells = "".join(f"<td>{html.escape(c)}</td>" for c in _cells(system, e))
+            parts.append(f"<tr>{cells}</tr>")
         parts.append("</table>")
         for system, e in systems.items():
             if e.get("rejected_first"):

@@ -193,7 +193,7 @@ class Study:
             name = next((c for c in candidates if c in fronts), None)
             if name is None:
                 continue
-            front = sorted(fronts[name].front, key=lambda r: float(r["a_v_m_s2"]))
+            front = by_a_v(fronts[name].front)
             if not front:
                 self.note(f"{terrain}/{name}: no feasible design to verify")
             middle = (len(front) - 1) / 2.0
@@ -262,6 +262,11 @@ def verify_design(job: VerifyJob) -> tuple[dict, str]:
     keep = ("t_s", "seat_specific_force_m_s2", "truth_wheel_load_n")
     np.savez_compressed(job.series, **{k: result.timeseries[k] for k in keep})
     return result.report, status
+
+
+def by_a_v(rows: list[dict]) -> list[dict]:
+    """Designs of a front in order of a_v (from the smoothest ride)."""
+    return sorted(rows, key=lambda r: float(r["a_v_m_s2"]))
 
 
 def table1(result: StudyResult) -> dict:

@@ -99,27 +99,26 @@ TRACK = {"terrain": "track", "speed_m_s": 0.5, "duration_s": 30.0}
 """The test track at its standard 0.5 m/s: 30 s takes every wheel over every obstacle."""
 
 
+PRESETS = {  # name: (population, generations, class F seconds, bag budget GB)
+    "quick": (8, 4, 12.0, 2.0),
+    "full": (40, 25, 40.0, 20.0),
+}
+
+
 def preset(name: str) -> StudyConfig:
     """`quick`: 8 x 4 per problem, class F 12 s; `full`: 40 x 25, class F 40 s.
 
     Class F at the XT28's 6 km/h starts on 5 m of level ground and fades in over 5 m (the
     simulator's defaults are 10 and 10), so that most of a short run is rough.
     """
-    if name == "quick":
-        return StudyConfig.from_dict({
-            "name": "quick",
-            "nsga": {"pop_size": 8, "n_gen": 4, "seed": 1},
-            "terrains": {"track": TRACK, "iso8608_F": {
-                "terrain": "iso8608", "road_class": "F", "seed": 7, "speed_m_s": 1.667,
-                "duration_s": 12.0, "level_m": 5.0, "fade_m": 5.0}},
-        })  # fmt: skip
-    if name == "full":
-        return StudyConfig.from_dict({
-            "name": "full",
-            "nsga": {"pop_size": 40, "n_gen": 25, "seed": 1},
-            "terrains": {"track": TRACK, "iso8608_F": {
-                "terrain": "iso8608", "road_class": "F", "seed": 7, "speed_m_s": 1.667,
-                "duration_s": 40.0, "level_m": 5.0, "fade_m": 5.0}},
-            "bag_budget_gb": 20.0,
-        })  # fmt: skip
-    raise InputError(f"unknown study preset {name!r} (quick, full)")
+    if name not in PRESETS:
+        raise InputError(f"unknown study preset {name!r} ({', '.join(PRESETS)})")
+    pop_size, n_gen, class_f_s, budget_gb = PRESETS[name]
+    class_f = {"terrain": "iso8608", "road_class": "F", "seed": 7, "speed_m_s": 1.667,
+               "duration_s": class_f_s, "level_m": 5.0, "fade_m": 5.0}  # fmt: skip
+    return StudyConfig.from_dict({
+        "name": name,
+        "nsga": {"pop_size": pop_size, "n_gen": n_gen, "seed": 1},
+        "terrains": {"track": TRACK, "iso8608_F": class_f},
+        "bag_budget_gb": budget_gb,
+    })  # fmt: skip

@@ -29,16 +29,8 @@ COLUMNS = (
     "x",
     "values",
 )
-NUMERIC = {
-    "generation",
-    "a_v_m_s2",
-    "nt_kn",
-    "vdv",
-    "g_tip",
-    "g_wheel_load",
-    "g_actuator",
-    "wall_time_s",
-}
+TEXT = {"run_id", "problem", "status", "reason", "bag", "x", "values"}
+NUMERIC = set(COLUMNS) - TEXT
 
 
 def _text(value) -> str:
