@@ -137,9 +137,9 @@ class Active(SuspensionElement):
         c = self.p.active_damping_n_s_per_m
         self.damper_force_n = [-c * v for v in rate_m_s]
         parts = zip(self.springs(length_m), self.damper_force_n, self.actuator_n, strict=True)
-        total = [f + d + a for f, d, a in parts]
-        self.saturated_steps += sum(1 for f in total if f >= push or f <= -pull)
-        return [_clip(f, -pull, push) for f in total]
+        applied = [_clip(f + d + a, -pull, push) for f, d, a in parts]
+        self.saturated_steps += applied.count(push) + applied.count(-pull)
+        return applied
 
 
 def make_element(
