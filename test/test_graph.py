@@ -17,11 +17,15 @@ from std_msgs.msg import String
 
 from xt28_cli.main import main
 from xt28_control.regression import check_controller
+from xt28_sim.params import load_params
 from xt28_sim.replay_node import qos_of
 from xt28_sim.rosbag import bag_file, read_metadata
 from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
 
 METRICS = ("a_v", "vdv_max", "a8", "nt_n")
+NUMERICS = load_params().numerics
+SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)
+CONTROL_PERIOD_S = NUMERICS.physics_step_s * NUMERICS.control_steps
 
 
 def run_both(tmp_path, *options, graph=()):
@@ -46,7 +50,8 @@ def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
     assert sorted(ours) == sorted(theirs)
     for topic in ours:
         assert theirs[topic] == ours[topic], topic  # decoded values, stamps and log times
-    assert len(theirs["seat/imu"]) == 2000 and len(theirs["cylinders/force_command"]) == 499
+    assert len(theirs["seat/imu"]) == 2 * SEAT_HZ
+    assert len(theirs["cylinders/force_command"]) == round(2.0 / CONTROL_PERIOD_S) - 1
     meta = read_metadata(tmp_path / "graph/bag")
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "l_egh"
@@ -91,7 +96,7 @@ def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
     result = json.loads((tmp_path / "metrics.json").read_text())
     assert result["status"] == "finished" and result["wall_time_s"] >= 1.9
     bag = decode_run_bag(tmp_path / "bag")
-    assert len(bag["seat/imu"]) == 2000
+    assert len(bag["seat/imu"]) == 2 * SEAT_HZ
     assert 200 <= len(bag["cylinders/damping_command"]) <= 700  # its own timer, not lockstep
     assert read_metadata(tmp_path / "bag")["custom_data"]["status"] == "finished"
 
@@ -105,7 +110,7 @@ def test_faulty_sensors_reach_the_controller_and_the_run_goes_on(tmp_path):
     bag = decode_run_bag(tmp_path / "bag")
     commands, imus = bag["cylinders/force_command"], bag["chassis/imu"]
     assert len(commands) == len(imus) and 300 < len(imus) < 450  # a fifth dropped
-    assert len(bag["seat/imu"]) == 2000  # the metrics' sensors are not faulted
+    assert len(bag["seat/imu"]) == 2 * SEAT_HZ  # the metrics' sensors are not faulted
 
 
 def test_bad_runs_are_refused_before_anything_starts(tmp_path, capsys):
@@ -183,7 +188,8 @@ def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
         assert rig.spin(lambda: rig.results and rig.recorder.closed)
         result = json.loads(rig.results[-1].data)
         assert result["status"] == "failed"
-        assert "no command for the step at t = 0.043 s within 0.3 s" in result["failure"]
+        stalled = 11 * CONTROL_PERIOD_S - NUMERICS.physics_step_s  # the 11th step's readings
+        assert f"no command for the step at t = {stalled:.3f} s within 0.3 s" in result["failure"]
         meta = read_metadata(tmp_path / "bag")
         assert meta["custom_data"]["status"] == "failed"
         assert (

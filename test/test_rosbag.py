@@ -11,6 +11,7 @@ from rosbags.typesys import Stores, get_typestore
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
+from xt28_sim.params import load_params
 from xt28_sim.rosbag import (
     BagError,
     BagWriter,
@@ -21,6 +22,9 @@ from xt28_sim.rosbag import (
     read_metadata,
 )
 
+NUMERICS = load_params().numerics
+SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)
+CONTROL_HZ = round(SEAT_HZ / NUMERICS.control_steps)
 TOPICS = [
     Topic("/clock", "rosgraph_msgs/msg/Clock", Qos(depth=1)),
     Topic("chassis/imu", "sensor_msgs/msg/Imu"),
@@ -144,9 +148,9 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
     counts = {
         t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]
     }
-    # the controller reads the step before each control step: 1499 after the first
-    assert counts["seat/imu"] == 6000 and counts["arms/joint_states"] == 1499
-    assert counts["truth/chassis_pose"] == counts["truth/wheel_loads"] == 1500
+    # the controller reads the step before each control step: all but the first
+    assert counts["seat/imu"] == 6 * SEAT_HZ and counts["arms/joint_states"] == 6 * CONTROL_HZ - 1
+    assert counts["truth/chassis_pose"] == counts["truth/wheel_loads"] == 6 * CONTROL_HZ
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "egh"
     store = get_typestore(Stores.ROS2_JAZZY)
@@ -218,7 +222,11 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path):
     rclpy.init(context=context)
     try:
         node = MetricsNode(
-            context=context, parameter_overrides=[Parameter("static_wheel_load_n", value=static)]
+            context=context,
+            parameter_overrides=[
+                Parameter("static_wheel_load_n", value=static),
+                Parameter("seat_rate_hz", value=float(SEAT_HZ)),
+            ],
         )
         player = rclpy.create_node("player", context=context)
         client = player.create_client(Trigger, "/xt28_metrics/summary")
@@ -229,9 +237,9 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path):
         time.sleep(0.5)  # discovery
         replay(player, out / "bag", rate=2.0)
         deadline = time.monotonic() + 10.0
-        while node.live.seat_samples < 3000 and time.monotonic() < deadline:
+        while node.live.seat_samples < 3 * SEAT_HZ and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert (node.live.seat_samples, node.live.wheel_samples) == (3000, 750)
+        assert (node.live.seat_samples, node.live.wheel_samples) == (3 * SEAT_HZ, 3 * CONTROL_HZ)
         assert client.wait_for_service(timeout_sec=5.0)
         future = client.call_async(Trigger.Request())
         caller = SingleThreadedExecutor(context=context)

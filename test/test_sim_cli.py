@@ -11,6 +11,8 @@ from xt28_sim.runner import RunConfig, Simulator, _EndStates
 from xt28_sim.sensors import GroundTruthBlock, ImuBlock, SensorBlock
 from xt28_sim.terrain_profile import TerrainProfile
 
+STEP_S = load_params().numerics.physics_step_s
+
 
 def test_simulate_writes_metrics_and_timeseries(tmp_path, capsys):
     out = tmp_path / "run"
@@ -27,7 +29,7 @@ def test_simulate_writes_metrics_and_timeseries(tmp_path, capsys):
     assert report["run"]["suspension"] == "active" and report["run"]["class"] == "E"
     series = np.load(out / "timeseries.npz")
     n = series["t_s"].size
-    assert n == 4000 and series["truth_wheel_load_n"].shape == (n, 6)
+    assert n == round(4.0 / STEP_S) and series["truth_wheel_load_n"].shape == (n, 6)
     assert series["seat_specific_force_m_s2"][:, 2].mean() == pytest.approx(9.81, rel=0.02)
     assert "finished" in capsys.readouterr().err
     assert main(["summary", str(out)]) == 0

@@ -77,15 +77,18 @@ def metrics_at(params, terrain, speed, duration, step_s, tire="point"):
     return np.array([report["a_v"], report["vdv_max"], report["nt_n"]])
 
 
+REFERENCE_STEP_S = 0.0005
+
+
 @pytest.mark.parametrize("terrain", ["track", "class_f"])
 def test_metrics_converge_at_the_default_step(params, class_f, terrain):
+    """a_v, VDV and Nt at the default step within 0.5 % of a run at 0.5 ms."""
     profile, speed, duration = (
         (load_test_track(), 0.5, 30.0) if terrain == "track" else (class_f, CLASS_F_SPEED, 40.0)
     )
-    default = params.numerics.physics_step_s
-    coarse = metrics_at(params, profile, speed, duration, default)
-    fine = metrics_at(params, profile, speed, duration, default / 2)
-    np.testing.assert_allclose(coarse, fine, rtol=0.02)
+    default = metrics_at(params, profile, speed, duration, params.numerics.physics_step_s)
+    fine = metrics_at(params, profile, speed, duration, REFERENCE_STEP_S)
+    np.testing.assert_allclose(default, fine, rtol=0.005)
 
 
 @pytest.mark.parametrize("terrain", ["track", "class_f"])
@@ -144,3 +147,37 @@ def test_hub_motors_hold_the_speed_and_the_run_stays_straight(params):
     assert velocity.mean() == pytest.approx(0.5, rel=0.01)
     assert abs(ts["truth_chassis_position_m"][-1, 1]) < 0.05  # lateral drift, m
     assert abs(ts["truth_chassis_rpy_rad"][-1, 2]) < 0.01  # heading, rad
+
+
+@pytest.mark.parametrize(("suspension", "tire"), [("passive", "point"), ("active", "enveloping")])
+def test_tyres_see_the_wheel_centres_of_the_step_they_act_in(params, suspension, tire):
+    """The wheel centre each tyre is given equals the forward kinematics of the state the same
+    step read (base pose and arm angles), not the link frames pybullet cached a step before."""
+    from xt28_sim.plant import XT28Plant
+
+    plant = XT28Plant(params, load_test_track(), suspension, tire, 2.0, 3.0)
+    seen = []
+    forces = plant.tire.forces
+
+    def spy(centres, velocities, spins):
+        seen.append(np.array(centres))
+        return forces(centres, velocities, spins)
+
+    plant.tire.forces = spy
+    geometry = plant.geometry
+    pivot = np.stack(
+        [geometry.pivot_x_m, geometry.corner_y_m, np.full(6, params.geometry.pivot_height_m)],
+        axis=1,
+    )
+    principal = Rotation.from_matrix(plant.inertial_rotation)
+    try:
+        for _ in range(200):
+            plant.step(np.full(6, np.nan))
+            state = plant.last
+            chassis = Rotation.from_quat(state.base_inertial_quaternion) * principal.inv()
+            origin = np.array(state.base_position_m) - chassis.apply(geometry.sprung.com_m)
+            dx, dz = geometry.wheel_offset(np.array(state.arm_q_rad))
+            local = pivot + np.stack([dx, np.zeros(6), dz], axis=1)
+            np.testing.assert_allclose(seen[-1], origin + chassis.apply(local), rtol=0, atol=1e-9)
+    finally:
+        plant.close()

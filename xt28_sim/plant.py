@@ -272,7 +272,11 @@ class XT28Plant:
         The state read (before the step) lands in `last` and is appended to `log`.
         """
         c, body = self.client, self.body
-        links = pybullet.getLinkStates(body, WHEELS, computeLinkVelocity=1, physicsClientId=c)
+        # Without computeForwardKinematics pybullet returns the link frames cached before the
+        # last stepSimulation: the tyres would act on wheel centres one step old.
+        links = pybullet.getLinkStates(
+            body, WHEELS, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=c
+        )
         joints = pybullet.getJointStates(body, self.joints, physicsClientId=c)
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=c)
         velocity, angular = pybullet.getBaseVelocity(body, physicsClientId=c)

@@ -76,5 +76,5 @@ limits:
   unstable_speed_m_s: {value: 50.0, status: assumed, source: "no body of a forwarder moves this fast"}
 
 numerics:
-  physics_step_s: {value: 0.001, status: assumed, source: "1 kHz: the metrics agree with those at half this step within 1.0 % on the track and class F (at 2 ms class F's VDV is 2.0 % off: forces are held over each step, a first-order coupling); test_sim_physics"}
-  control_steps: {value: 4, status: assumed, source: "250 Hz control"}
+  physics_step_s: {value: 0.002, status: assumed, source: "500 Hz, the largest step with the seat IMU at the 500 Hz the metrics need: a_v, VDV and Nt within 0.3 % of a 0.5 ms run on the track and class F (test_sim_physics)"}
+  control_steps: {value: 2, status: assumed, source: "250 Hz control"}
