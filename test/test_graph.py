@@ -22,7 +22,7 @@ from xt28_sim.replay_node import qos_of
 from xt28_sim.rosbag import bag_file, read_metadata
 from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
 
-METRICS = ("a_v", "vdv_max", "a8", "nt_n")
+METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
 NUMERICS = load_params().numerics
 SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)
 CONTROL_PERIOD_S = NUMERICS.physics_step_s * NUMERICS.control_steps

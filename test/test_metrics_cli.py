@@ -11,6 +11,7 @@ import pytest
 
 from xt28_cli.main import main
 from xt28_metrics import WheelLoads, WholeBodyVibration, seat_axes
+from xt28_metrics.weighting import weighting_spec
 
 FS_HZ = 500.0
 WHEELS = [f"load_{w}" for w in ("fl", "fr", "ml", "mr", "rl", "rr")]
@@ -50,6 +51,22 @@ def report_of(capsys, *argv):
     return json.loads(out)
 
 
+def test_vdv_maxima_with_and_without_the_axis_factors(tmp_path, capsys):
+    """x at 2 Hz, z at 6.3 Hz: z has the largest VDV of eq. 4, x the largest k·VDV (1.4 on x);
+    both against the closed form VDV = A |W(f)| (3T/8)^¼."""
+    duration, t = 60.0, np.arange(int(60.0 * FS_HZ)) / FS_HZ
+    x, z = 1.0 * np.sin(2 * np.pi * 2.0 * t), 0.9 * np.sin(2 * np.pi * 6.3 * t)
+    path = write_csv(tmp_path / "two.csv", {"t": t, "ax": x, "ay": 0.0 * t, "az": z})
+    report = report_of(capsys, path)
+    closed = {
+        axis: amplitude * abs(weighting_spec(w).analogue_response(f)) * (3 * duration / 8) ** 0.25
+        for axis, amplitude, w, f in (("ax", 1.0, "Wd", 2.0), ("az", 0.9, "Wk", 6.3))
+    }
+    assert report["vdv_max_unfactored"] == pytest.approx(closed["az"], rel=0.01)
+    assert report["vdv_max_factored"] == pytest.approx(1.4 * closed["ax"], rel=0.01)
+    assert closed["az"] > closed["ax"] and 1.4 * closed["ax"] > closed["az"]
+
+
 def test_report_matches_the_api(tmp_path, capsys):
     data = ride()
     path = write_csv(tmp_path / "ride.csv", data)
@@ -71,7 +88,10 @@ def test_report_matches_the_api(tmp_path, capsys):
         assert axis_report["mtvv_exp"] == pytest.approx(m.mtvv_exp_m_s2, rel=1e-6)
         assert axis_report["crest_factor"] == pytest.approx(m.crest_factor, rel=1e-6)
     assert report["a_v"] == pytest.approx(expected.a_v_m_s2, rel=1e-6)
-    assert report["vdv_max"] == pytest.approx(expected.vdv_max_m_s175, rel=1e-6)
+    vdv = [m.vdv_m_s175 for m in expected.metrics]
+    assert report["vdv_max_unfactored"] == pytest.approx(max(vdv), rel=1e-6)  # eq. 4, no factor
+    factored = max(k * v for k, v in zip((1.4, 1.4, 1.0), vdv, strict=True))
+    assert report["vdv_max_factored"] == pytest.approx(factored, rel=1e-6)
     assert report["nt_n"] == pytest.approx(wheels.result().nt_n, rel=1e-6)
     assert set(report["wheels"]) == set(WHEELS)
     assert set(report["eu_2002_44"]) == {
@@ -173,11 +193,51 @@ ERROR_CASES = {
                     "no data rows"),
     "bad exposure": (lambda p: [bad_csv(p, "s.csv", lambda x: x), "--columns", "az",
                                 "--exposure-hours", "-3"], "exposure time must be positive"),
+    "exposure beyond a day": (lambda p: [bad_csv(p, "s2.csv", lambda x: x), "--columns", "az",
+                                         "--exposure-hours", "1e308"], "at most 24 h a day"),
+    "infinite rate": (lambda p: [bad_csv(p, "h2.csv", lambda x: [r.split(",", 1)[1] for r in x]),
+                                 "--fs", "inf", "--columns", "az"],
+                      "the rate must be finite and positive, got inf"),
+    "no header": (lambda p: [bad_csv(p, "w.csv", lambda x: x[1:]), "--fs", "500"],
+                  "the first row holds numbers, not column names"),
+    "repeated column": (lambda p: [bad_csv(p, "x.csv", lambda x: [x[0].replace("ay", "ax"),
+                                                                  *x[1:]])],
+                        "names column 'ax' more than once"),
     "directory": (lambda p: [p], "no such bag"),  # a folder is read as a bag
     "not text": (lambda p: [binary_file(p / "v.csv")], "cannot read"),
     "usage": (lambda p: [bad_csv(p, "u.csv", lambda x: x), "--fs", "fast"],
-              "argument --fs: invalid float value: 'fast'"),
+              "argument --fs: invalid rate 'fast'"),
 }  # fmt: skip
+
+
+def test_spreadsheet_csv_files_read_as_plain_ones(tmp_path, capsys):
+    """A UTF-8 byte-order mark (Excel's "CSV UTF-8") and semicolons with decimal commas (Excel
+    in a Swedish locale) give the report of the plain comma-separated file."""
+    plain = write_csv(tmp_path / "plain.csv", ride(2.0, with_wheels=False), decimals=6)
+    expected = report_of(capsys, plain)
+    lines = plain.read_text().splitlines()
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + plain.read_bytes())
+    semicolon = tmp_path / "semicolon.csv"
+    semicolon.write_text("\n".join(r.replace(",", ";").replace(".", ",") for r in lines) + "\n")
+    for path in (bom, semicolon):
+        assert report_of(capsys, path) == expected, path.name
+
+
+def test_values_that_overflow_are_null_in_strict_json_with_a_warning(tmp_path, capsys):
+    data = ride(2.0, with_wheels=False)
+    data["az"] = data["az"] * 1e300
+    path = write_csv(tmp_path / "huge.csv", data)
+    status, out, err = run_cli(capsys, path)
+    assert status == 0, err
+    report = json.loads(out, parse_constant=_refuse_constant)
+    assert report["a_v"] is None and report["axes"]["az"]["vdv"] is None
+    assert report["axes"]["ax"]["a_w"] > 0.0  # the finite values stay
+    assert "not finite (written as null): " in err and "a_v" in err
+
+
+def _refuse_constant(name):
+    raise AssertionError(f"{name} in the JSON output")
 
 
 @pytest.mark.parametrize("case", sorted(ERROR_CASES))

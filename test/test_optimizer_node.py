@@ -72,7 +72,15 @@ def test_a_study_through_the_node_graph_matches_the_in_process_one(tmp_path):
     graph = StudyTable(tmp_path / "graph" / "study.csv").by_run_id()
     assert sorted(local) == sorted(graph) and len(graph) == 8
     for run_id, row in graph.items():
-        for key in ("status", "a_v_m_s2", "nt_kn", "vdv", "g_tip", "g_wheel_load", "g_actuator"):
+        for key in (
+            "status",
+            "a_v_m_s2",
+            "nt_kn",
+            "vdv_m_s175",
+            "g_tip",
+            "g_wheel_load",
+            "g_actuator",
+        ):
             assert row[key] == local[run_id][key], (run_id, key)  # bit for bit
         meta = read_metadata(row["bag"])
         assert meta["custom_data"]["status"] == "finished"

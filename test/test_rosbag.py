@@ -142,7 +142,7 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
     capsys.readouterr()
     assert main(["metrics", str(out / "bag")]) == 0
     again = json.loads(capsys.readouterr().out)
-    for key in ("a_v", "vdv_max", "a8", "nt_n"):
+    for key in ("a_v", "vdv_max_unfactored", "a8", "nt_n"):
         assert again[key] == pytest.approx(report[key], rel=1e-9), key
     meta = read_metadata(out / "bag")
     counts = {
@@ -199,13 +199,12 @@ def test_replay_publishes_the_recorded_messages(tmp_path):
         rclpy.shutdown(context=context)
 
 
-def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path):
+def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path, capsys):
     import json
     import threading
 
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from rclpy.parameter import Parameter
     from std_srvs.srv import Trigger
 
     from xt28_cli.main import main
@@ -217,17 +216,13 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path):
             "--suspension", "passive", "--no-timeseries", "--out", str(out)]  # fmt: skip
     assert main(args) == 0
     expected = json.loads((out / "metrics.json").read_text())
-    static = json.loads(read_metadata(out / "bag")["custom_data"]["static_wheel_load_n"])
+    capsys.readouterr()
+    assert main(["metrics", str(out / "bag")]) == 0
+    from_bag = json.loads(capsys.readouterr().out)
     context = rclpy.Context()
     rclpy.init(context=context)
-    try:
-        node = MetricsNode(
-            context=context,
-            parameter_overrides=[
-                Parameter("static_wheel_load_n", value=static),
-                Parameter("seat_rate_hz", value=float(SEAT_HZ)),
-            ],
-        )
+    try:  # no parameters: rate and static loads come from the replayed run, as from the bag
+        node = MetricsNode(context=context)
         player = rclpy.create_node("player", context=context)
         client = player.create_client(Trigger, "/xt28_metrics/summary")
         executor = SingleThreadedExecutor(context=context)
@@ -257,5 +252,7 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path):
         assert cleared.result().success and node.live.seat_samples == 0  # ready for the next run
     finally:
         rclpy.shutdown(context=context)
-    for key in ("a_v", "vdv_max", "nt_n"):
+    for key in ("a_v", "vdv_max_unfactored", "nt_n"):
         assert summary[key] == pytest.approx(expected[key], rel=1e-9), key
+        assert from_bag[key] == pytest.approx(expected[key], rel=1e-9), key
+    assert summary["nt_reference"] == from_bag["nt_reference"] == "static wheel loads"

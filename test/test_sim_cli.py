@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 
 from xt28_cli.main import main
+from xt28_cli.simulate import summary_line
+from xt28_metrics import json_output
 from xt28_sim.params import load_params
+from xt28_sim.run_options import results_json
 from xt28_sim.runner import RunConfig, Simulator, _EndStates
 from xt28_sim.sensors import GroundTruthBlock, ImuBlock, SensorBlock
 from xt28_sim.terrain_profile import TerrainProfile
@@ -48,6 +51,11 @@ def test_simulate_writes_metrics_and_timeseries(tmp_path, capsys):
         (["--speed", "-1"], "speed must be"),
         (["--profile", "missing.csv"], "no such file"),
         (["--gui"], "needs a display"),
+        (["--terrain", "track", "--class", "C"], "road_class only apply to the iso8608 terrain"),
+        (["--seed", "4"], "seed only apply to the iso8608 terrain, not 'track'"),
+        (["--profile", "p.csv", "--terrain", "iso8608"], "terrain do not apply with a measured"),
+        (["--controller", "egh"], "--controller egh needs --suspension semi_active or active"),
+        (["--exposure-hours", "30"], "at most 24 h a day"),
     ],
 )
 def test_bad_runs_are_one_line_errors(tmp_path, capsys, monkeypatch, extra, message):
@@ -58,10 +66,33 @@ def test_bad_runs_are_one_line_errors(tmp_path, capsys, monkeypatch, extra, mess
     assert message in err[-1] and "Traceback" not in "".join(err)
 
 
-def test_short_runs_report_without_iso_metrics():
+def test_a_run_shorter_than_the_metrics_need_is_refused_up_front(tmp_path, capsys):
+    out = tmp_path / "short"
+    assert main(["simulate", "--speed", "0.5", "--duration", "0.5", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "duration must be at least 1 s" in err and "Traceback" not in err
+    assert not out.exists()  # refused before anything was written
+
+
+def test_a_run_that_ends_before_the_metrics_window_reports_null_metrics(tmp_path):
+    """Tipped over in its first block: the status says so and every metric is null."""
+    params = load_params(overrides=["limits.tip_pitch_rad=0.1"])
     flat = TerrainProfile(0.0, 0.05, np.zeros((200, 2)))
-    result = Simulator().run(RunConfig(load_params(), flat, 0.0, 0.5))
-    assert result.status == "finished" and "error" in result.report
+    config = RunConfig(params, flat, 0.0, 3.0, start_offset=(0.0, 0.2))
+    result = Simulator().run(config)
+    report = json.loads(
+        json_output.dumps(results_json(result, config, {"terrain": "flat"}, "none")),
+        parse_constant=_refuse,
+    )
+    assert report["status"] == "tipped_over" and report["sim_time_s"] < 1.0
+    for key in ("a_v", "vdv_max_unfactored", "vdv_max_factored", "a8", "nt_n"):
+        assert report[key] is None, key
+    assert "no metrics" in report["error"]
+    assert "no metrics" in summary_line(report, tmp_path)
+
+
+def _refuse(constant):
+    raise AssertionError(f"{constant} in JSON")
 
 
 def block(rpy=(0.0, 0.0, 0.0), load=4e4, speed=0.5, value=0.0):
@@ -86,8 +117,6 @@ def test_end_states():
 
 
 def test_without_out_a_run_lands_in_bags_under_its_run_id(tmp_path, monkeypatch):
-    from xt28_cli.main import main
-
     monkeypatch.chdir(tmp_path)
     assert main(["simulate", "--speed", "0.5", "--duration", "1.5", "--no-timeseries"]) == 0
     (folder,) = (tmp_path / "bags").iterdir()

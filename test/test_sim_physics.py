@@ -74,7 +74,7 @@ def metrics_at(params, terrain, speed, duration, step_s, tire="point"):
     control = round(0.004 / step_s)
     tuned = params.replace(**{"numerics.physics_step_s": step_s, "numerics.control_steps": control})
     report = Simulator().run(RunConfig(tuned, terrain, speed, duration, "passive", tire)).report
-    return np.array([report["a_v"], report["vdv_max"], report["nt_n"]])
+    return np.array([report["a_v"], report["vdv_max_unfactored"], report["nt_n"]])
 
 
 REFERENCE_STEP_S = 0.0005

@@ -141,7 +141,15 @@ def test_the_study_writes_its_table_fronts_report_and_table1(small_study):
     assert set(table1) == {"track"}
     assert set(table1["track"]) == {"unsuspended", "passive", "semi_active", "active"}
     for system, entry in table1["track"].items():
-        assert {"nt_n", "a_v", "vdv_max", "vdv_8h", "status", "parameters"} <= set(entry)
+        assert {
+            "nt_n",
+            "a_v",
+            "vdv_max_unfactored",
+            "vdv_max_factored",
+            "vdv_8h",
+            "status",
+            "parameters",
+        } <= set(entry)
         assert entry["status"] == "finished" and entry["a_v"] > 0 and entry["nt_n"] > 0
         if system != "unsuspended":  # the verified design is one of its front, with its values
             assert entry["reduction_pct"]["a_v"] > 0.0  # better than without suspension
@@ -241,3 +249,16 @@ def test_a_study_killed_mid_way_resumes_to_the_uninterrupted_result(small_study,
     }
     assert len(rows) == 32  # the finished runs were not run again
     assert (out / "table1.json").read_text() == (reference / "table1.json").read_text()
+
+
+def test_table1_prints_a_change_with_its_sign():
+    """A reduction is negative, an increase positive, in the CLI, Markdown and HTML table alike."""
+    from xt28_opt.report import table1_markdown
+
+    entry = {"nt_n": 30e3, "a_v": 0.5, "vdv_max_unfactored": 1.5, "vdv_8h": 9.0,
+             "directive_2002_44": "below the action value", "status": "finished",
+             "reduction_pct": {"nt_n": 40.0, "a_v": -17.0, "vdv_max_unfactored": 0.0}}  # fmt: skip
+    text = table1_markdown({"track": {"passive": entry}})
+    assert "30.000 (-40.0 %)" in text and "0.500 (+17.0 %)" in text and "(+0.0 %)" in text
+    assert "(--" not in text
+    assert "eq. 4" in text  # the VDV column is the paper's, without axis factors

@@ -19,10 +19,9 @@ import sys
 
 from xt28_cli import simulate
 from xt28_control.gains import DEFAULT_GAINS
+from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.faults import SensorFaults
-from xt28_sim.geometry import Geometry
-from xt28_sim.run_bag import COMMAND_TOPICS
 from xt28_sim.run_options import SIM_MODES as MODES
 
 
@@ -44,8 +43,6 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
     args.out = simulate.out_dir(args, options)
     config, _ = options.build()  # validates the run before anything starts
     commanded = args.controller != "none"
-    if commanded and args.suspension not in COMMAND_TOPICS:
-        raise InputError("a controller needs --suspension semi_active or active")
     if args.gui and args.processes:
         raise InputError("--gui needs the simulator in this process (no --processes)")
     numerics = config.params.numerics
@@ -61,14 +58,9 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
         }
         | fault_parameters(args.fault)
     )
-    static = Geometry(config.params).static_state().wheel_load_n
     parameters = {
         "xt28_sim": sim,
-        "xt28_metrics": {
-            "seat_rate_hz": 1.0 / numerics.physics_step_s,
-            "static_wheel_load_n": [float(v) for v in static],
-            "exposure_hours": options.exposure_hours,
-        },
+        "xt28_metrics": {"exposure_hours": options.exposure_hours},
         "xt28_recorder": {
             "bag": str(args.out / "bag"),
             "suspension": options.suspension,
@@ -118,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
     results = run_graph(parameters, args.out, args.processes, args.executor,
                         args.mode == "lockstep")  # fmt: skip
     metrics_node = results.pop("metrics_node", None)
-    (args.out / "metrics_node.json").write_text(json.dumps(metrics_node, indent=2) + "\n")
+    (args.out / "metrics_node.json").write_text(json_output.dumps(metrics_node, indent=2) + "\n")
     if results.get("failure") is None:
         results.pop("failure", None)
     simulate.write_outputs(args.out, results, None)

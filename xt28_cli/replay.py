@@ -4,9 +4,10 @@ controller: a fresh controller fed the recorded inputs must give the recorded co
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
+
+from xt28_metrics import json_output
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,8 +27,7 @@ def run(args: argparse.Namespace) -> int:
         from xt28_control.regression import check_controller
 
         result = check_controller(args.bag)
-        json.dump(result, sys.stdout, indent=2)
-        sys.stdout.write("\n")
+        sys.stdout.write(json_output.dumps(result, indent=2) + "\n")
         return 0 if result["reproduced"] else 1
     from xt28_sim.replay_node import replay_bag  # ROS: imported only to publish
 

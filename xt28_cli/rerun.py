@@ -13,6 +13,7 @@ import json
 import sys
 from pathlib import Path
 
+from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_opt.evaluation import CONSTRAINTS, OBJECTIVES, evaluate
 from xt28_opt.study import Study
@@ -45,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
     keys = [*OBJECTIVES, *(f"g_{c}" for c in CONSTRAINTS), "status"]
     same = {k: again[k] == row[k] for k in keys}
     print(
-        json.dumps(
+        json_output.dumps(
             {
                 "run_id": args.run_id,
                 "bag": str(bag),

@@ -17,11 +17,12 @@ import numpy as np
 
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import STRATEGIES
+from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.controller import NoOpController
 from xt28_sim.iso8608 import CLASS_GD_N0_M3
-from xt28_sim.run_bag import RunBagRecorder
-from xt28_sim.run_options import RunOptions, bag_set_up, results_json
+from xt28_sim.run_bag import COMMAND_TOPICS, RunBagRecorder
+from xt28_sim.run_options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
 from xt28_sim.runner import Simulator
 from xt28_sim.suspension import KINDS
 
@@ -32,17 +33,41 @@ CONTROLLERS = {"none": NoOpController} | {
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--terrain", choices=("track", "iso8608"), default="track")
-    parser.add_argument("--class", dest="road_class", choices=sorted(CLASS_GD_N0_M3), default="F")
-    parser.add_argument("--seed", type=int, default=0, help="ISO 8608 terrain seed")
+    defaults = RunOptions(speed_m_s=0.0, duration_s=0.0)
     parser.add_argument(
-        "--profile", type=Path, metavar="FILE.csv", help="measured x,z_left,z_right"
+        "--terrain", choices=TERRAINS,
+        help=f"track: the shipped test track; iso8608: a generated profile (default {TERRAINS[0]})",
+    )  # fmt: skip
+    parser.add_argument(
+        "--class", dest="road_class", choices=sorted(CLASS_GD_N0_M3),
+        help=f"ISO 8608 roughness class, iso8608 only (default {defaults.road_class})",
+    )  # fmt: skip
+    parser.add_argument(
+        "--seed", type=int, help=f"ISO 8608 terrain seed, iso8608 only (default {defaults.seed})"
     )
-    parser.add_argument("--speed", type=float, required=True, metavar="M_S")
-    parser.add_argument("--duration", type=float, required=True, metavar="S")
-    parser.add_argument("--suspension", choices=KINDS, default="passive")
-    parser.add_argument("--controller", choices=sorted(CONTROLLERS), default="none")
-    parser.add_argument("--tire", choices=("point", "enveloping"), default="point")
+    parser.add_argument(
+        "--profile", type=Path, metavar="FILE.csv",
+        help="a measured two-track profile x,z_left,z_right in m, instead of --terrain",
+    )  # fmt: skip
+    parser.add_argument("--speed", type=float, required=True, metavar="M_S",
+                        help="forward speed, m/s, in [0, 10] (the test track: 0.5)")  # fmt: skip
+    parser.add_argument("--duration", type=float, required=True, metavar="S",
+                        help="simulated time, s, at least 1 (the metrics' 1 s window)")  # fmt: skip
+    parser.add_argument(
+        "--suspension", choices=KINDS, default=defaults.suspension,
+        help="unsuspended (arms fixed), passive, semi_active (damping command) or active (force "
+        "command); default %(default)s",
+    )  # fmt: skip
+    parser.add_argument(
+        "--controller", choices=sorted(CONTROLLERS), default="none",
+        help="the control law for a semi_active or active suspension (default %(default)s: no "
+        "commands)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--tire", choices=TIRES, default=defaults.tire,
+        help="point: one radial spring-damper (the optimiser's); enveloping: radial springs "
+        "over the lower rim (verification); default %(default)s",
+    )  # fmt: skip
     parser.add_argument("--params", type=Path, metavar="FILE.yaml", help="machine parameter file")
     parser.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a parameter"
@@ -57,13 +82,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def options_of(args: argparse.Namespace) -> RunOptions:
-    """The run the command-line options describe."""
-    return RunOptions(
+    """The run the command-line options describe; options it would ignore are refused."""
+    if args.controller != "none" and args.suspension not in COMMAND_TOPICS:
+        raise InputError(
+            f"--controller {args.controller} needs --suspension semi_active or active "
+            f"(a {args.suspension} suspension takes no commands)"
+        )
+    chosen = {"terrain": args.terrain, "road_class": args.road_class, "seed": args.seed}
+    given = {name for name, value in chosen.items() if value is not None}
+    if args.profile:
+        given.add("profile")
+    options = RunOptions(
         speed_m_s=args.speed,
         duration_s=args.duration,
-        terrain=args.terrain,
-        road_class=args.road_class,
-        seed=args.seed,
+        **{name: chosen[name] for name in given - {"profile"}},
         profile=str(args.profile) if args.profile else "",
         suspension=args.suspension,
         tire=args.tire,
@@ -71,6 +103,7 @@ def options_of(args: argparse.Namespace) -> RunOptions:
         overrides=list(args.set),
         exposure_hours=args.exposure_hours,
     )
+    return options.check_applicable(given)
 
 
 def out_dir(args: argparse.Namespace, options: RunOptions) -> Path:
@@ -91,16 +124,19 @@ def make_out_dir(out: Path) -> None:
 
 def write_outputs(out: Path, results: dict, timeseries: dict | None) -> None:
     """metrics.json and, if recorded, timeseries.npz."""
-    (out / "metrics.json").write_text(json.dumps(results, indent=2) + "\n")
+    (out / "metrics.json").write_text(json_output.dumps(results, indent=2) + "\n")
     if timeseries is not None:
         np.savez_compressed(out / "timeseries.npz", **timeseries)
 
 
 def summary_line(results: dict, out: Path) -> str:
+    head = f"{results['status']}: {results['sim_time_s']:g} s simulated in "
+    head += f"{results['wall_time_s']:.1f} s"
+    if results.get("a_v") is None:
+        return f"{head}, {results.get('error', 'no metrics')} -> {out}/metrics.json"
     return (
-        f"{results['status']}: {results['sim_time_s']:g} s simulated in "
-        f"{results['wall_time_s']:.1f} s, a_v {results.get('a_v') or float('nan'):.3f} m/s², "
-        f"Nt {(results.get('nt_n') or float('nan')) / 1e3:.2f} kN -> {out}/metrics.json"
+        f"{head}, a_v {results['a_v']:.3f} m/s², Nt {results['nt_n'] / 1e3:.2f} kN "
+        f"-> {out}/metrics.json"
     )
 
 

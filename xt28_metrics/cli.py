@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import json
+import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from xt28_metrics import json_output
 from xt28_metrics.csv_table import read_columns, read_header, sampling_rate_from_time
 from xt28_metrics.errors import InputError
+from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.report import metrics_report
 from xt28_metrics.terrain_friendliness import WheelLoads
 from xt28_metrics.whole_body import WholeBodyVibration, factor_set, seat_axes
@@ -18,6 +20,17 @@ from xt28_metrics.whole_body import WholeBodyVibration, factor_set, seat_axes
 TIME_COLUMN = "t"
 FS_TOLERANCE = 0.01
 """Allowed relative disagreement between --fs and the rate of the time column."""
+
+
+def _rate(text: str) -> float:
+    """--fs: a finite positive rate (the realisation then says whether it is high enough)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid rate {text!r}: give a number in Hz") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"the rate must be finite and positive, got {text}")
+    return value
 
 
 def _names(text: str) -> list[str]:
@@ -34,7 +47,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="CSV with a header row (accelerations m/s²), or a run's bag folder or .mcap file",
     )
     parser.add_argument(
-        "--fs", type=float, metavar="HZ", help="sampling rate; not needed with a time column 't'"
+        "--fs", type=_rate, metavar="HZ", help="sampling rate; not needed with a time column 't'"
     )
     parser.add_argument(
         "--columns",
@@ -53,14 +66,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--factors",
         default="health",
         metavar="health|comfort|KX,KY,KZ",
-        help="ISO 2631-1 multiplying factors for a_v and vdv_max (default: health, 1.4, 1.4, 1)",
+        help="ISO 2631-1 multiplying factors for a_v and vdv_max_factored (default: health, "
+        "1.4, 1.4, 1)",
     )
     parser.add_argument(
         "--exposure-hours",
         type=float,
         default=8.0,
         metavar="H",
-        help="daily exposure time for A(8) and the day's VDV (default 8)",
+        help="daily exposure time for A(8) and the day's VDV, in (0, 24] (default 8)",
     )
     parser.add_argument(
         "--wheel-loads",
@@ -108,6 +122,7 @@ def report_from_csv(args: argparse.Namespace) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Print the report as one JSON object (of a CSV signal, or of a recorded run's bag)."""
+    check_exposure_hours(args.exposure_hours)
     source = Path(args.csv)
     if source.is_dir() or source.suffix == ".mcap":
         from xt28_sim.run_bag import metrics_from_bag  # the simulator's bag layout
@@ -115,6 +130,9 @@ def run(args: argparse.Namespace) -> int:
         report = metrics_from_bag(source, args.exposure_hours)
     else:
         report = report_from_csv(args)
-    json.dump(report, sys.stdout, indent=2)
-    sys.stdout.write("\n")
+    overflowed = json_output.non_finite(report)
+    if overflowed:
+        print(f"xt28 metrics: warning: not finite (written as null): {', '.join(overflowed)}",
+              file=sys.stderr)  # fmt: skip
+    sys.stdout.write(json_output.dumps(report, indent=2) + "\n")
     return 0

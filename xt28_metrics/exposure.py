@@ -19,6 +19,7 @@ VDV_ACTION_M_S175 = 9.1
 VDV_LIMIT_M_S175 = 21.0
 REFERENCE_DAY_H = 8.0
 SECONDS_PER_HOUR = 3600.0
+DAY_H = 24.0
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,15 @@ def _hours_vdv(vdv_max: float, measured_s: float, threshold: float) -> float:
     return measured_s * (threshold / vdv_max) ** 4 / SECONDS_PER_HOUR if vdv_max > 0.0 else math.inf
 
 
+def check_exposure_hours(exposure_hours: float) -> float:
+    """A daily exposure time: more than nothing, at most a day."""
+    if not (math.isfinite(exposure_hours) and 0.0 < exposure_hours <= DAY_H):
+        raise InputError(
+            f"exposure time must be positive and at most {DAY_H:g} h a day; got {exposure_hours} h"
+        )
+    return exposure_hours
+
+
 def daily_exposure(
     a_w_m_s2: Mapping[str, float],
     vdv_m_s175: Mapping[str, float],
@@ -72,8 +82,7 @@ def daily_exposure(
     A(8) = max_i(k_i a_wi) sqrt(T/8 h); VDV_day = max_i(k_i VDV_i) (T/T_meas)^¼, T the daily
     exposure time. The hours to a value follow from the same laws solved for T.
     """
-    if not (math.isfinite(exposure_hours) and exposure_hours > 0.0):
-        raise InputError(f"exposure time must be positive; got {exposure_hours} h")
+    check_exposure_hours(exposure_hours)
     if not (math.isfinite(measured_s) and measured_s > 0.0):
         raise InputError(f"measurement duration must be positive; got {measured_s} s")
     a_max = max(DIRECTIVE_FACTORS[d] * a for d, a in a_w_m_s2.items())

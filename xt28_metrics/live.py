@@ -1,7 +1,13 @@
-"""Metrics of a run as its samples arrive one by one (the metrics node's core).
+"""Metrics of a run as its samples arrive one by one (the metrics node and the bag reader).
 
 Samples are buffered and streamed into the accumulators in chunks, which is what keeps the
 per-sample cost low (see bench/metrics_throughput.py); `report()` flushes and reports.
+
+The seat signal is the seat IMU's specific force (what a seat-pad accelerometer gives, +1 g on z
+at rest) less the static 1 g on z. Its rate is given, or taken from the stamps of its first
+samples (`RATE_SAMPLES` of them, the median interval). Nt is taken about the run's static wheel
+loads where they are known (given, or set later by `set_static_wheel_loads`), else about each
+wheel's mean over the run: `nt_reference` says which.
 """
 
 from __future__ import annotations
@@ -11,6 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from xt28_metrics.errors import SignalError
+from xt28_metrics.gravity import G_M_S2
 from xt28_metrics.report import metrics_report
 from xt28_metrics.terrain_friendliness import WheelLoads
 from xt28_metrics.whole_body import WholeBodyVibration, seat_axes
@@ -19,31 +26,75 @@ SEAT_AXES = ("seat_x", "seat_y", "seat_z")
 """The seat signals of a run: seat IMU x, y, z (the simulator's report keys)."""
 WHEEL_NAMES = ("fl", "fr", "ml", "mr", "rl", "rr")
 """The six corners, front to rear, left before right (the simulator's order too)."""
+STATIC_LOADS_TOPIC = "truth/static_wheel_loads"
+"""Where a run gives its static wheel loads (latched, sensor_msgs/JointState effort): read by
+the metrics node live and from bags alike."""
 CHUNK = 200
+RATE_SAMPLES = 101
+"""Seat samples whose stamps give the rate when none is given."""
+GRAVITY_ON_Z = np.array([0.0, 0.0, G_M_S2])
+
+
+def rate_from_stamps(stamps_ns: Sequence[int]) -> float:
+    """Sampling rate (Hz) from sample stamps: the median interval of the first `RATE_SAMPLES`."""
+    intervals = np.diff(np.asarray(stamps_ns[:RATE_SAMPLES], dtype=np.int64))
+    if intervals.size == 0 or np.median(intervals) <= 0:
+        raise SignalError("the seat samples' stamps do not increase: no sampling rate")
+    return 1e9 / float(np.median(intervals))
 
 
 class LiveMetrics:
     def __init__(
         self,
-        seat_rate_hz: float,
+        seat_rate_hz: float | None = None,
         static_wheel_load_n: Sequence[float] | None = None,
         exposure_hours: float = 8.0,
     ) -> None:
-        self.fs_hz = float(seat_rate_hz)
         self.exposure_hours = exposure_hours
-        self.seat = WholeBodyVibration(seat_axes(SEAT_AXES), self.fs_hz)
-        self.wheels = WheelLoads(WHEEL_NAMES, static_n=static_wheel_load_n or None)
-        self._seat: list[Sequence[float]] = []
+        self.static_wheel_load_n: np.ndarray | None = None
+        self.wheels = WheelLoads(WHEEL_NAMES)
+        self.wheel_samples = 0
+        if static_wheel_load_n is not None:
+            self.set_static_wheel_loads(static_wheel_load_n)
+        self.seat: WholeBodyVibration | None = None
+        self.fs_hz = None if seat_rate_hz is None else float(seat_rate_hz)
+        if self.fs_hz is not None:
+            self.seat = WholeBodyVibration(seat_axes(SEAT_AXES), self.fs_hz)
+        self._seat: list[np.ndarray] = []
+        self._stamps: list[int] = []
         self._loads: list[Sequence[float]] = []
         self.seat_samples = 0
-        self.wheel_samples = 0
 
-    def add_seat(self, acceleration_m_s2: Sequence[float]) -> None:
-        """One seat sample (x, y, z, m/s², gravity removed)."""
-        self._seat.append(acceleration_m_s2)
+    @property
+    def nt_reference(self) -> str:
+        return "static wheel loads" if self.static_wheel_load_n is not None else "wheel means"
+
+    def set_static_wheel_loads(self, loads_n: Sequence[float]) -> None:
+        """The loads Nt is taken about (the machine at rest), whenever they become known."""
+        loads = np.asarray(loads_n, dtype=float)
+        if loads.shape != (len(WHEEL_NAMES),) or not np.all(np.isfinite(loads)):
+            raise SignalError(f"static wheel loads must be {len(WHEEL_NAMES)} finite values")
+        self.static_wheel_load_n = loads
+        if self.wheel_samples == 0:  # sums about the static loads: exact
+            self.wheels = WheelLoads(WHEEL_NAMES, static_n=loads)
+
+    def add_seat(self, specific_force_m_s2: Sequence[float], stamp_ns: int | None = None) -> None:
+        """One seat IMU sample (x, y, z specific force, m/s², as the IMU reports it)."""
+        self._seat.append(np.asarray(specific_force_m_s2, dtype=float) - GRAVITY_ON_Z)
         self.seat_samples += 1
+        if self.seat is None:
+            if stamp_ns is None:
+                raise SignalError("no seat rate given: the seat samples need their stamps")
+            self._stamps.append(stamp_ns)
+            if len(self._stamps) < RATE_SAMPLES:
+                return
+            self._start_seat()
         if len(self._seat) >= CHUNK:
             self._flush_seat()
+
+    def _start_seat(self) -> None:
+        self.fs_hz = rate_from_stamps(self._stamps)
+        self.seat = WholeBodyVibration(seat_axes(SEAT_AXES), self.fs_hz)
 
     def add_wheel_loads(self, loads_n: Sequence[float]) -> None:
         """The six tyre loads of one instant (N)."""
@@ -55,8 +106,10 @@ class LiveMetrics:
             self._flush_loads()
 
     def _flush_seat(self) -> None:
-        if self._seat:
-            self.seat.update(np.array(self._seat, dtype=float))
+        if self.seat is None and len(self._stamps) >= 2:
+            self._start_seat()  # fewer samples than RATE_SAMPLES: rate from what there is
+        if self._seat and self.seat is not None:
+            self.seat.update(np.array(self._seat))
             self._seat = []
 
     def _flush_loads(self) -> None:
@@ -68,5 +121,10 @@ class LiveMetrics:
         """The xt28_metrics report of everything so far (raises before 1 s of seat data)."""
         self._flush_seat()
         self._flush_loads()
-        terrain = self.wheels.result() if self.wheel_samples else None
-        return metrics_report(self.seat.result(), self.fs_hz, self.exposure_hours, terrain)
+        if self.seat is None:
+            raise SignalError("no seat samples yet")
+        terrain = self.wheels.result(self.static_wheel_load_n) if self.wheel_samples else None
+        report = metrics_report(self.seat.result(), self.fs_hz, self.exposure_hours, terrain)
+        if terrain is not None:
+            report["nt_reference"] = self.nt_reference
+        return report

@@ -1,8 +1,9 @@
 """`metrics_node`: ISO 2631-1 and terrain-friendliness metrics of a running (or replayed) run.
 
-Subscribes to `seat/imu` (sensor_msgs/Imu; specific force, gravity removed on z) and
-`truth/wheel_loads` (sensor_msgs/JointState, effort = tyre loads); streams them into
-`LiveMetrics`; publishes live values on /diagnostics every `diagnostics_period_s` and, on the
+Subscribes to `seat/imu` (sensor_msgs/Imu; specific force, gravity removed on z),
+`truth/wheel_loads` (sensor_msgs/JointState, effort = tyre loads) and `truth/static_wheel_loads`
+(latched: the loads Nt is taken about, as `xt28 metrics` takes them from a bag); streams them
+into `LiveMetrics`; publishes live values on /diagnostics every `diagnostics_period_s` and, on the
 `~/summary` service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics` JSON, in the
 response's message and on `metrics/summary` (std_msgs/String, latched). `~/reset` (Trigger)
 starts over for the next run.
@@ -10,7 +11,6 @@ starts over for the next run.
 
 from __future__ import annotations
 
-import json
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -21,9 +21,9 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_metrics.gravity import G_M_S2
-from xt28_metrics.live import LiveMetrics
+from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
 from xt28_metrics.ros_spin import run_node
 
 
@@ -31,8 +31,12 @@ class MetricsNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_metrics", **kwargs)
         describe = ParameterDescriptor
-        self.declare_parameter("seat_rate_hz", 1000.0, describe(description="seat IMU rate, Hz"))
-        static_doc = "six static loads Nt is taken about ([0.0]: each wheel's mean)"
+        rate_doc = "seat IMU rate, Hz (0: from the stamps of its first samples)"
+        self.declare_parameter("seat_rate_hz", 0.0, describe(description=rate_doc))
+        static_doc = (
+            "six static loads Nt is taken about ([0.0]: from truth/static_wheel_loads, else "
+            "each wheel's mean)"
+        )
         self.declare_parameter("static_wheel_load_n", [0.0], describe(description=static_doc))
         self.declare_parameter("exposure_hours", 8.0, describe(description="daily exposure, h"))
         self.declare_parameter("queue_depth", 10000, describe(description="subscription depth"))
@@ -42,18 +46,21 @@ class MetricsNode(Node):
         qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
         self.create_subscription(Imu, "seat/imu", self._on_seat, qos)
         self.create_subscription(JointState, "truth/wheel_loads", self._on_loads, qos)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.create_subscription(JointState, STATIC_LOADS_TOPIC, self._on_static, latched)
         self.create_service(Trigger, "~/summary", self._on_summary)
         self.create_service(Trigger, "~/reset", self._on_reset)
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.summary_pub = self.create_publisher(String, "metrics/summary", latched)
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_timer(self.get_parameter("diagnostics_period_s").value, self._diagnose)
 
     def _reset(self) -> None:
         static = list(self.get_parameter("static_wheel_load_n").value)
+        self._static_given = len(static) == 6
+        rate = float(self.get_parameter("seat_rate_hz").value)
         self.live = LiveMetrics(
-            self.get_parameter("seat_rate_hz").value,
-            static if len(static) == 6 else None,
+            rate if rate > 0.0 else None,
+            static if self._static_given else None,
             self.get_parameter("exposure_hours").value,
         )
 
@@ -63,8 +70,12 @@ class MetricsNode(Node):
         return response
 
     def _on_seat(self, m: Imu) -> None:
-        a = m.linear_acceleration
-        self.live.add_seat((a.x, a.y, a.z - G_M_S2))
+        a, stamp = m.linear_acceleration, m.header.stamp
+        self.live.add_seat((a.x, a.y, a.z), stamp.sec * 1_000_000_000 + stamp.nanosec)
+
+    def _on_static(self, m: JointState) -> None:
+        if not self._static_given:  # a parameter given by hand wins
+            self.live.set_static_wheel_loads(list(m.effort))
 
     def _on_loads(self, m: JointState) -> None:
         self.live.add_wheel_loads(list(m.effort))
@@ -78,7 +89,7 @@ class MetricsNode(Node):
     def _on_summary(self, request, response):
         report = self._report()
         response.success = report is not None
-        response.message = json.dumps(report) if report else "less than 1 s of seat data"
+        response.message = json_output.dumps(report) if report else "less than 1 s of seat data"
         if report is not None:
             self.summary_pub.publish(String(data=response.message))
         return response
@@ -87,7 +98,7 @@ class MetricsNode(Node):
         report = self._report()
         values = [] if report is None else [
             KeyValue(key=k, value=f"{report[k]:.6g}")
-            for k in ("a_v", "vdv_max", "a8", "nt_n") if report.get(k) is not None
+            for k in ("a_v", "vdv_max_unfactored", "a8", "nt_n") if report.get(k) is not None
         ]  # fmt: skip
         status = DiagnosticStatus(level=DiagnosticStatus.OK, name="xt28 metrics",
                                   message="streaming" if values else "waiting for 1 s of data",

@@ -1,7 +1,8 @@
 """The metrics report as one JSON-ready dict: what `xt28 metrics` prints and runs record.
 
 Keys (SI units): fs_hz, duration_s, axes = {signal: {weighting, direction, k, a_w, vdv, mtvv,
-mtvv_exp, crest_factor}}, a_v, vdv_max, a8, vdv_exposure, eu_2002_44 = {exposure_hours,
+mtvv_exp, crest_factor}}, a_v, vdv_max_unfactored (the largest axis VDV, no factor: the seed
+paper's VDV), vdv_max_factored (the largest k·VDV), a8, vdv_exposure, eu_2002_44 = {exposure_hours,
 a8_action, a8_limit, vdv_action, vdv_limit, hours_to_action = {a8, vdv}, hours_to_limit = {a8,
 vdv}} and, with wheel loads, nt_n and wheels = {signal: {mean_n, dynamic_rms_n, min_n, max_n,
 unloaded_fraction}}. A signal used for more than one axis is keyed "signal@direction". Values
@@ -10,18 +11,14 @@ that are not finite (hours to a threshold under zero vibration) are null.
 
 from __future__ import annotations
 
-import math
 from collections import Counter
 from dataclasses import asdict
 from typing import Any
 
 from xt28_metrics.exposure import DailyExposure, daily_exposure
+from xt28_metrics.json_output import finite_or_none
 from xt28_metrics.terrain_friendliness import TerrainFriendliness
 from xt28_metrics.whole_body import WholeBodyResult
-
-
-def _finite_or_none(value: float) -> float | None:
-    return value if math.isfinite(value) else None
 
 
 def _axis_keys(result: WholeBodyResult) -> list[str]:
@@ -37,6 +34,18 @@ def exposure_of(result: WholeBodyResult, exposure_hours: float) -> DailyExposure
         {d: m.vdv_m_s175 for d, m in by_dir.items()},
         result.duration_s,
         exposure_hours,
+    )
+
+
+REPORT_METRICS = ("a_v", "vdv_max_unfactored", "vdv_max_factored", "a8", "vdv_exposure")
+
+
+def no_metrics_report(fs_hz: float, duration_s: float, reason: str) -> dict[str, Any]:
+    """The report of a signal too short for the metrics: the same keys, null, and why."""
+    return (
+        {"fs_hz": fs_hz, "duration_s": duration_s, "axes": {}}
+        | dict.fromkeys(REPORT_METRICS)
+        | {"eu_2002_44": None, "nt_n": None, "wheels": {}, "error": reason}
     )
 
 
@@ -57,7 +66,7 @@ def metrics_report(
             "vdv": m.vdv_m_s175,
             "mtvv": m.mtvv_m_s2,
             "mtvv_exp": m.mtvv_exp_m_s2,
-            "crest_factor": _finite_or_none(m.crest_factor),
+            "crest_factor": finite_or_none(m.crest_factor),
         }
         for key, axis, m in zip(_axis_keys(result), result.axes, result.metrics, strict=True)
     }
@@ -66,7 +75,8 @@ def metrics_report(
         "duration_s": result.duration_s,
         "axes": axes,
         "a_v": result.a_v_m_s2,
-        "vdv_max": result.vdv_max_m_s175,
+        "vdv_max_unfactored": result.vdv_max_unfactored_m_s175,
+        "vdv_max_factored": result.vdv_max_factored_m_s175,
         "a8": exposure.a8_m_s2,
         "vdv_exposure": exposure.vdv_m_s175,
         "eu_2002_44": {
@@ -76,12 +86,12 @@ def metrics_report(
             "vdv_action": exposure.vdv_action,
             "vdv_limit": exposure.vdv_limit,
             "hours_to_action": {
-                "a8": _finite_or_none(exposure.hours_to_action_a8),
-                "vdv": _finite_or_none(exposure.hours_to_action_vdv),
+                "a8": finite_or_none(exposure.hours_to_action_a8),
+                "vdv": finite_or_none(exposure.hours_to_action_vdv),
             },
             "hours_to_limit": {
-                "a8": _finite_or_none(exposure.hours_to_limit_a8),
-                "vdv": _finite_or_none(exposure.hours_to_limit_vdv),
+                "a8": finite_or_none(exposure.hours_to_limit_a8),
+                "vdv": finite_or_none(exposure.hours_to_limit_vdv),
             },
         },
     }

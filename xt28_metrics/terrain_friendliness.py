@@ -84,14 +84,20 @@ class WheelLoads:
         self._unloaded += np.count_nonzero(x <= self._threshold, axis=0)
         self._n += x.shape[0]
 
-    def result(self) -> TerrainFriendliness:
+    def result(self, static_n: Sequence[float] | None = None) -> TerrainFriendliness:
+        """The statistics so far; the dynamic force is taken about `static_n` if given, else
+        about the static loads given at construction, else about each wheel's mean."""
         if self._n == 0:
             raise SignalError("no wheel-load samples")
         mean_d = self._sum / self._n
-        if self._static is None:
+        static = self._static if static_n is None else np.asarray(static_n, dtype=float)
+        if static is None:
             dyn_ms = self._sum_sq / self._n - mean_d**2  # about the mean
         else:
-            dyn_ms = self._sum_sq / self._n  # the shift is the static value
+            if static.shape != (len(self.names),):
+                raise InputError(f"{static.size} static loads given for {len(self.names)} wheels")
+            offset = static - self._shift  # zero when the sums were kept about the static loads
+            dyn_ms = self._sum_sq / self._n - 2.0 * offset * mean_d + offset**2
         wheels = {
             name: WheelLoadStats(
                 mean_n=float(self._shift[j] + mean_d[j]),

@@ -18,6 +18,8 @@ from xt28_metrics.errors import SignalError
 from xt28_metrics.weighting import WeightingFilter
 
 RUNNING_RMS_TAU_S = 1.0
+MIN_DURATION_S = RUNNING_RMS_TAU_S
+"""The shortest signal the metrics take: one running r.m.s. window (MTVV needs a full one)."""
 """Integration time of the running r.m.s. for MTVV (ISO 2631-1 §6.3.1 recommends 1 s)."""
 
 
@@ -89,12 +91,15 @@ class VibrationStream:
             return x
         if not np.isfinite(x).all():
             raise SignalError("acceleration samples contain NaN or infinite values")
-        aw = self._weight(np.ascontiguousarray(x.T))
-        sq = aw * aw
-        self._sum_sq += sq.sum(axis=1)
-        self._sum_4th += (sq * sq).sum(axis=1)
-        np.maximum(self._peak, np.abs(aw).max(axis=1), out=self._peak)
-        self._update_running(sq)
+        # Finite samples can still overflow the squares (1e300 m/s²): the metrics are then
+        # infinite, which the report writes as null, so numpy's warnings would only be noise.
+        with np.errstate(over="ignore", invalid="ignore"):
+            aw = self._weight(np.ascontiguousarray(x.T))
+            sq = aw * aw
+            self._sum_sq += sq.sum(axis=1)
+            self._sum_4th += (sq * sq).sum(axis=1)
+            np.maximum(self._peak, np.abs(aw).max(axis=1), out=self._peak)
+            self._update_running(sq)
         self._n += x.shape[0]
         return aw.T
 

@@ -101,8 +101,15 @@ class WholeBodyResult:
         )
 
     @property
-    def vdv_max_m_s175(self) -> float:
-        """Largest factored VDV, k·VDV, over the axes."""
+    def vdv_max_unfactored_m_s175(self) -> float:
+        """Largest VDV of an axis as measured (the seed paper's eq. 4 and its "maximum of the
+        directional VDV values": no multiplying factor)."""
+        return max(m.vdv_m_s175 for m in self.metrics)
+
+    @property
+    def vdv_max_factored_m_s175(self) -> float:
+        """Largest k·VDV over the axes, with this evaluation's factors (the form the
+        Directive's daily VDV takes, there always with 1.4, 1.4, 1)."""
         return max(
             self.factor(a) * m.vdv_m_s175 for a, m in zip(self.axes, self.metrics, strict=True)
         )

@@ -140,7 +140,7 @@ def outcome(result: RunResult) -> dict:
 
 def scores(results: dict, machine_limits: LimitParams, limits: ConstraintLimits) -> dict:
     """Objectives and constraints of a run's results (`outcome`, or metrics.json's keys)."""
-    if "a_v" not in results:
+    if results.get("a_v") is None:
         return failed(results["status"], results.get("error", "no metrics"))
     tip = max(
         results["peak_roll_rad"] / machine_limits.tip_roll_rad,
@@ -161,7 +161,7 @@ def scores(results: dict, machine_limits: LimitParams, limits: ConstraintLimits)
         "reason": reason,
         **dict(zip(OBJECTIVES, (results["a_v"], results["nt_n"] / 1e3), strict=True)),
         **dict(zip((f"g_{c}" for c in CONSTRAINTS), constraints, strict=True)),
-        "vdv": results["vdv_max"],
+        "vdv_m_s175": results["vdv_max_unfactored"],
     }
 
 
@@ -171,5 +171,5 @@ def failed(status: str, reason: str) -> dict:
         "reason": reason,
         **dict(zip(OBJECTIVES, FAILED_OBJECTIVES, strict=True)),
         **{f"g_{c}": 1.0 for c in CONSTRAINTS},
-        "vdv": float("nan"),
+        "vdv_m_s175": float("nan"),
     }

@@ -96,11 +96,11 @@ def write_report(result: StudyResult, out: Path | None = None) -> Path:
 def _front_csv(path: Path, fronts) -> None:
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(["problem", "run_id", "a_v_m_s2", "nt_kn", "vdv", "values"])
+        writer.writerow(["problem", "run_id", "a_v_m_s2", "nt_kn", "vdv_m_s175", "values"])
         for name, result in fronts.items():
             for r in by_a_v(result.front):
                 writer.writerow(
-                    [name, r["run_id"], r["a_v_m_s2"], r["nt_kn"], r["vdv"], r["values"]]
+                    [name, r["run_id"], r["a_v_m_s2"], r["nt_kn"], r["vdv_m_s175"], r["values"]]
                 )
 
 
@@ -177,7 +177,7 @@ TABLE1_HEADER = (
     "system",
     "Nt (kN)",
     "a_v (m/s²)",
-    "VDV (m/s^1.75)",
+    "VDV (m/s^1.75, eq. 4)",
     "VDV 8 h",
     "Directive 2002/44/EC",
     "status",
@@ -191,13 +191,13 @@ def _cells(system: str, e: dict) -> list[str]:
     def cell(key: str, scale: float = 1.0) -> str:
         value = e.get(key)
         text = _fmt(None if value is None else value / scale)
-        return text + (f" (-{red[key]:.1f} %)" if key in red else "")
+        return text + (f" ({0.0 - red[key]:+.1f} %)" if key in red else "")
 
     return [
         SYSTEM_LABELS[system],
         cell("nt_n", 1e3),
         cell("a_v"),
-        cell("vdv_max"),
+        cell("vdv_max_unfactored"),
         _fmt(e.get("vdv_8h")),
         e["directive_2002_44"],
         e["status"],

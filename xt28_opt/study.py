@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_opt import bag_budget
 from xt28_opt.design_space import DesignSpace, load_design_spaces
@@ -134,13 +135,13 @@ class Study:
         verifier = verifier or evaluator
         verified = {t: self.verify(t, optimizations[t], verifier) for t in self.config.terrains}
         result = StudyResult(self.config, self.folder, baselines, optimizations, verified)
-        (self.folder / "table1.json").write_text(json.dumps(table1(result), indent=2) + "\n")
+        (self.folder / "table1.json").write_text(json_output.dumps(table1(result), indent=2) + "\n")
         return result
 
     def baseline(self, terrain: str, tire: str = "point") -> dict:
         task = self.task(terrain, UNSUSPENDED, (), bag=False, tire=tire)
         result, _ = simulate(task)
-        if "a_v" not in result.report:
+        if result.report.get("a_v") is None:
             raise InputError(
                 f"{terrain}: the unsuspended machine gave no metrics ({result.status})"
             )
@@ -270,7 +271,12 @@ def by_a_v(rows: list[dict]) -> list[dict]:
 
 
 def table1(result: StudyResult) -> dict:
-    """{terrain: {system: nt_n, a_v, vdv_max, vdv_8h, status, reductions, directive, ...}}."""
+    """{terrain: {system: nt_n, a_v, vdv_max_unfactored, vdv_max_factored, vdv_8h, status,
+    reductions, directive, ...}}.
+
+    `vdv_max_unfactored` is the paper's VDV (its eq. 4, the largest axis value, no factor): the
+    column Table 1 compares; `vdv_8h` is the Directive's daily VDV (largest 1.4, 1.4, 1 k·VDV).
+    """
     out = {}
     for terrain, systems in result.verified.items():
         base = systems.get("unsuspended")
@@ -280,7 +286,8 @@ def table1(result: StudyResult) -> dict:
             entry = {
                 "nt_n": r.get("nt_n"),
                 "a_v": r.get("a_v"),
-                "vdv_max": r.get("vdv_max"),
+                "vdv_max_unfactored": r.get("vdv_max_unfactored"),
+                "vdv_max_factored": r.get("vdv_max_factored"),
                 "vdv_8h": r.get("vdv_exposure"),
                 "status": v.status,
                 "directive_2002_44": directive_status(r),
@@ -289,9 +296,10 @@ def table1(result: StudyResult) -> dict:
                 "run_id": v.run_id,
                 "rejected_first": v.rejected,
             }
-            if base is not None and system != "unsuspended" and "a_v" in r:
+            if base is not None and system != "unsuspended" and r.get("a_v") is not None:
                 entry["reduction_pct"] = {
-                    k: 100.0 * (1.0 - r[k] / base.report[k]) for k in ("nt_n", "a_v", "vdv_max")
+                    k: 100.0 * (1.0 - r[k] / base.report[k])
+                    for k in ("nt_n", "a_v", "vdv_max_unfactored")
                 }
             out[terrain][system] = entry
     return out

@@ -20,7 +20,7 @@ COLUMNS = (
     "reason",
     "a_v_m_s2",
     "nt_kn",
-    "vdv",
+    "vdv_m_s175",
     "g_tip",
     "g_wheel_load",
     "g_actuator",

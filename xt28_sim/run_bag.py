@@ -13,6 +13,7 @@ that controllers do not use:
 | seat/imu | sensor_msgs/Imu (frame seat_imu) | physics |
 | truth/wheel_loads | sensor_msgs/JointState (effort: tyre normal loads, N) | control |
 | truth/chassis_pose | geometry_msgs/PoseStamped (world: machine origin, orientation) | control |
+| truth/static_wheel_loads | sensor_msgs/JointState (effort: loads at rest, for Nt) | once |
 
 The controller's inputs (/clock, chassis/imu, arms/joint_states) are the last physics step before
 each control step, published as the step comes; a command is stamped with the sample it
@@ -29,11 +30,9 @@ from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
-
-from xt28_metrics.live import LiveMetrics
+from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
 from xt28_sim import cdr
-from xt28_sim.geometry import CORNERS, G_M_S2
+from xt28_sim.geometry import CORNERS
 from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, read_messages, read_metadata
 from xt28_sim.sensors import SensorReadings
 
@@ -52,6 +51,7 @@ TOPICS = [
     Topic("seat/imu", "sensor_msgs/msg/Imu", BLOCK_QOS),
     Topic("truth/wheel_loads", "sensor_msgs/msg/JointState", BLOCK_QOS),
     Topic("truth/chassis_pose", "geometry_msgs/msg/PoseStamped", BLOCK_QOS),
+    Topic(STATIC_LOADS_TOPIC, "sensor_msgs/msg/JointState", LATCHED_QOS),
 ]
 COMMAND_TOPICS = {"semi_active": "cylinders/damping_command", "active": "cylinders/force_command"}
 ARMS = [f"arm_{c}" for c in CORNERS]
@@ -93,6 +93,12 @@ def command_message(suspension: str, t_s: float, command) -> Message:
     sec, nanosec, t_ns = _stamp(t_s)
     data = cdr.joint_state(sec, nanosec, "", CYLINDERS, ZEROS, ZEROS, [float(v) for v in command])
     return COMMAND_TOPICS[suspension], data, t_ns
+
+
+def static_loads_message(static_wheel_load_n) -> Message:
+    """The run's static wheel loads (effort, N), stamped at the run's start."""
+    loads = [float(v) for v in static_wheel_load_n]
+    return STATIC_LOADS_TOPIC, cdr.joint_state(0, 0, "base_link", WHEELS, ZEROS, ZEROS, loads), 0
 
 
 def block_messages(block: Block, control_steps: int) -> list[Message]:
@@ -146,6 +152,7 @@ class RunBagRecorder:
         self.control_steps = session.control_steps
         custom = bag_custom_data(self.custom_data, session.plant.static.wheel_load_n)
         self.writer = BagWriter(self.folder, run_topics(self.suspension, commanded), custom)
+        self.writer.write(*static_loads_message(session.plant.static.wheel_load_n))
 
     def on_control(self, readings: SensorReadings, command) -> None:
         for message in reading_messages(readings):
@@ -163,25 +170,25 @@ class RunBagRecorder:
 
 
 def metrics_from_bag(folder: str | Path, exposure_hours: float = 8.0) -> dict:
-    """The run's metrics report recomputed from its bag (seat IMU and the tyre loads)."""
+    """The run's metrics report recomputed from its bag (seat IMU and the tyre loads), Nt about
+    the static loads the bag records (as the metrics node takes them from the same topic)."""
     info = read_metadata(folder)
     static = json.loads(info.get("custom_data", {}).get("static_wheel_load_n", "null"))
-    seat, loads, stamps = [], [], []
-    for message in read_messages(folder, {"seat/imu", "truth/wheel_loads"}):
+    seat, loads = [], []
+    topics = {"seat/imu", "truth/wheel_loads", STATIC_LOADS_TOPIC}
+    for message in read_messages(folder, topics):
         if message.topic == "seat/imu":
             imu = cdr.read_imu(message.data)
-            ax, ay, az = imu.linear_acceleration
-            seat.append((ax, ay, az - G_M_S2))
-            stamps.append(imu.sec * 1_000_000_000 + imu.nanosec)
+            seat.append((imu.sec * 1_000_000_000 + imu.nanosec, imu.linear_acceleration))
+        elif message.topic == STATIC_LOADS_TOPIC:
+            static = cdr.read_joint_state(message.data).effort
         else:
             loads.append(cdr.read_joint_state(message.data))
-    if len(stamps) < 2:
+    if len(seat) < 2:
         raise BagError(f"{folder}: no seat/imu messages to compute metrics from")
-    order = np.argsort(stamps, kind="stable")  # a graph recorder writes in arrival order
-    stamps = np.asarray(stamps)[order]
-    live = LiveMetrics(1e9 * (len(stamps) - 1) / (stamps[-1] - stamps[0]), static, exposure_hours)
-    for i in order:
-        live.add_seat(seat[i])
+    live = LiveMetrics(None, static, exposure_hours)
+    for stamp, force in sorted(seat, key=lambda s: s[0]):  # a graph recorder writes in arrival
+        live.add_seat(force, stamp)  # order
     for sample in sorted(loads, key=lambda m: (m.sec, m.nanosec)):
         live.add_wheel_loads(sample.effort)
     return live.report()

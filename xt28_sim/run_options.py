@@ -19,6 +19,8 @@ from xt28_sim.test_track import load_test_track
 
 TERRAINS = ("track", "iso8608")
 TIRES = ("point", "enveloping")
+ISO8608_ONLY = ("road_class", "seed", "level_m", "fade_m")
+"""Options that only an ISO 8608 terrain reads."""
 SIM_MODES = ("lockstep", "realtime")
 """How the simulator node steps: waiting for each command, or paced to the wall clock."""
 
@@ -86,6 +88,25 @@ class RunOptions:
         )
         run.validate()
         return run, described
+
+    def check_applicable(self, given: set[str]) -> RunOptions:
+        """Refuse options that were given but that this run would ignore (an ISO 8608 class on
+        the test track, a terrain beside a measured profile); `given` names RunOptions fields."""
+        ignored = sorted((given & {"terrain", *ISO8608_ONLY}) if self.profile else set())
+        if ignored:
+            raise InputError(f"{', '.join(ignored)} do not apply with a measured profile")
+        if self.terrain != "iso8608" and given & set(ISO8608_ONLY):
+            names = ", ".join(sorted(given & set(ISO8608_ONLY)))
+            raise InputError(f"{names} only apply to the iso8608 terrain, not {self.terrain!r}")
+        return self
+
+    def given(self) -> set[str]:
+        """The fields that differ from their defaults (what a user must have set)."""
+        return {
+            f.name
+            for f in dataclasses.fields(self)
+            if f.default is not dataclasses.MISSING and getattr(self, f.name) != f.default
+        }
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)

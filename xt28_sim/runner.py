@@ -24,7 +24,10 @@ import numpy as np
 
 from xt28_metrics import SignalError, WheelLoads, WholeBodyVibration, metrics_report, seat_axes
 from xt28_metrics.errors import InputError
+from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.live import SEAT_AXES
+from xt28_metrics.report import no_metrics_report
+from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_sim.controller import Controller, ControllerContext, NoOpController
 from xt28_sim.geometry import CORNERS, G_M_S2
 from xt28_sim.params import MachineParams
@@ -61,14 +64,18 @@ class RunConfig:
         if self.suspension not in KINDS:
             raise InputError(f"unknown suspension {self.suspension!r} ({', '.join(KINDS)})")
         check_speed_and_duration(self.speed_m_s, self.duration_s)
+        check_exposure_hours(self.exposure_hours)
 
 
 def check_speed_and_duration(speed_m_s: float, duration_s: float) -> None:
-    """A run's speed within what a forwarder drives, and a positive duration."""
+    """A run's speed within what a forwarder drives, and long enough for the ride metrics."""
     if not (math.isfinite(speed_m_s) and 0.0 <= speed_m_s <= 10.0):
         raise InputError(f"speed must be in [0, 10] m/s, got {speed_m_s}")
-    if not (math.isfinite(duration_s) and duration_s > 0.0):
-        raise InputError(f"duration must be positive, got {duration_s} s")
+    if not (math.isfinite(duration_s) and duration_s >= MIN_DURATION_S):
+        raise InputError(
+            f"duration must be at least {MIN_DURATION_S:g} s (the ISO 2631-1 running r.m.s. "
+            f"window), got {duration_s} s"
+        )
 
 
 @dataclass
@@ -217,7 +224,8 @@ class RunSession:
         sim_time = self.steps_checked * self.dt
         rate = 1.0 / self.dt
         if seat_result is None:
-            report = {"fs_hz": rate, "duration_s": sim_time, "error": "ended within 1 s"}
+            reason = f"the run ended {self.status} within {MIN_DURATION_S:g} s: no metrics"
+            report = no_metrics_report(rate, sim_time, reason)
         else:
             report = metrics_report(
                 seat_result, rate, self.config.exposure_hours, self._wheels.result()

@@ -19,7 +19,6 @@ messages went out per topic, so a recorder knows when it has them all.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import sys
 import time
@@ -33,6 +32,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.ros_spin import run_node
 from xt28_sim.faults import FaultInjector, SensorFaults
@@ -44,6 +44,7 @@ from xt28_sim.run_bag import (
     block_messages,
     reading_messages,
     run_topics,
+    static_loads_message,
 )
 from xt28_sim.run_options import SIM_MODES as MODES
 from xt28_sim.run_options import RunOptions, bag_set_up, results_json
@@ -190,6 +191,7 @@ class SimNode(Node):
         self.running = True
         self.started_wall = time.monotonic()
         self._diagnose(DiagnosticStatus.OK, "running")
+        self._publish([static_loads_message(self.session.plant.static.wheel_load_n)])
         if self.settings["mode"] == "realtime":
             self._pacer = self.create_timer(self.session.context.control_period_s, self._pace)
         else:
@@ -337,7 +339,7 @@ class SimNode(Node):
         report["published"] = dict(self.published)
         if self.commanded:
             report["published"][COMMAND_TOPICS[config.suspension]] = self.accepted
-        self.result_pub.publish(String(data=json.dumps(report)))
+        self.result_pub.publish(String(data=json_output.dumps(report)))
         level = DiagnosticStatus.OK if result.status == "finished" else DiagnosticStatus.ERROR
         self._diagnose(level, f"{result.status}: {self.failure}" if self.failure else result.status)
         self._close()

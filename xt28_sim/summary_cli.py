@@ -34,7 +34,7 @@ def row(directory: Path) -> list[str]:
     peak = max((w["max_n"] for w in (report.get("wheels") or {}).values()), default=None)
     kilo = [None if v is None else v / 1e3 for v in (report.get("nt_n"), peak)]
     values = (directory.name, report.get("status", "?"), report.get("a_v"),
-              report.get("vdv_max"), report.get("a8"), *kilo)  # fmt: skip
+              report.get("vdv_max_unfactored"), report.get("a8"), *kilo)  # fmt: skip
     return [
         "-".rjust(width) if value is None else fmt.format(value).rjust(width)
         for (_, width, fmt), value in zip(COLUMNS, values, strict=True)
