@@ -17,8 +17,7 @@ import time
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
-import pybullet  # noqa: E402
-
+from xt28_sim.bullet import pybullet  # noqa: E402
 from xt28_sim.params import load_params  # noqa: E402
 from xt28_sim.plant import XT28Plant  # noqa: E402
 from xt28_sim.runner import RunConfig, Simulator  # noqa: E402

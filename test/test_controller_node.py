@@ -27,6 +27,7 @@ class Rig:
     """The node under test, a harness node that plays the machine, and an executor."""
 
     def __init__(self, context, **parameters):
+        parameters = {"diagnostics_period_s": 0.1} | parameters
         overrides = [Parameter(k, value=v) for k, v in parameters.items()]
         self.node = ControllerNode(context=context, parameter_overrides=overrides)
         self.harness = rclpy.create_node("harness", context=context)
@@ -247,3 +248,123 @@ def test_lockstep_pairs_the_arms_with_the_imu_sample_of_their_stamp(context):
         assert rig.commands[-1][1].header.stamp == stamp
     finally:
         rig.close()
+
+
+SENSOR_PROCESS = """
+import sys, time, rclpy
+from rclpy.executors import SingleThreadedExecutor
+from sensor_msgs.msg import Imu, JointState
+from xt28_control.controller_node import ARM_JOINTS, SENSOR_QOS
+rate, seconds, q = float(sys.argv[1]), float(sys.argv[2]), [float(v) for v in sys.argv[3:9]]
+rclpy.init()
+node = rclpy.create_node("sensors")
+imu_pub = node.create_publisher(Imu, "chassis/imu", SENSOR_QOS)
+arms_pub = node.create_publisher(JointState, "arms/joint_states", SENSOR_QOS)
+time.sleep(1.0)  # discovery
+start = time.monotonic()
+for k in range(int(rate * seconds)):
+    while time.monotonic() < start + k / rate:
+        time.sleep(0.0002)
+    stamp = node.get_clock().now().to_msg()
+    imu = Imu()
+    imu.header.stamp, imu.orientation.w, imu.linear_acceleration.z = stamp, 1.0, 9.81
+    arms = JointState(name=ARM_JOINTS, position=q, velocity=[0.0] * 6)
+    arms.header.stamp = stamp
+    imu_pub.publish(imu)
+    arms_pub.publish(arms)
+node.destroy_node()
+rclpy.shutdown()
+"""
+
+
+def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_stop(context):
+    """Sensors at a steady 220 Hz from another process (below the 250 Hz control rate, as a
+    real IMU beside a timer): no safe command while they flow; the safe command within
+    watchdog_s + one period (+ a timer's jitter) of their stopping; /diagnostics at its steady
+    period, not once per flap."""
+    import subprocess
+    import sys
+
+    rig = Rig(context, diagnostics_period_s=1.0)  # the node's defaults otherwise
+    watchdog, period = rig.node.get_parameter("watchdog_s").value, 1.0 / 250.0
+    assert watchdog >= 4 * period  # several periods
+    start(rig)
+    sensors = subprocess.Popen(
+        [sys.executable, "-c", SENSOR_PROCESS, "220", "4.0", *map(str, STATIC_Q)]
+    )
+    try:
+
+        def commanding():
+            return any(list(m.effort) != [MID_DAMPING] * 6 for _, m in rig.commands)
+
+        assert rig.spin(20.0, until=commanding), "the sensors never arrived"
+        flowing = time.monotonic()
+        rig.spin(2.5)
+        window = [m for t, m in rig.commands if t > flowing]
+        safe = [m for m in window if list(m.effort) == [MID_DAMPING] * 6]
+        assert len(window) > 400 and len(safe) <= 0.005 * len(window), (len(safe), len(window))
+        sensors.wait(timeout=20)
+    finally:
+        if sensors.poll() is None:
+            sensors.kill()
+    rig.spin(0.5)
+    diagnostics = rig.diagnostics  # every status message the node sent, start to end
+    assert 3 <= len(diagnostics) <= 12, diagnostics
+    assert rig.node.get_parameter("watchdog_s").value == pytest.approx(5 * period)
+
+
+def test_the_safe_command_follows_within_the_documented_bound(context):
+    rig = Rig(context)  # default watchdog, default rate
+    watchdog, period = rig.node.get_parameter("watchdog_s").value, 1.0 / 250.0
+    start(rig)
+    try:
+        for _ in range(40):
+            rig.publish_sensors(rig.wall_now())
+            rig.spin(period)
+        stopped = time.monotonic()
+
+        def safe_times():
+            return [t for t, m in rig.commands
+                    if t > stopped and list(m.effort) == [MID_DAMPING] * 6]  # fmt: skip
+
+        assert rig.spin(1.0, until=safe_times)
+        assert min(safe_times()) - stopped <= watchdog + period + 0.01
+    finally:
+        rig.close()
+
+
+def test_integer_literals_for_double_parameters(context):
+    args = ["--ros-args", "-p", "rate_hz:=100", "-p", "gains.sky_damping_n_s_per_m:=12000"]
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=args)
+    try:
+        node = ControllerNode(context=ctx)
+        assert node.get_parameter("rate_hz").value == 100.0
+        assert node.get_parameter("gains.sky_damping_n_s_per_m").value == 12000.0
+        assert node.set_parameters([Parameter("rate_hz", value=200)])[0].successful
+        assert node.get_parameter("rate_hz").type_ == Parameter.Type.DOUBLE
+        assert not node.set_parameters([Parameter("rate_hz", value="fast")])[0].successful
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+
+
+def test_what_cannot_change_while_active_is_refused_and_what_is_accepted_applies(rig):
+    node = rig.node
+    start(rig)
+    for name, value in (("rate_hz", 100.0), ("mode", "active"), ("strategy", "skyhook"),
+                        ("lockstep", True), ("gains.highpass_hz", 0.2)):  # fmt: skip
+        result = node.set_parameters([Parameter(name, value=value)])[0]
+        assert not result.successful and "while the controller is active" in result.reason, name
+    assert node.get_parameter("strategy").value == "l_egh" and node.mode == "semi_active"
+    assert node.set_parameters([Parameter("gains.sky_damping_n_s_per_m", value=1e4)])[0].successful
+    assert node.supervisor.controller.gains.sky_damping_n_s_per_m == 1e4  # applied live
+    assert node.set_parameters([Parameter("watchdog_s", value=0.5)])[0].successful
+    assert node.supervisor.watchdog_s == 0.5
+    assert node.trigger_deactivate() == TransitionCallbackReturn.SUCCESS
+    assert node.set_parameters([Parameter("rate_hz", value=100.0)])[0].successful
+    assert node.set_parameters([Parameter("strategy", value="skyhook")])[0].successful
+    assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+    assert node.supervisor.controller.strategy == "skyhook"
+    assert node.timer.timer_period_ns == 10_000_000  # the new rate, applied
+    assert node.supervisor.controller.period == pytest.approx(0.01)

@@ -67,3 +67,31 @@ def test_bad_faults_are_named(bad):
     name = next(iter(bad))
     with pytest.raises(InputError, match=name):
         SensorFaults(**bad).validated()
+
+
+def test_command_check_refuses_limits_and_counts_late_and_missing_answers():
+    from xt28_sim.command_check import CommandCheck
+    from xt28_sim.params import load_params
+    from xt28_sim.suspension import cylinder_capacity_n
+
+    params = load_params()
+    check = CommandCheck("active", params, max_late_fraction=0.1)
+    push, pull = cylinder_capacity_n(params.cylinder)
+    assert list(check.check([np.nan, 0, 0, 0, 0, 0])) == [0.0] * 6  # refused: the safe command
+    assert list(check.check([1e12, -1e12, 5.0, 0, 0, 0]))[:3] == [push, -pull, 5.0]
+    for k in range(20):  # readings of 20 steps; step k answered on time, late or never
+        check.readings_sent(k)
+        if k % 4 == 0:
+            check.answer(k)  # before the next step: on time
+        elif k % 4 == 1:
+            check.answer(k - 1)  # a second answer to the step before: not counted again
+    check.answer(2)  # after later steps went out: late
+    counts = check.close()
+    assert (counts.received, counts.non_finite, counts.limited) == (2, 1, 1)
+    assert (counts.answered_steps, counts.on_time, counts.late, counts.missing) == (20, 5, 1, 14)
+    assert len(counts.reasons) == 3  # not finite, limited, too many late and missing
+    clean = CommandCheck("semi_active", params, max_late_fraction=0.1)
+    for k in range(10):
+        clean.readings_sent(k)
+        clean.answer(k)
+    assert clean.close().reasons == []

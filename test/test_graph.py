@@ -98,7 +98,13 @@ def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
     bag = decode_run_bag(tmp_path / "bag")
     assert len(bag["seat/imu"]) == 2 * SEAT_HZ
     assert 200 <= len(bag["cylinders/damping_command"]) <= 700  # its own timer, not lockstep
-    assert read_metadata(tmp_path / "bag")["custom_data"]["status"] == "finished"
+    custom = read_metadata(tmp_path / "bag")["custom_data"]
+    assert custom["status"] == "finished"
+    counts = result["commands"]  # every step's answer accounted for, in the result and the bag
+    assert counts["answered_steps"] == round(2.0 / CONTROL_PERIOD_S) - 1
+    assert counts["on_time"] + counts["late"] + counts["missing"] == counts["answered_steps"]
+    assert counts["on_time"] > 0.5 * counts["answered_steps"]
+    assert json.loads(custom["commands"]) == counts
 
 
 def test_faulty_sensors_reach_the_controller_and_the_run_goes_on(tmp_path):
@@ -199,18 +205,50 @@ def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
         rig.close()
 
 
+def test_commands_not_finite_or_beyond_the_actuator_are_refused_limited_and_flagged(tmp_path):
+    rig = SimRig(tmp_path)
+    try:
+        assert rig.sim.reset()[0]
+        commands = rig.harness.create_publisher(JointState, "cylinders/force_command", 10)
+        sent = []
+
+        def answer(arms):  # NaN for five steps, then 1e12 N for five, then nothing asked
+            value = float("nan") if len(sent) < 5 else (1e12 if len(sent) < 10 else 0.0)
+            sent.append(value)
+            commands.publish(JointState(header=arms.header, name=["c"] * 6,
+                                        position=[0.0] * 6, velocity=[0.0] * 6,
+                                        effort=[value] * 6))  # fmt: skip
+
+        rig.harness.create_subscription(JointState, "arms/joint_states", answer, 10)
+        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_command") > 0)
+        assert rig.sim.start()[0]
+        assert rig.spin(lambda: rig.results and rig.recorder.closed, seconds=60.0)
+        result = json.loads(rig.results[-1].data)
+        assert result["status"] == "degraded"
+        assert result["commands"]["non_finite"] == 5 and result["commands"]["limited"] == 5
+        assert any("not finite" in r for r in result["commands"]["reasons"])
+        assert result["peak_pitch_rad"] < 0.1  # the safe and the limited commands held it
+        assert read_metadata(tmp_path / "bag")["custom_data"]["status"] == "degraded"
+    finally:
+        rig.close()
+
+
 def test_sim_node_parameters_are_validated_and_reset_reports_bad_runs(tmp_path):
     rig = SimRig(tmp_path, controller="none")
     try:
         bad = [("speed_m_s", -1.0), ("mode", "fast"), ("duration_s", 0.0),
-               ("faults.dropout_probability", 1.5), ("faults.stuck_channel", "x")]  # fmt: skip
-        for name, value in bad:
+               ("faults.dropout_probability", 1.5), ("faults.stuck_channel", "x"),
+               ("terrain", "moon"), ("suspension", "hover"), ("tire", "square"),
+               ("exposure_hours", -1.0), ("overrides", ["chassis.mass_kg=-5"]),
+               ("profile", str(tmp_path / "none.csv"))]  # fmt: skip
+        for name, value in bad:  # refused when set, not only at ~/reset
             result = rig.sim.set_parameters([Parameter(name, value=value)])[0]
             assert not result.successful and result.reason, name
+        iso_z = [Parameter("terrain", value="iso8608"), Parameter("road_class", value="Z")]
+        result = rig.sim.set_parameters_atomically(iso_z)
+        assert not result.successful and "class" in result.reason
+        assert rig.sim.get_parameter("terrain").value == "track"  # nothing of it was kept
         assert rig.sim.start() == (False, "no run: call ~/reset first")
-        rig.sim.set_parameters([Parameter("profile", value=str(tmp_path / "none.csv"))])
-        ok, message = rig.sim.reset()
-        assert not ok and "none.csv" in message
         rig.sim.set_parameters([Parameter("profile", value=""), Parameter("duration_s", value=1.0)])
         assert rig.sim.reset()[0] and rig.sim.start()[0]
         assert not rig.sim.set_parameters([Parameter("speed_m_s", value=1.0)])[0].successful

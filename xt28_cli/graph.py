@@ -31,10 +31,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--processes", action="store_true", help="one process per node")
     parser.add_argument("--command-timeout", type=float, default=2.0, metavar="S",
                         help="lockstep: longest wait for a command")  # fmt: skip
+    parser.add_argument("--max-late-fraction", type=float, default=0.25, metavar="F",
+                        help="realtime: late and missing answers (share of the steps) past "
+                        "which the run is degraded (default %(default)s)")  # fmt: skip
     parser.add_argument("--fault", action="append", default=[], metavar="NAME=VALUE",
                         help="a fault of the controller's sensors (faults.py)")  # fmt: skip
     parser.add_argument("--executor", choices=("events", "single"), default="events",
                         help="one process: the executor (events falls back to single)")  # fmt: skip
+    parser.add_argument("--namespace", metavar="NS",
+                        help="the graph's ROS namespace (default: a fresh /xt28_<hex>, so that "
+                        "graphs on one domain stay apart; choose one to reach the graph from "
+                        "outside, e.g. hardware in the loop)")  # fmt: skip
 
 
 def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
@@ -53,6 +60,7 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
             "mode": args.mode,
             "controller": args.controller,
             "command_timeout_s": args.command_timeout,
+            "max_late_fraction": args.max_late_fraction,
             "timeseries_file": "" if args.no_timeseries else str(args.out / "timeseries.npz"),
             "gui": bool(args.gui),
         }
@@ -75,12 +83,13 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
             "strategy": args.controller,
             "mode": options.suspension,
             "rate_hz": 1.0 / period,
-            "watchdog_s": (1.5 if args.mode == "lockstep" else 3.0) * period,
             "lockstep": args.mode == "lockstep",
             "use_sim_time": True,
             "machine_params": options.params_file,
             "overrides": options.overrides or [""],
         }
+        if args.mode == "lockstep":  # sim time advances by whole steps: 1.5 periods is slack
+            parameters["xt28_controller"]["watchdog_s"] = 1.5 * period  # (else the default)
     return parameters
 
 
@@ -104,11 +113,13 @@ def fault_parameters(settings: list[str]) -> dict[str, object]:
 
 def run(args: argparse.Namespace) -> int:
     parameters = graph_parameters(args)
-    simulate.make_out_dir(args.out)
-    from xt28_sim.ros_graph import run_graph  # rclpy only once the run is sound
+    from xt28_sim.ros_graph import checked_namespace, run_graph, unique_namespace  # rclpy only
 
+    namespace = checked_namespace(args.namespace) if args.namespace else unique_namespace()
+    simulate.make_out_dir(args.out)
+    print(f"xt28 run: graph in namespace {namespace}", file=sys.stderr)
     results = run_graph(parameters, args.out, args.processes, args.executor,
-                        args.mode == "lockstep")  # fmt: skip
+                        args.mode == "lockstep", namespace)  # fmt: skip
     metrics_node = results.pop("metrics_node", None)
     (args.out / "metrics_node.json").write_text(json_output.dumps(metrics_node, indent=2) + "\n")
     if results.get("failure") is None:

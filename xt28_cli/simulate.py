@@ -157,7 +157,12 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_bag:
         set_up = bag_set_up(config, described, args.controller, gains_of(controller))
         recorder = RunBagRecorder(args.out / "bag", set_up)
-    result = Simulator().run(config, recorder)
+    try:
+        result = Simulator().run(config, recorder)
+    except KeyboardInterrupt as exc:  # the bag is closed; the metrics so far, marked
+        write_outputs(args.out, results_json(exc.result, config, described, args.controller),
+                      exc.result.timeseries)  # fmt: skip
+        raise
     results = results_json(result, config, described, args.controller)
     write_outputs(args.out, results, result.timeseries)
     print(summary_line(results, args.out), file=sys.stderr)

@@ -22,7 +22,7 @@ from xt28_control.laws import allocation_matrix, corner_forces
 from xt28_metrics.errors import InputError
 from xt28_sim.controller import ControllerContext
 from xt28_sim.sensors import SensorReadings
-from xt28_sim.suspension import cylinder_capacity_n
+from xt28_sim.suspension import cylinder_capacity_n, safe_command
 
 
 class SuspensionController:
@@ -52,14 +52,14 @@ class SuspensionController:
         self.c_min = p.suspension.damping_min_n_s_per_m
         self.c_max = p.suspension.damping_max_n_s_per_m
         self.push, self.pull = cylinder_capacity_n(p.cylinder)
+        safe = safe_command(self.mode, p.suspension, p.cylinder) if self.mode in MODES else np.nan
+        self._safe = np.full(6, safe)  # NaN: a passive element holds (takes no commands)
         self.last_force = np.zeros(6)
         self.last_damping = self.safe_command() if self.mode == "semi_active" else np.zeros(6)
         self.safe_commands = 0
 
     def safe_command(self) -> np.ndarray:
-        if self.mode == "semi_active":
-            return np.full(6, 0.5 * (self.c_min + self.c_max))
-        return np.zeros(6)
+        return self._safe.copy()
 
     def step(self, readings: SensorReadings) -> np.ndarray:
         if self.strategy == "passive":

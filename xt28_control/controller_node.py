@@ -9,7 +9,18 @@ the safe state (cleared by `~/reset`).
 Time: by default the node commands from its own timer at `rate_hz`, as on the machine (on the
 wall clock, or on /clock with `use_sim_time`). With `lockstep` it answers each sensor step at
 once (co-simulation with the simulator node) and its timer only sends the safe command when the
-watchdog or a latch calls for it.
+watchdog or a latch calls for it. The watchdog's default, five control periods, rides out the
+jitter of sensors from another process; the safe command follows within `watchdog_s` plus one
+period of the sensors stopping.
+
+Parameters: the gains and `watchdog_s` may change at any time and apply at the next step; the
+others shape the controller and are refused while it is active (deactivate first). /diagnostics
+goes out every `diagnostics_period_s` with the worst state of the period and its counts, and at
+once when the e-stop or a fault latches.
+
+Topics (created at configure): subscribes chassis/imu, arms/joint_states, estop (latched);
+publishes cylinders/damping_command (semi_active) or cylinders/force_command (active),
+/diagnostics. Service: ~/reset. Contract: docs/interfaces.md.
 """
 
 from __future__ import annotations
@@ -20,7 +31,7 @@ import sys
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.lifecycle import Node as LifecycleNode
 from rclpy.lifecycle import State, TransitionCallbackReturn
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -33,6 +44,7 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_metrics.errors import InputError
+from xt28_metrics.ros_parameters import accept_integers_for_doubles, declare, descriptor
 from xt28_metrics.ros_spin import run_node
 from xt28_sim.controller import ControllerContext
 from xt28_sim.geometry import CORNERS, Geometry
@@ -46,6 +58,12 @@ LATCHED_QOS = QoSProfile(
     depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
 )
 GAIN_NAMES = [f.name for f in dataclasses.fields(ControlGains)]
+LIVE = {"watchdog_s", *(f"gains.{n}" for n in GAIN_NAMES if n != "highpass_hz")}
+"""What may change while active (the estimator's high-pass is built at configure)."""
+RATE_RANGE_HZ = (1.0, 2000.0)
+WATCHDOG_RANGE_S = (1e-4, 10.0)
+WATCHDOG_PERIODS = 5.0
+"""The watchdog's default in control periods: sensor jitter between processes stays far below."""
 NAN3 = np.full(3, math.nan)
 
 
@@ -86,31 +104,31 @@ def readings_from(imu: Imu, arms: JointState) -> SensorReadings:
 class ControllerNode(LifecycleNode):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_controller", **kwargs)
-        text = ParameterDescriptor
-        self.declare_parameter("strategy", "l_egh", text(description=f"one of {STRATEGIES}"))
-        self.declare_parameter("mode", "semi_active", text(description=f"one of {MODES}"))
-        self.declare_parameter("rate_hz", 250.0, _ranged("control rate, Hz", 1.0, 2000.0))
-        self.declare_parameter("watchdog_s", 0.004, _ranged("largest sensor age, s", 1e-4, 10.0))
-        self.declare_parameter(
-            "machine_params", "", text(description="machine YAML ('' = shipped)")
-        )
-        self.declare_parameter(
-            "overrides", [""], text(description="machine parameter overrides KEY=VALUE")
-        )
+        declare(self, "strategy", "l_egh", f"one of {STRATEGIES}")
+        declare(self, "mode", "semi_active", f"one of {MODES}")
+        rate = declare(self, "rate_hz", 250.0, descriptor("control rate, Hz", *RATE_RANGE_HZ))
+        declare(self, "watchdog_s", WATCHDOG_PERIODS / rate,
+                descriptor("largest sensor age before the safe command, s (default five "
+                           "control periods)", *WATCHDOG_RANGE_S))  # fmt: skip
+        declare(self, "machine_params", "", "machine YAML ('' = shipped)")
+        declare(self, "overrides", [""], "machine parameter overrides KEY=VALUE")
         lockstep_doc = "answer each sensor step at once (co-simulation) instead of on the timer"
-        self.declare_parameter("lockstep", False, text(description=lockstep_doc))
+        declare(self, "lockstep", False, lockstep_doc)
+        declare(self, "diagnostics_period_s", 1.0,
+                descriptor("/diagnostics period, s", 0.01, 60.0))  # fmt: skip
         for f in dataclasses.fields(ControlGains):
-            self.declare_parameter(
-                f"gains.{f.name}",
-                float(getattr(DEFAULT_GAINS, f.name)),
-                _ranged(f.metadata["doc"], f.metadata["low"], f.metadata["high"]),
-            )
+            meta = f.metadata
+            doc = descriptor(meta["doc"], meta["low"], meta["high"])
+            declare(self, f"gains.{f.name}", float(getattr(DEFAULT_GAINS, f.name)), doc)
+        accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
         self.supervisor: Supervisor | None = None
         self.imu: Imu | None = None
         self._waiting_arms: JointState | None = None
         self.active = False
-        self._last_status = None
+        self._period_worst: Decision | None = None
+        self._counts = {"commands": 0, "safe_commands": 0}
         self._handles: list = []
 
     # -- parameters ----------------------------------------------------------------------------
@@ -125,20 +143,40 @@ class ControllerNode(LifecycleNode):
             raise InputError(f"strategy must be one of {STRATEGIES}, got {values['strategy']!r}")
         if values["mode"] not in MODES:
             raise InputError(f"mode must be one of {MODES}, got {values['mode']!r}")
-        if not 1.0 <= float(values["rate_hz"]) <= 2000.0:
-            raise InputError(f"rate_hz must be in [1, 2000], got {values['rate_hz']}")
-        if not 0.0 < float(values["watchdog_s"]) <= 10.0:
-            raise InputError(f"watchdog_s must be in (0, 10], got {values['watchdog_s']}")
+        for name, (low, high) in (("rate_hz", RATE_RANGE_HZ), ("watchdog_s", WATCHDOG_RANGE_S)):
+            if not low <= float(values[name]) <= high:
+                raise InputError(f"{name} must be in [{low:g}, {high:g}], got {values[name]}")
         return values | {"gains": gains}
 
     def _check_parameters(self, parameters) -> SetParametersResult:
+        fixed = sorted(p.name for p in parameters if p.name not in LIVE and p.name != "use_sim_time"
+                       and p.name != "diagnostics_period_s")  # fmt: skip
+        if self.active and fixed:
+            return SetParametersResult(
+                successful=False,
+                reason=f"{', '.join(fixed)} cannot change while the controller is active "
+                "(deactivate it first; gains and watchdog_s may change live)",
+            )
         try:
             settings = self._settings({p.name: p.value for p in parameters})
-            if self.supervisor is not None:
-                self._build(settings)  # a bad machine file or override is refused here
+            if self.supervisor is not None and not self.active:
+                load_params(settings["machine_params"] or None,
+                            [o for o in settings["overrides"] if o])  # fmt: skip
         except (InputError, TypeError, ValueError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, parameters) -> None:
+        """Accepted changes take effect: live ones at once, the rest in a configured node's
+        rebuilt controller (it commands only once active)."""
+        if self.supervisor is None:
+            return  # read at configure
+        settings = self._settings()
+        if self.active:
+            self.supervisor.watchdog_s = float(settings["watchdog_s"])
+            self.supervisor.controller.gains = settings["gains"]
+        else:
+            self._build(settings)
 
     def _build(self, settings: dict) -> None:
         overrides = [o for o in settings["overrides"] if o]
@@ -175,18 +213,20 @@ class ControllerNode(LifecycleNode):
             self.create_subscription(Bool, "estop", self._on_estop, LATCHED_QOS),
             self.create_service(Trigger, "~/reset", self._on_reset),
         ]
-        self.timer = self.create_timer(1.0 / float(settings["rate_hz"]), self._tick)
-        self.timer.cancel()
+        self.timer = None  # made at activate, at the rate_hz of then
+        period = float(self.get_parameter("diagnostics_period_s").value)
+        self.diagnostics_timer = self.create_timer(period, self._diagnose)
         return super().on_configure(state)
 
     def on_activate(self, state: State) -> TransitionCallbackReturn:
         result = super().on_activate(state)
         self.active = True
-        self.timer.reset()
+        self.timer = self.create_timer(1.0 / float(self.get_parameter("rate_hz").value), self._tick)
         return result
 
     def on_deactivate(self, state: State) -> TransitionCallbackReturn:
-        self.timer.cancel()
+        self.destroy_timer(self.timer)
+        self.timer = None
         self._publish(Decision(self.supervisor.controller.safe_command(), 0, "deactivated", None))
         self.active = False
         return super().on_deactivate(state)
@@ -206,9 +246,10 @@ class ControllerNode(LifecycleNode):
 
     def _teardown(self) -> None:
         self.active = False
-        if getattr(self, "timer", None) is not None:
-            self.destroy_timer(self.timer)
-            self.timer = None
+        for name in ("timer", "diagnostics_timer"):
+            if getattr(self, name, None) is not None:
+                self.destroy_timer(getattr(self, name))
+                setattr(self, name, None)
         for handle in self._handles:
             if hasattr(handle, "srv_type"):
                 self.destroy_service(handle)
@@ -270,31 +311,35 @@ class ControllerNode(LifecycleNode):
         else:
             command.header.stamp = self.get_clock().now().to_msg()
         (self.damping_pub if self.mode == "semi_active" else self.force_pub).publish(command)
-        status = (decision.level, decision.message.split(":")[0])
-        if status != self._last_status:
-            self._last_status = status
-            self._diagnose(decision)
+        self._counts["commands"] += 1
+        self._counts["safe_commands"] += decision.level != 0
+        worst = self._period_worst
+        if worst is None or decision.level >= worst.level:
+            self._period_worst = decision
+        if decision.level == 2 and (worst is None or worst.level < 2):
+            self._diagnose()  # a latch shows at once, not a period later
 
-    def _diagnose(self, decision: Decision) -> None:
+    def _diagnose(self) -> None:
+        """The period's worst state and its counts (steady rate, so flapping cannot flood)."""
+        decision = self._period_worst or Decision(np.zeros(6), 0, "idle", None)
+        if not self.active and self._period_worst is None:
+            decision = Decision(np.zeros(6), 0, "inactive", None)
+        values = {"mode": self.mode, "strategy": self.supervisor.controller.strategy,
+                  **{k: str(v) for k, v in self._counts.items()}}  # fmt: skip
         report = DiagnosticArray()
         report.header.stamp = self.get_clock().now().to_msg()
         report.status = [
             DiagnosticStatus(
                 level=bytes([decision.level]),
-                name="xt28 controller",
+                name=f"{self.get_fully_qualified_name()}: xt28 controller",
                 message=decision.message,
                 hardware_id="xt28",
-                values=[KeyValue(key="mode", value=self.mode)],
+                values=[KeyValue(key=k, value=v) for k, v in values.items()],
             )
         ]
         self.diagnostics_pub.publish(report)
-
-
-def _ranged(description: str, low: float, high: float) -> ParameterDescriptor:
-    return ParameterDescriptor(
-        description=description,
-        floating_point_range=[FloatingPointRange(from_value=low, to_value=high)],
-    )
+        self._period_worst = None
+        self._counts = dict.fromkeys(self._counts, 0)
 
 
 def main(args: list[str] | None = None) -> int:

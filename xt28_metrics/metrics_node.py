@@ -7,6 +7,9 @@ into `LiveMetrics`; publishes live values on /diagnostics every `diagnostics_per
 `~/summary` service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics` JSON, in the
 response's message and on `metrics/summary` (std_msgs/String, latched). `~/reset` (Trigger)
 starts over for the next run.
+
+Topics: subscribes seat/imu, truth/wheel_loads, truth/static_wheel_loads; publishes /diagnostics,
+metrics/summary. Services: ~/summary, ~/reset. Contract: docs/interfaces.md.
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ from __future__ import annotations
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
@@ -23,24 +26,27 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
+from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
+from xt28_metrics.ros_parameters import accept_integers_for_doubles, declare
 from xt28_metrics.ros_spin import run_node
 
 
 class MetricsNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_metrics", **kwargs)
-        describe = ParameterDescriptor
         rate_doc = "seat IMU rate, Hz (0: from the stamps of its first samples)"
-        self.declare_parameter("seat_rate_hz", 0.0, describe(description=rate_doc))
+        declare(self, "seat_rate_hz", 0.0, rate_doc)
         static_doc = (
             "six static loads Nt is taken about ([0.0]: from truth/static_wheel_loads, else "
             "each wheel's mean)"
         )
-        self.declare_parameter("static_wheel_load_n", [0.0], describe(description=static_doc))
-        self.declare_parameter("exposure_hours", 8.0, describe(description="daily exposure, h"))
-        self.declare_parameter("queue_depth", 10000, describe(description="subscription depth"))
-        self.declare_parameter("diagnostics_period_s", 1.0, describe(description="live values"))
+        declare(self, "static_wheel_load_n", [0.0], static_doc)
+        declare(self, "exposure_hours", 8.0, "daily exposure, h")
+        declare(self, "queue_depth", 10000, "subscription depth")
+        declare(self, "diagnostics_period_s", 1.0, "live values")
+        accept_integers_for_doubles(self)
+        self.add_on_set_parameters_callback(self._check_parameters)
         self._reset()
         depth = int(self.get_parameter("queue_depth").value)
         qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
@@ -53,6 +59,22 @@ class MetricsNode(Node):
         self.summary_pub = self.create_publisher(String, "metrics/summary", latched)
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_timer(self.get_parameter("diagnostics_period_s").value, self._diagnose)
+
+    def _check_parameters(self, parameters) -> SetParametersResult:
+        values = {p.name: p.value for p in parameters}
+        try:
+            if "exposure_hours" in values:
+                check_exposure_hours(values["exposure_hours"])
+            if values.get("seat_rate_hz", 0.0) < 0.0:
+                raise InputError("seat_rate_hz must be 0 (from the stamps) or a rate in Hz")
+            static = list(values.get("static_wheel_load_n", [0.0]))
+            if static != [0.0] and (len(static) != 6 or min(static) <= 0.0):
+                raise InputError("static_wheel_load_n must be six positive loads, or [0.0]")
+            if values.get("diagnostics_period_s", 1.0) <= 0.0:
+                raise InputError("diagnostics_period_s must be positive")
+        except InputError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
 
     def _reset(self) -> None:
         static = list(self.get_parameter("static_wheel_load_n").value)

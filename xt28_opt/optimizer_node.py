@@ -9,6 +9,8 @@ Publishes `/diagnostics` (status `xt28 optimizer`: problem, generation, evaluati
 hypervolume), `optimizer/front` (std_msgs/Float64MultiArray, one row per design of the current
 front: a_v m/s², Nt kN) and at the end `optimizer/done` (std_msgs/String, latched: the report's
 folder). Unlike the other nodes it works and exits: `main` runs the study and shuts down.
+
+Topics: publishes /diagnostics, optimizer/front, optimizer/done.
 """
 
 from __future__ import annotations
@@ -19,11 +21,14 @@ from pathlib import Path
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 
 from xt28_metrics.errors import InputError
+from xt28_metrics.interrupts import exit_status, raise_on_stop_signals
+from xt28_metrics.ros_parameters import declare
+from xt28_metrics.ros_spin import node_help, wants_help
 from xt28_opt.optimizer import Progress
 from xt28_opt.parallel import Evaluator
 from xt28_opt.progress_bar import ProgressBar
@@ -37,15 +42,12 @@ from xt28_sim.run_bag import LATCHED_QOS
 class OptimizerNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_optimizer", **kwargs)
-        text = ParameterDescriptor
-        self.declare_parameter("config", "quick", text(description="study YAML, quick or full"))
-        self.declare_parameter(
-            "out", "", text(description="study folder ('' for bags/study_<name>)")
-        )
-        self.declare_parameter("resume", False, text(description="continue a killed study"))
-        self.declare_parameter("graph", False, text(description="runs through the node graph"))
-        self.declare_parameter("workers", 2, text(description="local worker processes"))
-        self.declare_parameter("dask", "", text(description="Dask scheduler tcp://HOST:PORT"))
+        declare(self, "config", "quick", "study YAML, quick or full")
+        declare(self, "out", "", "study folder ('' for bags/study_<name>)")
+        declare(self, "resume", False, "continue a killed study")
+        declare(self, "graph", False, "runs through the node graph")
+        declare(self, "workers", 2, "local worker processes")
+        declare(self, "dask", "", "Dask scheduler tcp://HOST:PORT")
         self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.front = self.create_publisher(Float64MultiArray, "optimizer/front", 10)
         self.done = self.create_publisher(String, "optimizer/done", qos_of(LATCHED_QOS.yaml()))
@@ -86,15 +88,16 @@ class OptimizerNode(Node):
         out = Path(self.get_parameter("out").value or f"bags/study_{config.name}")
         study = Study(config, out, progress=self.publish, note=self.bar.note)
         dask = self.get_parameter("dask").value or None
-        workers = Evaluator(self.get_parameter("workers").value, dask)
-        graph = _Graph(self) if self.get_parameter("graph").value else None
-        try:  # in graph mode the verification runs (detailed tyre, time series) stay on workers
-            evaluator = graph.evaluator if graph is not None else workers
-            result = study.run(evaluator, self.get_parameter("resume").value, verifier=workers)
-        finally:
-            if graph is not None:
-                graph.close()
-            workers.close()
+        # `with`: an interrupted study stops its workers instead of waiting for their tasks
+        with Evaluator(self.get_parameter("workers").value, dask) as workers:
+            graph = _Graph(self) if self.get_parameter("graph").value else None
+            try:  # in graph mode the verification runs (detailed tyre, time series) stay on
+                evaluator = graph.evaluator if graph is not None else workers  # the workers
+                resume = self.get_parameter("resume").value
+                result = study.run(evaluator, resume, verifier=workers)
+            finally:
+                if graph is not None:
+                    graph.close()
         folder = write_report(result)
         self.done.publish(String(data=json.dumps({"report": str(folder / "report.html")})))
         return folder
@@ -106,15 +109,17 @@ class _Graph:
     def __init__(self, optimizer: OptimizerNode) -> None:
         from xt28_opt.ros_evaluator import GraphEvaluator, initial_parameters
         from xt28_sim.params import load_params
-        from xt28_sim.ros_graph import Launcher, make_executor, make_nodes
+        from xt28_sim.ros_graph import Launcher, make_executor, make_nodes, unique_namespace
 
         numerics = load_params().numerics
         parameters = initial_parameters(numerics.physics_step_s * numerics.control_steps)
-        self.nodes = make_nodes(parameters, optimizer.context)
+        namespace = unique_namespace()  # its own: other graphs on the domain do not interfere
+        self.nodes = make_nodes(parameters, optimizer.context, namespace)
         self.executor = make_executor(optimizer.context, "events")
         for node in [optimizer, *self.nodes]:
             self.executor.add_node(node)
-        self.evaluator = GraphEvaluator(Launcher(optimizer, self.executor, parameters))
+        launcher = Launcher(optimizer, self.executor, parameters, namespace)
+        self.evaluator = GraphEvaluator(launcher)
 
     def close(self) -> None:
         self.executor.shutdown()
@@ -123,7 +128,14 @@ class _Graph:
 
 
 def main(args: list[str] | None = None) -> int:
-    rclpy.init(args=args)
+    """Run the study; SIGINT or SIGTERM stop it resumable (workers stopped, table and
+    checkpoints kept), exit status 128 + signal."""
+    argv = sys.argv[1:] if args is None else args
+    if wants_help(argv):
+        print(node_help(OptimizerNode, "optimizer_node", __doc__))
+        return 0
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    raise_on_stop_signals()  # a batch job: the study unwinds as from Ctrl-C
     node = OptimizerNode()
     code = 0
     try:
@@ -131,8 +143,9 @@ def main(args: list[str] | None = None) -> int:
     except InputError as exc:
         node.get_logger().error(str(exc))
         code = 2
-    except KeyboardInterrupt:
-        code = 130
+    except KeyboardInterrupt as exc:
+        node.get_logger().warning(f"interrupted ({exc}): resume with -p resume:=true")
+        code = exit_status(exc)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

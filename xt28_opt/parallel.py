@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -19,10 +20,12 @@ from xt28_metrics.errors import InputError
 OnResult = Callable[[int, Any], None]
 
 
-def _one_thread() -> None:
-    """Worker set-up: one BLAS thread each, so N workers use N cores."""
+def _worker_set_up() -> None:
+    """One BLAS thread each, so N workers use N cores; Ctrl-C is the parent's to handle (it
+    stops the workers), not a traceback in every worker."""
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[var] = "1"
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class _StreamingDask(DaskParallelization):
@@ -62,7 +65,7 @@ class Evaluator:
                 raise InputError(f"cannot reach the Dask scheduler {dask_address}: {exc}") from None
         elif workers > 1:
             context = multiprocessing.get_context("spawn")  # no inherited simulator state
-            self._pool = context.Pool(workers, initializer=_one_thread)
+            self._pool = context.Pool(workers, initializer=_worker_set_up)
 
     @property
     def where(self) -> str:

@@ -105,9 +105,9 @@ class GraphEvaluator:
                 "bag": task.bag,
             },
         )
-        launcher.trigger("/xt28_sim/reset")
+        launcher.trigger("xt28_sim/reset")
         launcher.wait_for_discovery(space.suspension, commanded, metrics=False)
-        launcher.trigger("/xt28_sim/start")
+        launcher.trigger("xt28_sim/start")
         limit = 60.0 + 20.0 * options.duration_s
         launcher.spin_until(lambda: len(launcher.latest) == 2, limit, "the run and its bag")
         return launcher.latest["sim/result"]

@@ -20,10 +20,10 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet
 from scipy.spatial.transform import Rotation
 
 from xt28_metrics.errors import InputError
+from xt28_sim.bullet import pybullet
 from xt28_sim.geometry import G_M_S2, Geometry, StaticState
 from xt28_sim.params import MachineParams
 from xt28_sim.suspension import SuspensionElement, make_element

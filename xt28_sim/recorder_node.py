@@ -14,16 +14,25 @@ from __future__ import annotations
 import json
 import sys
 import time
+from pathlib import Path
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from std_msgs.msg import String
 
+from xt28_metrics.ros_parameters import accept_integers_for_doubles, declare
 from xt28_metrics.ros_spin import run_node
 from xt28_sim import cdr
 from xt28_sim.replay_node import message_class, qos_of
 from xt28_sim.rosbag import BagWriter
 from xt28_sim.run_bag import LATCHED_QOS, bag_custom_data, run_topics
+
+
+def default_bag_folder(suspension: str) -> str:
+    """bags/<run-id> as `xt28 simulate` names its runs, for a recorder given no folder."""
+    return str(
+        Path("bags") / f"{time.strftime('%Y%m%d-%H%M%S', time.gmtime())}-{suspension}-recorded"
+    )
+
 
 RECORDER_DEPTH = 2000
 """Subscription queue, messages: a recorder that falls behind catches up instead of dropping."""
@@ -32,13 +41,13 @@ RECORDER_DEPTH = 2000
 class RecorderNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_recorder", **kwargs)
-        text = ParameterDescriptor
-        self.declare_parameter("bag", "bag", text(description="bag folder to write"))
-        self.declare_parameter("suspension", "passive", text(description="the run's suspension"))
-        self.declare_parameter("commanded", False, text(description="a controller commands"))
-        self.declare_parameter("custom_data", "{}", text(description="JSON added to custom_data"))
-        self.declare_parameter("compression", "zstd", text(description="zstd, lz4 or none"))
-        self.declare_parameter("drain_timeout_s", 10.0, text(description="wait for stragglers"))
+        declare(self, "bag", "", "bag folder to write ('': bags/<UTC time>-<suspension>-recorded)")
+        declare(self, "suspension", "passive", "the run's suspension")
+        declare(self, "commanded", False, "a controller commands")
+        declare(self, "custom_data", "{}", "JSON added to custom_data")
+        declare(self, "compression", "zstd", "zstd, lz4 or none")
+        declare(self, "drain_timeout_s", 10.0, "wait for stragglers")
+        accept_integers_for_doubles(self)
         every = {t.name: t for t in run_topics("active", True) + run_topics("semi_active", True)}
         for topic in every.values():
             qos = qos_of(topic.qos.yaml())
@@ -63,7 +72,7 @@ class RecorderNode(Node):
         self.topics = run_topics(value("suspension").value, value("commanded").value)
         self.names = {t.name for t in self.topics}
         self.extra = json.loads(value("custom_data").value)
-        self.folder = value("bag").value
+        self.folder = value("bag").value or default_bag_folder(value("suspension").value)
         self.writer: BagWriter | None = None
         self.result: dict | None = None
         self.closed = False

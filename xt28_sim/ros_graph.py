@@ -1,11 +1,17 @@
 """The node graph of a run: its nodes in this process or one process each, and a launcher node
 that drives them through their interfaces only (`xt28 run`, and the optimiser's graph mode).
 
+Every graph lives in a namespace of its own (a fresh `/xt28_<hex>` unless one is chosen), its
+/clock included (remapped into it), so graphs on one ROS domain never see each other's nodes,
+topics or services. Node processes die with their launcher: the kernel sends them SIGTERM when
+it ends, however it ends (SIGKILL included), and they close what they write.
+
 The nodes are named by module, so this module loads none of them (nor the controller package)
 until they are made."""
 
 from __future__ import annotations
 
+import ctypes
 import importlib
 import json
 import os
@@ -13,6 +19,7 @@ import signal
 import subprocess
 import sys
 import time
+import uuid
 from pathlib import Path
 
 import rclpy
@@ -20,8 +27,10 @@ import yaml
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from rcl_interfaces.srv import SetParametersAtomically
+from rclpy.exceptions import InvalidNamespaceException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from rclpy.validate_namespace import validate_namespace
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -41,24 +50,46 @@ class GraphError(InputError):
     """The graph could not be brought up or did not finish."""
 
 
+def unique_namespace() -> str:
+    """A namespace no other graph on the domain uses."""
+    return f"/xt28_{uuid.uuid4().hex[:10]}"
+
+
+def checked_namespace(namespace: str) -> str:
+    """An absolute ROS namespace (`xt28` becomes `/xt28`), or a clear error."""
+    absolute = "/" + namespace.strip("/") if namespace.strip("/") else "/"
+    try:
+        validate_namespace(absolute)
+    except InvalidNamespaceException as exc:
+        raise InputError(f"--namespace {namespace!r} is not a ROS namespace: {exc}") from None
+    if absolute == "/":
+        raise InputError("--namespace: a graph needs a namespace of its own, not '/'")
+    return absolute
+
+
+def remappings(namespace: str) -> list[str]:
+    """ROS arguments that put a node and its /clock into `namespace`."""
+    return ["-r", f"__ns:={namespace}", "-r", f"/clock:={namespace}/clock"]
+
+
 def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_kind: str,
-              lockstep: bool) -> dict:  # fmt: skip
+              lockstep: bool, namespace: str) -> dict:  # fmt: skip
     """Run the graph once; the simulator's results with the metrics node's summary."""
     context = rclpy.Context()
     rclpy.init(context=context, args=[])
     children: dict[str, subprocess.Popen] = {}
-    launcher = rclpy.create_node("xt28_launcher", context=context)
+    launcher = rclpy.create_node("xt28_launcher", context=context, namespace=namespace)
     nodes = [launcher]
     executor = None
     try:
         if processes:
-            children = start_processes(parameters, out / "graph_params.yaml")
+            children = start_processes(parameters, out / "graph_params.yaml", namespace)
         else:
-            nodes += make_nodes(parameters, context)
+            nodes += make_nodes(parameters, context, namespace)
         executor = make_executor(context, executor_kind if not processes else "single")
         for node in nodes:
             executor.add_node(node)
-        return Launcher(launcher, executor, parameters, children).run(lockstep)
+        return Launcher(launcher, executor, parameters, namespace, children).run(lockstep)
     finally:
         if executor is not None:
             executor.shutdown()  # it holds the nodes: without this they outlive the run in DDS
@@ -68,13 +99,14 @@ def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_
         rclpy.try_shutdown(context=context)
 
 
-def make_nodes(parameters: dict[str, dict], context) -> list:
+def make_nodes(parameters: dict[str, dict], context, namespace: str) -> list:
     nodes = []
     for name, values in parameters.items():
         module, cls = NODES[name]
         overrides = [Parameter(k, value=v) for k, v in values.items()]
         nodes.append(getattr(importlib.import_module(module), cls)(
-            context=context, parameter_overrides=overrides))  # fmt: skip
+            context=context, parameter_overrides=overrides,
+            cli_args=["--ros-args", *remappings(namespace)]))  # fmt: skip
     return nodes
 
 
@@ -96,16 +128,26 @@ class _PlainDumper(yaml.SafeDumper):
         return True
 
 
-def start_processes(parameters: dict[str, dict], params_file: Path) -> dict[str, subprocess.Popen]:
-    document = {name: {"ros__parameters": v} for name, v in parameters.items()}
+def start_processes(
+    parameters: dict[str, dict], params_file: Path, namespace: str
+) -> dict[str, subprocess.Popen]:
+    document = {f"{namespace}/{name}": {"ros__parameters": v} for name, v in parameters.items()}
     params_file.write_text(yaml.dump(document, Dumper=_PlainDumper))
+    arguments = ["--ros-args", *remappings(namespace), "--params-file", str(params_file)]
     return {
         name: subprocess.Popen(
-            [sys.executable, "-m", NODES[name][0], "--ros-args", "--params-file", str(params_file)],
+            [sys.executable, "-m", NODES[name][0], *arguments],
             env=os.environ.copy(),
+            preexec_fn=_die_with_parent,
         )
         for name in parameters
     }
+
+
+def _die_with_parent() -> None:
+    """In a node process before it starts: SIGTERM when the launcher ends (Linux)."""
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
 
 
 def stop_processes(processes: dict[str, subprocess.Popen]) -> None:
@@ -122,15 +164,21 @@ def stop_processes(processes: dict[str, subprocess.Popen]) -> None:
 class Launcher:
     """Brings the graph up through its ROS interfaces, starts the run, collects the results."""
 
-    def __init__(self, node, executor, parameters: dict[str, dict],
+    def __init__(self, node, executor, parameters: dict[str, dict], namespace: str,
                  processes: dict[str, subprocess.Popen] | None = None) -> None:  # fmt: skip
         self.node, self.executor, self.parameters = node, executor, parameters
+        self.namespace = namespace
         self.processes = processes or {}
         self._clients: dict[str, object] = {}
         self.latest: dict[str, dict] = {}
         for topic in ("sim/result", "recorder/done"):
-            node.create_subscription(String, topic, lambda m, t=topic: self._got(t, m),
+            node.create_subscription(String, self.name(topic),
+                                     lambda m, t=topic: self._got(t, m),
                                      qos_of(LATCHED_QOS.yaml()))  # fmt: skip
+
+    def name(self, relative: str) -> str:
+        """The graph's absolute name of a topic, a node or a service."""
+        return f"{self.namespace}/{relative}"
 
     def _got(self, topic: str, message: String) -> None:
         self.latest[topic] = json.loads(message.data)
@@ -146,7 +194,8 @@ class Launcher:
                                      f"waiting for {what}; its error is above")  # fmt: skip
             self.executor.spin_once(timeout_sec=0.05)
 
-    def call(self, service_type, name: str, request, timeout_s: float = 30.0):
+    def call(self, service_type, relative: str, request, timeout_s: float = 30.0):
+        name = self.name(relative)
         client = self._clients.get(name)
         if client is None:
             client = self._clients[name] = self.node.create_client(service_type, name)
@@ -160,7 +209,7 @@ class Launcher:
         request = SetParametersAtomically.Request(
             parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()]
         )
-        name = f"/{node}/set_parameters_atomically"
+        name = f"{node}/set_parameters_atomically"
         result = self.call(SetParametersAtomically, name, request).result
         if not result.successful:
             raise GraphError(f"{node} refused the parameters: {result.reason}")
@@ -168,11 +217,11 @@ class Launcher:
     def transition(self, node: str, *transitions: int) -> None:
         for transition in transitions:
             request = ChangeState.Request(transition=Transition(id=transition))
-            if not self.call(ChangeState, f"/{node}/change_state", request).success:
+            if not self.call(ChangeState, f"{node}/change_state", request).success:
                 raise GraphError(f"{node} refused lifecycle transition {transition}")
 
     def lifecycle_state(self, node: str) -> str:
-        return self.call(GetState, f"/{node}/get_state", GetState.Request()).current_state.label
+        return self.call(GetState, f"{node}/get_state", GetState.Request()).current_state.label
 
     def trigger(self, name: str, timeout_s: float = 60.0) -> str:
         response = self.call(Trigger, name, Trigger.Request(), timeout_s)
@@ -193,7 +242,7 @@ class Launcher:
             expected += [(subscribers, "arms/joint_states", 2), (publishers, command, 1),
                          (subscribers, command, 2)]  # fmt: skip
         self.spin_until(
-            lambda: all(count(topic) >= n for count, topic, n in expected),
+            lambda: all(count(self.name(topic)) >= n for count, topic, n in expected),
             30.0,
             "the nodes to discover each other",
         )
@@ -202,15 +251,15 @@ class Launcher:
         if "xt28_controller" in self.parameters:
             self.transition("xt28_controller", Transition.TRANSITION_CONFIGURE,
                             Transition.TRANSITION_ACTIVATE)  # fmt: skip
-        self.trigger("/xt28_sim/reset")
+        self.trigger("xt28_sim/reset")
         sim = self.parameters["xt28_sim"]
         commanded = "xt28_controller" in self.parameters
         self.wait_for_discovery(sim["suspension"], commanded, metrics=True)
-        self.trigger("/xt28_sim/start")
+        self.trigger("xt28_sim/start")
         limit = 60.0 + sim["duration_s"] * (2.0 if not lockstep else 20.0)
         self.spin_until(lambda: len(self.latest) == 2, limit, "the run and its bag")
         results = self.latest["sim/result"]
-        summary = self.call(Trigger, "/xt28_metrics/summary", Trigger.Request())
+        summary = self.call(Trigger, "xt28_metrics/summary", Trigger.Request())
         results["metrics_node"] = json.loads(summary.message) if summary.success else None
         results.pop("custom_data", None)
         results.pop("published", None)

@@ -10,11 +10,14 @@ recorded) into Nt, about the design static loads; the block is checked for the e
 if asked, recorded. Nothing is kept per step beyond a block unless the run records.
 
 End states: `finished`; `tipped_over` when roll or pitch passes the limits; `unstable` when a
-value is NaN or infinite or a body moves faster than any forwarder could.
+value is NaN or infinite or a body moves faster than any forwarder could; `interrupted` when the
+run was stopped (SIGINT, SIGTERM): the KeyboardInterrupt then carries the result so far as
+`result`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -292,6 +295,10 @@ class Simulator:
                     observer.on_block(block)
             status = session.status
             return session.result()
+        except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: what ran, marked interrupted
+            status = "interrupted"
+            exc.result = dataclasses.replace(session.result(), status=status)
+            raise
         finally:
             if observer is not None:
                 observer.close(status)

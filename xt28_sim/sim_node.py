@@ -8,7 +8,10 @@ cylinders/damping_command or cylinders/force_command.
 Modes: `lockstep` publishes each control step's readings and waits for the command stamped with
 them (no command within `command_timeout_s`: the run fails with a message saying so), then
 integrates: deterministic. `realtime` steps paced to the wall clock and applies whatever command
-came last, as on the machine. With `controller` 'none' nothing is waited for.
+came last, as on the machine. With `controller` 'none' nothing is waited for. Commands are
+checked on the way in (`command_check`): not finite is refused, beyond the actuator is limited,
+late and missing answers in real time are counted; such a run ends `degraded`, its counts in
+the result and the bag.
 
 Services: `~/reset` builds a new run from the current parameters (set them first through the
 standard parameter services), `~/start` runs it. At the end the node publishes `sim/result`
@@ -26,7 +29,7 @@ from collections import Counter, deque
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -34,7 +37,9 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
+from xt28_metrics.ros_parameters import accept_integers_for_doubles, declare
 from xt28_metrics.ros_spin import run_node
+from xt28_sim.command_check import CommandCheck
 from xt28_sim.faults import FaultInjector, SensorFaults
 from xt28_sim.replay_node import message_class, qos_of
 from xt28_sim.run_bag import (
@@ -70,27 +75,21 @@ OPTION_DOCS = {
 class SimNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_sim", **kwargs)
-        text = ParameterDescriptor
         defaults = RunOptions(speed_m_s=0.5, duration_s=30.0)
         for name, doc in OPTION_DOCS.items():
             value = [""] if name == "overrides" else getattr(defaults, name)
-            self.declare_parameter(name, value, text(description=doc))  # [""]: a typed empty list
-        self.declare_parameter("mode", "lockstep", text(description=f"one of {MODES}"))
-        self.declare_parameter(
-            "controller", "none", text(description="the controller in the loop ('none': none)")
-        )
-        self.declare_parameter(
-            "command_timeout_s", 2.0, text(description="lockstep: longest wait for a command, s")
-        )
-        self.declare_parameter(
-            "timeseries_file", "", text(description="write the run's time series here (.npz)")
-        )
-        self.declare_parameter("autostart", False, text(description="start a run at once"))
-        self.declare_parameter("gui", False, text(description="show the run in pybullet's viewer"))
+            declare(self, name, value, doc)  # [""]: a typed empty list
+        declare(self, "mode", "lockstep", f"one of {MODES}")
+        declare(self, "controller", "none", "the controller in the loop ('none': none)")
+        declare(self, "command_timeout_s", 2.0, "lockstep: longest wait for a command, s")
+        late_doc = "realtime: late and missing answers, as a share of the steps, that degrade a run"
+        declare(self, "max_late_fraction", 0.25, late_doc)
+        declare(self, "timeseries_file", "", "write the run's time series here (.npz)")
+        declare(self, "autostart", False, "start a run at once")
+        declare(self, "gui", False, "show the run in pybullet's viewer")
         for f in dataclasses.fields(SensorFaults):
-            self.declare_parameter(
-                f"faults.{f.name}", f.default, text(description="sensor fault (see faults.py)")
-            )
+            declare(self, f"faults.{f.name}", f.default, "sensor fault (see faults.py)")
+        accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.session: RunSession | None = None
         self.result_pub = self.create_publisher(String, "sim/result", qos_of(LATCHED_QOS.yaml()))
@@ -127,6 +126,7 @@ class SimNode(Node):
 
     def _settings(self, overrides: dict | None = None) -> dict:
         names = [*OPTION_DOCS, "mode", "controller", "command_timeout_s", "timeseries_file"]
+        names += ["max_late_fraction"]
         names += [f"faults.{f.name}" for f in dataclasses.fields(SensorFaults)]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         options = RunOptions(**{n: values[n] for n in OPTION_DOCS})
@@ -139,13 +139,17 @@ class SimNode(Node):
             raise InputError(f"mode must be one of {MODES}, got {values['mode']!r}")
         if not 0.0 < float(values["command_timeout_s"]) <= 600.0:
             raise InputError("command_timeout_s must be in (0, 600]")
+        if not 0.0 <= float(values["max_late_fraction"]) <= 1.0:
+            raise InputError("max_late_fraction must be in [0, 1]")
         return values | {"options": options, "faults": faults}
 
     def _check_parameters(self, parameters) -> SetParametersResult:
+        """The whole run the new values describe is built (terrain, machine, tyre, suspension)
+        and refused with the reason if it cannot be; nothing is kept (`~/reset` builds it)."""
         if self.running:
             return SetParametersResult(successful=False, reason="a run is going: reset after it")
         try:
-            self._settings({p.name: p.value for p in parameters})
+            self._settings({p.name: p.value for p in parameters})["options"].build()
         except (InputError, TypeError, ValueError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
@@ -170,6 +174,11 @@ class SimNode(Node):
         self.injector = FaultInjector(settings["faults"])
         controller = settings["controller"]
         self.commanded = controller != "none" and config.suspension in COMMAND_TOPICS
+        self.checker = (
+            CommandCheck(config.suspension, config.params, settings["max_late_fraction"])
+            if self.commanded
+            else None
+        )
         self.command = np.full(6, np.nan)
         self._outbox: deque[tuple[str, bytes]] = deque()
         self.published: Counter[str] = Counter()
@@ -250,6 +259,8 @@ class SimNode(Node):
         delivered = self.injector.apply(readings)
         if delivered is not None:
             self._publish(reading_messages(delivered))
+            if self.checker is not None and self.settings["mode"] == "realtime":
+                self.checker.readings_sent(round(delivered.t_s * 1e9))
         return delivered
 
     def _advance(self) -> None:
@@ -295,10 +306,11 @@ class SimNode(Node):
             self.get_logger().warning(f"command with {len(message.effort)} values ignored")
             return
         if self.settings["mode"] == "realtime":
-            self.command = np.array(message.effort, dtype=float)
+            self.command = self.checker.check(message.effort)
+            self.checker.answer(stamp)
             self.accepted += 1
         elif stamp == self.waiting_ns:
-            self.command = np.array(message.effort, dtype=float)
+            self.command = self.checker.check(message.effort)
             self.accepted += 1
             self.waiting_ns = None
             self._advance()
@@ -326,8 +338,12 @@ class SimNode(Node):
             self._pacer = None
         session, settings = self.session, self.settings
         result = session.result()
+        counts = self.checker.close() if self.checker is not None else None
         if self.failure:
             result = dataclasses.replace(result, status="failed")
+        elif counts is not None and counts.reasons and result.status == "finished":
+            result = dataclasses.replace(result, status="degraded")
+            self.get_logger().warning(f"run degraded: {'; '.join(counts.reasons)}")
         config, controller = session.config, settings["controller"]
         report = results_json(result, config, self.described, controller)
         if settings["timeseries_file"] and result.timeseries is not None:
@@ -336,6 +352,8 @@ class SimNode(Node):
         report["custom_data"] = bag_set_up(config, self.described, controller, {}) | {
             "static_wheel_load_n": [float(v) for v in result.static_wheel_load_n],
         }
+        if counts is not None:
+            report["commands"] = report["custom_data"]["commands"] = counts.as_dict()
         report["published"] = dict(self.published)
         if self.commanded:
             report["published"][COMMAND_TOPICS[config.suspension]] = self.accepted

@@ -33,6 +33,25 @@ def cylinder_capacity_n(cylinder: CylinderParams) -> tuple[float, float]:
     return cylinder.pressure_max_pa * bore, cylinder.pressure_max_pa * annulus
 
 
+def command_range(
+    kind: str, params: SuspensionParams, cylinder: CylinderParams
+) -> tuple[float, float]:
+    """What a command of `kind` can ask for: damping in [c_min, c_max] N s/m (semi-active) or an
+    actuator force within the cylinder's pull and push capacity, N (active)."""
+    if kind == "semi_active":
+        return params.damping_min_n_s_per_m, params.damping_max_n_s_per_m
+    if kind == "active":
+        push, pull = cylinder_capacity_n(cylinder)
+        return -pull, push
+    raise InputError(f"a {kind} suspension takes no commands")
+
+
+def safe_command(kind: str, params: SuspensionParams, cylinder: CylinderParams) -> float:
+    """The command that fails safe: semi-active the mid damping, active no actuator force."""
+    low, high = command_range(kind, params, cylinder)
+    return 0.5 * (low + high) if kind == "semi_active" else 0.0
+
+
 def _clip(value: float, low: float, high: float) -> float:
     return low if value < low else (high if value > high else value)
 
