@@ -91,7 +91,7 @@ def context():
 
 @pytest.fixture
 def rig(context):
-    r = Rig(context, rate_hz=50.0, watchdog_s=0.02)
+    r = Rig(context, rate_hz=50.0)  # the watchdog's default: five 20 ms periods
     yield r
     r.close()
 
@@ -129,7 +129,7 @@ def test_lifecycle_and_commanding_on_wall_time(rig):
     assert rig.node.trigger_cleanup() == TransitionCallbackReturn.SUCCESS
 
 
-def test_watchdog_on_wall_time_within_two_periods(rig):
+def test_watchdog_on_wall_time_within_its_bound(rig):
     start(rig)
     for _ in range(25):
         rig.publish_sensors(rig.wall_now())
@@ -141,7 +141,9 @@ def test_watchdog_on_wall_time_within_two_periods(rig):
 
     assert rig.spin(1.0, until=safe_times)
     latency = min(safe_times())
-    assert latency - stopped <= 2 * 0.02 + 0.01  # two 20 ms periods, and one timer's jitter
+    watchdog = rig.node.get_parameter("watchdog_s").value
+    assert watchdog == pytest.approx(0.1)
+    assert latency - stopped <= watchdog + 0.02 + 0.01  # the watchdog, a period, a timer's jitter
     assert rig.spin(0.5, until=lambda: any(d.startswith("watchdog") for d in rig.diagnostics))
 
 
@@ -260,7 +262,12 @@ rclpy.init()
 node = rclpy.create_node("sensors")
 imu_pub = node.create_publisher(Imu, "chassis/imu", SENSOR_QOS)
 arms_pub = node.create_publisher(JointState, "arms/joint_states", SENSOR_QOS)
-time.sleep(1.0)  # discovery
+executor = SingleThreadedExecutor()
+executor.add_node(node)
+end = time.monotonic() + 20.0
+while node.count_subscribers("arms/joint_states") < 1 and time.monotonic() < end:
+    executor.spin_once(timeout_sec=0.05)  # until the controller's subscriptions match
+time.sleep(0.5)
 start = time.monotonic()
 for k in range(int(rate * seconds)):
     while time.monotonic() < start + k / rate:
@@ -290,7 +297,7 @@ def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_s
     assert watchdog >= 4 * period  # several periods
     start(rig)
     sensors = subprocess.Popen(
-        [sys.executable, "-c", SENSOR_PROCESS, "220", "4.0", *map(str, STATIC_Q)]
+        [sys.executable, "-c", SENSOR_PROCESS, "220", "6.0", *map(str, STATIC_Q)]
     )
     try:
 
@@ -298,9 +305,10 @@ def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_s
             return any(list(m.effort) != [MID_DAMPING] * 6 for _, m in rig.commands)
 
         assert rig.spin(20.0, until=commanding), "the sensors never arrived"
+        rig.spin(1.0)  # DDS settles (a reliable stream can stall while it repairs a first loss)
         flowing = time.monotonic()
         rig.spin(2.5)
-        window = [m for t, m in rig.commands if t > flowing]
+        window = [m for t, m in rig.commands if flowing < t < flowing + 2.5]
         safe = [m for m in window if list(m.effort) == [MID_DAMPING] * 6]
         assert len(window) > 400 and len(safe) <= 0.005 * len(window), (len(safe), len(window))
         sensors.wait(timeout=20)

@@ -17,9 +17,9 @@ from std_msgs.msg import String
 
 from xt28_cli.main import main
 from xt28_control.regression import check_controller
+from xt28_sim.bag_reader import bag_file, read_metadata
 from xt28_sim.params import load_params
 from xt28_sim.replay_node import qos_of
-from xt28_sim.rosbag import bag_file, read_metadata
 from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
 
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
@@ -50,8 +50,8 @@ def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
     assert sorted(ours) == sorted(theirs)
     for topic in ours:
         assert theirs[topic] == ours[topic], topic  # decoded values, stamps and log times
-    assert len(theirs["seat/imu"]) == 2 * SEAT_HZ
-    assert len(theirs["cylinders/force_command"]) == round(2.0 / CONTROL_PERIOD_S) - 1
+    assert len(theirs["/seat/imu"]) == 2 * SEAT_HZ
+    assert len(theirs["/cylinders/force_command"]) == round(2.0 / CONTROL_PERIOD_S) - 1
     meta = read_metadata(tmp_path / "graph/bag")
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "l_egh"
@@ -64,7 +64,7 @@ def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
             store.deserialize_cdr(raw, connection.msgtype)
     assert check_controller(tmp_path / "graph/bag")["max_relative_difference"] == 0.0
     assert_same_metrics(
-        simulated, metrics_from_bag(tmp_path / "graph/bag") | {"status": "finished"}
+        simulated, metrics_from_bag(tmp_path / "graph/bag").report | {"status": "finished"}
     )
 
 
@@ -96,8 +96,8 @@ def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
     result = json.loads((tmp_path / "metrics.json").read_text())
     assert result["status"] == "finished" and result["wall_time_s"] >= 1.9
     bag = decode_run_bag(tmp_path / "bag")
-    assert len(bag["seat/imu"]) == 2 * SEAT_HZ
-    assert 200 <= len(bag["cylinders/damping_command"]) <= 700  # its own timer, not lockstep
+    assert len(bag["/seat/imu"]) == 2 * SEAT_HZ
+    assert 200 <= len(bag["/cylinders/damping_command"]) <= 700  # its own timer, not lockstep
     custom = read_metadata(tmp_path / "bag")["custom_data"]
     assert custom["status"] == "finished"
     counts = result["commands"]  # every step's answer accounted for, in the result and the bag
@@ -114,9 +114,9 @@ def test_faulty_sensors_reach_the_controller_and_the_run_goes_on(tmp_path):
     assert main(args) == 0
     assert json.loads((tmp_path / "metrics.json").read_text())["status"] == "finished"
     bag = decode_run_bag(tmp_path / "bag")
-    commands, imus = bag["cylinders/force_command"], bag["chassis/imu"]
+    commands, imus = bag["/cylinders/force_command"], bag["/chassis/imu"]
     assert len(commands) == len(imus) and 300 < len(imus) < 450  # a fifth dropped
-    assert len(bag["seat/imu"]) == 2 * SEAT_HZ  # the metrics' sensors are not faulted
+    assert len(bag["/seat/imu"]) == 2 * SEAT_HZ  # the metrics' sensors are not faulted
 
 
 def test_bad_runs_are_refused_before_anything_starts(tmp_path, capsys):
@@ -153,7 +153,7 @@ class SimRig:
         self.harness = rclpy.create_node("stand_in", context=self.context)
         self.results = []
         self.harness.create_subscription(String, "sim/result", self.results.append,
-                                         qos_of(LATCHED_QOS.yaml()))  # fmt: skip
+                                         qos_of(LATCHED_QOS))  # fmt: skip
         self.executor = SingleThreadedExecutor(context=self.context)
         for node in (self.sim, self.recorder, self.harness):
             self.executor.add_node(node)
@@ -199,7 +199,7 @@ def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
         meta = read_metadata(tmp_path / "bag")
         assert meta["custom_data"]["status"] == "failed"
         assert (
-            decode_run_bag(tmp_path / "bag")["cylinders/force_command"][9][1].effort == (0.0,) * 6
+            decode_run_bag(tmp_path / "bag")["/cylinders/force_command"][9][1].effort == (0.0,) * 6
         )
     finally:
         rig.close()

@@ -11,16 +11,9 @@ from rosbags.typesys import Stores, get_typestore
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
+from xt28_sim.bag_reader import read_messages, read_metadata
 from xt28_sim.params import load_params
-from xt28_sim.rosbag import (
-    BagError,
-    BagWriter,
-    Qos,
-    Topic,
-    message_definition,
-    read_messages,
-    read_metadata,
-)
+from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, message_definition
 
 NUMERICS = load_params().numerics
 SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)
@@ -65,7 +58,7 @@ def test_round_trip_and_rosbag2_conventions(tmp_path, compression):
     assert (folder / "run1_0.mcap").is_file() and (folder / "metadata.yaml").is_file()
     read = list(read_messages(folder))
     assert len(read) == 150
-    imus = [deserialize_message(m.data, Imu) for m in read if m.topic == "chassis/imu"]
+    imus = [deserialize_message(m.data, Imu) for m in read if m.topic == "/chassis/imu"]
     assert imus[10].linear_acceleration.z == pytest.approx(9.91)
     with (folder / "run1_0.mcap").open("rb") as stream:
         reader = make_reader(stream)
@@ -97,7 +90,7 @@ def test_rosbags_library_reads_the_bag(tmp_path):
         joints = [
             store.deserialize_cdr(raw, connection.msgtype)
             for connection, _, raw in reader.messages()
-            if connection.topic == "arms/joint_states"
+            if connection.topic == "/arms/joint_states"
         ]
     assert joints[20].position.tolist() == pytest.approx([0.2] * 6)
     assert list(joints[0].name) == [f"arm_{i}" for i in range(6)]
@@ -110,7 +103,7 @@ def test_truncated_bag_yields_what_it_holds(tmp_path):
     path.write_bytes(data[: len(data) // 2])
     (folder / "metadata.yaml").unlink()
     got = []
-    with pytest.raises(BagError, match="damaged bag"):
+    with pytest.raises(BagError, match="damaged at byte"):
         for message in read_messages(folder):
             got.append(message)
     assert 0 < len(got) < 150
@@ -149,8 +142,8 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
         t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]
     }
     # the controller reads the step before each control step: all but the first
-    assert counts["seat/imu"] == 6 * SEAT_HZ and counts["arms/joint_states"] == 6 * CONTROL_HZ - 1
-    assert counts["truth/chassis_pose"] == counts["truth/wheel_loads"] == 6 * CONTROL_HZ
+    assert counts["/seat/imu"] == 6 * SEAT_HZ and counts["/arms/joint_states"] == 6 * CONTROL_HZ - 1
+    assert counts["/truth/chassis_pose"] == counts["/truth/wheel_loads"] == 6 * CONTROL_HZ
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "egh"
     store = get_typestore(Stores.ROS2_JAZZY)
@@ -159,10 +152,10 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
         decoded = {}
         for connection, _, raw in reader.messages():
             decoded.setdefault(connection.topic, store.deserialize_cdr(raw, connection.msgtype))
-    assert decoded["seat/imu"].header.frame_id == "seat_imu"
-    assert decoded["seat/imu"].linear_acceleration.z == pytest.approx(9.81, rel=0.05)
-    assert decoded["truth/wheel_loads"].name[0] == "wheel_fl"
-    assert decoded["truth/wheel_loads"].effort[0] == pytest.approx(34050, rel=0.05)
+    assert decoded["/seat/imu"].header.frame_id == "seat_imu"
+    assert decoded["/seat/imu"].linear_acceleration.z == pytest.approx(9.81, rel=0.05)
+    assert decoded["/truth/wheel_loads"].name[0] == "wheel_fl"
+    assert decoded["/truth/wheel_loads"].effort[0] == pytest.approx(34050, rel=0.05)
     assert main(["metrics", str(tmp_path / "nothing.mcap")]) == 2
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from xt28_cli.main import main
-from xt28_sim.rosbag import read_metadata
+from xt28_sim.bag_reader import read_metadata
 
 BIN = Path(sys.executable).parent
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
@@ -93,7 +93,8 @@ def test_node_processes_die_with_their_launcher(tmp_path, how):
     finally:
         if launcher.poll() is None:
             launcher.kill()
-    assert "Traceback" not in launcher.stderr.read()
+    err = launcher.stderr.read()
+    assert "Traceback" not in err, err
     # The recorder process closed its bag as it went down: readable, marked interrupted.
     assert wait_for(lambda: (tmp_path / "bag" / "metadata.yaml").is_file(), 10)
     assert read_metadata(tmp_path / "bag")["custom_data"]["status"] == "interrupted"

@@ -17,7 +17,7 @@ from xt28_opt.optimizer import NsgaSettings, Optimization
 from xt28_opt.parallel import Evaluator
 from xt28_opt.study_config import StudyConfig
 from xt28_opt.study_table import StudyTable
-from xt28_sim.rosbag import read_metadata
+from xt28_sim.bag_reader import read_metadata
 from xt28_sim.run_options import RunOptions
 
 SHORT = RunOptions(speed_m_s=1.0, duration_s=4.0, terrain="track")  # the first obstacles

@@ -8,57 +8,86 @@ step) and its set-up (strategy, gains, suspension, machine parameters) in the cu
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from xt28_control.controller import SuspensionController
-from xt28_control.gains import ControlGains
+from xt28_control.gains import DEFAULT_GAINS
 from xt28_sim import cdr
+from xt28_sim.bag_reader import open_bag
 from xt28_sim.controller import ControllerContext
 from xt28_sim.geometry import Geometry
 from xt28_sim.params import load_params
-from xt28_sim.rosbag import BagError, read_messages, read_metadata
+from xt28_sim.rosbag import BagError
 from xt28_sim.run_bag import COMMAND_TOPICS
 from xt28_sim.sensors import SensorReadings
 
 
-def check_controller(folder: str | Path, gains: dict | None = None) -> dict:
+def check_controller(
+    folder: str | Path,
+    gains: dict | None = None,
+    run: dict | None = None,
+    warn: Callable[[str], None] = lambda text: None,
+) -> dict:
     """Feed a bag's recorded controller inputs to a fresh controller and compare its commands.
 
     The controller, its gains, the suspension and the machine parameters come from the bag's
-    custom data (or `gains` to try others). Returns the commands compared and the largest
-    relative difference (1e-9 or below: the controller reproduces the run).
+    custom data; what the bag does not record (a bag from `ros2 bag record` or converted by
+    rosbags keeps none) comes from `run` (`controller`, `suspension`, `params_file`,
+    `overrides`) or the defaults, each named through `warn`. `gains` tries other gains. Returns
+    the commands compared and the largest relative difference (1e-9 or below: reproduced).
     """
-    custom = read_metadata(folder).get("custom_data", {})
-    try:
-        run = json.loads(custom["run"])
-        recorded = json.loads(custom["params"])
-        recorded_gains = json.loads(custom.get("controller_gains", "{}"))
-    except (KeyError, json.JSONDecodeError) as exc:
-        raise BagError(f"{folder}: no run set-up in the bag's custom data ({exc})") from None
-    topic = COMMAND_TOPICS.get(run.get("suspension"))
-    if topic is None or run.get("controller") in (None, "none"):
-        raise BagError(f"{folder}: the run had no controller commands to check")
-    params = load_params().replace(**{k: v["value"] for k, v in recorded.items()})
+    bag = open_bag(folder)
+    for note in bag.notes:
+        warn(note)
+    custom, given = bag.custom_data, run or {}
+    recorded_run = _json(custom, "run", folder)
+    setup = {}
+    for key, default in (("controller", None), ("suspension", None)):
+        setup[key] = recorded_run.get(key) or given.get(key) or default
+        if key not in recorded_run and setup[key] is not None:
+            warn(f"the bag records no {key}: {setup[key]}, as given")
+    topic = COMMAND_TOPICS.get(setup["suspension"])
+    if topic is None or setup["controller"] in (None, "none"):
+        raise BagError(
+            f"{folder}: no controller commands to check (controller {setup['controller']}, "
+            f"suspension {setup['suspension']}): give --controller and --suspension"
+        )
+    recorded = _json(custom, "params", folder)
+    if recorded:
+        params = load_params().replace(**{k: v["value"] for k, v in recorded.items()})
+    else:
+        params = load_params(given.get("params_file") or None, given.get("overrides") or None)
+        warn("the bag records no machine parameters: "
+             + (given.get("params_file") or "the shipped xt28.yaml") + " and --set")  # fmt: skip
+    recorded_gains = _json(custom, "controller_gains", folder)
+    if not recorded_gains:
+        warn("the bag records no controller gains: the defaults")
     geometry = Geometry(params)
     controller = SuspensionController(
-        run["controller"], ControlGains(**(recorded_gains | (gains or {}))).validated()
+        setup["controller"], DEFAULT_GAINS.replace(**(recorded_gains | (gains or {})))
     )
     period = params.numerics.physics_step_s * params.numerics.control_steps
-    controller.reset(ControllerContext(run["suspension"], period, params, geometry,
+    controller.reset(ControllerContext(setup["suspension"], period, params, geometry,
                                        geometry.static_state()))  # fmt: skip
+    names = {bag.resolve(t): t for t in ("chassis/imu", "arms/joint_states", topic)}
+    if None in names:
+        missing = [t for t in ("chassis/imu", "arms/joint_states", topic) if not bag.resolve(t)]
+        raise BagError(f"{folder}: no {', '.join(missing)} to check the controller against")
     imu, arms, commands = {}, {}, {}
-    for message in read_messages(folder, {"chassis/imu", "arms/joint_states", topic}):
-        if message.topic == "chassis/imu":
+    for message in bag.messages(set(names)):
+        kind = names[message.topic]
+        if kind == "chassis/imu":
             imu[message.log_time_ns] = cdr.read_imu(message.data)
-        elif message.topic == "arms/joint_states":
+        elif kind == "arms/joint_states":
             arms[message.log_time_ns] = cdr.read_joint_state(message.data)
         else:
             commands[message.log_time_ns] = cdr.read_joint_state(message.data).effort
     nan3, nan4, nan6 = np.full(3, np.nan), np.full(4, np.nan), np.full(6, np.nan)
     worst, compared = 0.0, 0
-    for t_ns in sorted(imu):
+    for t_ns in sorted(set(imu) & set(arms)):
         i, a = imu[t_ns], arms[t_ns]
         readings = SensorReadings(
             t_ns * 1e-9, nan3, nan3, nan4, np.array(i.linear_acceleration),
@@ -71,4 +100,17 @@ def check_controller(folder: str | Path, gains: dict | None = None) -> dict:
             scale = np.maximum(np.abs(expected), 1.0)
             worst = max(worst, float(np.max(np.abs(command - expected) / scale)))
             compared += 1
+    if bag.damage:
+        raise BagError(f"{folder}: {bag.damage} ({compared} commands compared before it)")
     return {"commands": compared, "max_relative_difference": worst, "reproduced": worst <= 1e-9}
+
+
+def _json(custom: dict, key: str, folder) -> dict:
+    """A JSON entry of the bag's custom data ({} when the bag has none)."""
+    if key not in custom:
+        return {}
+    try:
+        value = json.loads(custom[key])
+    except (TypeError, json.JSONDecodeError) as exc:
+        raise BagError(f"{folder}: the bag's custom data {key!r} is not JSON ({exc})") from None
+    return value if isinstance(value, dict) else {}

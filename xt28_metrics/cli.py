@@ -33,6 +33,16 @@ def _rate(text: str) -> float:
     return value
 
 
+def _loads(text: str) -> list[float]:
+    try:
+        loads = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"six loads in N, comma separated; got {text!r}") from None
+    if len(loads) != 6 or not all(math.isfinite(v) and v > 0.0 for v in loads):
+        raise argparse.ArgumentTypeError(f"six positive loads in N; got {text!r}")
+    return loads
+
+
 def _names(text: str) -> list[str]:
     names = [n.strip() for n in text.split(",")]
     if not all(names):
@@ -75,6 +85,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=8.0,
         metavar="H",
         help="daily exposure time for A(8) and the day's VDV, in (0, 24] (default 8)",
+    )
+    parser.add_argument(
+        "--static-loads",
+        type=_loads,
+        metavar="N1,...,N6",
+        help="a bag: the six static wheel loads (N) Nt is taken about, where the bag records "
+        "none (default: the bag's, else each wheel's mean)",
     )
     parser.add_argument(
         "--wheel-loads",
@@ -120,19 +137,33 @@ def report_from_csv(args: argparse.Namespace) -> dict:
     return metrics_report(seat.result(), fs_hz, args.exposure_hours, terrain)
 
 
+BAG_SUFFIXES = (".mcap", ".db3")
+
+
 def run(args: argparse.Namespace) -> int:
-    """Print the report as one JSON object (of a CSV signal, or of a recorded run's bag)."""
+    """Print the report as one JSON object (of a CSV signal, or of a recorded run's bag).
+
+    A bag damaged part way: the report of what could be read is printed, then the damage is
+    the command's one-line error (exit status 2)."""
     check_exposure_hours(args.exposure_hours)
     source = Path(args.csv)
-    if source.is_dir() or source.suffix == ".mcap":
+    damage = None
+    if source.is_dir() or source.suffix in BAG_SUFFIXES:
         from xt28_sim.run_bag import metrics_from_bag  # the simulator's bag layout
 
-        report = metrics_from_bag(source, args.exposure_hours)
+        result = metrics_from_bag(source, args.exposure_hours, args.static_loads)
+        for note in result.notes:
+            print(f"xt28 metrics: warning: {note}", file=sys.stderr)
+        report, damage = result.report, result.damage
     else:
+        if args.static_loads:
+            raise InputError("--static-loads applies to a bag; a CSV's Nt is about the means")
         report = report_from_csv(args)
     overflowed = json_output.non_finite(report)
     if overflowed:
         print(f"xt28 metrics: warning: not finite (written as null): {', '.join(overflowed)}",
               file=sys.stderr)  # fmt: skip
     sys.stdout.write(json_output.dumps(report, indent=2) + "\n")
+    if damage:
+        raise InputError(f"{source}: {damage}")
     return 0

@@ -1,8 +1,9 @@
 """The `main()` of every xt28 node: `--help`, init, spin until SIGINT or SIGTERM, shut down cleanly.
 
 SIGINT and SIGTERM are rclpy's to handle: they shut the context down, which ends the spin
-(ExternalShutdownException); the node is then destroyed, which closes whatever it writes, and
-the process exits 0 without a traceback. `--help` (or `-h`) before any `--ros-args` prints the
+(ExternalShutdownException, or an RCLError from a callback the shutdown caught half way); the
+node is then destroyed, which closes whatever it writes, and the process exits 0 without a
+traceback. `--help` (or `-h`) before any `--ros-args` prints the
 node's usage, its module's description (topics, services) and its parameters with their
 defaults and descriptions, read from a node built with discovery off, and exits.
 """
@@ -66,6 +67,9 @@ def run_node(make_node: Callable[..., Node], args: list[str] | None = None) -> i
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():  # a failure of the node's own; else the shutdown caught a callback
+            raise  # half way (a publish or a wait on the context just shut down)
     finally:
         if node is not None:
             node.destroy_node()

@@ -50,7 +50,7 @@ class OptimizerNode(Node):
         declare(self, "dask", "", "Dask scheduler tcp://HOST:PORT")
         self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.front = self.create_publisher(Float64MultiArray, "optimizer/front", 10)
-        self.done = self.create_publisher(String, "optimizer/done", qos_of(LATCHED_QOS.yaml()))
+        self.done = self.create_publisher(String, "optimizer/done", qos_of(LATCHED_QOS))
         self.bar = ProgressBar()
 
     def config(self) -> StudyConfig:

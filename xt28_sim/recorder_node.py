@@ -23,7 +23,7 @@ from xt28_metrics.ros_parameters import accept_integers_for_doubles, declare
 from xt28_metrics.ros_spin import run_node
 from xt28_sim import cdr
 from xt28_sim.replay_node import message_class, qos_of
-from xt28_sim.rosbag import BagWriter
+from xt28_sim.rosbag import BagWriter, absolute
 from xt28_sim.run_bag import LATCHED_QOS, bag_custom_data, run_topics
 
 
@@ -50,7 +50,7 @@ class RecorderNode(Node):
         accept_integers_for_doubles(self)
         every = {t.name: t for t in run_topics("active", True) + run_topics("semi_active", True)}
         for topic in every.values():
-            qos = qos_of(topic.qos.yaml())
+            qos = qos_of(topic.qos)
             qos.depth = max(qos.depth, RECORDER_DEPTH)
             self.create_subscription(
                 message_class(topic.type),
@@ -59,8 +59,8 @@ class RecorderNode(Node):
                 qos,
                 raw=True,
             )
-        self.create_subscription(String, "sim/result", self._on_result, qos_of(LATCHED_QOS.yaml()))
-        self.done_pub = self.create_publisher(String, "recorder/done", qos_of(LATCHED_QOS.yaml()))
+        self.create_subscription(String, "sim/result", self._on_result, qos_of(LATCHED_QOS))
+        self.done_pub = self.create_publisher(String, "recorder/done", qos_of(LATCHED_QOS))
         self.closed = True
         self._open()
         self.add_post_set_parameters_callback(self._on_parameters)
@@ -102,8 +102,8 @@ class RecorderNode(Node):
 
     def missing(self) -> dict[str, int]:
         expected = (self.result or {}).get("published", {})
-        have = self._bag().counts
-        return {t: n - have[t] for t, n in expected.items() if have[t] < n}
+        have = self._bag().counts  # by the names the bag records (absolute)
+        return {t: n - have[absolute(t)] for t, n in expected.items() if have[absolute(t)] < n}
 
     def _check(self) -> None:
         if self.result is None or self.closed:

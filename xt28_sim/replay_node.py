@@ -1,22 +1,27 @@
 """Replay a recorded run: publish its bag's topics, serialised as recorded, for any node.
 
 Each topic gets a publisher of its recorded type with its recorded QoS; messages go out as raw
-CDR in log-time order, paced by their log times divided by `rate` (`rate` <= 0: as fast as
-possible). The bag's own /clock messages drive nodes running on sim time.
+CDR in log-time order, paced by their log times divided by `rate` (which, as for `ros2 bag
+play`, must be positive: a fast replay is a large rate, and a subscriber needs a queue deep
+enough for it). The bag's own /clock messages drive nodes running on sim time. Topics of types
+this machine has no message package for are left out, with a warning naming them; a bag damaged
+part way is replayed up to the damage, which is then reported.
 """
 
 from __future__ import annotations
 
 import importlib
+import math
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import rclpy
-import yaml
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from xt28_sim.rosbag import BagError, read_messages, read_metadata
+from xt28_sim.bag_reader import open_bag
+from xt28_sim.rosbag import BagError, Qos
 
 
 def message_class(type_name: str):
@@ -29,53 +34,68 @@ def message_class(type_name: str):
         ) from None
 
 
-def qos_of(offered: str) -> QoSProfile:
-    """The QoS a topic was recorded with (rosbag2's offered_qos_profiles YAML)."""
-    profiles = yaml.safe_load(offered) or [{}]
-    p = profiles[0]
+def qos_of(qos: Qos) -> QoSProfile:
+    """rclpy's QoS profile of a recorded (or declared) one."""
     return QoSProfile(
-        depth=int(p.get("depth", 10)),
-        history=HistoryPolicy.KEEP_ALL if p.get("history") == 2 else HistoryPolicy.KEEP_LAST,
+        depth=qos.depth,
+        history=HistoryPolicy.KEEP_ALL if qos.history == "keep_all" else HistoryPolicy.KEEP_LAST,
         reliability=ReliabilityPolicy.BEST_EFFORT
-        if p.get("reliability") == 2
+        if qos.reliability == "best_effort"
         else ReliabilityPolicy.RELIABLE,
         durability=DurabilityPolicy.TRANSIENT_LOCAL
-        if p.get("durability") == 1
+        if qos.durability == "transient_local"
         else DurabilityPolicy.VOLATILE,
     )
 
 
-def replay(node: Node, bag: str | Path, rate: float = 1.0) -> int:
-    """Publish every message of `bag` from `node`; returns how many went out."""
-    topics = read_metadata(bag)["topics_with_message_count"]
-    publishers = {
-        t["topic_metadata"]["name"]: node.create_publisher(
-            message_class(t["topic_metadata"]["type"]),
-            t["topic_metadata"]["name"],
-            qos_of(t["topic_metadata"]["offered_qos_profiles"]),
+def check_rate(rate: float) -> float:
+    if not (math.isfinite(rate) and rate > 0.0):
+        raise BagError(
+            f"--rate must be positive, got {rate:g} (as for ros2 bag play; replay fast with a "
+            "large rate, e.g. 20, and subscribers with queues deep enough for it)"
         )
-        for t in topics
-    }
+    return rate
+
+
+def replay(node: Node, bag: str | Path, rate: float = 1.0,
+           warn: Callable[[str], None] = print) -> int:  # fmt: skip
+    """Publish every message of `bag` from `node`; returns how many went out."""
+    check_rate(rate)
+    opened = open_bag(bag)
+    for note in opened.notes:
+        warn(f"{opened.path}: {note}")
+    publishers, skipped = {}, []
+    for name, topic in opened.topics.items():
+        try:
+            kind = message_class(topic.type)
+        except BagError:
+            skipped.append(f"{name} ({topic.type})")
+            continue
+        publishers[name] = node.create_publisher(kind, name, qos_of(topic.qos))
+    if skipped:
+        warn(f"{opened.path}: not replayed, no message package for: {', '.join(skipped)}")
     start_wall, start_log, count = time.monotonic(), None, 0
-    for message in read_messages(bag):
+    for message in opened.messages(set(publishers)):
         if start_log is None:
             start_log = message.log_time_ns
-        if rate > 0:
-            due = start_wall + (message.log_time_ns - start_log) * 1e-9 / rate
-            delay = due - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
+        due = start_wall + (message.log_time_ns - start_log) * 1e-9 / rate
+        delay = due - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
         publishers[message.topic].publish(message.data)
         count += 1
+    if opened.damage:
+        raise BagError(f"{opened.file}: {opened.damage}; {count} messages were replayed")
     return count
 
 
-def replay_bag(bag: str | Path, rate: float = 1.0) -> int:
+def replay_bag(bag: str | Path, rate: float = 1.0, warn: Callable[[str], None] = print) -> int:
     """Replay from a node of its own (init, publish everything, shut down)."""
+    check_rate(rate)
     rclpy.init()
     node = rclpy.create_node("xt28_replay")
     try:
-        return replay(node, bag, rate)
+        return replay(node, bag, rate, warn)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -174,7 +174,7 @@ class Launcher:
         for topic in ("sim/result", "recorder/done"):
             node.create_subscription(String, self.name(topic),
                                      lambda m, t=topic: self._got(t, m),
-                                     qos_of(LATCHED_QOS.yaml()))  # fmt: skip
+                                     qos_of(LATCHED_QOS))  # fmt: skip
 
     def name(self, relative: str) -> str:
         """The graph's absolute name of a topic, a node or a service."""

@@ -1,18 +1,22 @@
 """rosbag2 bags with MCAP storage: what every run is recorded to (no rclpy needed).
 
-Conventions (Jazzy's rosbag2_storage_mcap, see ros2-notes.md): a bag is a folder holding
-`<name>_0.mcap` and `metadata.yaml`. The MCAP header profile is `ros2`; each message type has a
-schema named `pkg/msg/Type` with encoding `ros2msg` whose data is the type's .msg text followed,
-for every nested type, by a line of 80 '=' and `MSG: pkg/Type` and that type's text; channels
-carry `cdr` messages (as rclpy serialises them) with the metadata `offered_qos_profiles` (a YAML
-string) and `topic_type_hash` (RIHS01); a metadata record `rosbag2` holds `serialized_metadata`,
-the content of metadata.yaml. Log times are nanoseconds (sim time for simulated runs). Message
-definitions and type hashes come from the installed message packages (share/<pkg>/msg).
+Conventions (Jazzy's rosbag2 and rosbag2_storage_mcap, see ros2-notes.md): a bag is a folder
+holding `<name>_0.mcap` and `metadata.yaml` (version 9). The MCAP header profile is `ros2`; each
+message type has a schema named `pkg/msg/Type` with encoding `ros2msg` whose data is the type's
+.msg text followed, for every nested type, by a line of 80 '=' and `MSG: pkg/Type` and that
+type's text; channels carry `cdr` messages (as rclpy serialises them) on absolute topic names
+(`/seat/imu`) with the metadata `offered_qos_profiles` (a YAML string of a list of profiles with
+named policies: `history: keep_last`, `reliability: reliable`, durations as `{sec, nsec}`) and
+`topic_type_hash` (RIHS01); a metadata record `rosbag2` holds `serialized_metadata`, the content
+of metadata.yaml, whose topics carry the same QoS list. Log times are nanoseconds (sim time for
+simulated runs). Message definitions and type hashes come from the installed message packages.
 
 The writer takes messages already serialised, so the simulator and a graph recorder write the
-same bytes; the reader gives them back and, from a truncated file, everything before the damage.
-(rclpy's CDR aligns before an empty float64 sequence as Fast-CDR 2 does; some other decoders do
-not, so recorded JointStates fill position, velocity and effort.)
+same bytes. While it writes, metadata.yaml says `status: recording` and counts the messages of
+the chunks already on disk; it is rewritten after each chunk, so a recorder killed outright
+leaves a bag whose metadata is at most the last chunk behind its file (`bag_reader` counts such
+a bag from its file). A stop signal waits for the record being written (`interrupts.deferred`),
+so an interrupted bag is closed whole, its counts those of its file. Reading is `bag_reader`'s.
 """
 
 from __future__ import annotations
@@ -22,19 +26,16 @@ import os
 import re
 import sys
 from collections import Counter
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import yaml
-from mcap.exceptions import McapError
-from mcap.reader import make_reader
-from mcap.records import Channel, Message, Schema
-from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 from xt28_metrics.errors import InputError
+from xt28_metrics.interrupts import deferred
 
 PRIMITIVES = {
     "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
@@ -42,32 +43,61 @@ PRIMITIVES = {
 }  # fmt: skip
 SEPARATOR = "=" * 80
 DISTRO = "jazzy"
+METADATA_VERSION = 9
+RECORDING = "recording"
+"""A bag's status while it is written (and forever, if its writer was killed)."""
 
 
 class BagError(InputError):
     """A bag or message type that cannot be used."""
 
 
+NEVER = {"sec": 9223372036, "nsec": 854775807}
+"""rosbag2's infinite duration (deadline, lifespan, liveliness lease)."""
+
+
 @dataclass(frozen=True)
 class Qos:
-    """The QoS a topic was offered with (rosbag2's YAML form)."""
+    """The QoS a topic was offered with."""
 
     reliability: str = "reliable"
     durability: str = "volatile"
     history: str = "keep_last"
     depth: int = 10
 
-    def yaml(self) -> str:
-        codes = {"reliable": 1, "best_effort": 2, "transient_local": 1, "volatile": 2,
-                 "keep_last": 1, "keep_all": 2}  # fmt: skip
-        never = {"sec": 9223372036, "nsec": 854775807}
-        profile = {
-            "history": codes[self.history], "depth": self.depth,
-            "reliability": codes[self.reliability], "durability": codes[self.durability],
-            "deadline": never, "lifespan": never, "liveliness": 1,
-            "liveliness_lease_duration": never, "avoid_ros_namespace_conventions": False,
+    def profile(self) -> dict[str, Any]:
+        """rosbag2's version-9 form: named policies, durations as {sec, nsec}."""
+        return {
+            "history": self.history, "depth": self.depth, "reliability": self.reliability,
+            "durability": self.durability, "deadline": dict(NEVER), "lifespan": dict(NEVER),
+            "liveliness": "automatic", "liveliness_lease_duration": dict(NEVER),
+            "avoid_ros_namespace_conventions": False,
         }  # fmt: skip
-        return yaml.safe_dump([profile], sort_keys=False)
+
+    def yaml(self) -> str:
+        """The MCAP channel's `offered_qos_profiles`: the list of profiles as a YAML string."""
+        return yaml.safe_dump([self.profile()], sort_keys=False)
+
+    @classmethod
+    def parse(cls, offered: Any) -> Qos:
+        """The first profile of `offered_qos_profiles` in any rosbag2 form: a list (version 9),
+        a YAML string of one (MCAP channels, version 8) with named or integer policies."""
+        profiles = yaml.safe_load(offered) if isinstance(offered, str) else offered
+        if not isinstance(profiles, list) or not profiles or not isinstance(profiles[0], dict):
+            return cls()
+        p = profiles[0]
+
+        def named(key: str, names: dict[int, str], default: str) -> str:
+            value = p.get(key, default)
+            return names.get(value, default) if isinstance(value, int) else str(value)
+
+        depth = p.get("depth", 10)
+        return cls(
+            reliability=named("reliability", {1: "reliable", 2: "best_effort"}, "reliable"),
+            durability=named("durability", {1: "transient_local", 2: "volatile"}, "volatile"),
+            history=named("history", {1: "keep_last", 2: "keep_all"}, "keep_last"),
+            depth=int(depth) if isinstance(depth, int) and depth > 0 else 10,
+        )
 
 
 @dataclass(frozen=True)
@@ -76,6 +106,15 @@ class Topic:
     type: str
     """ROS type, `pkg/msg/Type`."""
     qos: Qos = field(default_factory=Qos)
+
+    @property
+    def absolute(self) -> str:
+        """The name as a bag records it: absolute (`seat/imu` is `/seat/imu`)."""
+        return absolute(self.name)
+
+
+def absolute(name: str) -> str:
+    return "/" + name.lstrip("/")
 
 
 def _msg_path(type_name: str, suffix: str) -> Path:
@@ -143,7 +182,7 @@ def type_hash(type_name: str) -> str:
 
 
 class BagWriter:
-    """Write one bag folder; `close` writes the rosbag2 metadata (also on an error)."""
+    """Write one bag folder; `close` finishes it (also on an error), with the run's status."""
 
     def __init__(
         self,
@@ -153,20 +192,23 @@ class BagWriter:
         compression: str = "zstd",
         chunk_size_bytes: int = 256 * 1024,
     ) -> None:
-        self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
-        self.file_name = f"{self.folder.name}_0.mcap"
-        self._stream = (self.folder / self.file_name).open("wb")
         kinds = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
                  "none": CompressionType.NONE}  # fmt: skip
         if compression not in kinds:
             raise BagError(f"compression must be zstd, lz4 or none, got {compression!r}")
-        # Smallish chunks: a truncated bag keeps all but its last chunk.
+        self.folder = Path(folder)
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            self.file_name = f"{self.folder.name}_0.mcap"
+            self._stream = (self.folder / self.file_name).open("wb")
+        except OSError as exc:
+            raise BagError(f"cannot write the bag {self.folder}: {exc.strerror or exc}") from None
+        # Smallish chunks: a bag cut short keeps all but its last chunk.
         self._writer = Writer(
             self._stream, chunk_size=chunk_size_bytes, compression=kinds[compression]
         )
         self._writer.start(profile="ros2", library="xt28")
-        self.topics = {t.name: t for t in topics}
+        self.topics = {t.absolute: t for t in topics}
         self.custom_data = {str(k): str(v) for k, v in custom_data.items()}
         self._channels: dict[str, int] = {}
         schemas: dict[str, int] = {}
@@ -179,43 +221,65 @@ class BagWriter:
                 "offered_qos_profiles": topic.qos.yaml(),
                 "topic_type_hash": type_hash(topic.type),
             }
-            self._channels[topic.name] = self._writer.register_channel(
-                topic.name, "cdr", schemas[topic.type], metadata
+            self._channels[topic.absolute] = self._writer.register_channel(
+                topic.absolute, "cdr", schemas[topic.type], metadata
             )
         self.counts: Counter[str] = Counter()
         self.first_ns: int | None = None
         self.last_ns = 0
+        self._on_disk = self._stream.tell()
         self._closed = False
+        self._write_metadata(RECORDING)
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
-        channel = self._channels.get(topic)
+        name = absolute(topic)
+        channel = self._channels.get(name)
         if channel is None:
             raise BagError(f"topic {topic!r} was not declared for this bag")
-        self._writer.add_message(channel, log_time_ns, data, log_time_ns, self.counts[topic])
-        self.counts[topic] += 1
-        self.first_ns = log_time_ns if self.first_ns is None else min(self.first_ns, log_time_ns)
-        self.last_ns = max(self.last_ns, log_time_ns)
+        with deferred():  # a stop signal lands between records, never inside one
+            self._writer.add_message(channel, log_time_ns, data, log_time_ns, self.counts[name])
+            self.counts[name] += 1
+            first = self.first_ns
+            self.first_ns = log_time_ns if first is None else min(first, log_time_ns)
+            self.last_ns = max(self.last_ns, log_time_ns)
+            if self._stream.tell() != self._on_disk:  # a chunk went out: its messages are safe
+                self._stream.flush()
+                self._on_disk = self._stream.tell()
+                self._write_metadata(RECORDING)
 
     def close(self, **custom_data: str) -> Path:
-        """Finish the bag; extra custom data (a run's status) is added first."""
+        """Finish the bag; extra custom data (the run's `status`) is added first."""
         if self._closed:
             return self.folder
         self.custom_data |= {k: str(v) for k, v in custom_data.items()}
-        text = yaml.safe_dump(self._metadata(), sort_keys=False)
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
-        self._writer.finish()
-        self._stream.close()
-        (self.folder / "metadata.yaml").write_text(text)
-        self._closed = True
+        with deferred():
+            text = self._metadata_text(self.custom_data.get("status", "closed"))
+            self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
+            self._writer.finish()
+            self._stream.close()
+            self._replace_metadata(text)
+            self._closed = True
         return self.folder
 
-    def _metadata(self) -> dict:
+    def _write_metadata(self, status: str) -> None:
+        self._replace_metadata(self._metadata_text(status))
+
+    def _replace_metadata(self, text: str) -> None:
+        """metadata.yaml replaced whole (a kill leaves the old one or the new)."""
+        partial = self.folder / "metadata.yaml.partial"
+        partial.write_text(text)
+        os.replace(partial, self.folder / "metadata.yaml")
+
+    def _metadata_text(self, status: str) -> str:
+        return yaml.safe_dump(self._metadata(status), sort_keys=False)
+
+    def _metadata(self, status: str) -> dict:
         start = self.first_ns or 0
         duration = self.last_ns - start if self.first_ns is not None else 0
         total = sum(self.counts.values())
         return {
             "rosbag2_bagfile_information": {
-                "version": 9,
+                "version": METADATA_VERSION,
                 "storage_identifier": "mcap",
                 "duration": {"nanoseconds": duration},
                 "starting_time": {"nanoseconds_since_epoch": start},
@@ -223,15 +287,15 @@ class BagWriter:
                 "topics_with_message_count": [
                     {
                         "topic_metadata": {
-                            "name": t.name,
+                            "name": name,
                             "type": t.type,
                             "serialization_format": "cdr",
-                            "offered_qos_profiles": t.qos.yaml(),
+                            "offered_qos_profiles": [t.qos.profile()],
                             "type_description_hash": type_hash(t.type),
                         },
-                        "message_count": self.counts[t.name],
+                        "message_count": self.counts[name],
                     }
-                    for t in self.topics.values()
+                    for name, t in self.topics.items()
                 ],
                 "compression_format": "",
                 "compression_mode": "",
@@ -244,64 +308,7 @@ class BagWriter:
                         "message_count": total,
                     }
                 ],
-                "custom_data": self.custom_data,
+                "custom_data": self.custom_data | {"status": status},
                 "ros_distro": DISTRO,
             }
         }
-
-
-@dataclass(frozen=True)
-class BagMessage:
-    topic: str
-    type: str
-    data: bytes
-    log_time_ns: int
-
-
-def bag_file(folder: str | Path) -> Path:
-    """The .mcap file of a bag folder (or the file itself)."""
-    path = Path(folder)
-    if path.is_file():
-        return path
-    files = sorted(path.glob("*.mcap")) if path.is_dir() else []
-    if not files:
-        raise BagError(f"{path}: no such bag (a folder with an .mcap file, or the file)")
-    return files[0]
-
-
-def read_messages(folder: str | Path, topics: set[str] | None = None) -> Iterator[BagMessage]:
-    """Messages in the order written; a truncated file yields what it holds, then raises."""
-    path = bag_file(folder)
-    schemas: dict[int, str] = {}
-    channels: dict[int, tuple[str, int]] = {}
-    with path.open("rb") as stream:
-        try:
-            for record in StreamReader(stream).records:  # sequential: reads on to the damage
-                if isinstance(record, Schema):
-                    schemas[record.id] = record.name
-                elif isinstance(record, Channel):
-                    channels[record.id] = (record.topic, record.schema_id)
-                elif isinstance(record, Message):
-                    topic, schema = channels[record.channel_id]
-                    if topics is None or topic in topics:
-                        yield BagMessage(topic, schemas[schema], record.data, record.log_time)
-        except (McapError, EOFError, ValueError, KeyError) as exc:
-            raise BagError(f"{path}: damaged bag ({exc!r}); what came before was read") from None
-
-
-def read_metadata(folder: str | Path) -> dict:
-    """The rosbag2 metadata (metadata.yaml, or the file's own `rosbag2` record)."""
-    path = Path(folder)
-    side = path / "metadata.yaml" if path.is_dir() else path.parent / "metadata.yaml"
-    if side.is_file():
-        return yaml.safe_load(side.read_text())["rosbag2_bagfile_information"]
-    with bag_file(path).open("rb") as stream:
-        try:
-            for record in make_reader(stream).iter_metadata():
-                if record.name == "rosbag2":
-                    return yaml.safe_load(record.metadata["serialized_metadata"])[
-                        "rosbag2_bagfile_information"
-                    ]
-        except (McapError, EOFError, ValueError) as exc:
-            raise BagError(f"{path}: damaged bag ({exc})") from None
-    raise BagError(f"{path}: no rosbag2 metadata")

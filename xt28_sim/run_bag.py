@@ -26,14 +26,16 @@ taken about).
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
 from xt28_sim import cdr
+from xt28_sim.bag_reader import open_bag, read_messages
 from xt28_sim.geometry import CORNERS
-from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, read_messages, read_metadata
+from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic
 from xt28_sim.sensors import SensorReadings
 
 if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
@@ -169,29 +171,68 @@ class RunBagRecorder:
             self.writer.close(status=status)
 
 
-def metrics_from_bag(folder: str | Path, exposure_hours: float = 8.0) -> dict:
-    """The run's metrics report recomputed from its bag (seat IMU and the tyre loads), Nt about
-    the static loads the bag records (as the metrics node takes them from the same topic)."""
-    info = read_metadata(folder)
-    static = json.loads(info.get("custom_data", {}).get("static_wheel_load_n", "null"))
+@dataclass
+class BagMetrics:
+    """The metrics of a bag's run, and what its reader should know."""
+
+    report: dict
+    notes: list[str]
+    damage: str | None
+    """The bag is damaged: the report covers what could be read (up to here)."""
+
+
+def metrics_from_bag(
+    folder: str | Path,
+    exposure_hours: float = 8.0,
+    static_wheel_load_n: list[float] | None = None,
+) -> BagMetrics:
+    """The run's metrics recomputed from its bag: the seat IMU (its rate from its stamps) and,
+    where the bag has them, the tyre loads, Nt about `static_wheel_load_n` if given, else the
+    static loads the bag records (as the metrics node takes them from the same topic), else each
+    wheel's mean (noted). Any bag: xt28's, `ros2 bag record`'s, a converted one; up to any
+    damage."""
+    bag = open_bag(folder)
+    notes = list(bag.notes)
+    seat_topic = bag.resolve("seat/imu")
+    if seat_topic is None:
+        raise BagError(
+            f"{bag.path}: no seat IMU topic (seat/imu) to compute metrics from; its topics: "
+            f"{', '.join(bag.topics) or 'none'}"
+        )
+    loads_topic, static_topic = bag.resolve("truth/wheel_loads"), bag.resolve(STATIC_LOADS_TOPIC)
+    recorded = bag.custom_data.get("static_wheel_load_n")
+    static = json.loads(recorded) if recorded else None
     seat, loads = [], []
-    topics = {"seat/imu", "truth/wheel_loads", STATIC_LOADS_TOPIC}
-    for message in read_messages(folder, topics):
-        if message.topic == "seat/imu":
+    for message in bag.messages({t for t in (seat_topic, loads_topic, static_topic) if t}):
+        if message.topic == seat_topic:
             imu = cdr.read_imu(message.data)
             seat.append((imu.sec * 1_000_000_000 + imu.nanosec, imu.linear_acceleration))
-        elif message.topic == STATIC_LOADS_TOPIC:
+        elif message.topic == static_topic:
             static = cdr.read_joint_state(message.data).effort
         else:
             loads.append(cdr.read_joint_state(message.data))
     if len(seat) < 2:
-        raise BagError(f"{folder}: no seat/imu messages to compute metrics from")
+        where = f" ({bag.damage})" if bag.damage else ""
+        raise BagError(f"{bag.path}: fewer than two {seat_topic} messages{where}")
+    static = static_wheel_load_n or static
+    if loads and static is None:
+        notes.append(
+            "no static wheel loads in the bag (truth/static_wheel_loads or its custom data) "
+            "nor given (--static-loads): Nt is taken about each wheel's mean"
+        )
     live = LiveMetrics(None, static, exposure_hours)
     for stamp, force in sorted(seat, key=lambda s: s[0]):  # a graph recorder writes in arrival
         live.add_seat(force, stamp)  # order
     for sample in sorted(loads, key=lambda m: (m.sec, m.nanosec)):
         live.add_wheel_loads(sample.effort)
-    return live.report()
+    report = live.report() | {
+        "bag": {"status": bag.status, "complete": bag.complete, "messages_read": bag.read,
+                "damage": bag.damage},
+    }  # fmt: skip
+    if not bag.complete and not bag.damage:
+        notes.append(f"the run is incomplete (bag status {bag.status}): the metrics cover "
+                     f"{report['duration_s']:g} s")  # fmt: skip
+    return BagMetrics(report, notes, bag.damage)
 
 
 DECODERS = {

@@ -92,18 +92,16 @@ class SimNode(Node):
         accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.session: RunSession | None = None
-        self.result_pub = self.create_publisher(String, "sim/result", qos_of(LATCHED_QOS.yaml()))
+        self.result_pub = self.create_publisher(String, "sim/result", qos_of(LATCHED_QOS))
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._outputs = {
             topic.name: self.create_publisher(
-                message_class(topic.type), topic.name, qos_of(topic.qos.yaml())
+                message_class(topic.type), topic.name, qos_of(topic.qos)
             )
             for topic in run_topics("passive", commanded=False)
         }
         self._commands = [
-            self.create_subscription(
-                JointState, topic, self._on_command, qos_of(CONTROL_QOS.yaml())
-            )
+            self.create_subscription(JointState, topic, self._on_command, qos_of(CONTROL_QOS))
             for topic in COMMAND_TOPICS.values()
         ]
         self.create_service(Trigger, "~/reset", self._on_reset)
