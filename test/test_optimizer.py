@@ -31,7 +31,7 @@ def zdt1_optimization(folder, settings, name="zdt1"):
         objectives=("f1", "f2"),
         constraints=(),
         table=table,
-        checkpoint=folder / f"{name}.checkpoint",
+        checkpoint=folder / f"{name}.npz",
         settings=settings,
         reference_point=(1.0, 1.0),
     )

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from xt28_sim.drop_test import drop_test, rig_params
 from xt28_sim.geometry import G_M_S2, Geometry
 from xt28_sim.iso8608 import Iso8608Spec, generate
 from xt28_sim.params import load_params
@@ -47,27 +48,12 @@ def test_standing_equilibrium_weight_and_ride_height(params, suspension):
 
 def test_heave_and_pitch_modes_match_the_analytic_estimate():
     """A small drop in each body mode's shape; free-rolling wheels, light damping."""
-    params = load_params(
-        overrides=[
-            "suspension.damping_n_s_per_m=4000",
-            "tire.vertical_damping_n_s_per_m=500",
-            "hub_motor.integral_gain_nm_per_rad=0",
-            "hub_motor.speed_gain_nm_s_per_rad=1",
-        ]
-    )
-    geometry = Geometry(params)
-    frequencies, shapes = geometry.ride_modes(params.suspension.spring_stiffness_n_per_m)
+    rig = rig_params()
+    frequencies, _ = Geometry(rig).ride_modes(rig.suspension.spring_stiffness_n_per_m)
     assert 0.9 < frequencies[1] < 1.3  # the body bounce of a ~200 kN/m wheel rate
     for mode in (0, 1):
-        heave, pitch, _ = shapes[:, mode] / shapes[0, mode] * 0.02
-        ts = simulate(params, FLAT, 0.0, 20.0, start_offset=(heave, pitch)).timeseries
-        rotation = Rotation.from_quat(ts["chassis_orientation_xyzw"]).as_matrix()
-        z = ts["truth_chassis_position_m"][:, 2] + (rotation @ geometry.sprung.com_m)[:, 2]
-        spectrum = np.abs(np.fft.rfft((z - z.mean()) * np.hanning(z.size), 2**18))
-        f = np.fft.rfftfreq(2**18, ts["t_s"][1] - ts["t_s"][0])
-        band = (f > 0.3) & (f < 5.0)
-        measured = f[band][np.argmax(spectrum[band])]
-        assert measured == pytest.approx(frequencies[mode], rel=0.05), mode
+        measured, analytic = drop_test(mode, rig)
+        assert measured == pytest.approx(analytic, rel=0.05), mode
 
 
 def metrics_at(params, terrain, speed, duration, step_s, tire="point"):

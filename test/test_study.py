@@ -4,6 +4,7 @@ the error paths."""
 
 import dataclasses
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -85,7 +86,7 @@ def test_nsga2_beats_random_search_with_the_same_budget(tmp_path):
             objectives=OBJECTIVES,
             constraints=("g_tip", "g_wheel_load", "g_actuator"),
             table=StudyTable(tmp_path / f"{name}.csv"),
-            checkpoint=tmp_path / f"{name}.pkl",
+            checkpoint=tmp_path / f"{name}.npz",
             settings=settings,
             reference_point=reference,
         )
@@ -262,3 +263,117 @@ def test_table1_prints_a_change_with_its_sign():
     assert "30.000 (-40.0 %)" in text and "0.500 (+17.0 %)" in text and "(+0.0 %)" in text
     assert "(--" not in text
     assert "eq. 4" in text  # the VDV column is the paper's, without axis factors
+
+
+def test_a_moved_study_folder_still_works_and_its_table_holds_no_absolute_paths(
+    small_study, tmp_path, capsys
+):
+    import shutil
+
+    _, out = small_study
+    moved = tmp_path / "elsewhere" / "study"
+    shutil.copytree(out, moved)
+    import csv
+
+    with (moved / "study.csv").open() as stream:
+        stored = [r["bag"] for r in csv.DictReader(stream)]
+    assert stored and all(b and not Path(b).is_absolute() for b in stored)
+    row = next(r for r in StudyTable(moved / "study.csv").rows if Path(r["bag"]).is_dir())
+    assert Path(row["bag"]).is_relative_to(moved)  # read back against where the table is now
+    capsys.readouterr()
+    assert main(["rerun", str(moved), row["run_id"]]) == 0
+    assert json.loads(capsys.readouterr().out)["identical"]
+    config = json.loads((moved / "study.json").read_text())
+    assert main(["study", "--config", str(_yaml(tmp_path, config)), "--out", str(moved),
+                 "--resume"]) == 0  # fmt: skip
+
+
+def _yaml(tmp_path, config):
+    import yaml
+
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return path
+
+
+def test_checkpoints_are_data_and_a_tampered_one_runs_nothing(small_study, tmp_path, capsys):
+    import shutil
+
+    import numpy as np
+
+    _, out = small_study
+    checkpoints = sorted((out / "checkpoints").glob("*.npz"))
+    assert checkpoints and not list((out / "checkpoints").glob("*.pkl"))
+    with np.load(checkpoints[0], allow_pickle=False) as archive:  # no pickle needed to read it
+        assert {"X", "F", "G", "CV", "meta"} <= set(archive.files)
+    config = _yaml(tmp_path, json.loads((out / "study.json").read_text()))
+
+    def resume_after(damage):
+        study = tmp_path / f"study_{len(list(tmp_path.iterdir()))}"
+        shutil.copytree(out, study)
+        (study / "table1.json").unlink()
+        rows = len((study / "study.csv").read_text().splitlines())
+        damage(study / "checkpoints" / checkpoints[0].name, study)
+        code = main(["study", "--config", str(config), "--out", str(study), "--resume"])
+        err = capsys.readouterr().err
+        assert code == 2 and "Traceback" not in err, err
+        assert len((study / "study.csv").read_text().splitlines()) == rows  # nothing ran
+        assert not (study / "table1.json").exists()
+        return err
+
+    def cut(path, _):
+        path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+
+    def out_of_bounds(path, _):
+        with np.load(path, allow_pickle=False) as archive:
+            arrays = {k: archive[k] for k in archive.files}
+        arrays["X"][0, 0] = 1e30
+        with path.open("wb") as stream:
+            np.savez(stream, **arrays)
+
+    def pickle_instead(path, study):
+        import pickle
+
+        path.unlink()
+        (path.parent / "track__passive.pkl").write_bytes(pickle.dumps({"algorithm": None}))
+
+    assert "not a readable checkpoint" in resume_after(cut)
+    assert "outside the design space" in resume_after(out_of_bounds)
+    assert "older xt28, not loaded" in resume_after(pickle_instead)
+
+
+def test_study_configs_are_validated_whole_before_anything_is_made(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    track = "terrains: {t: {terrain: track}}\n"
+    for text, expected in [
+        (track + "nsga: {pop_size: many}", "pop_size must be a whole number, got 'many'"),
+        (track + "nsga: {pop_size: 4.5}", "pop_size must be a whole number, got 4.5"),
+        (track + "nsga: {seed: -5}", "seed must be in [0, 2^32), got -5"),
+        ("terrains: {t: {terrain: track, duration_s: 1e9}}", "profile too short"),
+        (track + "limits: {tip_fraction: -1}", "tip_fraction must be a share in (0, 1]"),
+        (track + "limits: {unloaded_fraction: .nan}", "unloaded_fraction must be a finite"),
+        ("terrains: {t: {terrain: moon}}", "terrain must be one of"),
+        ("terrains: {t: {terrain: track, road_class: C}}", "only apply to the iso8608"),
+        (track + "problems: [passive, sporty]", "unknown problem 'sporty'"),
+    ]:
+        bad.write_text(text)
+        out = tmp_path / "o"
+        assert main(["study", "--config", str(bad), "--out", str(out)]) == 2, text
+        assert expected in capsys.readouterr().err, text
+        assert not out.exists(), text  # refused before the folder (or any worker) existed
+    bad.write_text(track + "problems: passive")  # one problem, named on its own
+    from xt28_opt.study_config import StudyConfig
+
+    assert StudyConfig.from_yaml(bad).problems == ("passive",)
+    assert main(["study", "--quick", "--seed", "-1", "--out", str(tmp_path / "s")]) == 2
+    assert "seed must be in" in capsys.readouterr().err
+
+
+def test_workers_are_capped_at_the_machine_s_cores():
+    from xt28_opt.parallel import Evaluator, usable_cores
+
+    notes = []
+    with Evaluator(1000, note=notes.append) as evaluator:
+        assert evaluator.workers == usable_cores()
+        assert evaluator.map(abs, [-1, -2, -3], lambda i, r: None) == [1, 2, 3]
+    assert "capped at this machine's" in notes[0]

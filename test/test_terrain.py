@@ -159,3 +159,42 @@ def test_terrain_cli_writes_profiles_and_plots(tmp_path):
         TerrainProfile.from_csv(tmp_path / "t.csv").z_m, load_test_track().z_m
     )
     assert main([*args[:-2], "--length", "-5", "--out", str(out)]) == 2
+
+
+def test_the_terrain_plot_reads_at_a_glance(tmp_path):
+    """A file's name (not its folder) as the title, the ISO 8608 class named, and each track in
+    one colour in the profile and the PSD alike."""
+    from xt28_sim.terrain_plot import terrain_figure
+
+    measured = tmp_path / "deep" / "folder" / "measured.csv"
+    generate(Iso8608Spec(length_m=100.0, seed=2)).to_csv(measured)
+    fig = terrain_figure(TerrainProfile.from_csv(measured))
+    profile_axes, psd_axes = fig.axes
+    assert profile_axes.get_title() == "measured.csv"
+    colours = [{line.get_label().split(" (")[0]: line.get_color() for line in ax.get_lines()}
+               for ax in (profile_axes, psd_axes)]  # fmt: skip
+    assert colours[0] == colours[1] and len(set(colours[0].values())) == 2
+    fig = terrain_figure(generate(Iso8608Spec(length_m=200.0, seed=7)), 20.0)
+    assert all("class F" in ax.get_title() for ax in fig.axes)
+
+
+def test_the_report_figures_read_at_a_glance():
+    from types import SimpleNamespace
+
+    from xt28_opt.report import _pyplot, fronts_figure, hypervolume_figure
+
+    plt = _pyplot()
+    history = [{"generation": g, "hypervolume": 10.0 * g} for g in (1, 2, 3)]
+    front = [{"a_v_m_s2": 0.6 + 0.01 * i, "nt_kn": 20.0 - i} for i in range(3)]
+    run = SimpleNamespace(history=history, front=front)
+    fig = hypervolume_figure(plt, SimpleNamespace(optimizations={"track": {"passive": run}}))
+    ticks = fig.axes[0].get_xticks()
+    shown = [t for t in ticks if fig.axes[0].get_xlim()[0] <= t <= fig.axes[0].get_xlim()[1]]
+    assert shown and all(float(t).is_integer() for t in shown)  # whole generations
+    base = {"a_v": 1.11, "nt_n": 116.5e3}
+    fig = fronts_figure(plt, "track", {"passive": run}, base, ("passive",), "fronts")
+    ax = fig.axes[0]
+    (x0, x1), (_, y1) = ax.get_xlim(), ax.get_ylim()
+    assert x1 < base["a_v"] and y1 < base["nt_n"] / 1e3  # the axes sit on the front
+    assert x1 - x0 < 0.2 and any("unsuspended" in t.get_text() for t in ax.texts)
+    plt.close("all")

@@ -22,6 +22,7 @@ from xt28_control.gains import DEFAULT_GAINS
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.faults import SensorFaults
+from xt28_sim.output_folder import output_folder
 from xt28_sim.run_options import SIM_MODES as MODES
 
 
@@ -116,14 +117,16 @@ def run(args: argparse.Namespace) -> int:
     from xt28_sim.ros_graph import checked_namespace, run_graph, unique_namespace  # rclpy only
 
     namespace = checked_namespace(args.namespace) if args.namespace else unique_namespace()
-    simulate.make_out_dir(args.out)
-    print(f"xt28 run: graph in namespace {namespace}", file=sys.stderr)
-    results = run_graph(parameters, args.out, args.processes, args.executor,
-                        args.mode == "lockstep", namespace)  # fmt: skip
-    metrics_node = results.pop("metrics_node", None)
-    (args.out / "metrics_node.json").write_text(json_output.dumps(metrics_node, indent=2) + "\n")
-    if results.get("failure") is None:
-        results.pop("failure", None)
-    simulate.write_outputs(args.out, results, None)
+    with output_folder(args.out, overwrite=args.overwrite):
+        print(f"xt28 run: graph in namespace {namespace}", file=sys.stderr)
+        results = run_graph(parameters, args.out, args.processes, args.executor,
+                            args.mode == "lockstep", namespace)  # fmt: skip
+        metrics_node = results.pop("metrics_node", None)
+        (args.out / "metrics_node.json").write_text(
+            json_output.dumps(metrics_node, indent=2) + "\n"
+        )
+        if results.get("failure") is None:
+            results.pop("failure", None)
+        simulate.write_outputs(args.out, results, None)
     print(simulate.summary_line(results, args.out), file=sys.stderr)
     return 0 if results["status"] != "failed" else 1

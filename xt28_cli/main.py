@@ -68,6 +68,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         print(f"xt28 {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a full disk, a folder that cannot be written: a fact, not a bug
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"xt28 {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt as exc:
         print(f"xt28 {args.command}: interrupted ({exc or 'SIGINT'}); what was written is "
               f"closed and marked interrupted", file=sys.stderr)  # fmt: skip

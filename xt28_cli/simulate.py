@@ -21,8 +21,10 @@ from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.controller import NoOpController
 from xt28_sim.iso8608 import CLASS_GD_N0_M3
+from xt28_sim.output_folder import output_folder
 from xt28_sim.run_bag import COMMAND_TOPICS, RunBagRecorder
 from xt28_sim.run_options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
+from xt28_sim.run_size import DISK_BYTES_PER_SIM_SECOND, check_disk
 from xt28_sim.runner import Simulator
 from xt28_sim.suspension import KINDS
 
@@ -79,6 +81,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--out", type=Path, metavar="DIR", help="default: bags/<run-id> (time, suspension, terrain)"
     )
+    parser.add_argument(
+        "--overwrite", action="store_true",
+        help="--out may hold an earlier run: its outputs are removed first",
+    )  # fmt: skip
 
 
 def options_of(args: argparse.Namespace) -> RunOptions:
@@ -115,13 +121,6 @@ def out_dir(args: argparse.Namespace, options: RunOptions) -> Path:
     return Path("bags") / f"{stamp}-{options.suspension}-{options.terrain}-{digest[:6]}"
 
 
-def make_out_dir(out: Path) -> None:
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create {out}: {exc}") from None
-
-
 def write_outputs(out: Path, results: dict, timeseries: dict | None) -> None:
     """metrics.json and, if recorded, timeseries.npz."""
     (out / "metrics.json").write_text(json_output.dumps(results, indent=2) + "\n")
@@ -152,18 +151,21 @@ def run(args: argparse.Namespace) -> int:
     config, described = options.build(
         controller=controller, record=not args.no_timeseries, gui=args.gui
     )
-    make_out_dir(args.out)
-    recorder = None
-    if not args.no_bag:
-        set_up = bag_set_up(config, described, args.controller, gains_of(controller))
-        recorder = RunBagRecorder(args.out / "bag", set_up)
-    try:
-        result = Simulator().run(config, recorder)
-    except KeyboardInterrupt as exc:  # the bag is closed; the metrics so far, marked
-        write_outputs(args.out, results_json(exc.result, config, described, args.controller),
-                      exc.result.timeseries)  # fmt: skip
-        raise
-    results = results_json(result, config, described, args.controller)
-    write_outputs(args.out, results, result.timeseries)
+    recorded = (not args.no_bag) + (not args.no_timeseries)
+    check_disk(0.5 * recorded * DISK_BYTES_PER_SIM_SECOND * options.duration_s, args.out,
+               f"a run of {options.duration_s:g} s")  # fmt: skip
+    with output_folder(args.out, overwrite=args.overwrite):
+        recorder = None
+        if not args.no_bag:
+            set_up = bag_set_up(config, described, args.controller, gains_of(controller))
+            recorder = RunBagRecorder(args.out / "bag", set_up)
+        try:
+            result = Simulator().run(config, recorder)
+        except KeyboardInterrupt as exc:  # the bag is closed; the metrics so far, marked
+            write_outputs(args.out, results_json(exc.result, config, described, args.controller),
+                          exc.result.timeseries)  # fmt: skip
+            raise
+        results = results_json(result, config, described, args.controller)
+        write_outputs(args.out, results, result.timeseries)
     print(summary_line(results, args.out), file=sys.stderr)
     return 0

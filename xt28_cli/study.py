@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     bar = ProgressBar()
     started = time.monotonic()
     study = Study(config, out, progress=bar, note=bar.note)
-    with Evaluator(args.workers, args.dask) as evaluator:
+    with Evaluator(args.workers, args.dask, note=bar.note) as evaluator:
         result = study.run(evaluator, resume=args.resume)
     report = write_report(result)
     minutes = (time.monotonic() - started) / 60.0

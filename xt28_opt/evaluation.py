@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
 import time
 import traceback
 from collections.abc import Callable
@@ -46,6 +47,15 @@ class ConstraintLimits:
     """Share of time a wheel may be off the ground."""
     saturation_fraction: float = 0.01
     """Share of corner-steps a cylinder may sit at its capacity."""
+
+    def validated(self) -> ConstraintLimits:
+        for name in ("tip_fraction", "unloaded_fraction", "saturation_fraction"):
+            value = getattr(self, name)
+            share = isinstance(value, int | float) and math.isfinite(value) and 0 <= value <= 1
+            if not share or (name == "tip_fraction" and value == 0.0):
+                low = "(0" if name == "tip_fraction" else "[0"
+                raise InputError(f"limits: {name} must be a share in {low}, 1], got {value!r}")
+        return self
 
 
 @dataclass(frozen=True)

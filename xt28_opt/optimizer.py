@@ -2,7 +2,8 @@
 
 The algorithm asks for a generation, the evaluator runs it (each evaluation a table row as it
 completes), the algorithm is told the objectives and constraints, the front's hypervolume is
-taken, and the algorithm (its random state included) is pickled as the generation's checkpoint.
+taken, and the algorithm's state (population, counters, random state) is saved as data, the
+generation's checkpoint (`checkpoint`: no pickle, so a checkpoint cannot run code).
 A resumed optimisation loads the checkpoint and finds the evaluations of the interrupted
 generation in the table, so with the same seed it ends with the population of an uninterrupted
 one. Problem (what a point means: the tasks), Algorithm (pymoo's NSGA2) and Termination (a
@@ -11,8 +12,7 @@ number of generations) stay apart, as in pymoo.
 
 from __future__ import annotations
 
-import os
-import pickle
+import json
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -23,6 +23,7 @@ from pymoo.core.problem import Problem
 from pymoo.indicators.hv import HV
 
 from xt28_metrics.errors import InputError
+from xt28_opt import checkpoint as checkpoints
 from xt28_opt.parallel import Evaluator
 from xt28_opt.study_table import StudyTable
 
@@ -34,11 +35,17 @@ class NsgaSettings:
     seed: int = 1
 
     def validated(self) -> NsgaSettings:
+        for name in ("pop_size", "n_gen", "seed"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise InputError(f"NSGA-II {name} must be a whole number, got {value!r}")
         if self.pop_size < 4 or self.n_gen < 1:
             raise InputError(
                 f"NSGA-II needs a population of 4 or more and 1 or more generations, "
                 f"got {self.pop_size} and {self.n_gen}"
             )
+        if not 0 <= self.seed < 2**32:
+            raise InputError(f"the NSGA-II seed must be in [0, 2^32), got {self.seed}")
         return self
 
 
@@ -105,35 +112,37 @@ class Optimization:
 
     # -- checkpoints --------------------------------------------------------------------------
 
-    def _start(self, resume: bool):
-        if self.checkpoint.is_file():
-            if not resume:
-                raise InputError(
-                    f"{self.checkpoint} exists: resume it (--resume) or start anew elsewhere"
-                )
-            with self.checkpoint.open("rb") as stream:
-                state = pickle.load(stream)
-            if state["fingerprint"] != self.fingerprint:
-                raise InputError(
-                    f"{self.checkpoint}: made with other settings, bounds or "
-                    f"objectives than these; not resumed"
-                )
-            return state["algorithm"], state["history"]
+    def _algorithm(self):
         algorithm = NSGA2(pop_size=self.settings.pop_size, eliminate_duplicates=True)
         algorithm.setup(
             self.problem, termination=("n_gen", self.settings.n_gen), seed=self.settings.seed
         )
-        return algorithm, []
+        return algorithm
+
+    def check_checkpoint(self) -> None:
+        """Refuse a checkpoint this optimisation cannot resume from (before anything runs)."""
+        if self.checkpoint.is_file():
+            checkpoints.restore(self.checkpoint, self._algorithm(), self.problem)
+            meta, _ = checkpoints.load(self.checkpoint)
+            if meta["fingerprint"] != json_plain(self.fingerprint):
+                raise InputError(
+                    f"{self.checkpoint}: made with other settings, bounds or "
+                    f"objectives than these; not resumed"
+                )
+
+    def _start(self, resume: bool):
+        algorithm = self._algorithm()
+        if not self.checkpoint.is_file():
+            return algorithm, []
+        if not resume:
+            raise InputError(
+                f"{self.checkpoint} exists: resume it (--resume) or start anew elsewhere"
+            )
+        self.check_checkpoint()
+        return algorithm, checkpoints.restore(self.checkpoint, algorithm, self.problem)
 
     def _save(self, algorithm, history: list[dict]) -> None:
-        self.checkpoint.parent.mkdir(parents=True, exist_ok=True)
-        partial = self.checkpoint.with_suffix(".partial")
-        with partial.open("wb") as stream:
-            pickle.dump(
-                {"fingerprint": self.fingerprint, "algorithm": algorithm, "history": history},
-                stream,
-            )
-        os.replace(partial, self.checkpoint)  # a kill leaves the old checkpoint or the new
+        checkpoints.save(self.checkpoint, algorithm, json_plain(self.fingerprint), history)
 
     # -- the loop -----------------------------------------------------------------------------
 
@@ -200,3 +209,8 @@ class Optimization:
         tasks = list(self.tasks_for(opt.get("X")))
         feasible = self._feasible(opt)
         return [done[t.run_id] for t, ok in zip(tasks, feasible, strict=True) if ok]
+
+
+def json_plain(value):
+    """`value` as it comes back from JSON (tuples become lists), for comparisons."""
+    return json.loads(json.dumps(value))

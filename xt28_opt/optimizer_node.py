@@ -89,7 +89,7 @@ class OptimizerNode(Node):
         study = Study(config, out, progress=self.publish, note=self.bar.note)
         dask = self.get_parameter("dask").value or None
         # `with`: an interrupted study stops its workers instead of waiting for their tasks
-        with Evaluator(self.get_parameter("workers").value, dask) as workers:
+        with Evaluator(self.get_parameter("workers").value, dask, self.bar.note) as workers:
             graph = _Graph(self) if self.get_parameter("graph").value else None
             try:  # in graph mode the verification runs (detailed tyre, time series) stay on
                 evaluator = graph.evaluator if graph is not None else workers  # the workers

@@ -47,12 +47,29 @@ class _StreamingDask(DaskParallelization):
         return results
 
 
+def usable_cores() -> int:
+    """Cores this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
+
+
 class Evaluator:
     """Maps a task function over tasks; `close()` (or `with`) releases workers and clients."""
 
-    def __init__(self, workers: int = 1, dask_address: str | None = None) -> None:
-        if workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
+    def __init__(
+        self,
+        workers: int = 1,
+        dask_address: str | None = None,
+        note: Callable[[str], None] = lambda text: None,
+    ) -> None:
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise InputError(f"--workers must be a whole number of at least 1, got {workers!r}")
+        cores = usable_cores()
+        if workers > cores and not dask_address:
+            note(f"--workers {workers}: capped at this machine's {cores} cores (each "
+                 f"simulation uses one; more processes would only share them)")  # fmt: skip
+            workers = cores
         self.workers, self.dask_address = workers, dask_address
         self._pool = None
         self._client = None

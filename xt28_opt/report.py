@@ -105,15 +105,26 @@ def _front_csv(path: Path, fronts) -> None:
 
 
 def _fronts(plt, path, terrain, fronts, base, names, title):
+    _save(plt, fronts_figure(plt, terrain, fronts, base, names, title), path)
+    return path.name, f"{terrain}: Pareto fronts of the three suspensions (Figure 4)"
+
+
+def fronts_figure(plt, terrain, fronts, base, names, title):
+    """The fronts, the axes on them: the unsuspended machine (the hypervolume's reference) is
+    named in a corner instead of drawn, as it lies far outside them."""
     fig, ax = plt.subplots(figsize=(7, 5))
     for i, name in enumerate(n for n in names if n in fronts):
-        _plot_front(ax, fronts[name].front, color=f"C{i}", label=LABELS[name], ms=4)
-    ax.plot([base["a_v"]], [base["nt_n"] / 1e3], "kx", ms=9, label="unsuspended (reference)")
+        _plot_front(ax, fronts[name].front, color=f"C{i}", label=LABELS[name], ms=5)
+    reference = (
+        f"unsuspended (reference): a_v {base['a_v']:.3f} m/s², Nt {base['nt_n'] / 1e3:.1f} kN"
+    )
+    ax.text(0.98, 0.98, reference, transform=ax.transAxes, ha="right", va="top", fontsize=8,
+            bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.8})  # fmt: skip
+    ax.margins(0.15)
     ax.set(xlabel="a_v (m/s²)", ylabel="Nt (kN)", title=f"{title}: {terrain}")
     ax.grid(alpha=0.3)
-    ax.legend()
-    _save(plt, fig, path)
-    return path.name, f"{terrain}: Pareto fronts of the three suspensions (Figure 4)"
+    ax.legend(loc="lower right")
+    return fig
 
 
 def _egh(plt, path, terrain, fronts, pairs):
@@ -151,6 +162,13 @@ def _series(plt, path, terrain, verified):
 
 
 def _hypervolume(plt, path, result):
+    _save(plt, hypervolume_figure(plt, result), path)
+    return path.name, "hypervolume of each front after every generation"
+
+
+def hypervolume_figure(plt, result):
+    from matplotlib.ticker import MaxNLocator
+
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for terrain, fronts in result.optimizations.items():
         for name, r in fronts.items():
@@ -163,10 +181,10 @@ def _hypervolume(plt, path, result):
                 label=f"{terrain} {LABELS[name]}",
             )
     ax.set(xlabel="generation", ylabel="hypervolume (m/s² kN, against unsuspended)")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))  # generations are whole
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    _save(plt, fig, path)
-    return path.name, "hypervolume of each front after every generation"
+    return fig
 
 
 def _fmt(value, digits=3) -> str:

@@ -38,6 +38,7 @@ from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
 from xt28_opt.parallel import Evaluator
 from xt28_opt.study_config import SYSTEMS, StudyConfig
 from xt28_opt.study_table import StudyTable
+from xt28_sim.output_folder import folder_lock
 
 UNSUSPENDED = DesignSpace("unsuspended", "unsuspended", "none", ())
 
@@ -120,8 +121,16 @@ class Study:
 
     def run(self, evaluator: Evaluator, resume: bool = False,
             verifier: Evaluator | None = None) -> StudyResult:  # fmt: skip
-        """The study; `verifier` runs the verification (default: `evaluator`)."""
+        """The study; `verifier` runs the verification (default: `evaluator`). One study at
+        a time writes a folder."""
+        if resume and not (self.folder / "study.json").is_file():
+            raise InputError(f"{self.folder}: no study to resume")
+        with folder_lock(self.folder):
+            return self._run(evaluator, resume, verifier)
+
+    def _run(self, evaluator: Evaluator, resume: bool, verifier: Evaluator | None) -> StudyResult:
         table = self._open(resume)
+        self.check_checkpoints(table)
         self.note(f"study {self.config.name} in {self.folder}: evaluations on {evaluator.where}")
         baselines = {t: self.baseline(t) for t in self.config.terrains}
         optimizations: dict[str, dict[str, OptimizationResult]] = {}
@@ -147,7 +156,28 @@ class Study:
             )
         return result.report | {"status": result.status}
 
+    def check_checkpoints(self, table: StudyTable) -> None:
+        """Every checkpoint there is must be one this study can resume from: a damaged,
+        changed or foreign one is refused before anything runs (a pickle of an older xt28 is
+        never loaded: it could run code)."""
+        folder = self.folder / "checkpoints"
+        legacy = sorted(folder.glob("*.pkl")) if folder.is_dir() else []
+        if legacy:
+            raise InputError(
+                f"{legacy[0]}: a pickled checkpoint of an older xt28, not loaded (unpickling "
+                f"runs code); delete {folder}/*.pkl to run those problems again"
+            )
+        for terrain in self.config.terrains:
+            for name in self.config.problems:
+                optimization = self._optimization(terrain, self.spaces[name], table, [1.0, 1.0])
+                optimization.check_checkpoint()
+
     def optimize(self, terrain, space, table, reference, evaluator, resume) -> OptimizationResult:
+        optimization = self._optimization(terrain, space, table, reference)
+        done = optimization.checkpoint.is_file()
+        return optimization.run(evaluator, resume=resume or done)
+
+    def _optimization(self, terrain, space, table, reference) -> Optimization:
         problem = f"{terrain}/{space.name}"
         budget = self.config.bag_budget_gb * 1e9
 
@@ -158,7 +188,7 @@ class Study:
                     self.folder / "bags", table.rows, budget, OBJECTIVES, self._log_drop
                 )
 
-        optimization = Optimization(
+        return Optimization(
             name=problem,
             bounds=space.bounds(),
             tasks_for=lambda xs: [self.task(terrain, space, x) for x in xs],
@@ -166,13 +196,11 @@ class Study:
             objectives=OBJECTIVES,
             constraints=[f"g_{c}" for c in CONSTRAINTS],
             table=table,
-            checkpoint=self.folder / "checkpoints" / f"{terrain}__{space.name}.pkl",
+            checkpoint=self.folder / "checkpoints" / f"{terrain}__{space.name}.npz",
             settings=self.config.nsga,
             reference_point=reference,
             progress=progress,
         )
-        done = optimization.checkpoint.is_file()
-        return optimization.run(evaluator, resume=resume or done)
 
     def _log_drop(self, text: str) -> None:
         with (self.folder / "drops.log").open("a") as log:

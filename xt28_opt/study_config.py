@@ -6,6 +6,7 @@ Two presets: `quick` (the demo: minutes on two cores, the paper's findings in di
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -40,19 +41,24 @@ class StudyConfig:
     """A design-space YAML ('' for the shipped one)."""
 
     def validated(self) -> StudyConfig:
+        """The whole study checked before anything is made: settings, limits, problems, and
+        each terrain's run built (terrain, machine, tyre) as its evaluations would build it."""
         self.nsga.validated()
+        self.limits.validated()
         if not self.terrains:
             raise InputError("a study needs at least one terrain")
         unknown = sorted(set(self.problems) - set(PROBLEMS))
-        if unknown:
-            raise InputError(f"unknown problem {unknown[0]!r} (one of {', '.join(PROBLEMS)})")
+        if unknown or not self.problems:
+            raise InputError(
+                f"unknown problem {(unknown or [''])[0]!r} (one of {', '.join(PROBLEMS)})"
+            )
         if not (math.isfinite(self.bag_budget_gb) and self.bag_budget_gb > 0.0):
             raise InputError(f"the bag budget must be positive, got {self.bag_budget_gb} GB")
         if self.verify_tire not in ("point", "enveloping"):
             raise InputError(f"verify_tire must be point or enveloping, got {self.verify_tire!r}")
         for name, options in self.terrains.items():
             try:
-                options.checked()
+                options.build()
             except InputError as exc:
                 raise InputError(f"terrain {name}: {exc}") from None
         return self
@@ -62,28 +68,41 @@ class StudyConfig:
 
     @classmethod
     def from_dict(cls, data: dict, where: str = "study config") -> StudyConfig:
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise InputError(f"{where}: unknown key {unknown[0]!r} ({', '.join(sorted(known))})")
+        """A config from its mapping (a YAML file's), every value of the type its key needs."""
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        data = _mapping(where, "the config", data, set(fields))
+        problems = data.get("problems", list(PROBLEMS))
+        if isinstance(problems, str):
+            problems = [problems]  # one problem named on its own
+        if not (isinstance(problems, list) and all(isinstance(p, str) for p in problems)):
+            raise InputError(f"{where}: problems must be a list of names, got {problems!r}")
+        terrains = data.get("terrains") or {}
+        if not isinstance(terrains, dict):
+            raise InputError(f"{where}: terrains must map names to runs, got {terrains!r}")
+        runs = {}
+        for name, value in terrains.items():
+            mapping = _typed_fields(where, f"terrain {name}", value, RunOptions)
+            options = RunOptions(**{"speed_m_s": 0.5, "duration_s": 30.0} | mapping)
+            try:
+                runs[str(name)] = options.check_applicable(options.given() & set(mapping))
+            except InputError as exc:
+                raise InputError(f"{where}: terrain {name}: {exc}") from None
+        config = cls(
+            name=_typed(where, "name", data.get("name", "study"), "str"),
+            nsga=NsgaSettings(**_typed_fields(where, "nsga", data.get("nsga") or {}, NsgaSettings)),
+            terrains=runs,
+            problems=tuple(problems),
+            limits=ConstraintLimits(
+                **_typed_fields(where, "limits", data.get("limits") or {}, ConstraintLimits)
+            ),
+            bag_budget_gb=_typed(where, "bag_budget_gb", data.get("bag_budget_gb", 2.0), "float"),
+            verify_tire=_typed(where, "verify_tire", data.get("verify_tire", "enveloping"), "str"),
+            design_spaces=_typed(where, "design_spaces", data.get("design_spaces", ""), "str"),
+        )
         try:
-            terrains = {
-                name: RunOptions(**{"speed_m_s": 0.5, "duration_s": 30.0} | dict(value))
-                for name, value in (data.get("terrains") or {}).items()
-            }
-            config = cls(
-                name=str(data.get("name", "study")),
-                nsga=NsgaSettings(**(data.get("nsga") or {})),
-                terrains=terrains,
-                problems=tuple(data.get("problems", PROBLEMS)),
-                limits=ConstraintLimits(**(data.get("limits") or {})),
-                bag_budget_gb=float(data.get("bag_budget_gb", 2.0)),
-                verify_tire=str(data.get("verify_tire", "enveloping")),
-                design_spaces=str(data.get("design_spaces", "")),
-            )
-        except TypeError as exc:
+            return config.validated()
+        except InputError as exc:
             raise InputError(f"{where}: {exc}") from None
-        return config.validated()
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> StudyConfig:
@@ -93,6 +112,45 @@ class StudyConfig:
 
     def fingerprint(self) -> str:
         return json.dumps(self.as_dict(), sort_keys=True)
+
+
+def _mapping(where: str, what: str, value, known: set[str]) -> dict:
+    if not isinstance(value, dict):
+        raise InputError(f"{where}: {what} must be a mapping, got {value!r}")
+    unknown = sorted(set(value) - known)
+    if unknown:
+        raise InputError(
+            f"{where}: unknown key {unknown[0]!r} in {what} ({', '.join(sorted(known))})"
+        )
+    return value
+
+
+def _typed_fields(where: str, what: str, value, kind) -> dict:
+    """A mapping of `kind`'s dataclass fields, each value of its field's type."""
+    types = {f.name: str(f.type) for f in dataclasses.fields(kind)}
+    mapping = _mapping(where, what, value, set(types))
+    return {k: _typed(where, f"{what}: {k}", v, types[k]) for k, v in mapping.items()}
+
+
+def _typed(where: str, key: str, value, kind: str):
+    """`value` as `kind` ('int', 'float', 'str', 'list[str]'), or an error naming the key.
+    A number YAML 1.1 left as text ('1e9') counts as the number."""
+    if kind == "float" and isinstance(value, str):
+        with contextlib.suppress(ValueError):
+            value = float(value)
+    ok = {
+        "int": isinstance(value, int) and not isinstance(value, bool),
+        "float": isinstance(value, int | float)
+        and not isinstance(value, bool)
+        and math.isfinite(value),
+        "str": isinstance(value, str),
+        "list[str]": isinstance(value, list) and all(isinstance(v, str) for v in value),
+    }.get(kind, True)
+    if not ok:
+        need = {"int": "a whole number", "float": "a finite number", "str": "text",
+                "list[str]": "a list of texts"}[kind]  # fmt: skip
+        raise InputError(f"{where}: {key} must be {need}, got {value!r}")
+    return float(value) if kind == "float" else value
 
 
 TRACK = {"terrain": "track", "speed_m_s": 0.5, "duration_s": 30.0}

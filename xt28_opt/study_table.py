@@ -7,6 +7,7 @@ read back and a design already evaluated (same run id) is not run again. Floats 
 
 from __future__ import annotations
 
+import contextlib
 import csv
 from pathlib import Path
 
@@ -30,6 +31,9 @@ COLUMNS = (
     "values",
 )
 TEXT = {"run_id", "problem", "status", "reason", "bag", "x", "values"}
+PATHS = {"bag"}
+"""Columns of paths: written relative to the table's folder, read back against where it is now,
+so a study folder still works after it was moved or copied."""
 NUMERIC = set(COLUMNS) - TEXT
 
 
@@ -72,18 +76,29 @@ class StudyTable:
                 if None in row or None in row.values():
                     raise InputError(f"{self.path}:{line}: a row with the wrong number of cells")
                 try:
-                    rows.append(
-                        {k: float(v) if k in self.numeric and v else v for k, v in row.items()}
-                    )
+                    rows.append({k: self._value(k, v) for k, v in row.items()})
                 except ValueError:
                     raise InputError(
                         f"{self.path}:{line}: a number column does not hold a number"
                     ) from None
         return rows
 
+    def _value(self, column: str, text: str):
+        if column in self.numeric and text:
+            return float(text)
+        if column in PATHS and text and not Path(text).is_absolute():
+            return str(self.path.parent.resolve() / text)
+        return text
+
+    def _stored(self, column: str, value) -> str:
+        if column in PATHS and value:
+            with contextlib.suppress(ValueError):
+                return str(Path(value).resolve().relative_to(self.path.parent.resolve()))
+        return _text(value)
+
     def append(self, row: dict) -> None:
         with self.path.open("a", newline="") as stream:
-            csv.writer(stream).writerow([_text(row.get(c)) for c in self.columns])
+            csv.writer(stream).writerow([self._stored(c, row.get(c)) for c in self.columns])
             stream.flush()
         self.rows.append({c: row.get(c) for c in self.columns})
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
+from xt28_sim.run_size import check_memory, terrain_bytes
 from xt28_sim.terrain_profile import TerrainError, TerrainProfile
 
 N0_CYCLES_PER_M = 0.1
@@ -83,6 +84,8 @@ def isotropic_coherence(n_cycles_per_m: np.ndarray, track_width_m: float) -> np.
 def generate(spec: Iso8608Spec) -> TerrainProfile:
     """A two-track ISO 8608 profile starting at x = 0 (see the module docstring)."""
     spec.validate()
+    length = spec.level_m + spec.fade_m + spec.length_m
+    check_memory(terrain_bytes(length, spec.step_m), f"an ISO 8608 profile of {length:g} m")
     n_samples = round((spec.fade_m + spec.length_m) / spec.step_m)  # the rough part, fade included
     n_freq = n_samples // 2 + 1
     dn = 1.0 / (n_samples * spec.step_m)
@@ -105,7 +108,17 @@ def generate(spec: Iso8608Spec) -> TerrainProfile:
     rough *= _fade_in(spec.step_m * np.arange(rough.shape[0]), spec.fade_m)[:, None]
     level = np.zeros((round(spec.level_m / spec.step_m), 2))
     z = np.round(np.vstack([level, rough]), 6)
-    return TerrainProfile(0.0, spec.step_m, z, f"ISO 8608 (seed {spec.seed})")
+    return TerrainProfile(
+        0.0, spec.step_m, z, f"ISO 8608 {class_name(spec.gd_n0_m3)} (seed {spec.seed})"
+    )
+
+
+def class_name(gd_n0_m3: float) -> str:
+    """'class F' for a class's geometric mean Gd(n0), else the value itself."""
+    for name, value in CLASS_GD_N0_M3.items():
+        if math.isclose(gd_n0_m3, value, rel_tol=1e-9):
+            return f"class {name}"
+    return f"Gd(n0) = {gd_n0_m3:g} m³"
 
 
 def _fade_in(x_m: np.ndarray, fade_m: float) -> np.ndarray:

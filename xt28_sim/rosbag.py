@@ -21,6 +21,7 @@ so an interrupted bag is closed whole, its counts those of its file. Reading is 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -230,6 +231,8 @@ class BagWriter:
         self._on_disk = self._stream.tell()
         self._closed = False
         self._write_metadata(RECORDING)
+        self._disk_counts = Counter(self.counts)
+        """The counts of the messages in chunks already on disk (what a failed bag holds)."""
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
         name = absolute(topic)
@@ -237,15 +240,35 @@ class BagWriter:
         if channel is None:
             raise BagError(f"topic {topic!r} was not declared for this bag")
         with deferred():  # a stop signal lands between records, never inside one
-            self._writer.add_message(channel, log_time_ns, data, log_time_ns, self.counts[name])
-            self.counts[name] += 1
-            first = self.first_ns
-            self.first_ns = log_time_ns if first is None else min(first, log_time_ns)
-            self.last_ns = max(self.last_ns, log_time_ns)
-            if self._stream.tell() != self._on_disk:  # a chunk went out: its messages are safe
-                self._stream.flush()
-                self._on_disk = self._stream.tell()
-                self._write_metadata(RECORDING)
+            try:
+                self._writer.add_message(channel, log_time_ns, data, log_time_ns,
+                                         self.counts[name])  # fmt: skip
+                self.counts[name] += 1
+                first = self.first_ns
+                self.first_ns = log_time_ns if first is None else min(first, log_time_ns)
+                self.last_ns = max(self.last_ns, log_time_ns)
+                if self._stream.tell() != self._on_disk:  # a chunk went out: its messages are
+                    self._stream.flush()  # on disk
+                    self._on_disk = self._stream.tell()
+                    self._disk_counts = Counter(self.counts)
+                    self._write_metadata(RECORDING)
+            except OSError as exc:
+                self._fail(exc)
+
+    def _fail(self, exc: OSError) -> None:
+        """A write failed (a full disk): close the bag as far as it got, then say so, once."""
+        reason = exc.strerror or str(exc)
+        self._closed = True
+        with contextlib.suppress(OSError):
+            self._stream.close()
+        self.counts = self._disk_counts
+        self.custom_data["error"] = f"writing stopped: {reason}"
+        with contextlib.suppress(OSError):
+            self._write_metadata("failed")
+        raise BagError(
+            f"cannot write the bag {self.folder}: {reason}; it holds the "
+            f"{sum(self.counts.values())} messages written before"
+        ) from None
 
     def close(self, **custom_data: str) -> Path:
         """Finish the bag; extra custom data (the run's `status`) is added first."""
@@ -253,12 +276,15 @@ class BagWriter:
             return self.folder
         self.custom_data |= {k: str(v) for k, v in custom_data.items()}
         with deferred():
-            text = self._metadata_text(self.custom_data.get("status", "closed"))
-            self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
-            self._writer.finish()
-            self._stream.close()
-            self._replace_metadata(text)
-            self._closed = True
+            try:
+                text = self._metadata_text(self.custom_data.get("status", "closed"))
+                self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
+                self._writer.finish()
+                self._stream.close()
+                self._replace_metadata(text)
+                self._closed = True
+            except OSError as exc:
+                self._fail(exc)
         return self.folder
 
     def _write_metadata(self, status: str) -> None:

@@ -13,6 +13,7 @@ from pathlib import Path
 from xt28_metrics.errors import InputError
 from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
 from xt28_sim.params import load_params
+from xt28_sim.run_size import check_memory, run_bytes
 from xt28_sim.runner import RunConfig, RunResult, check_speed_and_duration
 from xt28_sim.terrain_profile import TerrainProfile
 from xt28_sim.test_track import load_test_track
@@ -75,6 +76,10 @@ class RunOptions:
         if self.tire not in TIRES:
             raise InputError(f"tire must be one of {TIRES}, got {self.tire!r}")
         params = load_params(Path(self.params_file) if self.params_file else None, self.overrides)
+        self.checked()
+        step = params.numerics.physics_step_s
+        check_memory(run_bytes(self.duration_s, step, bool(config.get("record"))),
+                     f"recording the time series of {self.duration_s:g} s")  # fmt: skip
         terrain, described = self.terrain_profile()
         run = RunConfig(
             params=params,

@@ -68,6 +68,21 @@ class RunConfig:
             raise InputError(f"unknown suspension {self.suspension!r} ({', '.join(KINDS)})")
         check_speed_and_duration(self.speed_m_s, self.duration_s)
         check_exposure_hours(self.exposure_hours)
+        self.terrain.require_covers(*self.x_span_m())
+
+    def x_span_m(self) -> tuple[float, float]:
+        """The stretch of terrain the run's wheels may reach."""
+        x_start = self.start_m()
+        reach = max(self.params.geometry.wheel_x_m) + self.params.tire.radius_m
+        travel = self.speed_m_s * self.duration_s * 1.05 + 0.5
+        return x_start - reach, x_start + travel + reach
+
+    def start_m(self) -> float:
+        """The middle axle's start: given, or the rear tyres just inside the profile's start."""
+        if self.x_start_m is not None:
+            return self.x_start_m
+        rear_x = min(self.params.geometry.wheel_x_m)
+        return self.terrain.x0_m - rear_x + self.params.tire.radius_m + START_MARGIN_M
 
 
 def check_speed_and_duration(speed_m_s: float, duration_s: float) -> None:
@@ -102,11 +117,6 @@ class RunResult:
     timeseries: dict[str, np.ndarray] | None = None
 
 
-def default_start_m(config: RunConfig) -> float:
-    rear_x = min(config.params.geometry.wheel_x_m)
-    return config.terrain.x0_m - rear_x + config.params.tire.radius_m + START_MARGIN_M
-
-
 @dataclass(frozen=True)
 class Block:
     """Consecutive physics steps checked and streamed into the metrics: what gets published."""
@@ -130,10 +140,7 @@ class RunSession:
         self.config = config
         self.started = time.perf_counter()
         params = config.params
-        x_start = default_start_m(config) if config.x_start_m is None else config.x_start_m
-        reach = max(params.geometry.wheel_x_m) + params.tire.radius_m
-        travel = config.speed_m_s * config.duration_s * 1.05 + 0.5
-        config.terrain.require_covers(x_start - reach, x_start + travel + reach)
+        x_start = config.start_m()
         self.plant = XT28Plant(
             params,
             config.terrain,

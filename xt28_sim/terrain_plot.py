@@ -19,8 +19,28 @@ def welch_psd(profile: TerrainProfile, skip_m: float = 0.0) -> tuple[np.ndarray,
     return n[1:], psd[1:]
 
 
+TRACK_COLOURS = {LEFT: "C0", RIGHT: "C3"}
+"""One colour per track, in the profile and the PSD alike."""
+
+
+def title_of(profile: TerrainProfile) -> str:
+    """The profile's name, a file by its name only (not the folder it was read from)."""
+    return Path(profile.name).name if "/" in profile.name else profile.name
+
+
 def plot_terrain(profile: TerrainProfile, path: Path, skip_m: float = 0.0) -> None:
     """Write a PNG: profile on top, PSD of both tracks with the ISO 8608 class bands below."""
+    import matplotlib.pyplot as plt
+
+    fig = terrain_figure(profile, skip_m)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def terrain_figure(profile: TerrainProfile, skip_m: float = 0.0):
+    """The figure of `plot_terrain` (matplotlib, Agg)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -28,9 +48,9 @@ def plot_terrain(profile: TerrainProfile, path: Path, skip_m: float = 0.0) -> No
 
     fig, (ax_z, ax_psd) = plt.subplots(2, 1, figsize=(9, 8), height_ratios=[1, 2])
     x = profile.x_m
-    ax_z.plot(x, profile.z_m[:, LEFT], lw=0.7, label="left")
-    ax_z.plot(x, profile.z_m[:, RIGHT], lw=0.7, label="right")
-    ax_z.set(xlabel="x (m)", ylabel="z (m)", title=profile.name)
+    for track, label in ((LEFT, "left track"), (RIGHT, "right track")):
+        ax_z.plot(x, profile.z_m[:, track], lw=0.7, color=TRACK_COLOURS[track], label=label)
+    ax_z.set(xlabel="x (m)", ylabel="z (m)", title=title_of(profile))
     ax_z.legend(loc="upper right")
     n, psd = welch_psd(profile, skip_m)
     band = np.geomspace(max(n[0], 1e-3), n[-1], 200)
@@ -38,16 +58,14 @@ def plot_terrain(profile: TerrainProfile, path: Path, skip_m: float = 0.0) -> No
         shape = (band / N0_CYCLES_PER_M) ** -2.0
         ax_psd.fill_between(band, gd0 / 2 * shape, gd0 * 2 * shape, color=f"C{i % 10}", alpha=0.12)
         ax_psd.text(band[0] * 1.1, gd0 * shape[0], name, fontsize=9, va="center")
-    ax_psd.loglog(n, psd[:, LEFT], lw=0.8, color="k", label="left track (Welch)")
-    ax_psd.loglog(n, psd[:, RIGHT], lw=0.8, color="r", label="right track (Welch)")
+    for track, label in ((LEFT, "left track (Welch)"), (RIGHT, "right track (Welch)")):
+        ax_psd.loglog(n, psd[:, track], lw=0.8, color=TRACK_COLOURS[track], label=label)
     ax_psd.set(
         xlabel="spatial frequency n (cycles/m)",
         ylabel="Gd(n) (m³)",
-        title="Displacement PSD against ISO 8608 classes A-H (bands: half to double)",
+        title=f"{title_of(profile)}: displacement PSD against the ISO 8608 classes A-H "
+        "(bands: half to double)",
     )
     ax_psd.set_ylim(max(psd[psd > 0].min(), 1e-12), None)
     ax_psd.legend(loc="lower left")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return fig

@@ -1,0 +1,126 @@
+"""The figures of the README's verification table and docs/control.md's controller table.
+
+Not a speed benchmark: it prints what the physics and the controllers give at the default step,
+so that the figures quoted can be reproduced (the checks themselves are in `make test`,
+test/test_sim_physics.py and test/test_control.py). About three minutes on one core.
+Run: `python bench/verification_table.py [--only convergence|runs|controllers|statics]`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(var, "1")
+
+import numpy as np  # noqa: E402
+
+from xt28_control.controller import SuspensionController  # noqa: E402
+from xt28_sim.drop_test import drop_test  # noqa: E402
+from xt28_sim.geometry import G_M_S2, Geometry  # noqa: E402
+from xt28_sim.iso8608 import Iso8608Spec, generate  # noqa: E402
+from xt28_sim.params import load_params  # noqa: E402
+from xt28_sim.runner import RunConfig, Simulator  # noqa: E402
+from xt28_sim.terrain_profile import TerrainProfile  # noqa: E402
+from xt28_sim.test_track import load_test_track  # noqa: E402
+
+FLAT = TerrainProfile(0.0, 0.05, np.zeros((400, 2)), "flat")
+CLASS_F_SPEED = 6.0 / 3.6
+REFERENCE_STEP_S = 0.0005
+KEYS = ("a_v", "vdv_max_unfactored", "nt_n")
+
+
+def run(params, terrain, speed, duration, suspension="passive", tire="point", controller=None,
+        **kw):  # fmt: skip
+    config = RunConfig(params, terrain, speed, duration, suspension, tire, controller=controller,
+                       **kw)  # fmt: skip
+    return Simulator().run(config)
+
+
+def at_step(params, step_s):
+    return params.replace(**{"numerics.physics_step_s": step_s,
+                             "numerics.control_steps": round(0.004 / step_s)})  # fmt: skip
+
+
+def statics(params) -> None:
+    total = Geometry(params).total_mass_kg * G_M_S2
+    for suspension in ("passive", "unsuspended"):
+        ts = run(params, FLAT, 0.0, 3.0, suspension, record=True).timeseries
+        last = ts["t_s"] > 2.0
+        loads = ts["truth_wheel_load_n"][last].sum(axis=1)
+        height = ts["truth_chassis_position_m"][last, 2]
+        print(f"standing, {suspension}: loads/mg - 1 = {np.max(np.abs(loads / total - 1)):.1e}, "
+              f"ride height {np.max(np.abs(height)) * 1e3:.4f} mm")  # fmt: skip
+    for mode in (0, 1):
+        measured, analytic = drop_test(mode)
+        print(f"mode {mode}: measured {measured:.3f} Hz, analytic {analytic:.3f} Hz "
+              f"({100 * (measured / analytic - 1):+.1f} %)")  # fmt: skip
+
+
+def convergence(params, class_f) -> None:
+    step = params.numerics.physics_step_s
+    cases = [("track, point", load_test_track(), 0.5, 30.0, "passive", "point", None),
+             ("class F 6 km/h, point", class_f, CLASS_F_SPEED, 40.0, "passive", "point", None),
+             ("track, enveloping", load_test_track(), 0.5, 30.0, "passive", "enveloping", None),
+             ("class F, active L-EGH", class_f, CLASS_F_SPEED, 40.0, "active", "point",
+              "l_egh")]  # fmt: skip
+    for name, terrain, speed, duration, suspension, tire, strategy in cases:
+        values = []
+        for s in (step, REFERENCE_STEP_S):
+            controller = SuspensionController(strategy) if strategy else None
+            report = run(at_step(params, s), terrain, speed, duration, suspension, tire,
+                         controller).report  # fmt: skip
+            values.append(np.array([report[k] for k in KEYS]))
+        change = 100 * (values[0] / values[1] - 1)
+        print(f"{step * 1e3:g} ms against {REFERENCE_STEP_S * 1e3:g} ms, {name}: a_v, VDV, Nt "
+              + ", ".join(f"{c:+.2f} %" for c in change))  # fmt: skip
+
+
+def runs(params, class_f) -> None:
+    for name, terrain, speed, duration in (("track", load_test_track(), 0.5, 30.0),
+                                           ("class F", class_f, CLASS_F_SPEED, 40.0)):  # fmt: skip
+        for suspension in ("unsuspended", "passive"):
+            r = run(params, terrain, speed, duration, suspension).report
+            print(f"{name}, point, {suspension}: a_v {r['a_v']:.3f}, VDV "
+                  f"{r['vdv_max_unfactored']:.3f} (k·VDV {r['vdv_max_factored']:.3f}), "
+                  f"Nt {r['nt_n'] / 1e3:.1f} kN")  # fmt: skip
+    for tire in ("point", "enveloping"):
+        r = run(params, load_test_track(), 0.5, 30.0, tire=tire).report
+        print(f"track, passive, {tire}: peak wheel load "
+              f"{max(w['max_n'] for w in r['wheels'].values()) / 1e3:.1f} kN")  # fmt: skip
+
+
+def controllers(params, class_f) -> None:
+    cases = [("passive", "none")] + [(s, c) for s in ("semi_active", "active")
+                                     for c in ("egh", "l_egh")]  # fmt: skip
+    for name, terrain, speed, duration in (("track", load_test_track(), 0.5, 30.0),
+                                           ("class F", class_f, CLASS_F_SPEED, 40.0)):  # fmt: skip
+        for suspension, strategy in cases:
+            controller = SuspensionController(strategy) if strategy != "none" else None
+            result = run(params, terrain, speed, duration, suspension, controller=controller,
+                         record=True)  # fmt: skip
+            rpy = result.timeseries["truth_chassis_rpy_rad"]
+            roll, pitch = (float(np.sqrt(np.mean((a - a.mean()) ** 2))) for a in rpy[:, :2].T)
+            r = result.report
+            print(f"{name}, {suspension} {strategy}: a_v {r['a_v']:.3f}, Nt "
+                  f"{r['nt_n'] / 1e3:.1f} kN, roll rms {roll:.4f}, "
+                  f"pitch rms {pitch:.4f}")  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", choices=("statics", "convergence", "runs", "controllers"))
+    args = parser.parse_args()
+    params = load_params()
+    class_f = generate(Iso8608Spec(length_m=120.0, seed=7))
+    for name, part in (("statics", lambda: statics(params)),
+                       ("convergence", lambda: convergence(params, class_f)),
+                       ("runs", lambda: runs(params, class_f)),
+                       ("controllers", lambda: controllers(params, class_f))):  # fmt: skip
+        if args.only in (None, name):
+            part()
+
+
+if __name__ == "__main__":
+    main()
