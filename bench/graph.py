@@ -43,9 +43,9 @@ def main() -> None:
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     with tempfile.TemporaryDirectory() as tmp:
-        for name, options in CASES.items():
-            simulate, _ = timed("simulate", options, Path(tmp) / "simulate")
-            graph, total = timed("run", options, Path(tmp) / "run")
+        for i, (name, options) in enumerate(CASES.items()):
+            simulate, _ = timed("simulate", options, Path(tmp) / f"simulate_{i}")
+            graph, total = timed("run", options, Path(tmp) / f"run_{i}")
             print(f"{name}: simulate RTF {DURATION_S / simulate:.1f}, graph RTF "
                   f"{DURATION_S / graph:.1f} (ratio {simulate / graph:.2f}; set-up "
                   f"{total - graph:.1f} s)")  # fmt: skip

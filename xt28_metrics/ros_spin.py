@@ -1,9 +1,11 @@
 """The `main()` of every xt28 node: `--help`, init, spin until SIGINT or SIGTERM, shut down cleanly.
 
-SIGINT and SIGTERM are rclpy's to handle: they shut the context down, which ends the spin
-(ExternalShutdownException, or an RCLError from a callback the shutdown caught half way); the
-node is then destroyed, which closes whatever it writes, and the process exits 0 without a
-traceback. `--help` (or `-h`) before any `--ros-args` prints the
+SIGINT and SIGTERM are caught in Python (`interrupts`), not by rclpy: a signal that lands while
+a callback runs is held until the callback is done, then the spin ends (within
+`SIGNAL_LATENCY_S`), the node is destroyed, which closes whatever it writes, and the process
+exits 0 without a traceback. (rclpy's own handlers shut the context down under a running
+callback: the callback then failed half way, and destroying its node could wait for ever on the
+handle it still held.) `--help` (or `-h`) before any `--ros-args` prints the
 node's usage, its module's description (topics, services) and its parameters with their
 defaults and descriptions, read from a node built with discovery off, and exits.
 """
@@ -15,10 +17,15 @@ import sys
 from collections.abc import Callable, Sequence
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from xt28_metrics.interrupts import deferred, raise_on_stop_signals
 
 HELP_FLAGS = ("-h", "--help")
+SIGNAL_LATENCY_S = 0.1
+"""Longest wait of the spin, so a stop signal is acted on within this."""
 
 
 def wants_help(args: Sequence[str]) -> bool:
@@ -60,17 +67,21 @@ def run_node(make_node: Callable[..., Node], args: list[str] | None = None) -> i
         program = os.path.basename(sys.argv[0]) or make_node.__name__
         print(node_help(make_node, program, (module.__doc__ if module else "") or ""))
         return 0
-    rclpy.init(args=args)
-    node = None
+    raise_on_stop_signals()  # ours, not rclpy's: they land between callbacks (below)
+    node = executor = None
     try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
         node = make_node()
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            with deferred():  # a signal during a callback stops the spin once it returns
+                executor.spin_once(timeout_sec=SIGNAL_LATENCY_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except Exception:
-        if rclpy.ok():  # a failure of the node's own; else the shutdown caught a callback
-            raise  # half way (a publish or a wait on the context just shut down)
     finally:
+        if executor is not None:
+            executor.shutdown()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

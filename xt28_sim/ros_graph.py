@@ -35,6 +35,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from xt28_metrics.errors import InputError
+from xt28_metrics.interrupts import deferred
 from xt28_sim.replay_node import qos_of
 from xt28_sim.run_bag import COMMAND_TOPICS, LATCHED_QOS
 
@@ -192,7 +193,8 @@ class Launcher:
                 if process.poll() is not None:
                     raise GraphError(f"the {name} process exited ({process.returncode}) while "
                                      f"waiting for {what}; its error is above")  # fmt: skip
-            self.executor.spin_once(timeout_sec=0.05)
+            with deferred():  # a stop signal lands between callbacks, never inside one
+                self.executor.spin_once(timeout_sec=0.05)
 
     def call(self, service_type, relative: str, request, timeout_s: float = 30.0):
         name = self.name(relative)
