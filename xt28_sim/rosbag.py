@@ -13,10 +13,11 @@ simulated runs). Message definitions and type hashes come from the installed mes
 
 The writer takes messages already serialised, so the simulator and a graph recorder write the
 same bytes. While it writes, metadata.yaml says `status: recording` and counts the messages of
-the chunks already on disk; it is rewritten after each chunk, so a recorder killed outright
-leaves a bag whose metadata is at most the last chunk behind its file (`bag_reader` counts such
-a bag from its file). A stop signal waits for the record being written (`interrupts.deferred`),
-so an interrupted bag is closed whole, its counts those of its file. Reading is `bag_reader`'s.
+the chunks already on disk; it is rewritten after a chunk, at most once a second, so a recorder
+killed outright leaves a bag whose metadata is at most a second behind its file (`bag_reader`
+counts such a bag from its file). A stop signal waits for the record being written
+(`interrupts.deferred`), so an interrupted bag is closed whole, its counts those of its file.
+Reading is `bag_reader`'s.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import json
 import os
 import re
 import sys
+import time
 from collections import Counter
 from dataclasses import dataclass, field
 from functools import cache
@@ -46,6 +48,10 @@ SEPARATOR = "=" * 80
 DISTRO = "jazzy"
 METADATA_VERSION = 9
 RECORDING = "recording"
+METADATA_PERIOD_S = 1.0
+"""While recording, metadata.yaml is rewritten after a chunk at most this often (wall time)."""
+DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+"""libyaml's dumper where PyYAML has it: ten times the pure-Python one's speed."""
 """A bag's status while it is written (and forever, if its writer was killed)."""
 
 
@@ -230,6 +236,7 @@ class BagWriter:
         self.last_ns = 0
         self._on_disk = self._stream.tell()
         self._closed = False
+        self._next_metadata = time.monotonic() + METADATA_PERIOD_S
         self._write_metadata(RECORDING)
         self._disk_counts = Counter(self.counts)
         """The counts of the messages in chunks already on disk (what a failed bag holds)."""
@@ -251,7 +258,10 @@ class BagWriter:
                     self._stream.flush()  # on disk
                     self._on_disk = self._stream.tell()
                     self._disk_counts = Counter(self.counts)
-                    self._write_metadata(RECORDING)
+                    now = time.monotonic()
+                    if now >= self._next_metadata:
+                        self._next_metadata = now + METADATA_PERIOD_S
+                        self._write_metadata(RECORDING)
             except OSError as exc:
                 self._fail(exc)
 
@@ -297,7 +307,7 @@ class BagWriter:
         os.replace(partial, self.folder / "metadata.yaml")
 
     def _metadata_text(self, status: str) -> str:
-        return yaml.safe_dump(self._metadata(status), sort_keys=False)
+        return yaml.dump(self._metadata(status), Dumper=DUMPER, sort_keys=False)
 
     def _metadata(self, status: str) -> dict:
         start = self.first_ns or 0
