@@ -167,3 +167,29 @@ def test_every_console_script_answers_help_without_starting(tmp_path, script):
     if script != "xt28":
         assert "parameters:" in done.stdout and "topic" in done.stdout.lower()
     assert "pybullet build time" not in done.stderr + done.stdout
+
+
+def test_xt28_help_loads_no_heavy_module_and_version_answers():
+    """`xt28 --help` imports neither scipy nor pybullet nor rclpy (that is what made it take a
+    second); `--version` names the installed version."""
+    probe = ("import sys\nfrom xt28_cli.main import main\ntry:\n    main(['--help'])\n"
+             "except SystemExit:\n    pass\n"
+             "print(sorted(m for m in ('scipy', 'pybullet', 'rclpy', 'matplotlib') "
+             "if m in sys.modules))")  # fmt: skip
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=60, check=True)  # fmt: skip
+    assert done.stdout.strip().splitlines()[-1] == "[]"
+    version = subprocess.run([str(BIN / "xt28"), "--version"], capture_output=True, text=True,
+                             timeout=60, check=True)  # fmt: skip
+    assert version.stdout.startswith("xt28 ")
+
+
+def test_simulate_help_describes_every_option_with_its_default():
+    done = subprocess.run([str(BIN / "xt28"), "simulate", "--help"], capture_output=True,
+                          text=True, timeout=60, check=True)  # fmt: skip
+    text = " ".join(done.stdout.split())
+    for option, said in (("--terrain", "default track"), ("--speed", "m/s"),
+                         ("--duration", "at least 1"), ("--suspension", "default passive"),
+                         ("--controller", "default none"), ("--tire", "default point"),
+                         ("--class", "default F"), ("--overwrite", "removed first")):  # fmt: skip
+        assert option in text and said in text, option

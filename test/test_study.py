@@ -107,6 +107,9 @@ def test_nsga2_beats_random_search_with_the_same_budget(tmp_path):
     random_hv = random.hypervolume(feasible)
     nsga_hv = nsga.history[-1]["hypervolume"]
     assert nsga.history[-1]["evaluations"] == len(rows) == 40
+    first = nsga.history[0]["hypervolume"]
+    print(f"hypervolume after 40 runs: NSGA-II {nsga_hv:.1f} (its first 8: {first:.1f}), "
+          f"random search {random_hv:.1f}")  # fmt: skip
     assert nsga_hv > random_hv > 0.0
 
 
