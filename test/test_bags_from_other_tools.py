@@ -6,12 +6,12 @@ import json
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from long_run import long_run
 from rclpy.serialization import serialize_message
 from rosbags.interfaces import Qos as RosbagsQos
 from rosbags.interfaces import QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
@@ -143,21 +143,8 @@ def readable(bag_path):
 
 def test_a_run_killed_outright_leaves_a_bag_that_is_true_of_its_file(tmp_path):
     out = tmp_path / "killed"
-    run = subprocess.Popen([str(BIN / "xt28"), "simulate", "--terrain", "iso8608", "--speed",
-                            "0.5", "--duration", "300", "--out", str(out)],
-                           stderr=subprocess.PIPE, text=True)  # fmt: skip
-    try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:  # a few chunks on disk
-            meta = out / "bag" / "metadata.yaml"
-            if meta.is_file() and read_metadata(out / "bag")["message_count"] > 5000:
-                break
-            time.sleep(0.2)
+    with long_run(out, messages=5000) as run:  # a few chunks on disk
         run.send_signal(signal.SIGKILL)
-        run.wait(timeout=20)
-    finally:
-        if run.poll() is None:
-            run.kill()
     info = read_metadata(out / "bag")
     bag, count = readable(out / "bag")
     assert info["custom_data"]["status"] == "recording" and bag.damage is None
@@ -170,21 +157,9 @@ def test_a_run_killed_outright_leaves_a_bag_that_is_true_of_its_file(tmp_path):
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM])
 def test_an_interrupted_run_counts_what_its_bag_holds(tmp_path, how):
     out = tmp_path / "stopped"
-    run = subprocess.Popen([str(BIN / "xt28"), "simulate", "--terrain", "iso8608", "--speed",
-                            "0.5", "--duration", "300", "--out", str(out)],
-                           stderr=subprocess.PIPE, text=True)  # fmt: skip
-    try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
-            meta = out / "bag" / "metadata.yaml"
-            if meta.is_file() and read_metadata(out / "bag")["message_count"] > 3000:
-                break
-            time.sleep(0.1)
+    with long_run(out, messages=3000) as run:
         run.send_signal(how)
         assert run.wait(timeout=30) == 128 + how
-    finally:
-        if run.poll() is None:
-            run.kill()
     info = read_metadata(out / "bag")
     bag, count = readable(out / "bag")
     assert info["custom_data"]["status"] == "interrupted" and bag.damage is None

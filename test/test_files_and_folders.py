@@ -6,8 +6,9 @@ import resource
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
+
+from long_run import long_run
 
 from xt28_cli.main import main
 from xt28_sim.bag_reader import open_bag, read_metadata
@@ -42,18 +43,10 @@ def test_a_run_folder_holding_a_run_is_refused_unless_overwrite_replaces_it(tmp_
 
 def test_a_folder_another_run_is_writing_is_refused(tmp_path, capsys):
     out = tmp_path / "busy"
-    first = subprocess.Popen([str(BIN / "xt28"), "simulate", "--terrain", "iso8608", "--speed",
-                              "0.5", "--duration", "120", "--out", str(out)],
-                             stderr=subprocess.PIPE, text=True)  # fmt: skip
-    try:
-        deadline = time.monotonic() + 60
-        while not (out / "bag").is_dir() and time.monotonic() < deadline:
-            time.sleep(0.1)
+    with long_run(out) as first:
         err = one_line_error(capsys, *RUN, "--out", str(out), "--overwrite")
         assert "being written by another xt28 run" in err and f"pid {first.pid}" in err
-    finally:
         first.send_signal(signal.SIGTERM)
-        first.wait(timeout=30)
     assert read_metadata(out / "bag")["custom_data"]["status"] == "interrupted"  # untouched
 
 

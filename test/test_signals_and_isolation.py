@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
+from long_run import long_run
 
 from xt28_cli.main import main
 from xt28_sim.bag_reader import read_metadata
@@ -112,17 +113,10 @@ def test_sigterm_ends_every_node_cleanly(node):
 
 @pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGINT])
 def test_a_signal_stops_simulate_with_its_outputs_closed_and_marked(tmp_path, how):
-    run = xt28("simulate", "--terrain", "iso8608", "--speed", "0.5", "--duration", "300",
-               "--out", str(tmp_path))  # fmt: skip
-    try:
-        assert wait_for(lambda: (tmp_path / "bag").is_dir(), 30)
-        time.sleep(2.0)
+    with long_run(tmp_path, messages=1000) as run:
         run.send_signal(how)
         assert run.wait(timeout=30) == 128 + how
-    finally:
-        if run.poll() is None:
-            run.kill()
-    err = run.stderr.read()
+        err = run.stderr.read()
     assert "Traceback" not in err and "interrupted" in err
     meta = read_metadata(tmp_path / "bag")
     assert meta["custom_data"]["status"] == "interrupted"
