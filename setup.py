@@ -39,7 +39,8 @@ setup(
     ],
     extras_require={
         "ros": ROS_WHEELS,
-        "dev": ["pytest>=8", "ruff>=0.6", "rosbags>=0.10"],  # rosbags: tests read our bags
+        # rosbags: tests read our bags; import-linter: the layer contracts (.importlinter)
+        "dev": ["pytest>=8", "ruff>=0.6", "rosbags>=0.10", "import-linter>=2.17"],
     },
     zip_safe=True,
     maintainer="xt28 developers",
@@ -49,11 +50,11 @@ setup(
     entry_points={
         "console_scripts": [
             "xt28 = xt28_cli.main:main",
-            "controller_node = xt28_control.controller_node:main",
-            "metrics_node = xt28_metrics.metrics_node:main",
-            "sim_node = xt28_sim.sim_node:main",
-            "recorder_node = xt28_sim.recorder_node:main",
-            "optimizer_node = xt28_opt.optimizer_node:main",
+            "controller_node = xt28_control.ros.controller_node:main",
+            "metrics_node = xt28_metrics.ros.metrics_node:main",
+            "sim_node = xt28_sim.ros.sim_node:main",
+            "recorder_node = xt28_sim.ros.recorder_node:main",
+            "optimizer_node = xt28_opt.ros.optimizer_node:main",
         ],
     },
 )

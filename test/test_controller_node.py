@@ -1,6 +1,7 @@
 """controller_node with real rclpy nodes in one process: parameters, lifecycle, watchdog on wall
 and sim time, NaN refusal, e-stop latch and reset."""
 
+import itertools
 import time
 
 import pytest
@@ -15,7 +16,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
-from xt28_control.controller_node import ARM_JOINTS, LATCHED_QOS, SENSOR_QOS, ControllerNode
+from xt28_control.ros.controller_node import ARM_JOINTS, LATCHED_QOS, SENSOR_QOS, ControllerNode
 from xt28_sim.geometry import Geometry
 from xt28_sim.params import load_params
 
@@ -37,6 +38,7 @@ class Rig:
         self.estop_pub = h.create_publisher(Bool, "estop", LATCHED_QOS)
         self.clock_pub = h.create_publisher(Clock, "/clock", 10)
         self.commands: list[tuple[float, JointState]] = []
+        self.arrivals: list[float] = []  # when the harness got each arms/joint_states
         self.diagnostics: list[str] = []
 
         def on_command(message):
@@ -48,6 +50,11 @@ class Rig:
         for topic in ("cylinders/damping_command", "cylinders/force_command"):
             h.create_subscription(JointState, topic, on_command, SENSOR_QOS)
         h.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
+
+        def on_arms(_):
+            self.arrivals.append(time.monotonic())
+
+        h.create_subscription(JointState, "arms/joint_states", on_arms, SENSOR_QOS)
         self.reset_client = h.create_client(Trigger, "/xt28_controller/reset")
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
@@ -256,7 +263,7 @@ SENSOR_PROCESS = """
 import sys, time, rclpy
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import Imu, JointState
-from xt28_control.controller_node import ARM_JOINTS, SENSOR_QOS
+from xt28_control.ros.controller_node import ARM_JOINTS, SENSOR_QOS
 rate, seconds, q = float(sys.argv[1]), float(sys.argv[2]), [float(v) for v in sys.argv[3:9]]
 rclpy.init()
 node = rclpy.create_node("sensors")
@@ -288,7 +295,9 @@ def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_s
     """Sensors at a steady 220 Hz from another process (below the 250 Hz control rate, as a
     real IMU beside a timer): no safe command while they flow; the safe command within
     watchdog_s + one period (+ a timer's jitter) of their stopping; /diagnostics at its steady
-    period, not once per flap."""
+    period, not once per flap. "Flowing" is judged where they arrive: a window in which the
+    harness itself saw a gap of 3/4 of the watchdog (the machine stalled a process or DDS
+    repaired a loss) is no evidence either way, and the next window is taken."""
     import subprocess
     import sys
 
@@ -297,7 +306,7 @@ def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_s
     assert watchdog >= 4 * period  # several periods
     start(rig)
     sensors = subprocess.Popen(
-        [sys.executable, "-c", SENSOR_PROCESS, "220", "6.0", *map(str, STATIC_Q)]
+        [sys.executable, "-c", SENSOR_PROCESS, "220", "10.0", *map(str, STATIC_Q)]
     )
     try:
 
@@ -306,8 +315,16 @@ def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_s
 
         assert rig.spin(20.0, until=commanding), "the sensors never arrived"
         rig.spin(1.0)  # DDS settles (a reliable stream can stall while it repairs a first loss)
-        flowing = time.monotonic()
-        rig.spin(2.5)
+        for _ in range(3):
+            flowing = time.monotonic()
+            rig.spin(2.5)
+            arrived = [flowing] + [t for t in rig.arrivals if t > flowing] + [flowing + 2.5]
+            gaps = [b - a for a, b in itertools.pairwise(arrived)]
+            if max(gaps) < 0.75 * watchdog:
+                break
+            print(f"a gap of {max(gaps) * 1e3:.1f} ms: window taken again")
+        else:
+            pytest.fail("the sensors never flowed 2.5 s without a gap of 3/4 of the watchdog")
         window = [m for t, m in rig.commands if flowing < t < flowing + 2.5]
         safe = [m for m in window if list(m.effort) == [MID_DAMPING] * 6]
         assert len(window) > 400 and len(safe) <= 0.005 * len(window), (len(safe), len(window))

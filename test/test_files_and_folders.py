@@ -91,7 +91,7 @@ def test_the_recorder_writes_under_bags_by_default_and_no_bag_folder_is_shipped(
     tracked = subprocess.run(["git", "ls-files", "bag"], cwd=ROOT, capture_output=True,
                              text=True, check=False)  # fmt: skip
     assert tracked.stdout == ""  # nothing committed at the root's bag/
-    from xt28_sim.recorder_node import default_bag_folder
+    from xt28_sim.ros.recorder_node import default_bag_folder
 
     folder = Path(default_bag_folder("active"))
     assert folder.parts[0] == "bags" and folder.name.endswith("-active-recorded")

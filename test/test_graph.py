@@ -19,7 +19,7 @@ from xt28_cli.main import main
 from xt28_control.regression import check_controller
 from xt28_sim.bag_reader import bag_file, read_metadata
 from xt28_sim.params import load_params
-from xt28_sim.replay_node import qos_of
+from xt28_sim.ros.bag_player import qos_of
 from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
 
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
@@ -137,8 +137,8 @@ class SimRig:
     """A simulator node, a recorder and a stand-in controller in one executor."""
 
     def __init__(self, tmp_path, **parameters):
-        from xt28_sim.recorder_node import RecorderNode
-        from xt28_sim.sim_node import SimNode
+        from xt28_sim.ros.recorder_node import RecorderNode
+        from xt28_sim.ros.sim_node import SimNode
 
         self.context = rclpy.Context()
         rclpy.init(context=self.context)

@@ -165,7 +165,7 @@ def test_replay_publishes_the_recorded_messages(tmp_path):
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
-    from xt28_sim.replay_node import replay
+    from xt28_sim.ros.bag_player import replay
 
     folder = write_bag(tmp_path / "run4")
     context = rclpy.Context()
@@ -201,8 +201,8 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path, capsys):
     from std_srvs.srv import Trigger
 
     from xt28_cli.main import main
-    from xt28_metrics.metrics_node import MetricsNode
-    from xt28_sim.replay_node import replay
+    from xt28_metrics.ros.metrics_node import MetricsNode
+    from xt28_sim.ros.bag_player import replay
 
     out = tmp_path / "run"
     args = ["simulate", "--terrain", "track", "--speed", "0.5", "--duration", "3",

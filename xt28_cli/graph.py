@@ -114,7 +114,11 @@ def fault_parameters(settings: list[str]) -> dict[str, object]:
 
 def run(args: argparse.Namespace) -> int:
     parameters = graph_parameters(args)
-    from xt28_sim.ros_graph import checked_namespace, run_graph, unique_namespace  # rclpy only
+    from xt28_sim.ros.graph_launcher import (  # rclpy only
+        checked_namespace,
+        run_graph,
+        unique_namespace,
+    )
 
     namespace = checked_namespace(args.namespace) if args.namespace else unique_namespace()
     with output_folder(args.out, overwrite=args.overwrite):

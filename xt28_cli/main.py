@@ -13,7 +13,7 @@ from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import exit_status, raise_on_stop_signals
 
 SUBCOMMANDS = {  # name: (module with add_arguments and run, summary)
-    "metrics": ("xt28_metrics.cli", "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),
+    "metrics": ("xt28_cli.metrics", "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),
     "terrain": ("xt28_sim.terrain_cli", "write an ISO 8608 terrain or the test track as a CSV"),
     "simulate": ("xt28_cli.simulate", "one run of the XT28 over a terrain: metrics.json, bag"),
     "run": ("xt28_cli.graph", "one run in the ROS 2 node graph (lockstep or real time)"),

@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
                                   warn=_warn)  # fmt: skip
         sys.stdout.write(json_output.dumps(result, indent=2) + "\n")
         return 0 if result["reproduced"] else 1
-    from xt28_sim.replay_node import check_rate, replay_bag  # ROS: imported only to publish
+    from xt28_sim.ros.bag_player import check_rate, replay_bag  # ROS: imported only to publish
 
     check_rate(args.rate)
     count = replay_bag(args.bag, args.rate, warn=_warn)

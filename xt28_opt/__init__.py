@@ -2,6 +2,6 @@
 
 Pure Python cores (no rclpy): `design_space` (what may change), `evaluation` (one recorded run,
 its objectives and constraints), `optimizer` (NSGA-II with checkpoints), `parallel` (workers and
-Dask), `study` (fronts, verification, Table 1), `report`; `optimizer_node` and `ros_evaluator`
-are the ROS side. Guide: docs/optimiser.md.
+Dask), `study` (fronts, verification, Table 1), `report`; `ros/` (`optimizer_node`,
+`graph_evaluator`) is the ROS side. Guide: docs/optimiser.md.
 """

@@ -36,14 +36,14 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import deferred
-from xt28_sim.replay_node import qos_of
+from xt28_sim.ros.bag_player import qos_of
 from xt28_sim.run_bag import COMMAND_TOPICS, LATCHED_QOS
 
 NODES = {  # node name: module with main() and the node class
-    "xt28_sim": ("xt28_sim.sim_node", "SimNode"),
-    "xt28_controller": ("xt28_control.controller_node", "ControllerNode"),
-    "xt28_metrics": ("xt28_metrics.metrics_node", "MetricsNode"),
-    "xt28_recorder": ("xt28_sim.recorder_node", "RecorderNode"),
+    "xt28_sim": ("xt28_sim.ros.sim_node", "SimNode"),
+    "xt28_controller": ("xt28_control.ros.controller_node", "ControllerNode"),
+    "xt28_metrics": ("xt28_metrics.ros.metrics_node", "MetricsNode"),
+    "xt28_recorder": ("xt28_sim.ros.recorder_node", "RecorderNode"),
 }
 
 

@@ -3,7 +3,7 @@
 Parameters: `config` (a study YAML, or the preset `quick` / `full`), `out` (the study folder),
 `resume`, and where the runs go: `graph` true restarts them through the simulator, controller
 and recorder nodes' parameters, lifecycle and reset/start services (made in this process, see
-`ros_evaluator`), otherwise `workers` local processes or the Dask scheduler `dask`.
+`graph_evaluator`), otherwise `workers` local processes or the Dask scheduler `dask`.
 
 Publishes `/diagnostics` (status `xt28 optimizer`: problem, generation, evaluations,
 hypervolume), `optimizer/front` (std_msgs/Float64MultiArray, one row per design of the current
@@ -27,15 +27,15 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import exit_status, raise_on_stop_signals
-from xt28_metrics.ros_parameters import declare
-from xt28_metrics.ros_spin import node_help, wants_help
 from xt28_opt.optimizer import Progress
 from xt28_opt.parallel import Evaluator
 from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.report import write_report
 from xt28_opt.study import Study
 from xt28_opt.study_config import StudyConfig, preset
-from xt28_sim.replay_node import qos_of
+from xt28_sim.ros.bag_player import qos_of
+from xt28_sim.ros.node_main import node_help, wants_help
+from xt28_sim.ros.parameters import declare
 from xt28_sim.run_bag import LATCHED_QOS
 
 
@@ -107,9 +107,14 @@ class _Graph:
     """The simulator, controller and recorder nodes of graph mode, with their executor."""
 
     def __init__(self, optimizer: OptimizerNode) -> None:
-        from xt28_opt.ros_evaluator import GraphEvaluator, initial_parameters
+        from xt28_opt.ros.graph_evaluator import GraphEvaluator, initial_parameters
         from xt28_sim.params import load_params
-        from xt28_sim.ros_graph import Launcher, make_executor, make_nodes, unique_namespace
+        from xt28_sim.ros.graph_launcher import (
+            Launcher,
+            make_executor,
+            make_nodes,
+            unique_namespace,
+        )
 
         numerics = load_params().numerics
         parameters = initial_parameters(numerics.physics_step_s * numerics.control_steps)

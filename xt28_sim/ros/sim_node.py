@@ -37,11 +37,11 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_metrics.ros_parameters import accept_integers_for_doubles, declare
-from xt28_metrics.ros_spin import run_node
 from xt28_sim.command_check import CommandCheck
 from xt28_sim.faults import FaultInjector, SensorFaults
-from xt28_sim.replay_node import message_class, qos_of
+from xt28_sim.ros.bag_player import message_class, qos_of
+from xt28_sim.ros.node_main import run_node
+from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 from xt28_sim.run_bag import (
     COMMAND_TOPICS,
     CONTROL_QOS,

@@ -28,8 +28,8 @@ from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
-from xt28_metrics.ros_parameters import accept_integers_for_doubles, declare
-from xt28_metrics.ros_spin import run_node
+from xt28_sim.ros.node_main import run_node
+from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
 
 class MetricsNode(Node):
