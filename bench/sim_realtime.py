@@ -17,11 +17,11 @@ import time
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
-from xt28_sim.bullet import pybullet  # noqa: E402
-from xt28_sim.params import load_params  # noqa: E402
-from xt28_sim.plant import XT28Plant  # noqa: E402
-from xt28_sim.runner import RunConfig, Simulator  # noqa: E402
-from xt28_sim.test_track import load_test_track  # noqa: E402
+from xt28_sim.model.params import load_params  # noqa: E402
+from xt28_sim.physics.bullet import pybullet  # noqa: E402
+from xt28_sim.physics.plant import XT28Plant  # noqa: E402
+from xt28_sim.run.runner import RunConfig, Simulator  # noqa: E402
+from xt28_sim.terrain.test_track import load_test_track  # noqa: E402
 
 DURATION_S = 30.0
 

@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 from xt28_opt.design_space import load_design_spaces  # noqa: E402
 from xt28_opt.evaluation import Task, evaluate  # noqa: E402
 from xt28_opt.parallel import Evaluator  # noqa: E402
-from xt28_sim.run_options import RunOptions  # noqa: E402
+from xt28_sim.run.options import RunOptions  # noqa: E402
 
 DESIGNS = 8
 

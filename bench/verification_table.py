@@ -17,13 +17,13 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 from xt28_control.controller import SuspensionController  # noqa: E402
-from xt28_sim.drop_test import drop_test  # noqa: E402
-from xt28_sim.geometry import G_M_S2, Geometry  # noqa: E402
-from xt28_sim.iso8608 import Iso8608Spec, generate  # noqa: E402
-from xt28_sim.params import load_params  # noqa: E402
-from xt28_sim.runner import RunConfig, Simulator  # noqa: E402
-from xt28_sim.terrain_profile import TerrainProfile  # noqa: E402
-from xt28_sim.test_track import load_test_track  # noqa: E402
+from xt28_sim.model.geometry import G_M_S2, Geometry  # noqa: E402
+from xt28_sim.model.params import load_params  # noqa: E402
+from xt28_sim.run.drop_test import drop_test  # noqa: E402
+from xt28_sim.run.runner import RunConfig, Simulator  # noqa: E402
+from xt28_sim.terrain.iso8608 import Iso8608Spec, generate  # noqa: E402
+from xt28_sim.terrain.profile import TerrainProfile  # noqa: E402
+from xt28_sim.terrain.test_track import load_test_track  # noqa: E402
 
 FLAT = TerrainProfile(0.0, 0.05, np.zeros((400, 2)), "flat")
 CLASS_F_SPEED = 6.0 / 3.6

@@ -6,7 +6,7 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-from xt28_sim.bag_reader import read_metadata
+from xt28_sim.io.bag_reader import read_metadata
 
 BIN = Path(sys.executable).parent
 

@@ -8,7 +8,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from xt28_sim import cdr
+from xt28_sim.io import cdr
 
 
 @pytest.mark.parametrize("frame", ["", "seat_imu", "a", "chassis_imu_long"])

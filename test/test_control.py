@@ -10,13 +10,13 @@ from xt28_control.estimator import CornerEstimator, CornerStates
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_control.laws import allocate, allocation_matrix, egh_forces
 from xt28_metrics.errors import InputError
-from xt28_sim.controller import ControllerContext
-from xt28_sim.geometry import Geometry
-from xt28_sim.iso8608 import Iso8608Spec, generate
-from xt28_sim.params import load_params
-from xt28_sim.runner import RunConfig, Simulator
-from xt28_sim.sensors import SensorReadings
-from xt28_sim.test_track import load_test_track
+from xt28_sim.model.controller_interface import ControllerContext
+from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.params import load_params
+from xt28_sim.model.signals import SensorReadings
+from xt28_sim.run.runner import RunConfig, Simulator
+from xt28_sim.terrain.iso8608 import Iso8608Spec, generate
+from xt28_sim.terrain.test_track import load_test_track
 
 
 @pytest.fixture(scope="module")

@@ -17,8 +17,8 @@ from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
 from xt28_control.ros.controller_node import ARM_JOINTS, LATCHED_QOS, SENSOR_QOS, ControllerNode
-from xt28_sim.geometry import Geometry
-from xt28_sim.params import load_params
+from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.params import load_params
 
 STATIC_Q = Geometry(load_params()).static_state().arm_q_rad.tolist()
 MID_DAMPING = 0.5 * (5e3 + 300e3)

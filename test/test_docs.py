@@ -5,7 +5,7 @@ import re
 import shlex
 from pathlib import Path
 
-from xt28_sim.run_bag import TOPICS
+from xt28_sim.io.run_bag import TOPICS
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from xt28_metrics.errors import InputError
-from xt28_sim.faults import FaultInjector, SensorFaults
-from xt28_sim.sensors import SensorReadings
+from xt28_sim.model.signals import SensorReadings
+from xt28_sim.run.faults import FaultInjector, SensorFaults
 
 
 def reading(k):
@@ -70,9 +70,9 @@ def test_bad_faults_are_named(bad):
 
 
 def test_command_check_refuses_limits_and_counts_late_and_missing_answers():
-    from xt28_sim.command_check import CommandCheck
-    from xt28_sim.params import load_params
-    from xt28_sim.suspension import cylinder_capacity_n
+    from xt28_sim.model.commands import cylinder_capacity_n
+    from xt28_sim.model.params import load_params
+    from xt28_sim.run.command_check import CommandCheck
 
     params = load_params()
     check = CommandCheck("active", params, max_late_fraction=0.1)

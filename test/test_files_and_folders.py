@@ -11,7 +11,7 @@ from pathlib import Path
 from long_run import long_run
 
 from xt28_cli.main import main
-from xt28_sim.bag_reader import open_bag, read_metadata
+from xt28_sim.io.bag_reader import open_bag, read_metadata
 
 BIN = Path(sys.executable).parent
 ROOT = Path(__file__).resolve().parents[1]

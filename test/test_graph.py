@@ -17,10 +17,10 @@ from std_msgs.msg import String
 
 from xt28_cli.main import main
 from xt28_control.regression import check_controller
-from xt28_sim.bag_reader import bag_file, read_metadata
-from xt28_sim.params import load_params
+from xt28_sim.io.bag_reader import bag_file, read_metadata
+from xt28_sim.io.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
+from xt28_sim.model.params import load_params
 from xt28_sim.ros.bag_player import qos_of
-from xt28_sim.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
 
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
 NUMERICS = load_params().numerics

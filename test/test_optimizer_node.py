@@ -15,7 +15,7 @@ from std_msgs.msg import Float64MultiArray
 from xt28_cli.main import main
 from xt28_opt.ros.optimizer_node import OptimizerNode
 from xt28_opt.study_table import StudyTable
-from xt28_sim.bag_reader import read_metadata
+from xt28_sim.io.bag_reader import read_metadata
 
 CONFIG = {
     "name": "graph",

@@ -11,9 +11,9 @@ from rosbags.typesys import Stores, get_typestore
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from xt28_sim.bag_reader import read_messages, read_metadata
-from xt28_sim.params import load_params
-from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic, message_definition
+from xt28_sim.io.bag_reader import read_messages, read_metadata
+from xt28_sim.io.rosbag import BagError, BagWriter, Qos, Topic, message_definition
+from xt28_sim.model.params import load_params
 
 NUMERICS = load_params().numerics
 SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)

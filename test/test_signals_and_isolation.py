@@ -12,7 +12,7 @@ import pytest
 from long_run import long_run
 
 from xt28_cli.main import main
-from xt28_sim.bag_reader import read_metadata
+from xt28_sim.io.bag_reader import read_metadata
 
 BIN = Path(sys.executable).parent
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")

@@ -8,11 +8,11 @@ import pytest
 from xt28_cli.main import main
 from xt28_cli.simulate import summary_line
 from xt28_metrics import json_output
-from xt28_sim.params import load_params
-from xt28_sim.run_options import results_json
-from xt28_sim.runner import RunConfig, Simulator, _EndStates
-from xt28_sim.sensors import GroundTruthBlock, ImuBlock, SensorBlock
-from xt28_sim.terrain_profile import TerrainProfile
+from xt28_sim.model.params import load_params
+from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock
+from xt28_sim.run.options import results_json
+from xt28_sim.run.runner import RunConfig, Simulator, _EndStates
+from xt28_sim.terrain.profile import TerrainProfile
 
 STEP_S = load_params().numerics.physics_step_s
 

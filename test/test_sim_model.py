@@ -5,11 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from xt28_sim.geometry import G_M_S2, Geometry
-from xt28_sim.params import ParameterError, default_params_path, load_params
-from xt28_sim.suspension import Active, SemiActive, cylinder_capacity_n
-from xt28_sim.terrain_profile import TerrainProfile
-from xt28_sim.tires import EnvelopingTire, PointTire, fiala
+from xt28_sim.model.commands import cylinder_capacity_n
+from xt28_sim.model.geometry import G_M_S2, Geometry
+from xt28_sim.model.params import ParameterError, default_params_path, load_params
+from xt28_sim.physics.suspension import Active, SemiActive
+from xt28_sim.physics.tires import EnvelopingTire, PointTire, fiala
+from xt28_sim.terrain.profile import TerrainProfile
 
 
 @pytest.fixture(scope="module")

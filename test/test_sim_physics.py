@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from xt28_sim.drop_test import drop_test, rig_params
-from xt28_sim.geometry import G_M_S2, Geometry
-from xt28_sim.iso8608 import Iso8608Spec, generate
-from xt28_sim.params import load_params
-from xt28_sim.runner import RunConfig, Simulator
-from xt28_sim.terrain_profile import TerrainProfile
-from xt28_sim.test_track import load_test_track
+from xt28_sim.model.geometry import G_M_S2, Geometry
+from xt28_sim.model.params import load_params
+from xt28_sim.run.drop_test import drop_test, rig_params
+from xt28_sim.run.runner import RunConfig, Simulator
+from xt28_sim.terrain.iso8608 import Iso8608Spec, generate
+from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.test_track import load_test_track
 
 FLAT = TerrainProfile(0.0, 0.05, np.zeros((400, 2)), "flat")
 CLASS_F_SPEED = 6.0 / 3.6
@@ -118,7 +118,7 @@ def test_one_simulator_runs_new_parameters_in_the_same_process(params):
 
 def test_viewer_shapes_build(params):
     """--gui adds visual shapes; they build in the headless server too."""
-    from xt28_sim.plant import XT28Plant
+    from xt28_sim.physics.plant import XT28Plant
 
     plant = XT28Plant(params, load_test_track(), "passive", "point", 0.5, 3.0)
     try:
@@ -139,7 +139,7 @@ def test_hub_motors_hold_the_speed_and_the_run_stays_straight(params):
 def test_tyres_see_the_wheel_centres_of_the_step_they_act_in(params, suspension, tire):
     """The wheel centre each tyre is given equals the forward kinematics of the state the same
     step read (base pose and arm angles), not the link frames pybullet cached a step before."""
-    from xt28_sim.plant import XT28Plant
+    from xt28_sim.physics.plant import XT28Plant
 
     plant = XT28Plant(params, load_test_track(), suspension, tire, 2.0, 3.0)
     seen = []

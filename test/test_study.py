@@ -18,8 +18,8 @@ from xt28_opt.optimizer import NsgaSettings, Optimization
 from xt28_opt.parallel import Evaluator
 from xt28_opt.study_config import StudyConfig
 from xt28_opt.study_table import StudyTable
-from xt28_sim.bag_reader import read_metadata
-from xt28_sim.run_options import RunOptions
+from xt28_sim.io.bag_reader import read_metadata
+from xt28_sim.run.options import RunOptions
 
 SHORT = RunOptions(speed_m_s=1.0, duration_s=4.0, terrain="track")  # the first obstacles
 SPACES = load_design_spaces()
@@ -52,7 +52,7 @@ def test_a_design_is_scored_and_a_bad_one_is_an_infeasible_point_with_its_reason
     assert bad["status"] == "rejected" and "damping_min" in bad["reason"]
     assert all(bad[f"g_{c}"] >= 1.0 for c in ("tip", "wheel_load", "actuator"))
 
-    from xt28_sim import runner
+    from xt28_sim.run import runner
 
     def crash(self, config, observer=None):
         raise RuntimeError("solver blew up")

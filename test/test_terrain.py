@@ -4,9 +4,15 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate, isotropic_coherence, psd_m3
-from xt28_sim.terrain_profile import LEFT, RIGHT, TerrainError, TerrainProfile
-from xt28_sim.test_track import build_test_track, load_test_track
+from xt28_sim.terrain.iso8608 import (
+    CLASS_GD_N0_M3,
+    Iso8608Spec,
+    generate,
+    isotropic_coherence,
+    psd_m3,
+)
+from xt28_sim.terrain.profile import LEFT, RIGHT, TerrainError, TerrainProfile
+from xt28_sim.terrain.test_track import build_test_track, load_test_track
 
 OCTAVES = [(0.05 * 2**k, 0.1 * 2**k) for k in range(7)]  # 0.05 to 6.4 cycles/m
 
@@ -164,7 +170,7 @@ def test_terrain_cli_writes_profiles_and_plots(tmp_path):
 def test_the_terrain_plot_reads_at_a_glance(tmp_path):
     """A file's name (not its folder) as the title, the ISO 8608 class named, and each track in
     one colour in the profile and the PSD alike."""
-    from xt28_sim.terrain_plot import terrain_figure
+    from xt28_sim.terrain.plot import terrain_figure
 
     measured = tmp_path / "deep" / "folder" / "measured.csv"
     generate(Iso8608Spec(length_m=100.0, seed=2)).to_csv(measured)

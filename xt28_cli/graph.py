@@ -21,9 +21,9 @@ from xt28_cli import simulate
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_sim.faults import SensorFaults
-from xt28_sim.output_folder import output_folder
-from xt28_sim.run_options import SIM_MODES as MODES
+from xt28_sim.io.output_folder import output_folder
+from xt28_sim.run.faults import SensorFaults
+from xt28_sim.run.options import SIM_MODES as MODES
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

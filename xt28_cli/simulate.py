@@ -19,14 +19,14 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import STRATEGIES
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_sim.controller import NoOpController
-from xt28_sim.iso8608 import CLASS_GD_N0_M3
-from xt28_sim.output_folder import output_folder
-from xt28_sim.run_bag import COMMAND_TOPICS, RunBagRecorder
-from xt28_sim.run_options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
-from xt28_sim.run_size import DISK_BYTES_PER_SIM_SECOND, check_disk
-from xt28_sim.runner import Simulator
-from xt28_sim.suspension import KINDS
+from xt28_sim.io.output_folder import output_folder
+from xt28_sim.io.run_bag import COMMAND_TOPICS, RunBagRecorder
+from xt28_sim.model.commands import KINDS
+from xt28_sim.model.controller_interface import NoOpController
+from xt28_sim.run.options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
+from xt28_sim.run.runner import Simulator
+from xt28_sim.size_budget import DISK_BYTES_PER_SIM_SECOND, check_disk
+from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3
 
 CONTROLLERS = {"none": NoOpController} | {
     name: (lambda strategy=name: SuspensionController(strategy)) for name in STRATEGIES

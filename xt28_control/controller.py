@@ -20,9 +20,9 @@ from xt28_control.estimator import CornerEstimator
 from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
 from xt28_control.laws import allocation_matrix, corner_forces
 from xt28_metrics.errors import InputError
-from xt28_sim.controller import ControllerContext
-from xt28_sim.sensors import SensorReadings
-from xt28_sim.suspension import cylinder_capacity_n, safe_command
+from xt28_sim.model.commands import cylinder_capacity_n, safe_command
+from xt28_sim.model.controller_interface import ControllerContext
+from xt28_sim.model.signals import SensorReadings
 
 
 class SuspensionController:

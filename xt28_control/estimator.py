@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from xt28_metrics.errors import InputError
-from xt28_sim import quaternion
-from xt28_sim.geometry import G_M_S2, Geometry
-from xt28_sim.sensors import SensorReadings
+from xt28_sim.model import quaternion
+from xt28_sim.model.geometry import G_M_S2, Geometry
+from xt28_sim.model.signals import SensorReadings
 
 
 @dataclass(frozen=True)

@@ -15,14 +15,14 @@ import numpy as np
 
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS
-from xt28_sim import cdr
-from xt28_sim.bag_reader import open_bag
-from xt28_sim.controller import ControllerContext
-from xt28_sim.geometry import Geometry
-from xt28_sim.params import load_params
-from xt28_sim.rosbag import BagError
-from xt28_sim.run_bag import COMMAND_TOPICS
-from xt28_sim.sensors import SensorReadings
+from xt28_sim.io import cdr
+from xt28_sim.io.bag_reader import open_bag
+from xt28_sim.io.rosbag import BagError
+from xt28_sim.io.run_bag import COMMAND_TOPICS
+from xt28_sim.model.controller_interface import ControllerContext
+from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.params import load_params
+from xt28_sim.model.signals import SensorReadings
 
 
 def check_controller(

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from xt28_control.controller import SuspensionController
-from xt28_sim.sensors import SensorReadings
+from xt28_sim.model.signals import SensorReadings
 
 OK, WARN, ERROR = 0, 1, 2
 

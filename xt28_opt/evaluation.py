@@ -28,10 +28,10 @@ from pathlib import Path
 from xt28_control.controller import SuspensionController
 from xt28_metrics.errors import InputError
 from xt28_opt.design_space import DesignSpace
-from xt28_sim.params import LimitParams
-from xt28_sim.run_bag import RunBagRecorder
-from xt28_sim.run_options import RunOptions, bag_set_up
-from xt28_sim.runner import RunConfig, RunResult, Simulator
+from xt28_sim.io.run_bag import RunBagRecorder
+from xt28_sim.model.params import LimitParams
+from xt28_sim.run.options import RunOptions, bag_set_up
+from xt28_sim.run.runner import RunConfig, RunResult, Simulator
 
 OBJECTIVES = ("a_v_m_s2", "nt_kn")
 CONSTRAINTS = ("tip", "wheel_load", "actuator")

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from xt28_opt.study import StudyResult, by_a_v, table1
-from xt28_sim.terrain_plot import plot_terrain
+from xt28_sim.terrain.plot import plot_terrain
 
 LABELS = {
     "passive": "passive",

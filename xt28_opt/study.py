@@ -38,7 +38,7 @@ from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
 from xt28_opt.parallel import Evaluator
 from xt28_opt.study_config import SYSTEMS, StudyConfig
 from xt28_opt.study_table import StudyTable
-from xt28_sim.output_folder import folder_lock
+from xt28_sim.io.output_folder import folder_lock
 
 UNSUSPENDED = DesignSpace("unsuspended", "unsuspended", "none", ())
 

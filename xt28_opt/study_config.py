@@ -17,7 +17,7 @@ from xt28_metrics.errors import InputError
 from xt28_metrics.yaml_file import read_mapping
 from xt28_opt.evaluation import ConstraintLimits
 from xt28_opt.optimizer import NsgaSettings
-from xt28_sim.run_options import RunOptions
+from xt28_sim.run.options import RunOptions
 
 PROBLEMS = ("passive", "semi_active_egh", "semi_active_l_egh", "active_egh", "active_l_egh")
 SYSTEMS = {  # the paper's Table 1: a system, the fronts it is verified from (first present)

@@ -44,12 +44,12 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_metrics.errors import InputError
-from xt28_sim.controller import ControllerContext
-from xt28_sim.geometry import CORNERS, Geometry
-from xt28_sim.params import load_params
+from xt28_sim.model.controller_interface import ControllerContext
+from xt28_sim.model.geometry import CORNERS, Geometry
+from xt28_sim.model.params import load_params
+from xt28_sim.model.signals import SensorReadings
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare, descriptor
-from xt28_sim.sensors import SensorReadings
 
 ARM_JOINTS = [f"arm_{c}" for c in CORNERS]
 CYLINDERS = [f"cylinder_{c}" for c in CORNERS]

@@ -17,9 +17,9 @@ from lifecycle_msgs.msg import Transition
 
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_opt.evaluation import Task, scored_row
-from xt28_sim.params import load_params
+from xt28_sim.io.run_bag import COMMAND_TOPICS
+from xt28_sim.model.params import load_params
 from xt28_sim.ros.graph_launcher import GraphError, Launcher
-from xt28_sim.run_bag import COMMAND_TOPICS
 
 GRAPH_NODES = ("xt28_sim", "xt28_controller", "xt28_recorder")
 

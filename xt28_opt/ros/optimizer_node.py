@@ -33,10 +33,10 @@ from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.report import write_report
 from xt28_opt.study import Study
 from xt28_opt.study_config import StudyConfig, preset
+from xt28_sim.io.run_bag import LATCHED_QOS
 from xt28_sim.ros.bag_player import qos_of
 from xt28_sim.ros.node_main import node_help, wants_help
 from xt28_sim.ros.parameters import declare
-from xt28_sim.run_bag import LATCHED_QOS
 
 
 class OptimizerNode(Node):
@@ -108,7 +108,7 @@ class _Graph:
 
     def __init__(self, optimizer: OptimizerNode) -> None:
         from xt28_opt.ros.graph_evaluator import GraphEvaluator, initial_parameters
-        from xt28_sim.params import load_params
+        from xt28_sim.model.params import load_params
         from xt28_sim.ros.graph_launcher import (
             Launcher,
             make_executor,

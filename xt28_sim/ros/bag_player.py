@@ -20,8 +20,8 @@ import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from xt28_sim.bag_reader import open_bag
-from xt28_sim.rosbag import BagError, Qos
+from xt28_sim.io.bag_reader import open_bag
+from xt28_sim.io.rosbag import BagError, Qos
 
 
 def message_class(type_name: str):

@@ -36,8 +36,8 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import deferred
+from xt28_sim.io.run_bag import COMMAND_TOPICS, LATCHED_QOS
 from xt28_sim.ros.bag_player import qos_of
-from xt28_sim.run_bag import COMMAND_TOPICS, LATCHED_QOS
 
 NODES = {  # node name: module with main() and the node class
     "xt28_sim": ("xt28_sim.ros.sim_node", "SimNode"),

@@ -19,12 +19,12 @@ from pathlib import Path
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from xt28_sim import cdr
+from xt28_sim.io import cdr
+from xt28_sim.io.rosbag import BagWriter, absolute
+from xt28_sim.io.run_bag import LATCHED_QOS, bag_custom_data, run_topics
 from xt28_sim.ros.bag_player import message_class, qos_of
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
-from xt28_sim.rosbag import BagWriter, absolute
-from xt28_sim.run_bag import LATCHED_QOS, bag_custom_data, run_topics
 
 
 def default_bag_folder(suspension: str) -> str:

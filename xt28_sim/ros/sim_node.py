@@ -37,12 +37,7 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_sim.command_check import CommandCheck
-from xt28_sim.faults import FaultInjector, SensorFaults
-from xt28_sim.ros.bag_player import message_class, qos_of
-from xt28_sim.ros.node_main import run_node
-from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
-from xt28_sim.run_bag import (
+from xt28_sim.io.run_bag import (
     COMMAND_TOPICS,
     CONTROL_QOS,
     LATCHED_QOS,
@@ -51,9 +46,14 @@ from xt28_sim.run_bag import (
     run_topics,
     static_loads_message,
 )
-from xt28_sim.run_options import SIM_MODES as MODES
-from xt28_sim.run_options import RunOptions, bag_set_up, results_json
-from xt28_sim.runner import RunSession
+from xt28_sim.ros.bag_player import message_class, qos_of
+from xt28_sim.ros.node_main import run_node
+from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
+from xt28_sim.run.command_check import CommandCheck
+from xt28_sim.run.faults import FaultInjector, SensorFaults
+from xt28_sim.run.options import SIM_MODES as MODES
+from xt28_sim.run.options import RunOptions, bag_set_up, results_json
+from xt28_sim.run.runner import RunSession
 
 OPTION_DOCS = {
     "speed_m_s": "forward speed, m/s",

@@ -23,8 +23,8 @@ from typing import Protocol
 import numpy as np
 
 from xt28_metrics.errors import InputError
-from xt28_sim.params import TireParams
-from xt28_sim.terrain_profile import LEFT, RIGHT, TerrainProfile
+from xt28_sim.model.params import TireParams
+from xt28_sim.terrain.profile import LEFT, RIGHT, TerrainProfile
 
 TRACKS = (LEFT, RIGHT) * 3
 """Track of each wheel, corners ordered fl, fr, ml, mr, rl, rr."""

@@ -23,12 +23,12 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from xt28_metrics.errors import InputError
-from xt28_sim.bullet import pybullet
-from xt28_sim.geometry import G_M_S2, Geometry, StaticState
-from xt28_sim.params import MachineParams
-from xt28_sim.suspension import SuspensionElement, make_element
-from xt28_sim.terrain_profile import TerrainProfile
-from xt28_sim.tires import TireForces, make_tire
+from xt28_sim.model.geometry import G_M_S2, Geometry, StaticState
+from xt28_sim.model.params import MachineParams
+from xt28_sim.physics.bullet import pybullet
+from xt28_sim.physics.suspension import SuspensionElement, make_element
+from xt28_sim.physics.tires import TireForces, make_tire
+from xt28_sim.terrain.profile import TerrainProfile
 
 ARMS = list(range(0, 12, 2))
 WHEELS = list(range(1, 12, 2))

@@ -32,14 +32,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
-from xt28_sim import cdr
-from xt28_sim.bag_reader import open_bag, read_messages
-from xt28_sim.geometry import CORNERS
-from xt28_sim.rosbag import BagError, BagWriter, Qos, Topic
-from xt28_sim.sensors import SensorReadings
+from xt28_sim.io import cdr
+from xt28_sim.io.bag_reader import open_bag, read_messages
+from xt28_sim.io.rosbag import BagError, BagWriter, Qos, Topic
+from xt28_sim.model.geometry import CORNERS
+from xt28_sim.model.signals import SensorReadings
 
 if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
-    from xt28_sim.runner import Block
+    from xt28_sim.run.runner import Block
 
 CONTROL_QOS = Qos(depth=10)
 LATCHED_QOS = Qos(depth=1, durability="transient_local")

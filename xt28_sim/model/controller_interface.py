@@ -14,9 +14,9 @@ from typing import Protocol
 
 import numpy as np
 
-from xt28_sim.geometry import Geometry, StaticState
-from xt28_sim.params import MachineParams
-from xt28_sim.sensors import SensorReadings
+from xt28_sim.model.geometry import Geometry, StaticState
+from xt28_sim.model.params import MachineParams
+from xt28_sim.model.signals import SensorReadings
 
 
 @dataclass(frozen=True)

@@ -21,35 +21,8 @@ import math
 from collections.abc import Sequence
 
 from xt28_metrics.errors import InputError
-from xt28_sim.params import CylinderParams, SuspensionParams
-
-KINDS = ("unsuspended", "passive", "semi_active", "active")
-
-
-def cylinder_capacity_n(cylinder: CylinderParams) -> tuple[float, float]:
-    """Largest push and pull force of the cylinder at its maximum pressure."""
-    bore = math.pi / 4.0 * cylinder.bore_m**2
-    annulus = bore - math.pi / 4.0 * cylinder.rod_m**2
-    return cylinder.pressure_max_pa * bore, cylinder.pressure_max_pa * annulus
-
-
-def command_range(
-    kind: str, params: SuspensionParams, cylinder: CylinderParams
-) -> tuple[float, float]:
-    """What a command of `kind` can ask for: damping in [c_min, c_max] N s/m (semi-active) or an
-    actuator force within the cylinder's pull and push capacity, N (active)."""
-    if kind == "semi_active":
-        return params.damping_min_n_s_per_m, params.damping_max_n_s_per_m
-    if kind == "active":
-        push, pull = cylinder_capacity_n(cylinder)
-        return -pull, push
-    raise InputError(f"a {kind} suspension takes no commands")
-
-
-def safe_command(kind: str, params: SuspensionParams, cylinder: CylinderParams) -> float:
-    """The command that fails safe: semi-active the mid damping, active no actuator force."""
-    low, high = command_range(kind, params, cylinder)
-    return 0.5 * (low + high) if kind == "semi_active" else 0.0
+from xt28_sim.model.commands import KINDS, cylinder_capacity_n
+from xt28_sim.model.params import CylinderParams, SuspensionParams
 
 
 def _clip(value: float, low: float, high: float) -> float:

@@ -11,12 +11,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from xt28_metrics.errors import InputError
-from xt28_sim.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
-from xt28_sim.params import load_params
-from xt28_sim.run_size import check_memory, run_bytes
-from xt28_sim.runner import RunConfig, RunResult, check_speed_and_duration
-from xt28_sim.terrain_profile import TerrainProfile
-from xt28_sim.test_track import load_test_track
+from xt28_sim.model.params import load_params
+from xt28_sim.run.runner import RunConfig, RunResult, check_speed_and_duration
+from xt28_sim.size_budget import check_memory, run_bytes
+from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
+from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.test_track import load_test_track
 
 TERRAINS = ("track", "iso8608")
 TIRES = ("point", "enveloping")

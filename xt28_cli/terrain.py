@@ -6,9 +6,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from xt28_sim.iso8608 import CLASS_GD_N0_M3, COHERENCE_MODES, Iso8608Spec, generate
-from xt28_sim.terrain_plot import plot_terrain
-from xt28_sim.test_track import load_test_track
+from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, COHERENCE_MODES, Iso8608Spec, generate
+from xt28_sim.terrain.plot import plot_terrain
+from xt28_sim.terrain.test_track import load_test_track
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

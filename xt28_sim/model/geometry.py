@@ -20,7 +20,7 @@ import numpy as np
 
 from xt28_metrics.gravity import G_M_S2
 from xt28_metrics.live import WHEEL_NAMES
-from xt28_sim.params import MachineParams, ParameterError
+from xt28_sim.model.params import MachineParams, ParameterError
 
 CORNERS = WHEEL_NAMES
 

@@ -31,13 +31,14 @@ from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.live import SEAT_AXES
 from xt28_metrics.report import no_metrics_report
 from xt28_metrics.vibration import MIN_DURATION_S
-from xt28_sim.controller import Controller, ControllerContext, NoOpController
-from xt28_sim.geometry import CORNERS, G_M_S2
-from xt28_sim.params import MachineParams
-from xt28_sim.plant import XT28Plant
-from xt28_sim.sensors import GroundTruthBlock, SensorBlock, SensorModel, SensorReadings
-from xt28_sim.suspension import KINDS
-from xt28_sim.terrain_profile import TerrainProfile
+from xt28_sim.model.commands import KINDS
+from xt28_sim.model.controller_interface import Controller, ControllerContext, NoOpController
+from xt28_sim.model.geometry import CORNERS, G_M_S2
+from xt28_sim.model.params import MachineParams
+from xt28_sim.model.signals import GroundTruthBlock, SensorBlock, SensorReadings
+from xt28_sim.physics.plant import XT28Plant
+from xt28_sim.physics.sensors import SensorModel
+from xt28_sim.terrain.profile import TerrainProfile
 
 BLOCK_S = 0.2
 START_MARGIN_M = 0.04

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from xt28_metrics.errors import InputError
-from xt28_sim.geometry import CORNERS
-from xt28_sim.sensors import SensorReadings
+from xt28_sim.model.geometry import CORNERS
+from xt28_sim.model.signals import SensorReadings
 
 STUCK_CHANNELS = ("", "chassis_imu", *(f"arm_{c}" for c in CORNERS))
 

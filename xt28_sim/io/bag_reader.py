@@ -29,7 +29,7 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 
-from xt28_sim.rosbag import RECORDING, BagError, Qos, absolute
+from xt28_sim.io.rosbag import RECORDING, BagError, Qos, absolute
 
 STORAGE = {".mcap": "mcap", ".db3": "sqlite3"}
 FINISHED = ("finished", "closed")

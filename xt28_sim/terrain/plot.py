@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
-from xt28_sim.iso8608 import CLASS_GD_N0_M3, N0_CYCLES_PER_M
-from xt28_sim.terrain_profile import LEFT, RIGHT, TerrainProfile
+from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, N0_CYCLES_PER_M
+from xt28_sim.terrain.profile import LEFT, RIGHT, TerrainProfile
 
 
 def welch_psd(profile: TerrainProfile, skip_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

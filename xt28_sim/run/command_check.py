@@ -15,8 +15,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from xt28_sim.params import MachineParams
-from xt28_sim.suspension import command_range, safe_command
+from xt28_sim.model.commands import command_range, safe_command
+from xt28_sim.model.params import MachineParams
 
 
 @dataclass

@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from xt28_sim.geometry import Geometry
-from xt28_sim.params import MachineParams, load_params
-from xt28_sim.runner import RunConfig, Simulator
-from xt28_sim.terrain_profile import TerrainProfile
+from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.params import MachineParams, load_params
+from xt28_sim.run.runner import RunConfig, Simulator
+from xt28_sim.terrain.profile import TerrainProfile
 
 RIG = [
     "suspension.damping_n_s_per_m=4000",

@@ -1,0 +1,90 @@
+"""What the XT28's sensors give a controller, and the simulator's ground truth, kept apart.
+
+Sensors (what a controller may read), all sampled every physics step:
+- seat and chassis IMUs (REP 145, in the chassis frame, x forward, y left, z up): specific force
+  (acceleration minus gravity, so +9.81 m/s² on z at rest), angular rate, orientation in the
+  world frame (x along the track, z up) as a quaternion [x, y, z, w];
+- arm angles q (0 at the nominal static angle, positive raises the wheel) and their rates;
+- cylinder forces, as the pressures would give them;
+- wheel speeds (hub relative to arm).
+
+Ground truth (for metrics and plots only): tyre normal loads, chassis position, roll-pitch-yaw
+and velocity. How the simulator computes both: `xt28_sim.physics.sensors`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ImuBlock:
+    specific_force_m_s2: np.ndarray
+    """(n, 3), sensor (chassis) axes."""
+    angular_rate_rad_s: np.ndarray
+    """(n, 3), sensor (chassis) axes."""
+    orientation_xyzw: np.ndarray
+    """(n, 4), chassis in world."""
+
+
+@dataclass(frozen=True)
+class SensorBlock:
+    """Sensor readings of consecutive physics steps: everything a controller may use."""
+
+    t_s: np.ndarray
+    seat_imu: ImuBlock
+    chassis_imu: ImuBlock
+    arm_angle_rad: np.ndarray
+    arm_rate_rad_s: np.ndarray
+    cylinder_force_n: np.ndarray
+    wheel_speed_rad_s: np.ndarray
+
+    def latest(self) -> SensorReadings:
+        """The last sample, as a controller receives it."""
+        return self.row(-1)
+
+    def row(self, j: int) -> SensorReadings:
+        """Sample `j` of the block, as a controller would receive it."""
+        return SensorReadings(
+            t_s=float(self.t_s[j]),
+            seat_specific_force_m_s2=self.seat_imu.specific_force_m_s2[j],
+            seat_angular_rate_rad_s=self.seat_imu.angular_rate_rad_s[j],
+            seat_orientation_xyzw=self.seat_imu.orientation_xyzw[j],
+            chassis_specific_force_m_s2=self.chassis_imu.specific_force_m_s2[j],
+            chassis_angular_rate_rad_s=self.chassis_imu.angular_rate_rad_s[j],
+            chassis_orientation_xyzw=self.chassis_imu.orientation_xyzw[j],
+            arm_angle_rad=self.arm_angle_rad[j],
+            arm_rate_rad_s=self.arm_rate_rad_s[j],
+            cylinder_force_n=self.cylinder_force_n[j],
+            wheel_speed_rad_s=self.wheel_speed_rad_s[j],
+        )
+
+
+@dataclass(frozen=True)
+class SensorReadings:
+    """One sample of every sensor; the controller seam's input (arrays of 3, 4 or 6)."""
+
+    t_s: float
+    seat_specific_force_m_s2: np.ndarray
+    seat_angular_rate_rad_s: np.ndarray
+    seat_orientation_xyzw: np.ndarray
+    chassis_specific_force_m_s2: np.ndarray
+    chassis_angular_rate_rad_s: np.ndarray
+    chassis_orientation_xyzw: np.ndarray
+    arm_angle_rad: np.ndarray
+    arm_rate_rad_s: np.ndarray
+    cylinder_force_n: np.ndarray
+    wheel_speed_rad_s: np.ndarray
+
+
+@dataclass(frozen=True)
+class GroundTruthBlock:
+    """Simulator truth of the same steps: never for controllers."""
+
+    wheel_load_n: np.ndarray
+    chassis_position_m: np.ndarray
+    """Machine-frame origin (on the ground under the middle axle at static ride height)."""
+    chassis_rpy_rad: np.ndarray
+    chassis_velocity_m_s: np.ndarray

@@ -1,0 +1,86 @@
+"""The XT28's sensors computed from the plant's state (`xt28_sim.model.signals` says what they are).
+
+The IMU's acceleration is the change of the sensor point's velocity over the physics step, which
+is exact for pybullet's semi-implicit Euler integrator.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from xt28_sim.model import quaternion
+from xt28_sim.model.geometry import G_M_S2
+from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock
+
+if TYPE_CHECKING:
+    from xt28_sim.physics.plant import PlantState, XT28Plant
+
+GRAVITY = np.array([0.0, 0.0, -G_M_S2])
+
+
+class SensorModel:
+    """Turns consecutive plant states into sensor readings and ground truth, vectorised."""
+
+    def __init__(self, plant: XT28Plant) -> None:
+        self.dt = plant.dt
+        com = plant.geometry.sprung.com_m
+        self._offsets = (
+            np.array(  # seat, chassis IMU from the sprung centre of mass
+                [plant.params.sensors.seat_position_m, plant.params.sensors.chassis_imu_position_m]
+            )
+            - com
+        )
+        self._origin = -com
+        self._principal_inverse = quaternion.conjugate(
+            Rotation.from_matrix(plant.inertial_rotation).as_quat()
+        )
+
+    def process(
+        self,
+        states: list[PlantState],
+        first_step: int,
+        before: PlantState | None = None,
+        truth: bool = True,
+    ) -> tuple[SensorBlock, GroundTruthBlock | None]:
+        """Readings of consecutive states, the first being physics step `first_step`.
+
+        `before` is the state preceding the first (for the IMUs' first acceleration); without
+        it the first acceleration is zero. With truth=False only the sensors are computed.
+        """
+        block = states if before is None else [before, *states]
+        skip = 0 if before is None else 1
+        quat = quaternion.multiply(
+            np.array([s.base_inertial_quaternion for s in block]), self._principal_inverse
+        )  # chassis in world
+        matrix = quaternion.to_matrix(quat)
+        velocity = np.array([s.base_velocity_m_s for s in block])
+        angular = np.array([s.base_angular_velocity_rad_s for s in block])
+        # Both IMUs at once: velocity of each sensor point, its change over a step, in body axes.
+        levers = np.einsum("nij,kj->nki", matrix, self._offsets)
+        points = velocity[:, None, :] + quaternion.cross(angular[:, None, :], levers)
+        acceleration = np.diff(points, axis=0, prepend=points[:1]) / self.dt
+        body = matrix[skip:]
+        specific = np.einsum("nji,nkj->nki", body, acceleration[skip:] - GRAVITY)
+        rate = np.einsum("nji,nj->ni", body, angular[skip:])  # one rigid chassis: one rate
+        quat = quat[skip:]
+        sensors = SensorBlock(
+            t_s=(first_step + np.arange(len(states))) * self.dt,
+            seat_imu=ImuBlock(specific[:, 0], rate, quat),
+            chassis_imu=ImuBlock(specific[:, 1], rate, quat),
+            arm_angle_rad=np.array([s.arm_q_rad for s in states]),
+            arm_rate_rad_s=np.array([s.arm_rate_rad_s for s in states]),
+            cylinder_force_n=np.array([s.cylinder_force_n for s in states]),
+            wheel_speed_rad_s=np.array([s.wheel_speed_rad_s for s in states]),
+        )
+        if not truth:
+            return sensors, None
+        position = np.array([s.base_position_m for s in states])
+        return sensors, GroundTruthBlock(
+            wheel_load_n=np.array([s.tire.normal_n for s in states]),
+            chassis_position_m=position + body @ self._origin,
+            chassis_rpy_rad=quaternion.roll_pitch_yaw(body),
+            chassis_velocity_m_s=velocity[skip:],
+        )

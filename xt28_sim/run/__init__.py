@@ -1,0 +1,2 @@
+"""The run loop: a run's options, the deterministic loop over the plant, the check of commands,
+sensor faults, the drop test."""
