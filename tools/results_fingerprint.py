@@ -3,8 +3,9 @@
 Runs a fixed set of scenarios through the command line (`xt28 simulate`, `xt28 run`, `xt28
 metrics`, `xt28 replay --check-controller`) and prints, per scenario, SHA-256 digests of what
 they wrote: metrics.json without its wall time, every array of timeseries.npz, and the bag's
-messages (topic, log time, serialised data) in file order, which leaves out metadata.yaml's
-dates. Two checkouts whose fingerprints are equal gave the same results bit for bit.
+messages (topic, log time, serialised data) in file order with its channels (QoS) and schemas,
+which leaves out metadata.yaml's dates. Two checkouts whose fingerprints are equal gave the
+same results bit for bit.
 
 Run: `python tools/results_fingerprint.py [--out FILE.json] [--compare OTHER.json]`
 (about a minute on one core); `--study DIR` adds the digest of a study's table1.json.
@@ -51,10 +52,16 @@ def bag_digest(bag: Path) -> str:
     h = hashlib.sha256()
     for file in sorted(bag.glob("*.mcap")):
         with file.open("rb") as stream:
-            for _, channel, message in make_reader(stream).iter_messages(log_time_order=False):
+            reader = make_reader(stream)
+            for _, channel, message in reader.iter_messages(log_time_order=False):
                 h.update(channel.topic.encode())
                 h.update(message.log_time.to_bytes(8, "little"))
                 h.update(message.data)
+            summary = reader.get_summary()
+            for channel in sorted(summary.channels.values(), key=lambda c: c.topic):
+                schema = summary.schemas[channel.schema_id]
+                h.update(json.dumps([channel.topic, channel.metadata, schema.name]).encode())
+                h.update(schema.data)
     return h.hexdigest()[:16]
 
 
