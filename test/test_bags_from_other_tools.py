@@ -22,7 +22,8 @@ from sensor_msgs.msg import Imu
 
 from xt28_cli.main import main
 from xt28_sim.io.bag_reader import open_bag, read_metadata
-from xt28_sim.io.rosbag import BagWriter, Qos, Topic
+from xt28_sim.io.rosbag import BagWriter
+from xt28_sim.model.topics import Qos, Topic
 
 BIN = Path(sys.executable).parent
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")

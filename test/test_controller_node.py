@@ -16,10 +16,15 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
-from xt28_control.ros.controller_node import ARM_JOINTS, LATCHED_QOS, SENSOR_QOS, ControllerNode
+from xt28_control.ros.controller_node import ControllerNode
+from xt28_sim.model import topics
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
+from xt28_sim.model.topics import ARM_JOINTS
+from xt28_sim.ros.contract import qos_profile
 
+SENSOR_QOS = qos_profile(topics.CONTROL_QOS)
+LATCHED_QOS = qos_profile(topics.LATCHED_QOS)
 STATIC_Q = Geometry(load_params()).static_state().arm_q_rad.tolist()
 MID_DAMPING = 0.5 * (5e3 + 300e3)
 
@@ -263,7 +268,9 @@ SENSOR_PROCESS = """
 import sys, time, rclpy
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import Imu, JointState
-from xt28_control.ros.controller_node import ARM_JOINTS, SENSOR_QOS
+from xt28_sim.model.topics import ARM_JOINTS, CONTROL_QOS
+from xt28_sim.ros.contract import qos_profile
+SENSOR_QOS = qos_profile(CONTROL_QOS)
 rate, seconds, q = float(sys.argv[1]), float(sys.argv[2]), [float(v) for v in sys.argv[3:9]]
 rclpy.init()
 node = rclpy.create_node("sensors")

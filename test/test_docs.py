@@ -1,11 +1,11 @@
 """The README and docs say what the code does: examples in an order that works, the topic
-contract's QoS as the nodes declare it."""
+contract as `xt28_sim.model.topics` declares it."""
 
 import re
 import shlex
 from pathlib import Path
 
-from xt28_sim.io.run_bag import TOPICS
+from xt28_sim.model.topics import CONTRACT
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -34,11 +34,19 @@ def test_readme_examples_read_bags_made_above_them():
                 assert run in made, f"{command!r} reads {run} before a command makes it"
 
 
-def test_interface_contract_gives_each_topic_the_qos_the_nodes_declare():
+def test_interface_contract_describes_every_topic_with_its_type_and_qos():
+    """docs/interfaces.md against `xt28_sim.model.topics`: every topic named, and each table row
+    that names one gives its type (unless "as above"), its depth and its durability."""
     text = (ROOT / "docs" / "interfaces.md").read_text()
-    for topic in TOPICS:
+    for topic in CONTRACT:
+        assert f"`{topic.name}`" in text, f"docs/interfaces.md does not name {topic.name}"
+        package, _, kind = topic.type.split("/")
         rows = [line for line in text.splitlines()
                 if line.startswith("|") and f"`{topic.name}`" in line.split("|")[1]]  # fmt: skip
         for row in rows:
+            cells = [c.strip() for c in row.split("|")[2:]]
+            assert "as above" in cells[0] or f"{package}/{kind}" in cells[0], (topic.name, row)
             depths = [int(d) for d in re.findall(r"keep last (\d+)", row)]
             assert depths in ([], [topic.qos.depth]), (topic.name, row)
+            latched = topic.qos.durability == "transient_local"
+            assert ("transient local" in row) == latched, (topic.name, row)

@@ -18,9 +18,10 @@ from std_msgs.msg import String
 from xt28_cli.main import main
 from xt28_control.regression import check_controller
 from xt28_sim.io.bag_reader import bag_file, read_metadata
-from xt28_sim.io.run_bag import LATCHED_QOS, decode_run_bag, metrics_from_bag
+from xt28_sim.io.run_bag import decode_run_bag, metrics_from_bag
 from xt28_sim.model.params import load_params
-from xt28_sim.ros.bag_player import qos_of
+from xt28_sim.model.topics import LATCHED_QOS
+from xt28_sim.ros.contract import qos_profile
 
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
 NUMERICS = load_params().numerics
@@ -153,7 +154,7 @@ class SimRig:
         self.harness = rclpy.create_node("stand_in", context=self.context)
         self.results = []
         self.harness.create_subscription(String, "sim/result", self.results.append,
-                                         qos_of(LATCHED_QOS))  # fmt: skip
+                                         qos_profile(LATCHED_QOS))  # fmt: skip
         self.executor = SingleThreadedExecutor(context=self.context)
         for node in (self.sim, self.recorder, self.harness):
             self.executor.add_node(node)
@@ -254,5 +255,51 @@ def test_sim_node_parameters_are_validated_and_reset_reports_bad_runs(tmp_path):
         assert not rig.sim.set_parameters([Parameter("speed_m_s", value=1.0)])[0].successful
         assert rig.spin(lambda: rig.results)
         assert json.loads(rig.results[-1].data)["status"] == "finished"
+    finally:
+        rig.close()
+
+
+def test_start_waits_until_the_simulator_and_the_recorder_see_each_other(tmp_path):
+    """~/start is refused as `not connected yet` while the simulator does not see the subscribers
+    it is told to expect or the controller's publisher; the recorder's ~/ready likewise until it
+    sees a publisher on each of the run's topics; both go once the graph is connected."""
+    from std_srvs.srv import Trigger
+
+    from xt28_sim.model import topics
+
+    rig = SimRig(tmp_path, controller="none", suspension="passive")
+    try:
+        bad = [["seat/imu=two"], ["moon/imu=1"], ["seat/imu"]]
+        for value in bad:
+            result = rig.sim.set_parameters([Parameter("expected_subscribers", value=value)])[0]
+            assert not result.successful and "TOPIC=COUNT" in result.reason, value
+        expected = [Parameter("expected_subscribers", value=["seat/imu=1", "truth/wheel_loads=2"])]
+        assert rig.sim.set_parameters(expected)[0].successful
+        assert rig.sim.reset()[0]
+        ok, message = rig.sim.start()
+        assert not ok and message.startswith(topics.NOT_CONNECTED)
+        assert "truth/wheel_loads has 1 of 2 subscribers" in message  # the recorder's alone
+        assert "seat/imu" not in message
+        request = Trigger.Request()
+        ready = rig.recorder._on_ready(request, Trigger.Response())  # set up for an active run
+        assert not ready.success and ready.message == (
+            f"{topics.NOT_CONNECTED}: no publisher on {topics.FORCE_COMMAND.name}"
+        )
+        rig.recorder.set_parameters([Parameter("commanded", value=False),
+                                     Parameter("suspension", value="passive")])  # fmt: skip
+        ready = rig.recorder._on_ready(request, Trigger.Response())
+        assert ready.success, ready.message  # the simulator publishes all of a passive run's
+        extra = rig.harness.create_subscription(JointState, "truth/wheel_loads", lambda m: None,
+                                                qos_profile(topics.BLOCK_QOS))  # fmt: skip
+        started = [False]
+
+        def start():
+            started[0] = started[0] or rig.sim.start()[0]  # asked again until it goes
+            return started[0]
+
+        assert rig.spin(start, 10.0), "the simulator never saw the second subscriber"
+        assert rig.spin(lambda: rig.results)
+        assert json.loads(rig.results[-1].data)["status"] == "finished"
+        rig.harness.destroy_subscription(extra)
     finally:
         rig.close()

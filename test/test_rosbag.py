@@ -12,8 +12,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
 from xt28_sim.io.bag_reader import read_messages, read_metadata
-from xt28_sim.io.rosbag import BagError, BagWriter, Qos, Topic, message_definition
+from xt28_sim.io.rosbag import BagError, BagWriter, message_definition
 from xt28_sim.model.params import load_params
+from xt28_sim.model.topics import Qos, Topic
 
 NUMERICS = load_params().numerics
 SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)

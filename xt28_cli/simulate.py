@@ -20,7 +20,8 @@ from xt28_control.gains import STRATEGIES
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.io.output_folder import output_folder
-from xt28_sim.io.run_bag import COMMAND_TOPICS, RunBagRecorder
+from xt28_sim.io.run_bag import RunBagRecorder
+from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.controller_interface import NoOpController
 from xt28_sim.run.options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
@@ -89,7 +90,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def options_of(args: argparse.Namespace) -> RunOptions:
     """The run the command-line options describe; options it would ignore are refused."""
-    if args.controller != "none" and args.suspension not in COMMAND_TOPICS:
+    if args.controller != "none" and args.suspension not in topics.COMMANDS:
         raise InputError(
             f"--controller {args.controller} needs --suspension semi_active or active "
             f"(a {args.suspension} suspension takes no commands)"

@@ -18,7 +18,7 @@ from xt28_control.gains import DEFAULT_GAINS
 from xt28_sim.io import cdr
 from xt28_sim.io.bag_reader import open_bag
 from xt28_sim.io.rosbag import BagError
-from xt28_sim.io.run_bag import COMMAND_TOPICS
+from xt28_sim.model import topics
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
@@ -49,8 +49,8 @@ def check_controller(
         setup[key] = recorded_run.get(key) or given.get(key) or default
         if key not in recorded_run and setup[key] is not None:
             warn(f"the bag records no {key}: {setup[key]}, as given")
-    topic = COMMAND_TOPICS.get(setup["suspension"])
-    if topic is None or setup["controller"] in (None, "none"):
+    command = topics.COMMANDS.get(setup["suspension"])
+    if command is None or setup["controller"] in (None, "none"):
         raise BagError(
             f"{folder}: no controller commands to check (controller {setup['controller']}, "
             f"suspension {setup['suspension']}): give --controller and --suspension"
@@ -72,16 +72,17 @@ def check_controller(
     period = params.numerics.physics_step_s * params.numerics.control_steps
     controller.reset(ControllerContext(setup["suspension"], period, params, geometry,
                                        geometry.static_state()))  # fmt: skip
-    names = {bag.resolve(t): t for t in ("chassis/imu", "arms/joint_states", topic)}
+    wanted = (topics.CHASSIS_IMU.name, topics.ARM_STATES.name, command.name)
+    names = {bag.resolve(t): t for t in wanted}
     if None in names:
-        missing = [t for t in ("chassis/imu", "arms/joint_states", topic) if not bag.resolve(t)]
+        missing = [t for t in wanted if not bag.resolve(t)]
         raise BagError(f"{folder}: no {', '.join(missing)} to check the controller against")
     imu, arms, commands = {}, {}, {}
     for message in bag.messages(set(names)):
         kind = names[message.topic]
-        if kind == "chassis/imu":
+        if kind == topics.CHASSIS_IMU.name:
             imu[message.log_time_ns] = cdr.read_imu(message.data)
-        elif kind == "arms/joint_states":
+        elif kind == topics.ARM_STATES.name:
             arms[message.log_time_ns] = cdr.read_joint_state(message.data)
         else:
             commands[message.log_time_ns] = cdr.read_joint_state(message.data).effort

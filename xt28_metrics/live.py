@@ -24,11 +24,6 @@ from xt28_metrics.whole_body import WholeBodyVibration, seat_axes
 
 SEAT_AXES = ("seat_x", "seat_y", "seat_z")
 """The seat signals of a run: seat IMU x, y, z (the simulator's report keys)."""
-WHEEL_NAMES = ("fl", "fr", "ml", "mr", "rl", "rr")
-"""The six corners, front to rear, left before right (the simulator's order too)."""
-STATIC_LOADS_TOPIC = "truth/static_wheel_loads"
-"""Where a run gives its static wheel loads (latched, sensor_msgs/JointState effort): read by
-the metrics node live and from bags alike."""
 CHUNK = 200
 RATE_SAMPLES = 101
 """Seat samples whose stamps give the rate when none is given."""
@@ -46,13 +41,15 @@ def rate_from_stamps(stamps_ns: Sequence[int]) -> float:
 class LiveMetrics:
     def __init__(
         self,
+        wheel_names: Sequence[str],
         seat_rate_hz: float | None = None,
         static_wheel_load_n: Sequence[float] | None = None,
         exposure_hours: float = 8.0,
     ) -> None:
         self.exposure_hours = exposure_hours
         self.static_wheel_load_n: np.ndarray | None = None
-        self.wheels = WheelLoads(WHEEL_NAMES)
+        self.wheel_names = tuple(wheel_names)
+        self.wheels = WheelLoads(self.wheel_names)
         self.wheel_samples = 0
         if static_wheel_load_n is not None:
             self.set_static_wheel_loads(static_wheel_load_n)
@@ -72,11 +69,11 @@ class LiveMetrics:
     def set_static_wheel_loads(self, loads_n: Sequence[float]) -> None:
         """The loads Nt is taken about (the machine at rest), whenever they become known."""
         loads = np.asarray(loads_n, dtype=float)
-        if loads.shape != (len(WHEEL_NAMES),) or not np.all(np.isfinite(loads)):
-            raise SignalError(f"static wheel loads must be {len(WHEEL_NAMES)} finite values")
+        if loads.shape != (len(self.wheel_names),) or not np.all(np.isfinite(loads)):
+            raise SignalError(f"static wheel loads must be {len(self.wheel_names)} finite values")
         self.static_wheel_load_n = loads
         if self.wheel_samples == 0:  # sums about the static loads: exact
-            self.wheels = WheelLoads(WHEEL_NAMES, static_n=loads)
+            self.wheels = WheelLoads(self.wheel_names, static_n=loads)
 
     def add_seat(self, specific_force_m_s2: Sequence[float], stamp_ns: int | None = None) -> None:
         """One seat IMU sample (x, y, z specific force, m/s², as the IMU reports it)."""
@@ -98,8 +95,8 @@ class LiveMetrics:
 
     def add_wheel_loads(self, loads_n: Sequence[float]) -> None:
         """The six tyre loads of one instant (N)."""
-        if len(loads_n) != len(WHEEL_NAMES):
-            raise SignalError(f"expected {len(WHEEL_NAMES)} wheel loads, got {len(loads_n)}")
+        if len(loads_n) != len(self.wheel_names):
+            raise SignalError(f"expected {len(self.wheel_names)} wheel loads, got {len(loads_n)}")
         self._loads.append(loads_n)
         self.wheel_samples += 1
         if len(self._loads) >= CHUNK:

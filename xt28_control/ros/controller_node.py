@@ -34,7 +34,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.lifecycle import Node as LifecycleNode
 from rclpy.lifecycle import State, TransitionCallbackReturn
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.time import Time
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool
@@ -44,19 +43,15 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_metrics.errors import InputError
+from xt28_sim.model import topics
 from xt28_sim.model.controller_interface import ControllerContext
-from xt28_sim.model.geometry import CORNERS, Geometry
+from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import SensorReadings
+from xt28_sim.ros.contract import lifecycle_publisher, publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare, descriptor
 
-ARM_JOINTS = [f"arm_{c}" for c in CORNERS]
-CYLINDERS = [f"cylinder_{c}" for c in CORNERS]
-SENSOR_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-LATCHED_QOS = QoSProfile(
-    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
-)
 GAIN_NAMES = [f.name for f in dataclasses.fields(ControlGains)]
 LIVE = {"watchdog_s", *(f"gains.{n}" for n in GAIN_NAMES if n != "highpass_hz")}
 """What may change while active (the estimator's high-pass is built at configure)."""
@@ -77,7 +72,7 @@ def _stamp(header) -> tuple[int, int]:
 
 def readings_from(imu: Imu, arms: JointState) -> SensorReadings:
     """SensorReadings from the chassis IMU and the arm joint states (what the law uses)."""
-    order = [arms.name.index(n) if n in arms.name else -1 for n in ARM_JOINTS]
+    order = [arms.name.index(n) if n in arms.name else -1 for n in topics.ARM_JOINTS]
 
     def pick(values) -> np.ndarray:
         if -1 in order or len(values) != len(arms.name):
@@ -200,17 +195,13 @@ class ControllerNode(LifecycleNode):
         except InputError as exc:
             self.get_logger().error(f"configure refused: {exc}")
             return TransitionCallbackReturn.FAILURE
-        self.damping_pub = self.create_lifecycle_publisher(
-            JointState, "cylinders/damping_command", SENSOR_QOS
-        )
-        self.force_pub = self.create_lifecycle_publisher(
-            JointState, "cylinders/force_command", SENSOR_QOS
-        )
-        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.damping_pub = lifecycle_publisher(self, topics.DAMPING_COMMAND)
+        self.force_pub = lifecycle_publisher(self, topics.FORCE_COMMAND)
+        self.diagnostics_pub = publisher(self, topics.DIAGNOSTICS)
         self._handles = [
-            self.create_subscription(Imu, "chassis/imu", self._on_imu, SENSOR_QOS),
-            self.create_subscription(JointState, "arms/joint_states", self._on_arms, SENSOR_QOS),
-            self.create_subscription(Bool, "estop", self._on_estop, LATCHED_QOS),
+            subscription(self, topics.CHASSIS_IMU, self._on_imu),
+            subscription(self, topics.ARM_STATES, self._on_arms),
+            subscription(self, topics.ESTOP, self._on_estop),
             self.create_service(Trigger, "~/reset", self._on_reset),
         ]
         self.timer = None  # made at activate, at the rate_hz of then
@@ -301,9 +292,11 @@ class ControllerNode(LifecycleNode):
     def _publish(self, decision: Decision) -> None:
         if self.supervisor.controller.strategy == "passive" and decision.level == 0:
             return
-        zeros = [0.0] * len(CYLINDERS)  # unused, filled: some bag decoders need full arrays
+        zeros = [0.0] * len(
+            topics.CYLINDER_JOINTS
+        )  # unused, filled: some bag decoders need full arrays
         command = JointState(
-            name=CYLINDERS, position=zeros, velocity=zeros,
+            name=topics.CYLINDER_JOINTS, position=zeros, velocity=zeros,
             effort=[float(v) for v in decision.command],
         )  # fmt: skip
         if decision.stamp_s is not None:

@@ -19,7 +19,6 @@ import sys
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -27,7 +26,10 @@ from std_srvs.srv import Trigger
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import check_exposure_hours
-from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
+from xt28_metrics.live import LiveMetrics
+from xt28_sim.model import topics
+from xt28_sim.model.geometry import CORNERS
+from xt28_sim.ros.contract import publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
@@ -49,15 +51,13 @@ class MetricsNode(Node):
         self.add_on_set_parameters_callback(self._check_parameters)
         self._reset()
         depth = int(self.get_parameter("queue_depth").value)
-        qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
-        self.create_subscription(Imu, "seat/imu", self._on_seat, qos)
-        self.create_subscription(JointState, "truth/wheel_loads", self._on_loads, qos)
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.create_subscription(JointState, STATIC_LOADS_TOPIC, self._on_static, latched)
+        subscription(self, topics.SEAT_IMU, self._on_seat, depth=depth)
+        subscription(self, topics.WHEEL_LOADS, self._on_loads, depth=depth)
+        subscription(self, topics.STATIC_WHEEL_LOADS, self._on_static)
         self.create_service(Trigger, "~/summary", self._on_summary)
         self.create_service(Trigger, "~/reset", self._on_reset)
-        self.summary_pub = self.create_publisher(String, "metrics/summary", latched)
-        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.summary_pub = publisher(self, topics.METRICS_SUMMARY)
+        self.diagnostics_pub = publisher(self, topics.DIAGNOSTICS)
         self.create_timer(self.get_parameter("diagnostics_period_s").value, self._diagnose)
 
     def _check_parameters(self, parameters) -> SetParametersResult:
@@ -81,6 +81,7 @@ class MetricsNode(Node):
         self._static_given = len(static) == 6
         rate = float(self.get_parameter("seat_rate_hz").value)
         self.live = LiveMetrics(
+            CORNERS,
             rate if rate > 0.0 else None,
             static if self._static_given else None,
             self.get_parameter("exposure_hours").value,

@@ -17,7 +17,7 @@ from lifecycle_msgs.msg import Transition
 
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_opt.evaluation import Task, scored_row
-from xt28_sim.io.run_bag import COMMAND_TOPICS
+from xt28_sim.model import topics
 from xt28_sim.model.params import load_params
 from xt28_sim.ros.graph_launcher import GraphError, Launcher
 
@@ -69,7 +69,7 @@ class GraphEvaluator:
         )
         options = dataclasses.replace(task.options, suspension=space.suspension)
         overrides = [*options.overrides, *(f"{k}={v!r}" for k, v in machine.items())]
-        commanded = space.strategy != "none" and space.suspension in COMMAND_TOPICS
+        commanded = space.strategy != "none" and space.suspension in topics.COMMANDS
         launcher.latest.clear()
         launcher.set_parameters(
             "xt28_sim",
@@ -106,8 +106,7 @@ class GraphEvaluator:
             },
         )
         launcher.trigger("xt28_sim/reset")
-        launcher.wait_for_discovery(space.suspension, commanded, metrics=False)
-        launcher.trigger("xt28_sim/start")
+        launcher.start_run(space.suspension, commanded, metrics=False)
         limit = 60.0 + 20.0 * options.duration_s
         launcher.spin_until(lambda: len(launcher.latest) == 2, limit, "the run and its bag")
-        return launcher.latest["sim/result"]
+        return launcher.latest[topics.SIM_RESULT.name]

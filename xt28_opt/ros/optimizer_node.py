@@ -33,8 +33,8 @@ from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.report import write_report
 from xt28_opt.study import Study
 from xt28_opt.study_config import StudyConfig, preset
-from xt28_sim.io.run_bag import LATCHED_QOS
-from xt28_sim.ros.bag_player import qos_of
+from xt28_sim.model import topics
+from xt28_sim.ros.contract import publisher
 from xt28_sim.ros.node_main import node_help, wants_help
 from xt28_sim.ros.parameters import declare
 
@@ -48,9 +48,9 @@ class OptimizerNode(Node):
         declare(self, "graph", False, "runs through the node graph")
         declare(self, "workers", 2, "local worker processes")
         declare(self, "dask", "", "Dask scheduler tcp://HOST:PORT")
-        self.diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.front = self.create_publisher(Float64MultiArray, "optimizer/front", 10)
-        self.done = self.create_publisher(String, "optimizer/done", qos_of(LATCHED_QOS))
+        self.diagnostics = publisher(self, topics.DIAGNOSTICS)
+        self.front = publisher(self, topics.OPTIMIZER_FRONT)
+        self.done = publisher(self, topics.OPTIMIZER_DONE)
         self.bar = ProgressBar()
 
     def config(self) -> StudyConfig:

@@ -29,7 +29,8 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 
-from xt28_sim.io.rosbag import RECORDING, BagError, Qos, absolute
+from xt28_sim.io.rosbag import RECORDING, BagError, parse_offered
+from xt28_sim.model.topics import Qos, absolute
 
 STORAGE = {".mcap": "mcap", ".db3": "sqlite3"}
 FINISHED = ("finished", "closed")
@@ -227,7 +228,7 @@ def _topics(info: dict) -> dict[str, BagTopic]:
             continue
         name = absolute(str(meta["name"]))
         count = entry.get("message_count")
-        qos = Qos.parse(meta.get("offered_qos_profiles"))
+        qos = parse_offered(meta.get("offered_qos_profiles"))
         topics[name] = BagTopic(
             name, str(meta["type"]), qos, count if isinstance(count, int) else None
         )

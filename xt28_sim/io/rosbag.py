@@ -29,7 +29,6 @@ import re
 import sys
 import time
 from collections import Counter
-from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -39,6 +38,7 @@ from mcap.writer import CompressionType, Writer
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import deferred
+from xt28_sim.model.topics import Qos, Topic, absolute
 
 PRIMITIVES = {
     "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
@@ -48,11 +48,11 @@ SEPARATOR = "=" * 80
 DISTRO = "jazzy"
 METADATA_VERSION = 9
 RECORDING = "recording"
+"""A bag's status while it is written (and forever, if its writer was killed)."""
 METADATA_PERIOD_S = 1.0
 """While recording, metadata.yaml is rewritten after a chunk at most this often (wall time)."""
 DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 """libyaml's dumper where PyYAML has it: ten times the pure-Python one's speed."""
-"""A bag's status while it is written (and forever, if its writer was killed)."""
 
 
 class BagError(InputError):
@@ -63,65 +63,40 @@ NEVER = {"sec": 9223372036, "nsec": 854775807}
 """rosbag2's infinite duration (deadline, lifespan, liveliness lease)."""
 
 
-@dataclass(frozen=True)
-class Qos:
-    """The QoS a topic was offered with."""
-
-    reliability: str = "reliable"
-    durability: str = "volatile"
-    history: str = "keep_last"
-    depth: int = 10
-
-    def profile(self) -> dict[str, Any]:
-        """rosbag2's version-9 form: named policies, durations as {sec, nsec}."""
-        return {
-            "history": self.history, "depth": self.depth, "reliability": self.reliability,
-            "durability": self.durability, "deadline": dict(NEVER), "lifespan": dict(NEVER),
-            "liveliness": "automatic", "liveliness_lease_duration": dict(NEVER),
-            "avoid_ros_namespace_conventions": False,
-        }  # fmt: skip
-
-    def yaml(self) -> str:
-        """The MCAP channel's `offered_qos_profiles`: the list of profiles as a YAML string."""
-        return yaml.safe_dump([self.profile()], sort_keys=False)
-
-    @classmethod
-    def parse(cls, offered: Any) -> Qos:
-        """The first profile of `offered_qos_profiles` in any rosbag2 form: a list (version 9),
-        a YAML string of one (MCAP channels, version 8) with named or integer policies."""
-        profiles = yaml.safe_load(offered) if isinstance(offered, str) else offered
-        if not isinstance(profiles, list) or not profiles or not isinstance(profiles[0], dict):
-            return cls()
-        p = profiles[0]
-
-        def named(key: str, names: dict[int, str], default: str) -> str:
-            value = p.get(key, default)
-            return names.get(value, default) if isinstance(value, int) else str(value)
-
-        depth = p.get("depth", 10)
-        return cls(
-            reliability=named("reliability", {1: "reliable", 2: "best_effort"}, "reliable"),
-            durability=named("durability", {1: "transient_local", 2: "volatile"}, "volatile"),
-            history=named("history", {1: "keep_last", 2: "keep_all"}, "keep_last"),
-            depth=int(depth) if isinstance(depth, int) and depth > 0 else 10,
-        )
+def offered_profile(qos: Qos) -> dict[str, Any]:
+    """A QoS in rosbag2's version-9 form: named policies, durations as {sec, nsec}."""
+    return {
+        "history": qos.history, "depth": qos.depth, "reliability": qos.reliability,
+        "durability": qos.durability, "deadline": dict(NEVER), "lifespan": dict(NEVER),
+        "liveliness": "automatic", "liveliness_lease_duration": dict(NEVER),
+        "avoid_ros_namespace_conventions": False,
+    }  # fmt: skip
 
 
-@dataclass(frozen=True)
-class Topic:
-    name: str
-    type: str
-    """ROS type, `pkg/msg/Type`."""
-    qos: Qos = field(default_factory=Qos)
-
-    @property
-    def absolute(self) -> str:
-        """The name as a bag records it: absolute (`seat/imu` is `/seat/imu`)."""
-        return absolute(self.name)
+def offered_yaml(qos: Qos) -> str:
+    """An MCAP channel's `offered_qos_profiles`: the list of profiles as a YAML string."""
+    return yaml.safe_dump([offered_profile(qos)], sort_keys=False)
 
 
-def absolute(name: str) -> str:
-    return "/" + name.lstrip("/")
+def parse_offered(offered: Any) -> Qos:
+    """The first profile of `offered_qos_profiles` in any rosbag2 form: a list (version 9), a
+    YAML string of one (MCAP channels, version 8) with named or integer policies."""
+    profiles = yaml.safe_load(offered) if isinstance(offered, str) else offered
+    if not isinstance(profiles, list) or not profiles or not isinstance(profiles[0], dict):
+        return Qos()
+    p = profiles[0]
+
+    def named(key: str, names: dict[int, str], default: str) -> str:
+        value = p.get(key, default)
+        return names.get(value, default) if isinstance(value, int) else str(value)
+
+    depth = p.get("depth", 10)
+    return Qos(
+        reliability=named("reliability", {1: "reliable", 2: "best_effort"}, "reliable"),
+        durability=named("durability", {1: "transient_local", 2: "volatile"}, "volatile"),
+        history=named("history", {1: "keep_last", 2: "keep_all"}, "keep_last"),
+        depth=int(depth) if isinstance(depth, int) and depth > 0 else 10,
+    )
 
 
 def _msg_path(type_name: str, suffix: str) -> Path:
@@ -225,7 +200,7 @@ class BagWriter:
                     topic.type, "ros2msg", message_definition(topic.type).encode()
                 )
             metadata = {
-                "offered_qos_profiles": topic.qos.yaml(),
+                "offered_qos_profiles": offered_yaml(topic.qos),
                 "topic_type_hash": type_hash(topic.type),
             }
             self._channels[topic.absolute] = self._writer.register_channel(
@@ -326,7 +301,7 @@ class BagWriter:
                             "name": name,
                             "type": t.type,
                             "serialization_format": "cdr",
-                            "offered_qos_profiles": [t.qos.profile()],
+                            "offered_qos_profiles": [offered_profile(t.qos)],
                             "type_description_hash": type_hash(t.type),
                         },
                         "message_count": self.counts[name],

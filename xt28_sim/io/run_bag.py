@@ -1,26 +1,13 @@
 """A run as ROS 2 messages: the one encoding the simulator node publishes and the bags record.
 
-Messages are encoded with `cdr` (no rclpy; the bytes rclpy writes, padding aside). Topics, types
-and frames follow docs/interfaces.md; the ground truth goes on topics of its own (`truth/...`)
-that controllers do not use:
-
-| topic | type | rate |
-|---|---|---|
-| /clock | rosgraph_msgs/Clock | control (the controller's sample time) |
-| chassis/imu | sensor_msgs/Imu (frame chassis_imu) | control |
-| arms/joint_states | sensor_msgs/JointState (q, q rate, cylinder force) | control |
-| cylinders/damping_command or force_command | sensor_msgs/JointState (effort) | control |
-| seat/imu | sensor_msgs/Imu (frame seat_imu) | physics |
-| truth/wheel_loads | sensor_msgs/JointState (effort: tyre normal loads, N) | control |
-| truth/chassis_pose | geometry_msgs/PoseStamped (world: machine origin, orientation) | control |
-| truth/static_wheel_loads | sensor_msgs/JointState (effort: loads at rest, for Nt) | once |
-
-The controller's inputs (/clock, chassis/imu, arms/joint_states) are the last physics step before
-each control step, published as the step comes; a command is stamped with the sample it
-answers. Seat and truth topics come a block (0.2 s) at a time, after the block is checked, so
-their queues hold a block. Log times are the messages' stamps (sim time). custom_data: `params`
-and `run` (JSON), `controller_gains`, `status`, `version`, `static_wheel_load_n` (the loads Nt is
-taken about).
+Messages are encoded with `cdr` (no rclpy; the bytes rclpy writes, padding aside) on the topics
+of the contract (`xt28_sim.model.topics`, described in docs/interfaces.md); the ground truth goes
+on topics of its own (`truth/...`) that controllers do not use. The controller's inputs
+(/clock, chassis/imu, arms/joint_states) are the last physics step before each control step,
+published as the step comes; a command is stamped with the sample it answers. Seat and truth
+topics come a block (0.2 s) at a time, after the block is checked, so their queues hold a block.
+Log times are the messages' stamps (sim time). custom_data: `params` and `run` (JSON),
+`controller_gains`, `status`, `version`, `static_wheel_load_n` (the loads Nt is taken about).
 """
 
 from __future__ import annotations
@@ -31,43 +18,20 @@ from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from xt28_metrics.live import STATIC_LOADS_TOPIC, LiveMetrics
+from xt28_metrics.live import LiveMetrics
 from xt28_sim.io import cdr
 from xt28_sim.io.bag_reader import open_bag, read_messages
-from xt28_sim.io.rosbag import BagError, BagWriter, Qos, Topic
+from xt28_sim.io.rosbag import BagError, BagWriter
+from xt28_sim.model import topics
 from xt28_sim.model.geometry import CORNERS
 from xt28_sim.model.signals import SensorReadings
 
 if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
     from xt28_sim.run.runner import Block
 
-CONTROL_QOS = Qos(depth=10)
-LATCHED_QOS = Qos(depth=1, durability="transient_local")
-"""sim/result and recorder/done: a late subscriber still gets them."""
-BLOCK_QOS = Qos(depth=1000)
-"""Deep enough for the seat IMU's block (200 samples) with room to spare."""
-TOPICS = [
-    Topic("/clock", "rosgraph_msgs/msg/Clock", CONTROL_QOS),
-    Topic("chassis/imu", "sensor_msgs/msg/Imu", CONTROL_QOS),
-    Topic("arms/joint_states", "sensor_msgs/msg/JointState", CONTROL_QOS),
-    Topic("seat/imu", "sensor_msgs/msg/Imu", BLOCK_QOS),
-    Topic("truth/wheel_loads", "sensor_msgs/msg/JointState", BLOCK_QOS),
-    Topic("truth/chassis_pose", "geometry_msgs/msg/PoseStamped", BLOCK_QOS),
-    Topic(STATIC_LOADS_TOPIC, "sensor_msgs/msg/JointState", LATCHED_QOS),
-]
-COMMAND_TOPICS = {"semi_active": "cylinders/damping_command", "active": "cylinders/force_command"}
-ARMS = [f"arm_{c}" for c in CORNERS]
-WHEELS = [f"wheel_{c}" for c in CORNERS]
-CYLINDERS = [f"cylinder_{c}" for c in CORNERS]
 ZEROS = [0.0] * 6
 Message = tuple[str, bytes, int]
 """(topic, CDR bytes, stamp in ns)."""
-
-
-def run_topics(suspension: str, commanded: bool) -> list[Topic]:
-    """The topics of a run; the command topic if a controller commands the suspension."""
-    topic = COMMAND_TOPICS.get(suspension) if commanded else None
-    return TOPICS + ([Topic(topic, "sensor_msgs/msg/JointState", CONTROL_QOS)] if topic else [])
 
 
 def _stamp(t_s: float) -> tuple[int, int, int]:
@@ -79,59 +43,74 @@ def _stamp(t_s: float) -> tuple[int, int, int]:
 def reading_messages(r: SensorReadings) -> list[Message]:
     """/clock, chassis/imu and arms/joint_states of one control step's readings."""
     sec, nanosec, t_ns = _stamp(r.t_s)
+    imu = cdr.imu(
+        sec,
+        nanosec,
+        "chassis_imu",
+        r.chassis_orientation_xyzw.tolist(),
+        r.chassis_angular_rate_rad_s.tolist(),
+        r.chassis_specific_force_m_s2.tolist(),
+    )
+    arms = cdr.joint_state(sec, nanosec, "base_link", topics.ARM_JOINTS, r.arm_angle_rad.tolist(),
+                           r.arm_rate_rad_s.tolist(), r.cylinder_force_n.tolist())  # fmt: skip
     return [
-        ("/clock", cdr.clock(sec, nanosec), t_ns),
-        ("chassis/imu", cdr.imu(sec, nanosec, "chassis_imu", r.chassis_orientation_xyzw.tolist(),
-                                r.chassis_angular_rate_rad_s.tolist(),
-                                r.chassis_specific_force_m_s2.tolist()), t_ns),
-        ("arms/joint_states", cdr.joint_state(sec, nanosec, "base_link", ARMS,
-                                              r.arm_angle_rad.tolist(), r.arm_rate_rad_s.tolist(),
-                                              r.cylinder_force_n.tolist()), t_ns),
-    ]  # fmt: skip
+        (topics.CLOCK.name, cdr.clock(sec, nanosec), t_ns),
+        (topics.CHASSIS_IMU.name, imu, t_ns),
+        (topics.ARM_STATES.name, arms, t_ns),
+    ]
 
 
 def command_message(suspension: str, t_s: float, command) -> Message:
     """A controller's six commands as the controller node publishes them (position, velocity 0)."""
     sec, nanosec, t_ns = _stamp(t_s)
-    data = cdr.joint_state(sec, nanosec, "", CYLINDERS, ZEROS, ZEROS, [float(v) for v in command])
-    return COMMAND_TOPICS[suspension], data, t_ns
+    data = cdr.joint_state(
+        sec, nanosec, "", topics.CYLINDER_JOINTS, ZEROS, ZEROS, [float(v) for v in command]
+    )
+    return topics.COMMANDS[suspension].name, data, t_ns
 
 
 def static_loads_message(static_wheel_load_n) -> Message:
     """The run's static wheel loads (effort, N), stamped at the run's start."""
     loads = [float(v) for v in static_wheel_load_n]
-    return STATIC_LOADS_TOPIC, cdr.joint_state(0, 0, "base_link", WHEELS, ZEROS, ZEROS, loads), 0
+    return (
+        topics.STATIC_WHEEL_LOADS.name,
+        cdr.joint_state(0, 0, "base_link", topics.WHEEL_JOINTS, ZEROS, ZEROS, loads),
+        0,
+    )
 
 
 def block_messages(block: Block, control_steps: int) -> list[Message]:
     """seat/imu of every step, truth/wheel_loads and truth/chassis_pose at the control rate."""
     s, truth = block.sensors, block.truth
     seat = s.seat_imu
-    quat, rate, force = (a.tolist() for a in (seat.orientation_xyzw, seat.angular_rate_rad_s,
-                                              seat.specific_force_m_s2))  # fmt: skip
+    quat, rate, force = (
+        a.tolist()
+        for a in (seat.orientation_xyzw, seat.angular_rate_rad_s, seat.specific_force_m_s2)
+    )
     loads, position = truth.wheel_load_n.tolist(), truth.chassis_position_m.tolist()
+    seat_topic, loads_topic, pose_topic, wheels = (
+        topics.SEAT_IMU.name,
+        topics.WHEEL_LOADS.name,
+        topics.CHASSIS_POSE.name,
+        topics.WHEEL_JOINTS,
+    )
     out = []
     for j, t_s in enumerate(s.t_s.tolist()):
         sec, nanosec, t_ns = _stamp(t_s)
-        out.append(
-            ("seat/imu", cdr.imu(sec, nanosec, "seat_imu", quat[j], rate[j], force[j]), t_ns)
-        )
+        seat_imu = cdr.imu(sec, nanosec, "seat_imu", quat[j], rate[j], force[j])
+        out.append((seat_topic, seat_imu, t_ns))
         if (block.first_step + j) % control_steps == 0:
             out.append(
                 (
-                    "truth/wheel_loads",
-                    cdr.joint_state(sec, nanosec, "base_link", WHEELS, ZEROS, ZEROS, loads[j]),
+                    loads_topic,
+                    cdr.joint_state(sec, nanosec, "base_link", wheels, ZEROS, ZEROS, loads[j]),
                     t_ns,
                 )
             )
             out.append(
-                (
-                    "truth/chassis_pose",
-                    cdr.pose_stamped(sec, nanosec, "world", position[j], quat[j]),
-                    t_ns,
-                )
+                (pose_topic, cdr.pose_stamped(sec, nanosec, "world", position[j], quat[j]), t_ns)
             )
-    return out
+    return out  # fmt: skip
 
 
 def bag_custom_data(custom_data: dict[str, object], static_wheel_load_n) -> dict[str, str]:
@@ -153,7 +132,7 @@ class RunBagRecorder:
         self.suspension = session.config.suspension
         self.control_steps = session.control_steps
         custom = bag_custom_data(self.custom_data, session.plant.static.wheel_load_n)
-        self.writer = BagWriter(self.folder, run_topics(self.suspension, commanded), custom)
+        self.writer = BagWriter(self.folder, topics.run_topics(self.suspension, commanded), custom)
         self.writer.write(*static_loads_message(session.plant.static.wheel_load_n))
 
     def on_control(self, readings: SensorReadings, command) -> None:
@@ -193,13 +172,14 @@ def metrics_from_bag(
     damage."""
     bag = open_bag(folder)
     notes = list(bag.notes)
-    seat_topic = bag.resolve("seat/imu")
+    seat_topic = bag.resolve(topics.SEAT_IMU.name)
     if seat_topic is None:
         raise BagError(
             f"{bag.path}: no seat IMU topic (seat/imu) to compute metrics from; its topics: "
             f"{', '.join(bag.topics) or 'none'}"
         )
-    loads_topic, static_topic = bag.resolve("truth/wheel_loads"), bag.resolve(STATIC_LOADS_TOPIC)
+    loads_topic = bag.resolve(topics.WHEEL_LOADS.name)
+    static_topic = bag.resolve(topics.STATIC_WHEEL_LOADS.name)
     recorded = bag.custom_data.get("static_wheel_load_n")
     static = json.loads(recorded) if recorded else None
     seat, loads = [], []
@@ -220,7 +200,7 @@ def metrics_from_bag(
             "no static wheel loads in the bag (truth/static_wheel_loads or its custom data) "
             "nor given (--static-loads): Nt is taken about each wheel's mean"
         )
-    live = LiveMetrics(None, static, exposure_hours)
+    live = LiveMetrics(CORNERS, None, static, exposure_hours)
     for stamp, force in sorted(seat, key=lambda s: s[0]):  # a graph recorder writes in arrival
         live.add_seat(force, stamp)  # order
     for sample in sorted(loads, key=lambda m: (m.sec, m.nanosec)):

@@ -19,10 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from xt28_metrics.gravity import G_M_S2
-from xt28_metrics.live import WHEEL_NAMES
 from xt28_sim.model.params import MachineParams, ParameterError
 
-CORNERS = WHEEL_NAMES
+CORNERS = ("fl", "fr", "ml", "mr", "rl", "rr")
+"""The six corners, front to rear, left before right: the order of every per-wheel array."""
 
 
 @dataclass(frozen=True)

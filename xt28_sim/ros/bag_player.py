@@ -10,7 +10,6 @@ part way is replayed up to the damage, which is then reported.
 
 from __future__ import annotations
 
-import importlib
 import math
 import time
 from collections.abc import Callable
@@ -18,34 +17,10 @@ from pathlib import Path
 
 import rclpy
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from xt28_sim.io.bag_reader import open_bag
-from xt28_sim.io.rosbag import BagError, Qos
-
-
-def message_class(type_name: str):
-    package, kind, name = type_name.split("/")
-    try:
-        return getattr(importlib.import_module(f"{package}.{kind}"), name)
-    except (ImportError, AttributeError):
-        raise BagError(
-            f"unknown message type {type_name!r}: its package is not installed"
-        ) from None
-
-
-def qos_of(qos: Qos) -> QoSProfile:
-    """rclpy's QoS profile of a recorded (or declared) one."""
-    return QoSProfile(
-        depth=qos.depth,
-        history=HistoryPolicy.KEEP_ALL if qos.history == "keep_all" else HistoryPolicy.KEEP_LAST,
-        reliability=ReliabilityPolicy.BEST_EFFORT
-        if qos.reliability == "best_effort"
-        else ReliabilityPolicy.RELIABLE,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL
-        if qos.durability == "transient_local"
-        else DurabilityPolicy.VOLATILE,
-    )
+from xt28_sim.io.rosbag import BagError
+from xt28_sim.ros.contract import message_class, qos_profile
 
 
 def check_rate(rate: float) -> float:
@@ -71,7 +46,7 @@ def replay(node: Node, bag: str | Path, rate: float = 1.0,
         except BagError:
             skipped.append(f"{name} ({topic.type})")
             continue
-        publishers[name] = node.create_publisher(kind, name, qos_of(topic.qos))
+        publishers[name] = node.create_publisher(kind, name, qos_profile(topic.qos))
     if skipped:
         warn(f"{opened.path}: not replayed, no message package for: {', '.join(skipped)}")
     start_wall, start_log, count = time.monotonic(), None, 0

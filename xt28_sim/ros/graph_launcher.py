@@ -36,8 +36,8 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import deferred
-from xt28_sim.io.run_bag import COMMAND_TOPICS, LATCHED_QOS
-from xt28_sim.ros.bag_player import qos_of
+from xt28_sim.model import topics
+from xt28_sim.ros.contract import qos_profile
 
 NODES = {  # node name: module with main() and the node class
     "xt28_sim": ("xt28_sim.ros.sim_node", "SimNode"),
@@ -45,6 +45,8 @@ NODES = {  # node name: module with main() and the node class
     "xt28_metrics": ("xt28_metrics.ros.metrics_node", "MetricsNode"),
     "xt28_recorder": ("xt28_sim.ros.recorder_node", "RecorderNode"),
 }
+DISCOVERY_TIMEOUT_S = 30.0
+"""Longest wait for the nodes to discover each other before a run starts."""
 
 
 class GraphError(InputError):
@@ -172,10 +174,10 @@ class Launcher:
         self.processes = processes or {}
         self._clients: dict[str, object] = {}
         self.latest: dict[str, dict] = {}
-        for topic in ("sim/result", "recorder/done"):
-            node.create_subscription(String, self.name(topic),
-                                     lambda m, t=topic: self._got(t, m),
-                                     qos_of(LATCHED_QOS))  # fmt: skip
+        for topic in (topics.SIM_RESULT, topics.RECORDER_DONE):
+            node.create_subscription(String, self.name(topic.name),
+                                     lambda m, t=topic.name: self._got(t, m),
+                                     qos_profile(topic.qos))  # fmt: skip
 
     def name(self, relative: str) -> str:
         """The graph's absolute name of a topic, a node or a service."""
@@ -231,21 +233,46 @@ class Launcher:
             raise GraphError(f"{name}: {response.message}")
         return response.message
 
+    def start_run(self, suspension: str, commanded: bool, metrics: bool) -> None:
+        """`~/start` once the nodes have discovered each other: the simulator is told which
+        subscribers to expect (the recorder's, the metrics node's, the controller's) and refuses
+        to start until it sees them and the controller's publisher, the recorder says it is ready
+        once it sees a publisher on each of the run's topics; both are asked again meanwhile."""
+        expected = dict.fromkeys((t.name for t in topics.RECORDED), 1)  # the recorder
+        if metrics:
+            for topic in (topics.SEAT_IMU, topics.WHEEL_LOADS, topics.STATIC_WHEEL_LOADS):
+                expected[topic.name] += 1
+        if commanded:
+            for topic in (topics.CHASSIS_IMU, topics.ARM_STATES):
+                expected[topic.name] += 1
+        self.set_parameters(
+            "xt28_sim", {"expected_subscribers": [f"{k}={n}" for k, n in expected.items()]}
+        )
+        self.wait_for_discovery(suspension, commanded, metrics)
+        end = time.monotonic() + DISCOVERY_TIMEOUT_S
+        for service in ("xt28_recorder/ready", "xt28_sim/start"):
+            while not (response := self.call(Trigger, service, Trigger.Request())).success:
+                if not response.message.startswith(topics.NOT_CONNECTED) or time.monotonic() > end:
+                    raise GraphError(f"{service}: {response.message}")
+                pause = time.monotonic() + 0.05
+                self.spin_until(lambda p=pause: time.monotonic() > p, 1.0, "a pause")
+
     def wait_for_discovery(self, suspension: str, commanded: bool, metrics: bool) -> None:
-        """Until the simulator's topics reach the recorder (and metrics node, and controller)."""
+        """Until the simulator's topics reach the recorder (and metrics node, and controller), as
+        the launcher sees them."""
         subscribers, publishers = self.node.count_subscribers, self.node.count_publishers
         listeners = 2 if metrics else 1
         expected = [
-            (subscribers, "seat/imu", listeners),
-            (subscribers, "truth/wheel_loads", listeners),
+            (subscribers, topics.SEAT_IMU.name, listeners),
+            (subscribers, topics.WHEEL_LOADS.name, listeners),
         ]
         if commanded:
-            command = COMMAND_TOPICS[suspension]
-            expected += [(subscribers, "arms/joint_states", 2), (publishers, command, 1),
+            command = topics.COMMANDS[suspension].name
+            expected += [(subscribers, topics.ARM_STATES.name, 2), (publishers, command, 1),
                          (subscribers, command, 2)]  # fmt: skip
         self.spin_until(
             lambda: all(count(self.name(topic)) >= n for count, topic, n in expected),
-            30.0,
+            DISCOVERY_TIMEOUT_S,
             "the nodes to discover each other",
         )
 
@@ -256,11 +283,10 @@ class Launcher:
         self.trigger("xt28_sim/reset")
         sim = self.parameters["xt28_sim"]
         commanded = "xt28_controller" in self.parameters
-        self.wait_for_discovery(sim["suspension"], commanded, metrics=True)
-        self.trigger("xt28_sim/start")
+        self.start_run(sim["suspension"], commanded, metrics=True)
         limit = 60.0 + sim["duration_s"] * (2.0 if not lockstep else 20.0)
         self.spin_until(lambda: len(self.latest) == 2, limit, "the run and its bag")
-        results = self.latest["sim/result"]
+        results = self.latest[topics.SIM_RESULT.name]
         summary = self.call(Trigger, "xt28_metrics/summary", Trigger.Request())
         results["metrics_node"] = json.loads(summary.message) if summary.success else None
         results.pop("custom_data", None)

@@ -18,11 +18,14 @@ from pathlib import Path
 
 from rclpy.node import Node
 from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
 from xt28_sim.io import cdr
-from xt28_sim.io.rosbag import BagWriter, absolute
-from xt28_sim.io.run_bag import LATCHED_QOS, bag_custom_data, run_topics
-from xt28_sim.ros.bag_player import message_class, qos_of
+from xt28_sim.io.rosbag import BagWriter
+from xt28_sim.io.run_bag import bag_custom_data
+from xt28_sim.model import topics
+from xt28_sim.model.topics import absolute
+from xt28_sim.ros.contract import publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
@@ -48,19 +51,15 @@ class RecorderNode(Node):
         declare(self, "compression", "zstd", "zstd, lz4 or none")
         declare(self, "drain_timeout_s", 10.0, "wait for stragglers")
         accept_integers_for_doubles(self)
-        every = {t.name: t for t in run_topics("active", True) + run_topics("semi_active", True)}
-        for topic in every.values():
-            qos = qos_of(topic.qos)
-            qos.depth = max(qos.depth, RECORDER_DEPTH)
-            self.create_subscription(
-                message_class(topic.type),
-                topic.name,
-                lambda data, name=topic.name: self._on_message(name, data),
-                qos,
-                raw=True,
-            )
-        self.create_subscription(String, "sim/result", self._on_result, qos_of(LATCHED_QOS))
-        self.done_pub = self.create_publisher(String, "recorder/done", qos_of(LATCHED_QOS))
+        self._inputs = {
+            topic.name: subscription(self, topic,
+                                     lambda data, name=topic.name: self._on_message(name, data),
+                                     raw=True, depth=max(topic.qos.depth, RECORDER_DEPTH))
+            for topic in (*topics.RECORDED, topics.FORCE_COMMAND, topics.DAMPING_COMMAND)
+        }  # fmt: skip
+        subscription(self, topics.SIM_RESULT, self._on_result)
+        self.create_service(Trigger, "~/ready", self._on_ready)
+        self.done_pub = publisher(self, topics.RECORDER_DONE)
         self.closed = True
         self._open()
         self.add_post_set_parameters_callback(self._on_parameters)
@@ -69,7 +68,7 @@ class RecorderNode(Node):
     def _open(self) -> None:
         """Ready for the next run's bag, from the current parameters (written once data comes)."""
         value = self.get_parameter
-        self.topics = run_topics(value("suspension").value, value("commanded").value)
+        self.topics = topics.run_topics(value("suspension").value, value("commanded").value)
         self.names = {t.name for t in self.topics}
         self.extra = json.loads(value("custom_data").value)
         self.folder = value("bag").value or default_bag_folder(value("suspension").value)
@@ -82,6 +81,15 @@ class RecorderNode(Node):
             compression = self.get_parameter("compression").value
             self.writer = BagWriter(self.folder, self.topics, {}, compression)
         return self.writer
+
+    def _on_ready(self, request, response):
+        """Success once every topic of the run has a publisher, as this node sees the graph."""
+        missing = [t.name for t in self.topics if self._inputs[t.name].get_publisher_count() == 0]
+        response.success = not missing
+        response.message = (
+            f"{topics.NOT_CONNECTED}: no publisher on {', '.join(missing)}" if missing else "ready"
+        )
+        return response
 
     def _on_parameters(self, parameters) -> None:
         """New settings before a run's first message, or a new `bag` once the last is closed:

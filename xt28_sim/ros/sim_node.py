@@ -37,16 +37,9 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_sim.io.run_bag import (
-    COMMAND_TOPICS,
-    CONTROL_QOS,
-    LATCHED_QOS,
-    block_messages,
-    reading_messages,
-    run_topics,
-    static_loads_message,
-)
-from xt28_sim.ros.bag_player import message_class, qos_of
+from xt28_sim.io.run_bag import block_messages, reading_messages, static_loads_message
+from xt28_sim.model import topics
+from xt28_sim.ros.contract import publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 from xt28_sim.run.command_check import CommandCheck
@@ -87,23 +80,20 @@ class SimNode(Node):
         declare(self, "timeseries_file", "", "write the run's time series here (.npz)")
         declare(self, "autostart", False, "start a run at once")
         declare(self, "gui", False, "show the run in pybullet's viewer")
+        expected_doc = "~/start waits for these subscribers, TOPIC=COUNT entries ('' ignored)"
+        declare(self, "expected_subscribers", [""], expected_doc)
         for f in dataclasses.fields(SensorFaults):
             declare(self, f"faults.{f.name}", f.default, "sensor fault (see faults.py)")
         accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.session: RunSession | None = None
-        self.result_pub = self.create_publisher(String, "sim/result", qos_of(LATCHED_QOS))
-        self.diagnostics_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self._outputs = {
-            topic.name: self.create_publisher(
-                message_class(topic.type), topic.name, qos_of(topic.qos)
-            )
-            for topic in run_topics("passive", commanded=False)
+        self.result_pub = publisher(self, topics.SIM_RESULT)
+        self.diagnostics_pub = publisher(self, topics.DIAGNOSTICS)
+        self._outputs = {topic.name: publisher(self, topic) for topic in topics.RECORDED}
+        self._commands = {
+            kind: subscription(self, topic, self._on_command)
+            for kind, topic in topics.COMMANDS.items()
         }
-        self._commands = [
-            self.create_subscription(JointState, topic, self._on_command, qos_of(CONTROL_QOS))
-            for topic in COMMAND_TOPICS.values()
-        ]
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/start", self._on_start)
         # Lockstep steps from a zero-period timer, running while no command is awaited: other
@@ -147,7 +137,10 @@ class SimNode(Node):
         if self.running:
             return SetParametersResult(successful=False, reason="a run is going: reset after it")
         try:
-            self._settings({p.name: p.value for p in parameters})["options"].build()
+            values = {p.name: p.value for p in parameters}
+            if "expected_subscribers" in values:
+                self._expected(values.pop("expected_subscribers"))
+            self._settings(values)["options"].build()
         except (InputError, TypeError, ValueError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
@@ -171,7 +164,7 @@ class SimNode(Node):
         self.settings, self.described = settings, described
         self.injector = FaultInjector(settings["faults"])
         controller = settings["controller"]
-        self.commanded = controller != "none" and config.suspension in COMMAND_TOPICS
+        self.commanded = controller != "none" and config.suspension in topics.COMMANDS
         self.checker = (
             CommandCheck(config.suspension, config.params, settings["max_late_fraction"])
             if self.commanded
@@ -191,10 +184,12 @@ class SimNode(Node):
             return False, "no run: call ~/reset first"
         if self.running:
             return False, "already running"
-        if self.commanded:
-            topic = COMMAND_TOPICS[self.session.config.suspension]
-            if self.count_publishers(topic) == 0:
-                return False, f"no controller publishes on {topic}"
+        try:
+            waiting = self._not_connected()
+        except InputError as exc:
+            return False, str(exc)
+        if waiting:
+            return False, f"{topics.NOT_CONNECTED}: {waiting}"
         self.running = True
         self.started_wall = time.monotonic()
         self._diagnose(DiagnosticStatus.OK, "running")
@@ -204,6 +199,31 @@ class SimNode(Node):
         else:
             self._wake.reset()
         return True, "started"
+
+    def _expected(self, entries) -> dict[str, int]:
+        """`expected_subscribers` as topic: count; unknown topics and bad counts refused."""
+        expected = {}
+        for entry in (e for e in entries if e):
+            name, _, count = entry.partition("=")
+            if name not in self._outputs or not count.isdigit():
+                raise InputError(f"expected_subscribers: {entry!r} is not TOPIC=COUNT with TOPIC "
+                                 f"one of {', '.join(self._outputs)}")  # fmt: skip
+            expected[name] = int(count)
+        return expected
+
+    def _not_connected(self) -> str:
+        """What the run still waits for, as this node sees the graph ('' when nothing)."""
+        short = [
+            f"{name} has {have} of {count} subscribers"
+            for name, count in self._expected(
+                self.get_parameter("expected_subscribers").value
+            ).items()
+            if (have := self._outputs[name].get_subscription_count()) < count
+        ]
+        kind = self.session.config.suspension
+        if self.commanded and self._commands[kind].get_publisher_count() == 0:
+            short.append(f"no controller publishes on {topics.COMMANDS[kind].name}")
+        return "; ".join(short)
 
     def _on_reset(self, request, response):
         response.success, response.message = self.reset()
@@ -354,7 +374,7 @@ class SimNode(Node):
             report["commands"] = report["custom_data"]["commands"] = counts.as_dict()
         report["published"] = dict(self.published)
         if self.commanded:
-            report["published"][COMMAND_TOPICS[config.suspension]] = self.accepted
+            report["published"][topics.COMMANDS[config.suspension].name] = self.accepted
         self.result_pub.publish(String(data=json_output.dumps(report)))
         level = DiagnosticStatus.OK if result.status == "finished" else DiagnosticStatus.ERROR
         self._diagnose(level, f"{result.status}: {self.failure}" if self.failure else result.status)
