@@ -1,6 +1,8 @@
 """xt28_control: signs of the laws, energy of the semi-active commands, allocation, estimator,
 safe commands, and the controllers in the simulator."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -219,3 +221,39 @@ def test_recorded_controller_run_is_reproduced_from_its_bag(tmp_path):
     with pytest.raises(InputError, match="no controller commands"):
         check_controller(passive / "bag")
     assert main(["replay", str(passive / "bag"), "--check-controller"]) == 2
+
+
+def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
+    """One conversion of the chassis IMU and the arm joint states: the controller node's (rclpy
+    messages, joints by name in any order) and the bag check's give the same readings; what the
+    machine does not measure (seat IMU, wheel speeds) is NaN, and a joint missing makes the arm
+    readings NaN (the estimator refuses them)."""
+    from geometry_msgs.msg import Quaternion, Vector3
+    from sensor_msgs.msg import Imu, JointState
+
+    from xt28_control.ros.controller_node import readings_from
+    from xt28_sim.model.signals import machine_readings
+    from xt28_sim.model.topics import ARM_JOINTS
+
+    q, rate, force = (
+        [0.01 * k for k in range(6)],
+        [0.1 * k for k in range(6)],
+        [1e3 * k for k in range(6)],
+    )
+    imu = Imu(orientation=Quaternion(x=0.0, y=0.1, z=0.0, w=0.995),
+              angular_velocity=Vector3(x=0.1, y=0.2, z=0.3),
+              linear_acceleration=Vector3(x=0.5, y=-0.2, z=9.8))  # fmt: skip
+    order = [3, 0, 5, 1, 4, 2]
+    arms = JointState(
+        name=[ARM_JOINTS[i] for i in order], position=[q[i] for i in order],
+        velocity=[rate[i] for i in order], effort=[force[i] for i in order],
+    )  # fmt: skip
+    arms.header.stamp.sec, arms.header.stamp.nanosec = 12, 500_000_000
+    node = readings_from(imu, arms)
+    bag = machine_readings(12.5, [0.5, -0.2, 9.8], [0.1, 0.2, 0.3], [0.0, 0.1, 0.0, 0.995],
+                           q, rate, force)  # fmt: skip
+    for field in dataclasses.fields(SensorReadings):
+        np.testing.assert_array_equal(getattr(node, field.name), getattr(bag, field.name))
+    assert np.isnan(node.seat_specific_force_m_s2).all() and np.isnan(node.wheel_speed_rad_s).all()
+    arms.name = [*arms.name[:5], "arm_xx"]
+    assert np.isnan(readings_from(imu, arms).arm_angle_rad).all()

@@ -22,7 +22,7 @@ from xt28_sim.model import topics
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
-from xt28_sim.model.signals import SensorReadings
+from xt28_sim.model.signals import machine_readings
 
 
 def check_controller(
@@ -86,14 +86,12 @@ def check_controller(
             arms[message.log_time_ns] = cdr.read_joint_state(message.data)
         else:
             commands[message.log_time_ns] = cdr.read_joint_state(message.data).effort
-    nan3, nan4, nan6 = np.full(3, np.nan), np.full(4, np.nan), np.full(6, np.nan)
     worst, compared = 0.0, 0
     for t_ns in sorted(set(imu) & set(arms)):
         i, a = imu[t_ns], arms[t_ns]
-        readings = SensorReadings(
-            t_ns * 1e-9, nan3, nan3, nan4, np.array(i.linear_acceleration),
-            np.array(i.angular_velocity), np.array(i.orientation_xyzw), np.array(a.position),
-            np.array(a.velocity), np.array(a.effort), nan6,
+        readings = machine_readings(
+            t_ns * 1e-9, i.linear_acceleration, i.angular_velocity, i.orientation_xyzw,
+            a.position, a.velocity, a.effort,
         )  # fmt: skip
         command = controller.step(readings)
         if t_ns in commands:

@@ -30,6 +30,13 @@ RATE_SAMPLES = 101
 GRAVITY_ON_Z = np.array([0.0, 0.0, G_M_S2])
 
 
+def seat_acceleration(specific_force_m_s2) -> np.ndarray:
+    """The seat signal the metrics weight, from what a seat IMU reports (specific force, m/s²,
+    x, y, z in seat axes, z up): gravity's 9.81 m/s² taken off z; the part of gravity a tilted
+    seat sees on x and y stays, as it does in a measured accelerometer signal."""
+    return np.asarray(specific_force_m_s2, dtype=float) - GRAVITY_ON_Z
+
+
 def rate_from_stamps(stamps_ns: Sequence[int]) -> float:
     """Sampling rate (Hz) from sample stamps: the median interval of the first `RATE_SAMPLES`."""
     intervals = np.diff(np.asarray(stamps_ns[:RATE_SAMPLES], dtype=np.int64))
@@ -77,7 +84,7 @@ class LiveMetrics:
 
     def add_seat(self, specific_force_m_s2: Sequence[float], stamp_ns: int | None = None) -> None:
         """One seat IMU sample (x, y, z specific force, m/s², as the IMU reports it)."""
-        self._seat.append(np.asarray(specific_force_m_s2, dtype=float) - GRAVITY_ON_Z)
+        self._seat.append(seat_acceleration(specific_force_m_s2))
         self.seat_samples += 1
         if self.seat is None:
             if stamp_ns is None:

@@ -47,7 +47,7 @@ from xt28_sim.model import topics
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
-from xt28_sim.model.signals import SensorReadings
+from xt28_sim.model.signals import SensorReadings, machine_readings
 from xt28_sim.ros.contract import lifecycle_publisher, publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare, descriptor
@@ -59,7 +59,6 @@ RATE_RANGE_HZ = (1.0, 2000.0)
 WATCHDOG_RANGE_S = (1e-4, 10.0)
 WATCHDOG_PERIODS = 5.0
 """The watchdog's default in control periods: sensor jitter between processes stays far below."""
-NAN3 = np.full(3, math.nan)
 
 
 def _seconds(stamp) -> float:
@@ -79,21 +78,10 @@ def readings_from(imu: Imu, arms: JointState) -> SensorReadings:
             return np.full(len(arms.name), math.nan)  # refused by the estimator (wrong size)
         return np.array([values[i] for i in order], dtype=float)
 
-    six = np.full(6, math.nan)
     o, w, a = imu.orientation, imu.angular_velocity, imu.linear_acceleration
-    return SensorReadings(
-        t_s=_seconds(arms.header.stamp),
-        seat_specific_force_m_s2=NAN3,
-        seat_angular_rate_rad_s=NAN3,
-        seat_orientation_xyzw=np.full(4, math.nan),
-        chassis_specific_force_m_s2=np.array([a.x, a.y, a.z]),
-        chassis_angular_rate_rad_s=np.array([w.x, w.y, w.z]),
-        chassis_orientation_xyzw=np.array([o.x, o.y, o.z, o.w]),
-        arm_angle_rad=pick(arms.position),
-        arm_rate_rad_s=pick(arms.velocity),
-        cylinder_force_n=six,
-        wheel_speed_rad_s=six,
-    )
+    return machine_readings(_seconds(arms.header.stamp), [a.x, a.y, a.z], [w.x, w.y, w.z],
+                            [o.x, o.y, o.z, o.w], pick(arms.position), pick(arms.velocity),
+                            pick(arms.effort))  # fmt: skip
 
 
 class ControllerNode(LifecycleNode):

@@ -79,6 +79,34 @@ class SensorReadings:
     wheel_speed_rad_s: np.ndarray
 
 
+def machine_readings(
+    t_s: float,
+    chassis_specific_force_m_s2,
+    chassis_angular_rate_rad_s,
+    chassis_orientation_xyzw,
+    arm_angle_rad,
+    arm_rate_rad_s,
+    cylinder_force_n,
+) -> SensorReadings:
+    """What the real machine's sensors give its controller: the chassis IMU and the arm joint
+    states (angles, rates and cylinder forces, in corner order). The seat IMU (for the metrics)
+    and the wheel speeds are not among them: NaN."""
+    nan3 = np.full(3, np.nan)
+    return SensorReadings(
+        t_s=float(t_s),
+        seat_specific_force_m_s2=nan3,
+        seat_angular_rate_rad_s=nan3,
+        seat_orientation_xyzw=np.full(4, np.nan),
+        chassis_specific_force_m_s2=np.array(chassis_specific_force_m_s2, dtype=float),
+        chassis_angular_rate_rad_s=np.array(chassis_angular_rate_rad_s, dtype=float),
+        chassis_orientation_xyzw=np.array(chassis_orientation_xyzw, dtype=float),
+        arm_angle_rad=np.array(arm_angle_rad, dtype=float),
+        arm_rate_rad_s=np.array(arm_rate_rad_s, dtype=float),
+        cylinder_force_n=np.array(cylinder_force_n, dtype=float),
+        wheel_speed_rad_s=np.full(6, np.nan),
+    )
+
+
 @dataclass(frozen=True)
 class GroundTruthBlock:
     """Simulator truth of the same steps: never for controllers."""

@@ -28,12 +28,12 @@ import numpy as np
 from xt28_metrics import SignalError, WheelLoads, WholeBodyVibration, metrics_report, seat_axes
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import check_exposure_hours
-from xt28_metrics.live import SEAT_AXES
+from xt28_metrics.live import SEAT_AXES, seat_acceleration
 from xt28_metrics.report import no_metrics_report
 from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.controller_interface import Controller, ControllerContext, NoOpController
-from xt28_sim.model.geometry import CORNERS, G_M_S2
+from xt28_sim.model.geometry import CORNERS
 from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import GroundTruthBlock, SensorBlock, SensorReadings
 from xt28_sim.physics.plant import XT28Plant
@@ -216,8 +216,7 @@ class RunSession:
         self.steps_checked = first + len(states)
         if self.status != "finished":
             return None
-        specific = sensor_block.seat_imu.specific_force_m_s2
-        self._seat.update(specific - np.array([0.0, 0.0, G_M_S2]))
+        self._seat.update(seat_acceleration(sensor_block.seat_imu.specific_force_m_s2))
         self._wheels.update(truth.wheel_load_n[:: self.control_steps])  # control-rate samples
         block = Block(first, sensor_block, truth, np.array([s.command for s in states]))
         if self._recorder is not None:
