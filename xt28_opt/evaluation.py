@@ -102,7 +102,7 @@ def evaluate(task: Task) -> dict:
 
     def results() -> tuple[dict, LimitParams]:
         result, config = simulate(task)
-        return outcome(result), config.params.limits
+        return result.record(), config.params.limits
 
     return scored_row(task, results)
 
@@ -137,19 +137,8 @@ def scored_row(
     return row
 
 
-def outcome(result: RunResult) -> dict:
-    """A run's metrics and end state as metrics.json and the simulator node's result give them."""
-    return result.report | {
-        "status": result.status,
-        "sim_time_s": result.sim_time_s,
-        "peak_roll_rad": result.peak_roll_rad,
-        "peak_pitch_rad": result.peak_pitch_rad,
-        "actuator_saturation": result.actuator_saturation,
-    }
-
-
 def scores(results: dict, machine_limits: LimitParams, limits: ConstraintLimits) -> dict:
-    """Objectives and constraints of a run's results (`outcome`, or metrics.json's keys)."""
+    """Objectives and constraints of a run's results (`RunResult.record()`, or metrics.json)."""
     if results.get("a_v") is None:
         return failed(results["status"], results.get("error", "no metrics"))
     tip = max(

@@ -30,7 +30,6 @@ from xt28_opt.evaluation import (
     OBJECTIVES,
     Task,
     evaluate,
-    outcome,
     scores,
     simulate,
 )
@@ -283,7 +282,7 @@ def verify_design(job: VerifyJob) -> tuple[dict, str]:
     """A worker's verification run: its metrics report and status ('finished' or the reason)."""
     task = dataclasses.replace(job.task, bag=str(Path(job.folder) / "bag"))
     result, config = simulate(task, timeseries=True)
-    checked = scores(outcome(result), config.params.limits, task.limits)
+    checked = scores(result.record(), config.params.limits, task.limits)
     status = result.status
     violated = [c for c in CONSTRAINTS if checked[f"g_{c}"] > 0.0]
     if status == "finished" and violated and task.space.suspension != "unsuspended":

@@ -133,16 +133,7 @@ class RunOptions:
 
 def results_json(result: RunResult, config: RunConfig, described: dict, controller: str) -> dict:
     """metrics.json: the metrics report, the run's outcome, its set-up and its parameters."""
-    return result.report | {
-        "status": result.status,
-        "sim_time_s": result.sim_time_s,
-        "wall_time_s": result.wall_time_s,
-        "bump_stop_contacts": result.bump_stop_contacts,
-        "wheel_lift_offs": result.wheel_lift_offs,
-        "peak_roll_rad": result.peak_roll_rad,
-        "peak_pitch_rad": result.peak_pitch_rad,
-        "min_wheel_load_n": result.min_wheel_load_n,
-        "actuator_saturation": result.actuator_saturation,
+    return result.record() | {
         "run": run_description(config, described, controller),
         "params": recorded_params(config),
     }

@@ -117,6 +117,21 @@ class RunResult:
     """Share of corner-steps with a cylinder at its push or pull capacity."""
     timeseries: dict[str, np.ndarray] | None = None
 
+    def record(self) -> dict[str, Any]:
+        """The run's metrics and end state: what metrics.json, the simulator node's result and
+        the optimiser's scores read."""
+        return self.report | {
+            "status": self.status,
+            "sim_time_s": self.sim_time_s,
+            "wall_time_s": self.wall_time_s,
+            "bump_stop_contacts": self.bump_stop_contacts,
+            "wheel_lift_offs": self.wheel_lift_offs,
+            "peak_roll_rad": self.peak_roll_rad,
+            "peak_pitch_rad": self.peak_pitch_rad,
+            "min_wheel_load_n": self.min_wheel_load_n,
+            "actuator_saturation": self.actuator_saturation,
+        }
+
 
 @dataclass(frozen=True)
 class Block:
