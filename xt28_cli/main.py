@@ -16,7 +16,7 @@ SUBCOMMANDS = {  # name: (module with add_arguments and run, summary)
     "metrics": ("xt28_cli.metrics", "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),
     "terrain": ("xt28_cli.terrain", "write an ISO 8608 terrain or the test track as a CSV"),
     "simulate": ("xt28_cli.simulate", "one run of the XT28 over a terrain: metrics.json, bag"),
-    "run": ("xt28_cli.graph", "one run in the ROS 2 node graph (lockstep or real time)"),
+    "run": ("xt28_cli.run", "one run in the ROS 2 node graph (lockstep or real time)"),
     "summary": ("xt28_cli.summary", "a table of runs' metrics (xt28 simulate folders)"),
     "replay": ("xt28_cli.replay", "publish a recorded run's bag, or re-check its controller"),
     "study": ("xt28_cli.study", "the paper's study: NSGA-II fronts, verification, Table 1"),

@@ -177,7 +177,7 @@ class RunSession:
         self._seat = WholeBodyVibration(seat_axes(SEAT_AXES), 1.0 / self.dt)
         self._wheels = WheelLoads(CORNERS, static_n=self.plant.static.wheel_load_n)
         self._checks = _EndStates(params)
-        self._recorder = _Recorder() if config.record else None
+        self._timeseries = _TimeSeries() if config.record else None
         self.n_steps = round(config.duration_s / self.dt)
         self._block = self.control_steps * max(1, round(BLOCK_S / (self.dt * self.control_steps)))
         self.step_index = 0
@@ -234,8 +234,8 @@ class RunSession:
         self._seat.update(seat_acceleration(sensor_block.seat_imu.specific_force_m_s2))
         self._wheels.update(truth.wheel_load_n[:: self.control_steps])  # control-rate samples
         block = Block(first, sensor_block, truth, np.array([s.command for s in states]))
-        if self._recorder is not None:
-            self._recorder.add(block)
+        if self._timeseries is not None:
+            self._timeseries.add(block)
         if self.config.gui:
             self.plant.show(self.steps_checked * self.dt, self.started)
         return block
@@ -271,7 +271,7 @@ class RunSession:
                 if self.plant.element is not None and self.step_index
                 else 0.0
             ),
-            timeseries=self._recorder.arrays() if self._recorder is not None else None,
+            timeseries=self._timeseries.arrays() if self._timeseries is not None else None,
         )
 
     def close(self) -> None:
@@ -362,7 +362,7 @@ class _EndStates:
         return "finished"
 
 
-class _Recorder:
+class _TimeSeries:
     """Time series of a run at the physics rate (see `TIMESERIES_COLUMNS`)."""
 
     def __init__(self) -> None:
