@@ -17,7 +17,7 @@ from xt28_metrics.errors import InputError
 from xt28_metrics.yaml_file import read_mapping
 from xt28_opt.evaluation import ConstraintLimits
 from xt28_opt.optimizer import NsgaSettings
-from xt28_sim.run.options import RunOptions
+from xt28_sim.run.options import TIRES, RunOptions
 
 PROBLEMS = ("passive", "semi_active_egh", "semi_active_l_egh", "active_egh", "active_l_egh")
 SYSTEMS = {  # the paper's Table 1: a system, the fronts it is verified from (first present)
@@ -54,8 +54,10 @@ class StudyConfig:
             )
         if not (math.isfinite(self.bag_budget_gb) and self.bag_budget_gb > 0.0):
             raise InputError(f"the bag budget must be positive, got {self.bag_budget_gb} GB")
-        if self.verify_tire not in ("point", "enveloping"):
-            raise InputError(f"verify_tire must be point or enveloping, got {self.verify_tire!r}")
+        if self.verify_tire not in TIRES:
+            raise InputError(
+                f"verify_tire must be one of {', '.join(TIRES)}, got {self.verify_tire!r}"
+            )
         for name, options in self.terrains.items():
             try:
                 options.build()

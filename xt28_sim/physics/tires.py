@@ -16,7 +16,7 @@ relaxation length, limited by mu N and combined on the friction circle.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -245,12 +245,22 @@ def _along(a: np.ndarray) -> np.ndarray:
     return d
 
 
+TireFactory = Callable[[TireParams, TerrainProfile, float, float], TireModel]
+"""Builds a tyre model from its parameters, the terrain, the physics step (s) and the nominal
+static load of one wheel (N)."""
+
+TIRE_MODELS: dict[str, TireFactory] = {
+    "point": lambda params, terrain, dt_s, _load_n: PointTire(params, terrain, dt_s),
+    "enveloping": EnvelopingTire,
+}
+"""The tyre models by name: every choice of a tyre (command line, nodes, study configs) is one of
+these; a new model is a class with `forces` registered here."""
+
+
 def make_tire(
     kind: str, params: TireParams, terrain: TerrainProfile, dt_s: float, nominal_load_n: float
 ) -> TireModel:
-    """The tyre model named `kind` ('point' or 'enveloping'), stepping every dt_s."""
-    if kind == "point":
-        return PointTire(params, terrain, dt_s)
-    if kind == "enveloping":
-        return EnvelopingTire(params, terrain, dt_s, nominal_load_n)
-    raise InputError(f"unknown tyre model {kind!r} (point, enveloping)")
+    """The tyre model named `kind`, stepping every dt_s."""
+    if kind not in TIRE_MODELS:
+        raise InputError(f"unknown tyre model {kind!r} ({', '.join(TIRE_MODELS)})")
+    return TIRE_MODELS[kind](params, terrain, dt_s, nominal_load_n)

@@ -39,26 +39,27 @@ from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.io.run_bag import block_messages, reading_messages, static_loads_message
 from xt28_sim.model import topics
+from xt28_sim.model.commands import KINDS
 from xt28_sim.ros.contract import publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 from xt28_sim.run.command_check import CommandCheck
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 from xt28_sim.run.options import SIM_MODES as MODES
-from xt28_sim.run.options import RunOptions, bag_set_up, results_json
+from xt28_sim.run.options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
 from xt28_sim.run.runner import RunSession
 
 OPTION_DOCS = {
     "speed_m_s": "forward speed, m/s",
     "duration_s": "simulated time, s",
-    "terrain": "track or iso8608",
+    "terrain": f"one of {', '.join(TERRAINS)}",
     "road_class": "ISO 8608 class A-H",
     "seed": "ISO 8608 terrain seed",
     "level_m": "ISO 8608: level ground at the start, m",
     "fade_m": "ISO 8608: fade-in of the roughness after the level start, m",
     "profile": "measured profile CSV x,z_left,z_right ('' for none)",
-    "suspension": "unsuspended, passive, semi_active or active",
-    "tire": "point or enveloping",
+    "suspension": f"one of {', '.join(KINDS)}",
+    "tire": f"one of {', '.join(TIRES)}",
     "params_file": "machine parameter YAML ('' for the shipped one)",
     "overrides": "machine parameter overrides KEY=VALUE",
     "exposure_hours": "daily exposure for A(8) and the 8 h VDV, h",

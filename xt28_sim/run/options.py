@@ -12,6 +12,7 @@ from pathlib import Path
 
 from xt28_metrics.errors import InputError
 from xt28_sim.model.params import load_params
+from xt28_sim.physics.tires import TIRE_MODELS
 from xt28_sim.run.runner import RunConfig, RunResult, check_speed_and_duration
 from xt28_sim.size_budget import check_memory, run_bytes
 from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
@@ -19,7 +20,7 @@ from xt28_sim.terrain.profile import TerrainProfile
 from xt28_sim.terrain.test_track import load_test_track
 
 TERRAINS = ("track", "iso8608")
-TIRES = ("point", "enveloping")
+TIRES = tuple(TIRE_MODELS)
 ISO8608_ONLY = ("road_class", "seed", "level_m", "fade_m")
 """Options that only an ISO 8608 terrain reads."""
 SIM_MODES = ("lockstep", "realtime")
