@@ -7,6 +7,7 @@ run is described, built and reported the same way in one process and in the node
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,10 +20,7 @@ from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
 from xt28_sim.terrain.profile import TerrainProfile
 from xt28_sim.terrain.test_track import load_test_track
 
-TERRAINS = ("track", "iso8608")
 TIRES = tuple(TIRE_MODELS)
-ISO8608_ONLY = ("road_class", "seed", "level_m", "fade_m")
-"""Options that only an ISO 8608 terrain reads."""
 SIM_MODES = ("lockstep", "realtime")
 """How the simulator node steps: waiting for each command, or paced to the wall clock."""
 
@@ -57,20 +55,9 @@ class RunOptions:
         """The terrain the options name, and how to describe it in the results."""
         if self.profile:
             return TerrainProfile.from_csv(Path(self.profile)), {"profile": self.profile}
-        if self.terrain == "track":
-            return load_test_track(), {"terrain": "track"}
-        if self.terrain != "iso8608":
+        if self.terrain not in TERRAIN_CHOICES:
             raise InputError(f"terrain must be one of {TERRAINS}, got {self.terrain!r}")
-        if self.road_class not in CLASS_GD_N0_M3:
-            raise InputError(f"ISO 8608 class must be one of {sorted(CLASS_GD_N0_M3)}")
-        length = max(100.0, self.speed_m_s * self.duration_s + 20.0)
-        gd = CLASS_GD_N0_M3[self.road_class]
-        spec = Iso8608Spec(
-            length_m=length, gd_n0_m3=gd, seed=self.seed, level_m=self.level_m, fade_m=self.fade_m
-        )
-        described = {"terrain": "iso8608", "class": self.road_class, "seed": self.seed,
-                     "level_m": self.level_m, "fade_m": self.fade_m}  # fmt: skip
-        return generate(spec), described | {"length_m": length}
+        return TERRAIN_CHOICES[self.terrain].build(self)
 
     def build(self, **config) -> tuple[RunConfig, dict]:
         """The RunConfig (`config`: controller, record, gui) and the run's description."""
@@ -98,12 +85,14 @@ class RunOptions:
     def check_applicable(self, given: set[str]) -> RunOptions:
         """Refuse options that were given but that this run would ignore (an ISO 8608 class on
         the test track, a terrain beside a measured profile); `given` names RunOptions fields."""
-        ignored = sorted((given & {"terrain", *ISO8608_ONLY}) if self.profile else set())
+        own = TERRAIN_CHOICES[self.terrain].options if self.terrain in TERRAIN_CHOICES else ()
+        readers = {n: k for k, c in TERRAIN_CHOICES.items() for n in c.options if n not in own}
+        ignored = sorted((given & {"terrain", *own, *readers}) if self.profile else set())
         if ignored:
             raise InputError(f"{', '.join(ignored)} do not apply with a measured profile")
-        if self.terrain != "iso8608" and given & set(ISO8608_ONLY):
-            names = ", ".join(sorted(given & set(ISO8608_ONLY)))
-            raise InputError(f"{names} only apply to the iso8608 terrain, not {self.terrain!r}")
+        for terrain in dict.fromkeys(readers[n] for n in sorted(given & set(readers))):
+            names = ", ".join(sorted(n for n in given & set(readers) if readers[n] == terrain))
+            raise InputError(f"{names} only apply to the {terrain} terrain, not {self.terrain!r}")
         return self
 
     def given(self) -> set[str]:
@@ -130,6 +119,44 @@ class RunOptions:
             for f in dataclasses.fields(self)
         }
         return values | {"overrides": list(self.overrides) or [""]}
+
+
+@dataclass(frozen=True)
+class TerrainChoice:
+    """A terrain a run may name: how to build it from the options, and which options only it
+    reads (refused for other terrains)."""
+
+    build: Callable[[RunOptions], tuple[TerrainProfile, dict]]
+    options: tuple[str, ...] = ()
+
+
+def _test_track(options: RunOptions) -> tuple[TerrainProfile, dict]:
+    return load_test_track(), {"terrain": "track"}
+
+
+def _iso8608(options: RunOptions) -> tuple[TerrainProfile, dict]:
+    if options.road_class not in CLASS_GD_N0_M3:
+        raise InputError(f"ISO 8608 class must be one of {sorted(CLASS_GD_N0_M3)}")
+    length = max(100.0, options.speed_m_s * options.duration_s + 20.0)
+    spec = Iso8608Spec(
+        length_m=length,
+        gd_n0_m3=CLASS_GD_N0_M3[options.road_class],
+        seed=options.seed,
+        level_m=options.level_m,
+        fade_m=options.fade_m,
+    )
+    described = {"terrain": "iso8608", "class": options.road_class, "seed": options.seed,
+                 "level_m": options.level_m, "fade_m": options.fade_m}  # fmt: skip
+    return generate(spec), described | {"length_m": length}
+
+
+TERRAIN_CHOICES: dict[str, TerrainChoice] = {
+    "track": TerrainChoice(_test_track),
+    "iso8608": TerrainChoice(_iso8608, ("road_class", "seed", "level_m", "fade_m")),
+}
+"""The terrains by name: the command line, the simulator node and study configs take their
+choices from here; a new terrain is a builder registered here."""
+TERRAINS = tuple(TERRAIN_CHOICES)
 
 
 def results_json(result: RunResult, config: RunConfig, described: dict, controller: str) -> dict:
