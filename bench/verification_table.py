@@ -1,4 +1,4 @@
-"""The figures of the README's verification table and docs/control.md's controller table.
+"""The figures of docs/validation.md's verification table and docs/control.md's controller table.
 
 Not a speed benchmark: it prints what the physics and the controllers give at the default step,
 so that the figures quoted can be reproduced (the checks themselves are in `make test`,

@@ -5,6 +5,8 @@ import re
 import shlex
 from pathlib import Path
 
+import pytest
+
 from xt28_sim.model.topics import CONTRACT
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -19,9 +21,10 @@ def shell_blocks(text: str) -> list[list[str]]:
     return blocks
 
 
-def test_readme_examples_read_bags_made_above_them():
+@pytest.mark.parametrize("guide", ["README.md", "docs/usage.md"])
+def test_readme_examples_read_bags_made_above_them(guide):
     """A command reading a run's bag comes after the command that makes it."""
-    for commands in shell_blocks((ROOT / "README.md").read_text()):
+    for commands in shell_blocks((ROOT / guide).read_text()):
         made: set[str] = set()
         for command in commands:
             if not command.startswith("xt28 "):
