@@ -106,7 +106,7 @@ class GraphEvaluator:
             },
         )
         launcher.trigger("xt28_sim/reset")
-        launcher.start_run(space.suspension, commanded, metrics=False)
+        launcher.start_run(commanded, metrics=False)
         limit = 60.0 + 20.0 * options.duration_s
         launcher.spin_until(lambda: len(launcher.latest) == 2, limit, "the run and its bag")
         return launcher.latest[topics.SIM_RESULT.name]

@@ -233,7 +233,7 @@ class Launcher:
             raise GraphError(f"{name}: {response.message}")
         return response.message
 
-    def start_run(self, suspension: str, commanded: bool, metrics: bool) -> None:
+    def start_run(self, commanded: bool, metrics: bool) -> None:
         """`~/start` once the nodes have discovered each other: the simulator is told which
         subscribers to expect (the recorder's, the metrics node's, the controller's) and refuses
         to start until it sees them and the controller's publisher, the recorder says it is ready
@@ -248,7 +248,6 @@ class Launcher:
         self.set_parameters(
             "xt28_sim", {"expected_subscribers": [f"{k}={n}" for k, n in expected.items()]}
         )
-        self.wait_for_discovery(suspension, commanded, metrics)
         end = time.monotonic() + DISCOVERY_TIMEOUT_S
         for service in ("xt28_recorder/ready", "xt28_sim/start"):
             while not (response := self.call(Trigger, service, Trigger.Request())).success:
@@ -257,25 +256,6 @@ class Launcher:
                 pause = time.monotonic() + 0.05
                 self.spin_until(lambda p=pause: time.monotonic() > p, 1.0, "a pause")
 
-    def wait_for_discovery(self, suspension: str, commanded: bool, metrics: bool) -> None:
-        """Until the simulator's topics reach the recorder (and metrics node, and controller), as
-        the launcher sees them."""
-        subscribers, publishers = self.node.count_subscribers, self.node.count_publishers
-        listeners = 2 if metrics else 1
-        expected = [
-            (subscribers, topics.SEAT_IMU.name, listeners),
-            (subscribers, topics.WHEEL_LOADS.name, listeners),
-        ]
-        if commanded:
-            command = topics.COMMANDS[suspension].name
-            expected += [(subscribers, topics.ARM_STATES.name, 2), (publishers, command, 1),
-                         (subscribers, command, 2)]  # fmt: skip
-        self.spin_until(
-            lambda: all(count(self.name(topic)) >= n for count, topic, n in expected),
-            DISCOVERY_TIMEOUT_S,
-            "the nodes to discover each other",
-        )
-
     def run(self, lockstep: bool) -> dict:
         if "xt28_controller" in self.parameters:
             self.transition("xt28_controller", Transition.TRANSITION_CONFIGURE,
@@ -283,7 +263,7 @@ class Launcher:
         self.trigger("xt28_sim/reset")
         sim = self.parameters["xt28_sim"]
         commanded = "xt28_controller" in self.parameters
-        self.start_run(sim["suspension"], commanded, metrics=True)
+        self.start_run(commanded, metrics=True)
         limit = 60.0 + sim["duration_s"] * (2.0 if not lockstep else 20.0)
         self.spin_until(lambda: len(self.latest) == 2, limit, "the run and its bag")
         results = self.latest[topics.SIM_RESULT.name]
