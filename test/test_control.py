@@ -121,7 +121,7 @@ def test_semi_active_commands_never_add_energy(params):
         rate = rng.normal(0, 0.5, 6)
         reading = readings(params, q=q, arm_rate=rate, rate=rng.normal(0, 0.2, 3),
                            force=np.array([0, 0, 9.81]) + rng.normal(0, 2.0, 3))  # fmt: skip
-        c = controller.step(reading)
+        c = controller.step(reading).values
         assert np.all((c >= c_min) & (c <= c_max))
         _, lever = g.cylinder(q)
         damper_force = -c * lever * rate
@@ -136,17 +136,17 @@ def test_bad_sensor_data_gives_the_safe_command(params, suspension):
     command = controller.step(bad)
     expected = 0.5 * (params.suspension.damping_min_n_s_per_m
                       + params.suspension.damping_max_n_s_per_m)  # fmt: skip
-    assert np.all(command == (expected if suspension == "semi_active" else 0.0))
-    short = readings(params, q=np.zeros(5))
-    controller.step(short)
-    assert controller.safe_commands == 2
+    assert command.safe
+    assert np.all(command.values == (expected if suspension == "semi_active" else 0.0))
+    assert controller.step(readings(params, q=np.zeros(5))).safe
+    assert not controller.step(readings(params)).safe
 
 
 def test_active_commands_respect_rate_and_capacity(params):
     controller = SuspensionController("skyhook", gains_with(sky_damping_n_s_per_m=1e6))
     controller.reset(context(params, "active"))
     fast = readings(params, force=(0.0, 0.0, 9.81 + 500.0))  # a violent upward acceleration
-    first = controller.step(fast)
+    first = controller.step(fast).values
     assert np.all(np.abs(first) <= DEFAULT_GAINS.force_rate_limit_n_per_s * 0.004 + 1e-9)
 
 

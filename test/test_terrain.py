@@ -11,7 +11,8 @@ from xt28_sim.terrain.iso8608 import (
     isotropic_coherence,
     psd_m3,
 )
-from xt28_sim.terrain.profile import LEFT, RIGHT, TerrainError, TerrainProfile
+from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
 from xt28_sim.terrain.test_track import build_test_track, load_test_track
 
 OCTAVES = [(0.05 * 2**k, 0.1 * 2**k) for k in range(7)]  # 0.05 to 6.4 cycles/m

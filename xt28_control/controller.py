@@ -21,7 +21,7 @@ from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
 from xt28_control.laws import allocation_matrix, corner_forces
 from xt28_metrics.errors import InputError
 from xt28_sim.model.commands import cylinder_capacity_n, safe_command
-from xt28_sim.model.controller_interface import ControllerContext
+from xt28_sim.model.controller_interface import Command, ControllerContext
 from xt28_sim.model.signals import SensorReadings
 
 
@@ -33,8 +33,6 @@ class SuspensionController:
             raise InputError(f"unknown strategy {strategy!r} ({', '.join(STRATEGIES)})")
         self.strategy = strategy
         self.gains = gains.validated()
-        self.safe_commands = 0
-        """Control steps answered with the safe command (bad input)."""
 
     def reset(self, context: ControllerContext) -> None:
         if self.strategy != "passive" and context.suspension not in MODES:
@@ -56,21 +54,19 @@ class SuspensionController:
         self._safe = np.full(6, safe)  # NaN: a passive element holds (takes no commands)
         self.last_force = np.zeros(6)
         self.last_damping = self.safe_command() if self.mode == "semi_active" else np.zeros(6)
-        self.safe_commands = 0
 
     def safe_command(self) -> np.ndarray:
         return self._safe.copy()
 
-    def step(self, readings: SensorReadings) -> np.ndarray:
+    def step(self, readings: SensorReadings) -> Command:
         if self.strategy == "passive":
-            return np.full(6, np.nan)
+            return Command(np.full(6, np.nan))
         try:
             states = self.estimator.update(readings)
         except InputError:
-            self.safe_commands += 1
             self.last_force = np.zeros(6)
             self.last_damping = self.safe_command()
-            return self.safe_command()
+            return Command(self.safe_command(), safe=True)
         vertical = corner_forces(self.strategy, self.gains, states, self.share)
         transmission = states.lever_m / states.wheel_offset_x_m
         force = vertical / transmission
@@ -78,11 +74,11 @@ class SuspensionController:
             damping = self._damping(force, states.lever_m * np.asarray(readings.arm_rate_rad_s))
             step = self.gains.damping_rate_limit_n_s_per_m_per_s * self.period
             self.last_damping = np.clip(damping, self.last_damping - step, self.last_damping + step)
-            return self.last_damping
+            return Command(self.last_damping)
         step = self.gains.force_rate_limit_n_per_s * self.period
         force = np.clip(force, self.last_force - step, self.last_force + step)
         self.last_force = np.clip(force, -self.pull, self.push)
-        return self.last_force
+        return Command(self.last_force)
 
     def _damping(self, force: np.ndarray, cylinder_rate: np.ndarray) -> np.ndarray:
         dissipative = force * cylinder_rate < 0.0

@@ -93,7 +93,7 @@ def check_controller(
             t_ns * 1e-9, i.linear_acceleration, i.angular_velocity, i.orientation_xyzw,
             a.position, a.velocity, a.effort,
         )  # fmt: skip
-        command = controller.step(readings)
+        command = controller.step(readings).values
         if t_ns in commands:
             expected = np.array(commands[t_ns])
             scale = np.maximum(np.abs(expected), 1.0)

@@ -73,10 +73,8 @@ class Supervisor:
         if age > self.watchdog_s:
             return Decision(safe, WARN, f"watchdog: sensor data {age:.3f} s old", stamp)
         if self._held is None:
-            before = self.controller.safe_commands
-            command = np.asarray(self.controller.step(self.readings), dtype=float)
-            self._refused = self.controller.safe_commands != before
-            self._held = command
+            answer = self.controller.step(self.readings)
+            self._held, self._refused = np.asarray(answer.values, dtype=float), answer.safe
         if self._refused:
             return Decision(safe, WARN, "refused: sensor data with NaN, inf or wrong sizes", stamp)
         return Decision(self._held, OK, "commanding", stamp)

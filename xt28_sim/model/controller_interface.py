@@ -4,7 +4,9 @@ A controller sees only `SensorReadings` (what the real machine measures) and the
 `ControllerContext`; never the simulator's ground truth. Its command means what the suspension
 element takes: a damping coefficient (N s/m) for `semi_active`, an actuator force (N) for
 `active`; NaN keeps an element's last command. Commands are held (zero-order hold) until the next
-control step. The same seam carries the controllers of `xt28_control` and, over ROS, the nodes.
+control step. A controller that cannot use its readings (NaN, inf, wrong sizes) answers with its
+safe command and says so (`Command.safe`), which is what a supervisor acts on. The same seam
+carries the controllers of `xt28_control` and, over ROS, the nodes.
 """
 
 from __future__ import annotations
@@ -31,13 +33,22 @@ class ControllerContext:
     """Design static loads, arm angles and cylinder forces (known from the machine's design)."""
 
 
+@dataclass(frozen=True)
+class Command:
+    """A controller's answer: six cylinder commands for the next control period."""
+
+    values: np.ndarray
+    safe: bool = False
+    """The safe command, given because the readings could not be used."""
+
+
 class Controller(Protocol):
     def reset(self, context: ControllerContext) -> None:
         """Prepare for a new run."""
         ...
 
-    def step(self, readings: SensorReadings) -> np.ndarray:
-        """Six cylinder commands for the next control period."""
+    def step(self, readings: SensorReadings) -> Command:
+        """The commands for the next control period."""
         ...
 
 
@@ -47,5 +58,5 @@ class NoOpController:
     def reset(self, context: ControllerContext) -> None:
         self._command = np.full(6, np.nan)
 
-    def step(self, readings: SensorReadings) -> np.ndarray:
-        return self._command
+    def step(self, readings: SensorReadings) -> Command:
+        return Command(self._command)

@@ -1,12 +1,13 @@
-"""The XT28 as a pybullet multibody, with this project's tyres, cylinder elements and hub motors.
+"""The XT28 as a pybullet multibody, with this project's tyre models and force elements.
 
 Bodies: the chassis (frames, cabin, engine, crane and bunk, with the payload rigid to it; the
 articulation joints are locked, as the steering cylinders hold them on straight runs) is the
 base; six arms hang on revolute pivots about y (fixed joints at the static angle when
 unsuspended); six wheels spin on revolute hubs at the arm ends. Nothing has a collision shape:
-pybullet integrates the multibody, and every ground force is this project's tyre model applied
-as an external force. Cylinder forces act as pivot torques F dL/dq (virtual work), bump stops as
-stiff one-sided torques past the arm travel, hub motors as torque-limited PI speed loops.
+pybullet integrates the multibody, and every ground force is this project's tyre model (the
+`tires` seam) applied as an external force. Everything else acting about the joints is a force
+element (the `force_elements` seam): cylinders and bump stops on the arm pivots, hub motors on
+the wheel hubs.
 
 One `step` is one physics step. The plant exposes the raw state it reads; `sensors` turns it into
 what the machine's sensors would show.
@@ -26,9 +27,16 @@ from xt28_metrics.errors import InputError
 from xt28_sim.model.geometry import G_M_S2, Geometry, StaticState
 from xt28_sim.model.params import MachineParams
 from xt28_sim.physics.bullet import pybullet
+from xt28_sim.physics.force_elements import (
+    BumpStops,
+    CylinderElements,
+    ForceElement,
+    HubMotors,
+    total_torques,
+)
 from xt28_sim.physics.suspension import SuspensionElement, make_element
 from xt28_sim.physics.tires import TireForces, make_tire
-from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
 
 ARMS = list(range(0, 12, 2))
 WHEELS = list(range(1, 12, 2))
@@ -72,7 +80,7 @@ class XT28Plant:
     def __init__(
         self,
         params: MachineParams,
-        terrain: TerrainProfile,
+        terrain: Terrain,
         suspension: str,
         tire: str,
         speed_m_s: float,
@@ -89,7 +97,7 @@ class XT28Plant:
         self.dt = params.numerics.physics_step_s
         nominal = self.geometry.total_mass_kg * G_M_S2 / 6.0
         self.tire = make_tire(tire, params.tire, terrain, self.dt, nominal)
-        self.element: SuspensionElement | None = make_element(
+        element: SuspensionElement | None = make_element(
             suspension,
             params.suspension,
             params.cylinder,
@@ -97,21 +105,22 @@ class XT28Plant:
             self.static.cylinder_force_n,
             self.dt,
         )
+        self.cylinders = None if element is None else CylinderElements(element, self.geometry)
+        self.bump_stops = BumpStops(params.bump_stop, params.geometry.arm_travel_rad)
+        self.arm_elements: list[ForceElement] = (
+            [] if self.cylinders is None else [self.cylinders, self.bump_stops]
+        )
+        """Elements on the arm pivots (none when unsuspended: the arms are fixed)."""
         if gui and not os.environ.get("DISPLAY"):
             raise InputError("--gui needs a display: DISPLAY is not set")
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         self._zeros, self._nan = [0.0] * 6, [math.nan] * 6
         self._static_q = self.static.arm_q_rad.tolist()
-        self._integral = [0.0] * 6
-        self._travel = params.geometry.arm_travel_rad
-        self._no_contact = [False] * 6
-        self.log: list[PlantState] = []
+        self._states: list[PlantState] = []
         self.last: PlantState | None = None
         self._rolling_radius = params.tire.radius_m - (
             self.static.wheel_load_n / params.tire.vertical_stiffness_n_per_m
         )
-        self.bump_stop_active = [False] * 6
-        self.bump_stop_contacts = 0
         self._build(x_start_m, start_offset, gui)
         if gui:
             self._show_terrain()
@@ -211,7 +220,10 @@ class XT28Plant:
             forces=[0.0] * len(self.joints),
             physicsClientId=c,
         )
-        self._wheel_speed_target = omega.tolist()
+        self.wheel_elements: list[ForceElement] = [
+            HubMotors(self.params.hub_motor, omega.tolist(), self.dt)
+        ]
+        """Elements on the wheel hubs."""
         for i in range(6):
             if suspended:
                 pybullet.resetJointState(
@@ -267,9 +279,9 @@ class XT28Plant:
     # -- stepping ---------------------------------------------------------------------------
 
     def step(self, command: np.ndarray) -> None:
-        """Read the state, apply tyre, cylinder, bump-stop and hub forces under `command`, step.
+        """Read the state, apply the tyre forces and the elements' torques under `command`, step.
 
-        The state read (before the step) lands in `last` and is appended to `log`.
+        The state read (before the step) lands in `last` and among the `take_states()`.
         """
         c, body = self.client, self.body
         # Without computeForwardKinematics pybullet returns the link frames cached before the
@@ -291,22 +303,14 @@ class XT28Plant:
                 pybullet.WORLD_FRAME,
                 physicsClientId=c,
             )
-        wheel_speed = [j[1] for j in joints[-6:]]
-        torques = self._hub_torques(wheel_speed)
-        if self.element is None:
+        wheel_angle, wheel_speed = [j[0] for j in joints[-6:]], [j[1] for j in joints[-6:]]
+        torques = total_torques(self.wheel_elements, wheel_angle, wheel_speed, command)
+        if self.cylinders is None:
             arm_q, arm_rate, force = self._static_q, self._zeros, self._nan
         else:
             arm_q, arm_rate = [j[0] for j in joints[:6]], [j[1] for j in joints[:6]]
-            length, lever = (v.tolist() for v in self.geometry.cylinder_tabled(np.array(arm_q)))
-            rate = [dl * w for dl, w in zip(lever, arm_rate, strict=True)]
-            force = self.element.force(length, rate, command)
-            arm_torque = [f * dl for f, dl in zip(force, lever, strict=True)]
-            if max(arm_q) > self._travel or min(arm_q) < -self._travel:
-                stops = self._bump_stops(arm_q, arm_rate)
-                arm_torque = [t + b for t, b in zip(arm_torque, stops, strict=True)]
-            else:
-                self.bump_stop_active = self._no_contact
-            torques = arm_torque + torques
+            torques = total_torques(self.arm_elements, arm_q, arm_rate, command) + torques
+            force = self.cylinders.force_n
         pybullet.setJointMotorControlArray(
             body, self.joints, pybullet.TORQUE_CONTROL, forces=torques, physicsClientId=c
         )
@@ -314,50 +318,30 @@ class XT28Plant:
         self.last = PlantState(
             pos, quat, velocity, angular, arm_q, arm_rate, wheel_speed, force, tire, command
         )
-        self.log.append(self.last)
+        self._states.append(self.last)
 
-    def _hub_torques(self, wheel_speed: list[float]) -> list[float]:
-        """Torque-limited PI speed loops of the hub motors (no wind-up while saturated)."""
-        hub, dt, integral = self.params.hub_motor, self.dt, self._integral
-        kp, ki, limit = hub.speed_gain_nm_s_per_rad, hub.integral_gain_nm_per_rad, hub.torque_max_nm
-        torques = []
-        for i in range(6):
-            error = self._wheel_speed_target[i] - wheel_speed[i]
-            raw = kp * error + ki * integral[i]
-            if -limit <= raw <= limit:
-                integral[i] += error * dt
-                torques.append(raw)
-            else:
-                torques.append(limit if raw > 0.0 else -limit)
-        return torques
+    def take_states(self) -> list[PlantState]:
+        """The states read since the last call, oldest first (they are then forgotten)."""
+        states, self._states = self._states, []
+        return states
 
-    def _bump_stops(self, q: list[float], rate: list[float]) -> list[float]:
-        """One-sided stiff torques past the arm travel; counts each new contact."""
-        stop, travel = self.params.bump_stop, self._travel
-        k, c = stop.stiffness_n_m_per_rad, stop.damping_n_m_s_per_rad
-        torques, touching = [], []
-        for angle, speed in zip(q, rate, strict=True):
-            over = (
-                angle - travel if angle > travel else (angle + travel if angle < -travel else 0.0)
-            )
-            torque = -k * over - c * speed if over != 0.0 else 0.0
-            # A stop pushes back, never pulls the arm in.
-            torques.append(min(torque, 0.0) if over > 0.0 else max(torque, 0.0))
-            touching.append(over != 0.0)
-        new = sum(t and not a for t, a in zip(touching, self.bump_stop_active, strict=True))
-        self.bump_stop_contacts += new
-        self.bump_stop_active = touching
-        return torques
+    @property
+    def bump_stop_contacts(self) -> int:
+        return self.bump_stops.contacts
+
+    @property
+    def saturated_corner_steps(self) -> int:
+        """Corner-steps with a cylinder at its push or pull capacity (an actuator limit)."""
+        return 0 if self.cylinders is None else self.cylinders.element.saturated_steps
 
     def _show_terrain(self, max_points: int = 4000) -> None:
         """Both wheel tracks as visual strips for the viewer (no collision: the tyres are ours)."""
         t = self.terrain
-        stride = max(1, t.z_m.shape[0] // max_points)
-        x = t.x_m[::stride]
+        x = np.linspace(t.x0_m, t.x_end_m, max_points)
         half = 0.5 * self.params.tire.width_m
-        for track, y in ((0, 0.5), (1, -0.5)):
+        for track, y in ((LEFT, 0.5), (RIGHT, -0.5)):
             y_mid = y * self.params.geometry.track_width_m
-            z = t.z_m[::stride, track]
+            z = t.track_heights(x, track)
             vertices = [[xi, y_mid + side * half, zi] for xi, zi in zip(x, z, strict=True)
                         for side in (-1.0, 1.0)]  # fmt: skip
             indices = []

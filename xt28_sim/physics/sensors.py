@@ -13,10 +13,11 @@ from scipy.spatial.transform import Rotation
 
 from xt28_sim.model import quaternion
 from xt28_sim.model.geometry import G_M_S2
+from xt28_sim.model.params import SensorParams
 from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock
 
 if TYPE_CHECKING:
-    from xt28_sim.physics.plant import PlantState, XT28Plant
+    from xt28_sim.physics.plant import PlantState
 
 GRAVITY = np.array([0.0, 0.0, -G_M_S2])
 
@@ -24,18 +25,24 @@ GRAVITY = np.array([0.0, 0.0, -G_M_S2])
 class SensorModel:
     """Turns consecutive plant states into sensor readings and ground truth, vectorised."""
 
-    def __init__(self, plant: XT28Plant) -> None:
-        self.dt = plant.dt
-        com = plant.geometry.sprung.com_m
+    def __init__(
+        self,
+        params: SensorParams,
+        sprung_com_m: np.ndarray,
+        inertial_rotation: np.ndarray,
+        dt_s: float,
+    ) -> None:
+        """Sensors at `params`' positions (chassis axes) on a body whose centre of mass is at
+        sprung_com_m and whose state comes in its principal axes (`inertial_rotation`: their
+        columns in chassis axes), sampled every physics step dt_s."""
+        self.dt = dt_s
+        com = np.asarray(sprung_com_m)
         self._offsets = (
-            np.array(  # seat, chassis IMU from the sprung centre of mass
-                [plant.params.sensors.seat_position_m, plant.params.sensors.chassis_imu_position_m]
-            )
-            - com
-        )
+            np.array([params.seat_position_m, params.chassis_imu_position_m]) - com
+        )  # seat, chassis IMU from the sprung centre of mass
         self._origin = -com
         self._principal_inverse = quaternion.conjugate(
-            Rotation.from_matrix(plant.inertial_rotation).as_quat()
+            Rotation.from_matrix(inertial_rotation).as_quat()
         )
 
     def process(

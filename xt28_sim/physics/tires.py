@@ -24,7 +24,7 @@ import numpy as np
 
 from xt28_metrics.errors import InputError
 from xt28_sim.model.params import TireParams
-from xt28_sim.terrain.profile import LEFT, RIGHT, TerrainProfile
+from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
 
 TRACKS = (LEFT, RIGHT) * 3
 """Track of each wheel, corners ordered fl, fr, ml, mr, rl, rr."""
@@ -124,7 +124,7 @@ class SlipForces:
 class PointTire:
     """Radial spring-damper at the point under the wheel centre."""
 
-    def __init__(self, params: TireParams, terrain: TerrainProfile, dt_s: float) -> None:
+    def __init__(self, params: TireParams, terrain: Terrain, dt_s: float) -> None:
         self.p = params
         self.terrain = terrain
         self.slip = SlipForces(params, dt_s)
@@ -171,7 +171,7 @@ class EnvelopingTire:
     ITERATIONS = 3
 
     def __init__(
-        self, params: TireParams, terrain: TerrainProfile, dt_s: float, nominal_load_n: float
+        self, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float
     ) -> None:
         self.p = params
         self.terrain = terrain
@@ -245,7 +245,7 @@ def _along(a: np.ndarray) -> np.ndarray:
     return d
 
 
-TireFactory = Callable[[TireParams, TerrainProfile, float, float], TireModel]
+TireFactory = Callable[[TireParams, Terrain, float, float], TireModel]
 """Builds a tyre model from its parameters, the terrain, the physics step (s) and the nominal
 static load of one wheel (N)."""
 
@@ -258,7 +258,7 @@ these; a new model is a class with `forces` registered here."""
 
 
 def make_tire(
-    kind: str, params: TireParams, terrain: TerrainProfile, dt_s: float, nominal_load_n: float
+    kind: str, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float
 ) -> TireModel:
     """The tyre model named `kind`, stepping every dt_s."""
     if kind not in TIRE_MODELS:

@@ -18,6 +18,7 @@ from xt28_sim.run.runner import RunConfig, RunResult, check_speed_and_duration
 from xt28_sim.size_budget import check_memory, run_bytes
 from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
 from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import Terrain
 from xt28_sim.terrain.test_track import load_test_track
 
 TIRES = tuple(TIRE_MODELS)
@@ -51,7 +52,7 @@ class RunOptions:
     """KEY=VALUE machine parameter overrides."""
     exposure_hours: float = 8.0
 
-    def terrain_profile(self) -> tuple[TerrainProfile, dict]:
+    def terrain_profile(self) -> tuple[Terrain, dict]:
         """The terrain the options name, and how to describe it in the results."""
         if self.profile:
             return TerrainProfile.from_csv(Path(self.profile)), {"profile": self.profile}
@@ -126,15 +127,15 @@ class TerrainChoice:
     """A terrain a run may name: how to build it from the options, and which options only it
     reads (refused for other terrains)."""
 
-    build: Callable[[RunOptions], tuple[TerrainProfile, dict]]
+    build: Callable[[RunOptions], tuple[Terrain, dict]]
     options: tuple[str, ...] = ()
 
 
-def _test_track(options: RunOptions) -> tuple[TerrainProfile, dict]:
+def _test_track(options: RunOptions) -> tuple[Terrain, dict]:
     return load_test_track(), {"terrain": "track"}
 
 
-def _iso8608(options: RunOptions) -> tuple[TerrainProfile, dict]:
+def _iso8608(options: RunOptions) -> tuple[Terrain, dict]:
     if options.road_class not in CLASS_GD_N0_M3:
         raise InputError(f"ISO 8608 class must be one of {sorted(CLASS_GD_N0_M3)}")
     length = max(100.0, options.speed_m_s * options.duration_s + 20.0)

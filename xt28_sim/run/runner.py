@@ -38,7 +38,7 @@ from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import GroundTruthBlock, SensorBlock, SensorReadings
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
-from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import Terrain
 
 BLOCK_S = 0.2
 START_MARGIN_M = 0.04
@@ -50,7 +50,7 @@ class RunConfig:
     """One run: a machine, a terrain, a speed and duration, a suspension, tyre and controller."""
 
     params: MachineParams
-    terrain: TerrainProfile
+    terrain: Terrain
     speed_m_s: float
     duration_s: float
     suspension: str = "passive"
@@ -173,17 +173,26 @@ class RunSession:
             config.suspension, self.dt * self.control_steps, params, self.plant.geometry,
             self.plant.static,
         )  # fmt: skip
-        self.sensors = SensorModel(self.plant)
-        self._seat = WholeBodyVibration(seat_axes(SEAT_AXES), 1.0 / self.dt)
-        self._wheels = WheelLoads(CORNERS, static_n=self.plant.static.wheel_load_n)
+        plant = self.plant
+        self.sensors = SensorModel(
+            params.sensors, plant.geometry.sprung.com_m, plant.inertial_rotation, self.dt
+        )
         self._checks = _EndStates(params)
+        self._metrics = _Metrics(self.dt, self.control_steps, self.plant.static.wheel_load_n)
         self._timeseries = _TimeSeries() if config.record else None
+        self._observers: list[BlockObserver] = [self._metrics]
+        """What sees each checked block inside the session (metrics, time series, viewer)."""
+        if self._timeseries is not None:
+            self._observers.append(self._timeseries)
+        if config.gui:
+            self._observers.append(_Viewer(self.plant, self.dt, self.started))
         self.n_steps = round(config.duration_s / self.dt)
         self._block = self.control_steps * max(1, round(BLOCK_S / (self.dt * self.control_steps)))
         self.step_index = 0
         """Physics steps done; the next control step's readings are of step `step_index - 1`."""
         self.status = "finished"
         self.steps_checked = 0
+        self._in_block = 0  # physics steps stepped since the last block closed
         self._before = None  # the state before the block being filled
         self._previous = None  # the state before plant.last, for the IMUs' acceleration
 
@@ -216,7 +225,8 @@ class RunSession:
             self._previous = plant.last
             plant.step(command)
             self.step_index += 1
-            if len(plant.log) == self._block or self.step_index == self.n_steps:
+            self._in_block += 1
+            if self._in_block == self._block or self.step_index == self.n_steps:
                 block = self._close_block()
                 if block is None:
                     break
@@ -224,37 +234,23 @@ class RunSession:
         return blocks
 
     def _close_block(self) -> Block | None:
-        states, first = self.plant.log, self.step_index - len(self.plant.log)
+        states, self._in_block = self.plant.take_states(), 0
+        first = self.step_index - len(states)
         sensor_block, truth = self.sensors.process(states, first, self._before)
-        self._before, self.plant.log = states[-1], []
+        self._before = states[-1]
         self.status = self._checks(sensor_block, truth)
         self.steps_checked = first + len(states)
         if self.status != "finished":
             return None
-        self._seat.update(seat_acceleration(sensor_block.seat_imu.specific_force_m_s2))
-        self._wheels.update(truth.wheel_load_n[:: self.control_steps])  # control-rate samples
         block = Block(first, sensor_block, truth, np.array([s.command for s in states]))
-        if self._timeseries is not None:
-            self._timeseries.add(block)
-        if self.config.gui:
-            self.plant.show(self.steps_checked * self.dt, self.started)
+        for observer in self._observers:
+            observer.on_block(block)
         return block
 
     def result(self) -> RunResult:
         """The run's outcome and metrics (over the steps that passed the end-state checks)."""
-        try:
-            seat_result = self._seat.result()
-        except SignalError:
-            seat_result = None
         sim_time = self.steps_checked * self.dt
-        rate = 1.0 / self.dt
-        if seat_result is None:
-            reason = f"the run ended {self.status} within {MIN_DURATION_S:g} s: no metrics"
-            report = no_metrics_report(rate, sim_time, reason)
-        else:
-            report = metrics_report(
-                seat_result, rate, self.config.exposure_hours, self._wheels.result()
-            )
+        report = self._metrics.report(self.config.exposure_hours, sim_time, self.status)
         return RunResult(
             status=self.status,
             sim_time_s=sim_time,
@@ -267,8 +263,8 @@ class RunSession:
             peak_pitch_rad=self._checks.peak_pitch,
             min_wheel_load_n=self._checks.min_load if self.steps_checked else 0.0,
             actuator_saturation=(
-                self.plant.element.saturated_steps / (6 * self.step_index)
-                if self.plant.element is not None and self.step_index
+                self.plant.saturated_corner_steps / (6 * self.step_index)
+                if self.step_index
                 else 0.0
             ),
             timeseries=self._timeseries.arrays() if self._timeseries is not None else None,
@@ -278,14 +274,19 @@ class RunSession:
         self.plant.close()
 
 
-class RunObserver(Protocol):
-    """Sees a run as it goes (a bag recorder): what the controller read and answered, blocks."""
+class BlockObserver(Protocol):
+    """Sees each block of a run that passed the end-state checks, in order."""
+
+    def on_block(self, block: Block) -> None: ...
+
+
+class RunObserver(BlockObserver, Protocol):
+    """Sees a whole run from outside the session (a bag recorder): its start, what the
+    controller read and answered, each block, its end."""
 
     def start(self, session: RunSession, commanded: bool) -> None: ...
 
     def on_control(self, readings: SensorReadings, command: np.ndarray | None) -> None: ...
-
-    def on_block(self, block: Block) -> None: ...
 
     def close(self, status: str) -> None: ...
 
@@ -306,7 +307,7 @@ class Simulator:
             while not session.done:
                 readings = session.readings() if active else None
                 if readings is not None:
-                    command = np.asarray(controller.step(readings), dtype=float)
+                    command = np.asarray(controller.step(readings).values, dtype=float)
                     if observer is not None:
                         observer.on_control(readings, command)
                 for block in session.advance(command):
@@ -362,13 +363,47 @@ class _EndStates:
         return "finished"
 
 
+class _Metrics:
+    """The run's ISO 2631-1 seat metrics (every physics step) and Nt (control-rate tyre loads,
+    as published and recorded, about the design static loads), streamed block by block."""
+
+    def __init__(self, dt_s: float, control_steps: int, static_load_n: np.ndarray) -> None:
+        self.rate_hz = 1.0 / dt_s
+        self.control_steps = control_steps
+        self.seat = WholeBodyVibration(seat_axes(SEAT_AXES), self.rate_hz)
+        self.wheels = WheelLoads(CORNERS, static_n=static_load_n)
+
+    def on_block(self, block: Block) -> None:
+        self.seat.update(seat_acceleration(block.sensors.seat_imu.specific_force_m_s2))
+        self.wheels.update(block.truth.wheel_load_n[:: self.control_steps])
+
+    def report(self, exposure_hours: float, sim_time_s: float, status: str) -> dict[str, Any]:
+        """The metrics report; null metrics if the run ended before the first r.m.s. window."""
+        try:
+            seat_result = self.seat.result()
+        except SignalError:
+            reason = f"the run ended {status} within {MIN_DURATION_S:g} s: no metrics"
+            return no_metrics_report(self.rate_hz, sim_time_s, reason)
+        return metrics_report(seat_result, self.rate_hz, exposure_hours, self.wheels.result())
+
+
+class _Viewer:
+    """The pybullet window: follows the machine, paced to the wall clock."""
+
+    def __init__(self, plant: XT28Plant, dt_s: float, started_s: float) -> None:
+        self.plant, self.dt, self.started = plant, dt_s, started_s
+
+    def on_block(self, block: Block) -> None:
+        self.plant.show((block.first_step + len(block.sensors.t_s)) * self.dt, self.started)
+
+
 class _TimeSeries:
     """Time series of a run at the physics rate (see `TIMESERIES_COLUMNS`)."""
 
     def __init__(self) -> None:
         self.parts: dict[str, list[np.ndarray]] = {}
 
-    def add(self, block: Block) -> None:
+    def on_block(self, block: Block) -> None:
         sensors, truth = block.sensors, block.truth
         columns = {
             "command": block.commands,

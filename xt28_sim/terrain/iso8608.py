@@ -21,7 +21,8 @@ import numpy as np
 from scipy import special
 
 from xt28_sim.size_budget import check_memory, terrain_bytes
-from xt28_sim.terrain.profile import TerrainError, TerrainProfile
+from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import TerrainError
 
 N0_CYCLES_PER_M = 0.1
 CLASS_GD_N0_M3 = {c: 16e-6 * 4.0**i for i, c in enumerate("ABCDEFGH")}

@@ -8,7 +8,8 @@ import numpy as np
 from scipy import signal
 
 from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, N0_CYCLES_PER_M
-from xt28_sim.terrain.profile import LEFT, RIGHT, TerrainProfile
+from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import LEFT, RIGHT
 
 
 def welch_psd(profile: TerrainProfile, skip_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

@@ -14,21 +14,17 @@ from pathlib import Path
 import numpy as np
 
 from xt28_metrics.csv_table import read_columns
-from xt28_metrics.errors import CsvError, InputError
+from xt28_metrics.errors import CsvError
+from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
 
 MAX_STEP_M = 0.05
 """Coarsest grid accepted: a wheel's footprint must see the profile's shape."""
 COLUMNS = ("x", "z_left", "z_right")
-LEFT, RIGHT = 0, 1
-
-
-class TerrainError(InputError):
-    """A terrain profile that cannot be used (malformed, too coarse, too short)."""
 
 
 @dataclass(frozen=True)
 class TerrainProfile:
-    """Heights `z_m[:, LEFT]`, `z_m[:, RIGHT]` on the uniform grid x0_m + i * step_m."""
+    """A `Terrain` on a grid: heights `z_m[:, LEFT]`, `z_m[:, RIGHT]` at x0_m + i * step_m."""
 
     x0_m: float
     step_m: float

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_sim.terrain.profile import LEFT, RIGHT, TerrainProfile
+from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import LEFT, RIGHT
 
 STEP_M = 0.01
 LENGTH_M = 30.0
