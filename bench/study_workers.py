@@ -2,7 +2,7 @@
 
 Eight designs of the active L-EGH problem (the corners and the middle of its box, then random
 points, fixed seed) on the test track at 0.5 m/s for 30 s, each a recorded run, evaluated
-through `Evaluator` with 1 and with 2 workers. Goal (issue 6): two workers on two cores at
+through `make_evaluator` with 1 and with 2 workers. Goal (issue 6): two workers on two cores at
 least 1.7 x faster than one. Run: `python bench/study_workers.py`.
 """
 
@@ -20,7 +20,7 @@ import numpy as np  # noqa: E402
 
 from xt28_opt.design_space import load_design_spaces  # noqa: E402
 from xt28_opt.evaluation import Task, evaluate  # noqa: E402
-from xt28_opt.parallel import Evaluator  # noqa: E402
+from xt28_opt.evaluators import make_evaluator  # noqa: E402
 from xt28_sim.run.options import RunOptions  # noqa: E402
 
 DESIGNS = 8
@@ -39,7 +39,7 @@ def tasks(folder: Path) -> list[Task]:
 
 
 def timed(workers: int, folder: Path) -> tuple[float, list[dict]]:
-    with Evaluator(workers) as evaluator:
+    with make_evaluator(workers) as evaluator:
         evaluator.map(evaluate, tasks(folder / "warm")[:workers], lambda i, r: None)  # start-up
         start = time.perf_counter()
         rows = evaluator.map(evaluate, tasks(folder / "timed"), lambda i, r: None)

@@ -14,8 +14,8 @@ from scipy.spatial import cKDTree
 
 from xt28_metrics.errors import InputError
 from xt28_opt.benchmarks import ZDT1_COLUMNS, ZDT1_HYPERVOLUME, PointTask, zdt1_front, zdt1_row
+from xt28_opt.evaluators import InProcess, make_evaluator
 from xt28_opt.optimizer import NsgaSettings, Optimization
-from xt28_opt.parallel import Evaluator
 from xt28_opt.study_table import StudyTable
 
 N_VAR = 30
@@ -39,7 +39,7 @@ def zdt1_optimization(folder, settings, name="zdt1"):
 
 def test_nsga2_reaches_the_zdt1_front(tmp_path):
     optimization = zdt1_optimization(tmp_path, NsgaSettings(pop_size=100, n_gen=150, seed=1))
-    result = optimization.run(Evaluator())
+    result = optimization.run(InProcess())
     front = np.array([[r["f1"], r["f2"]] for r in result.front])
     distance, _ = cKDTree(zdt1_front(10_000)).query(front)
     assert len(front) >= 80
@@ -55,11 +55,11 @@ def test_nsga2_reaches_the_zdt1_front(tmp_path):
 
 def test_an_existing_checkpoint_is_not_overwritten(tmp_path):
     settings = NsgaSettings(pop_size=8, n_gen=2, seed=3)
-    zdt1_optimization(tmp_path, settings).run(Evaluator())
+    zdt1_optimization(tmp_path, settings).run(InProcess())
     with pytest.raises(InputError, match="resume"):
-        zdt1_optimization(tmp_path, settings).run(Evaluator())
+        zdt1_optimization(tmp_path, settings).run(InProcess())
     with pytest.raises(InputError, match="other settings"):
-        zdt1_optimization(tmp_path, NsgaSettings(8, 3, 4)).run(Evaluator(), resume=True)
+        zdt1_optimization(tmp_path, NsgaSettings(8, 3, 4)).run(InProcess(), resume=True)
     with pytest.raises(InputError, match="population of 4"):
         NsgaSettings(pop_size=2).validated()
 
@@ -72,7 +72,7 @@ KILLABLE = textwrap.dedent(
     from test_optimizer import zdt1_optimization
     from xt28_opt.benchmarks import zdt1_row
     from xt28_opt.optimizer import NsgaSettings
-    from xt28_opt.parallel import Evaluator
+    from xt28_opt.evaluators import InProcess
 
     optimization = zdt1_optimization(Path({folder!r}), NsgaSettings(20, 6, 7))
     slow = optimization.worker
@@ -80,13 +80,13 @@ KILLABLE = textwrap.dedent(
         time.sleep(0.01)  # slow enough to be killed in the middle of a generation
         return slow(task)
     optimization.worker = worker
-    optimization.run(Evaluator(), resume={resume})
+    optimization.run(InProcess(), resume={resume})
     """
 )
 
 
 def test_resume_after_a_kill_ends_with_the_uninterrupted_population(tmp_path):
-    straight = zdt1_optimization(tmp_path / "straight", NsgaSettings(20, 6, 7)).run(Evaluator())
+    straight = zdt1_optimization(tmp_path / "straight", NsgaSettings(20, 6, 7)).run(InProcess())
     folder = tmp_path / "killed"
     folder.mkdir()
     code = KILLABLE.format(tests=os.path.dirname(__file__), folder=str(folder), resume=False)
@@ -101,7 +101,7 @@ def test_resume_after_a_kill_ends_with_the_uninterrupted_population(tmp_path):
     process.wait()
     rows_before = len(StudyTable(table, ZDT1_COLUMNS).rows)
     assert 2 * 20 < rows_before < 6 * 20
-    resumed = zdt1_optimization(folder, NsgaSettings(20, 6, 7)).run(Evaluator(), resume=True)
+    resumed = zdt1_optimization(folder, NsgaSettings(20, 6, 7)).run(InProcess(), resume=True)
     assert sorted(r["run_id"] for r in resumed.front) == sorted(r["run_id"] for r in straight.front)
     assert [h["hypervolume"] for h in resumed.history] == [
         h["hypervolume"] for h in straight.history
@@ -113,8 +113,8 @@ def test_resume_after_a_kill_ends_with_the_uninterrupted_population(tmp_path):
 
 def test_local_workers_give_the_serial_result(tmp_path):
     settings = NsgaSettings(pop_size=12, n_gen=3, seed=5)
-    serial = zdt1_optimization(tmp_path / "one", settings).run(Evaluator())
-    with Evaluator(workers=2) as two:
+    serial = zdt1_optimization(tmp_path / "one", settings).run(InProcess())
+    with make_evaluator(2) as two:
         assert two.where == "2 local worker processes"
         parallel = zdt1_optimization(tmp_path / "two", settings).run(two)
     assert [r["run_id"] for r in parallel.front] == [r["run_id"] for r in serial.front]
@@ -124,15 +124,40 @@ def test_the_dask_path_gives_the_serial_result(tmp_path):
     from distributed import LocalCluster
 
     settings = NsgaSettings(pop_size=12, n_gen=3, seed=5)
-    serial = zdt1_optimization(tmp_path / "one", settings).run(Evaluator())
+    serial = zdt1_optimization(tmp_path / "one", settings).run(InProcess())
     with (
         LocalCluster(
             n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
         ) as cluster,
-        Evaluator(dask_address=cluster.scheduler_address) as dask,
+        make_evaluator(dask_address=cluster.scheduler_address) as dask,
     ):
         assert dask.where.startswith("Dask cluster tcp://")
         remote = zdt1_optimization(tmp_path / "dask", settings).run(dask)
     assert [r["run_id"] for r in remote.front] == [r["run_id"] for r in serial.front]
     with pytest.raises(InputError, match="Dask scheduler"):
-        Evaluator(dask_address="tcp://127.0.0.1:1")
+        make_evaluator(dask_address="tcp://127.0.0.1:1")
+
+
+def test_an_evaluator_is_a_pymoo_elementwise_runner():
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import ElementwiseProblem
+    from pymoo.optimize import minimize
+
+    class TwoSpheres(ElementwiseProblem):  # Schaffer-type: fronts of two distances
+        def __init__(self, **kwargs):
+            super().__init__(n_var=3, n_obj=2, xl=-2.0, xu=2.0, **kwargs)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            out["F"] = [float(np.sum(x**2)), float(np.sum((x - 1.0) ** 2))]
+
+    reported = []
+
+    class Counting(InProcess):
+        def map(self, f, tasks, on_result):
+            return super().map(f, tasks, lambda i, r: reported.append(i))
+
+    def front(**runner):
+        return minimize(TwoSpheres(**runner), NSGA2(pop_size=10), ("n_gen", 3), seed=1).F
+
+    assert np.array_equal(front(elementwise_runner=Counting()), front())
+    assert len(reported) == 30  # every evaluation went through the evaluator

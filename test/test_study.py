@@ -14,8 +14,8 @@ from xt28_metrics.errors import InputError
 from xt28_opt import bag_budget
 from xt28_opt.design_space import DesignSpace, DesignVariable, load_design_spaces
 from xt28_opt.evaluation import OBJECTIVES, Task, evaluate
+from xt28_opt.evaluators import make_evaluator
 from xt28_opt.optimizer import NsgaSettings, Optimization
-from xt28_opt.parallel import Evaluator
 from xt28_opt.study_config import StudyConfig
 from xt28_opt.study_table import StudyTable
 from xt28_sim.io.bag_reader import read_metadata
@@ -91,7 +91,7 @@ def test_nsga2_beats_random_search_with_the_same_budget(tmp_path):
             reference_point=reference,
         )
 
-    with Evaluator(workers=2) as evaluator:
+    with make_evaluator(2) as evaluator:
         nsga = optimization("nsga").run(evaluator)
         random = optimization("random")
         low, high = space.bounds()
@@ -373,10 +373,10 @@ def test_study_configs_are_validated_whole_before_anything_is_made(tmp_path, cap
 
 
 def test_workers_are_capped_at_the_machine_s_cores():
-    from xt28_opt.parallel import Evaluator, usable_cores
+    from xt28_opt.evaluators import make_evaluator, usable_cores
 
     notes = []
-    with Evaluator(1000, note=notes.append) as evaluator:
+    with make_evaluator(1000, note=notes.append) as evaluator:
         assert evaluator.workers == usable_cores()
         assert evaluator.map(abs, [-1, -2, -3], lambda i, r: None) == [1, 2, 3]
     assert "capped at this machine's" in notes[0]

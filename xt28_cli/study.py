@@ -13,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from xt28_opt.parallel import Evaluator
+from xt28_opt.evaluators import make_evaluator
 from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.report import table1_markdown, write_report
 from xt28_opt.study import Study, table1
@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     bar = ProgressBar()
     started = time.monotonic()
     study = Study(config, out, progress=bar, note=bar.note)
-    with Evaluator(args.workers, args.dask, note=bar.note) as evaluator:
+    with make_evaluator(args.workers, args.dask, note=bar.note) as evaluator:
         result = study.run(evaluator, resume=args.resume)
     report = write_report(result)
     minutes = (time.monotonic() - started) / 60.0

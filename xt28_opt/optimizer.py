@@ -24,7 +24,7 @@ from pymoo.indicators.hv import HV
 
 from xt28_metrics.errors import InputError
 from xt28_opt import checkpoint as checkpoints
-from xt28_opt.parallel import Evaluator
+from xt28_opt.evaluators import Evaluator
 from xt28_opt.study_table import StudyTable
 
 

@@ -33,8 +33,8 @@ from xt28_opt.evaluation import (
     scores,
     simulate,
 )
+from xt28_opt.evaluators import Evaluator
 from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
-from xt28_opt.parallel import Evaluator
 from xt28_opt.study_config import SYSTEMS, StudyConfig
 from xt28_opt.study_table import StudyTable
 from xt28_sim.io.output_folder import folder_lock

@@ -17,6 +17,7 @@ from lifecycle_msgs.msg import Transition
 
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_opt.evaluation import Task, scored_row
+from xt28_opt.evaluators import Evaluator
 from xt28_sim.model import topics
 from xt28_sim.model.params import load_params
 from xt28_sim.ros.graph_launcher import GraphError, Launcher
@@ -38,7 +39,7 @@ def initial_parameters(control_period_s: float) -> dict[str, dict]:
     }
 
 
-class GraphEvaluator:
+class GraphEvaluator(Evaluator):
     """An `Evaluator` whose runs go through the simulator and controller nodes, one at a time."""
 
     where = "the ROS 2 node graph (simulator, controller and recorder nodes)"
@@ -47,11 +48,8 @@ class GraphEvaluator:
         self.launcher = launcher
 
     def map(self, f: Callable, tasks: Sequence[Task], on_result) -> list[dict]:
-        rows = []
-        for i, task in enumerate(tasks):
-            rows.append(self.evaluate(task))
-            on_result(i, rows[-1])
-        return rows
+        """Each task's row from a run of the graph (f, the in-process evaluation, is not used)."""
+        return super().map(self.evaluate, tasks, on_result)
 
     def evaluate(self, task: Task) -> dict:
         def results():

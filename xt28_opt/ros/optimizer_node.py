@@ -27,8 +27,8 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import exit_status, raise_on_stop_signals
+from xt28_opt.evaluators import make_evaluator
 from xt28_opt.optimizer import Progress
-from xt28_opt.parallel import Evaluator
 from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.report import write_report
 from xt28_opt.study import Study
@@ -89,7 +89,7 @@ class OptimizerNode(Node):
         study = Study(config, out, progress=self.publish, note=self.bar.note)
         dask = self.get_parameter("dask").value or None
         # `with`: an interrupted study stops its workers instead of waiting for their tasks
-        with Evaluator(self.get_parameter("workers").value, dask, self.bar.note) as workers:
+        with make_evaluator(self.get_parameter("workers").value, dask, self.bar.note) as workers:
             graph = _Graph(self) if self.get_parameter("graph").value else None
             try:  # in graph mode the verification runs (detailed tyre, time series) stay on
                 evaluator = graph.evaluator if graph is not None else workers  # the workers
