@@ -36,11 +36,12 @@ setup(
         "mcap>=1.2",
         "pymoo>=0.6.2",
         "distributed>=2024.1",  # Dask clusters for parallel studies
+        "rosbags>=0.11",  # message decoding and type hashes of bags, no ROS install needed
     ],
     extras_require={
         "ros": ROS_WHEELS,
-        # rosbags: tests read our bags; import-linter: the layer contracts (.importlinter)
-        "dev": ["pytest>=8", "ruff>=0.6", "rosbags>=0.10", "import-linter>=2.17"],
+        # import-linter: the layer contracts (.importlinter)
+        "dev": ["pytest>=8", "ruff>=0.6", "import-linter>=2.17"],
     },
     zip_safe=True,
     maintainer="xt28 developers",

@@ -1,4 +1,5 @@
-"""Hand-written CDR against rclpy: ours decodes with rclpy, rclpy's decodes with ours."""
+"""Hand-written CDR encoders against rclpy and rosbags (decoded by rclpy, equal to rosbags'
+bytes), and the rosbags-based readers and type hashes of `messages` against rclpy and Jazzy."""
 
 import math
 
@@ -8,7 +9,9 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from xt28_sim.io import cdr
+from xt28_sim.io import cdr, messages
+from xt28_sim.io.errors import BagError
+from xt28_sim.model import topics
 
 
 @pytest.mark.parametrize("frame", ["", "seat_imu", "a", "chassis_imu_long"])
@@ -26,9 +29,9 @@ def test_imu_both_ways(frame):
     assert (m.angular_velocity.y, m.linear_acceleration.z) == (-2.5, 9.81)
     assert list(m.orientation_covariance) == [0.0] * 9
     assert len(raw) == len(serialize_message(m))
-    back = cdr.read_imu(serialize_message(m))
-    assert back == cdr.ImuSample(12, 345_000_000, frame, (0.1, -0.2, 0.3, 0.9), (1.5, -2.5, 3.5),
-                                 (0.01, 0.02, 9.81))  # fmt: skip
+    back = messages.read_imu(serialize_message(m))
+    assert back == messages.ImuSample(12, 345_000_000, frame, (0.1, -0.2, 0.3, 0.9),
+                                      (1.5, -2.5, 3.5), (0.01, 0.02, 9.81))  # fmt: skip
 
 
 @pytest.mark.parametrize(
@@ -43,7 +46,7 @@ def test_joint_state_both_ways(names):
     assert list(m.name) == names and list(m.position) == position and list(m.velocity) == velocity
     assert all(math.isnan(v) for v in m.effort)
     assert len(raw) == len(serialize_message(m))
-    back = cdr.read_joint_state(serialize_message(m))
+    back = messages.read_joint_state(serialize_message(m))
     assert back.names == tuple(names) and back.position == tuple(position)
     assert back.frame == "base_link" and (back.sec, back.nanosec) == (7, 8)
 
@@ -63,11 +66,52 @@ def test_pose_stamped_both_ways(frame):
     assert (m.header.stamp.sec, m.header.frame_id, m.pose.position.y) == (3, frame, -2.0)
     assert (m.pose.orientation.y, m.pose.orientation.w) == (0.1, 0.995)
     assert len(raw) == len(serialize_message(m))
-    back = cdr.read_pose_stamped(serialize_message(m))
-    assert back == cdr.PoseSample(3, 4, frame, (1.0, -2.0, 0.5), (0.0, 0.1, 0.0, 0.995))
+    back = messages.read_pose_stamped(serialize_message(m))
+    assert back == messages.PoseSample(3, 4, frame, (1.0, -2.0, 0.5), (0.0, 0.1, 0.0, 0.995))
 
 
 def test_stamp_of_any_stamped_message():
     assert cdr.stamp_ns(cdr.clock(5, 6)) == 5_000_000_006
     assert cdr.stamp_ns(cdr.imu(1, 2, "x", (0, 0, 0, 1), (0, 0, 0), (0, 0, 0))) == 1_000_000_002
     assert cdr.stamp_ns(cdr.joint_state(0, 9, "", ["a"], [0.0], [0.0], [0.0])) == 9
+
+
+ENCODED = {
+    "sensor_msgs/msg/Imu": cdr.imu(12, 3, "seat_imu", (0.1, -0.2, 0.3, 0.9), (1.5, -2.5, 3.5),
+                                   (0.01, 0.02, 9.81)),
+    "sensor_msgs/msg/JointState": cdr.joint_state(7, 8, "base_link", topics.ARM_JOINTS,
+                                                  [0.1] * 6, [-1.0] * 6, [math.nan] * 6),
+    "rosgraph_msgs/msg/Clock": cdr.clock(5, 6),
+    "geometry_msgs/msg/PoseStamped": cdr.pose_stamped(3, 4, "world", (1.0, -2.0, 0.5),
+                                                      (0.0, 0.1, 0.0, 0.995)),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("type_name", sorted(ENCODED))
+def test_encoders_give_rosbags_bytes(type_name):
+    raw = ENCODED[type_name]
+    message = messages.TYPESTORE.deserialize_cdr(raw, type_name)
+    assert messages.TYPESTORE.serialize_cdr(message, type_name) == raw
+
+
+@pytest.mark.parametrize("type_name", sorted(ENCODED))
+def test_type_hashes_are_jazzy_s(type_name):
+    import json
+    import sys
+    from pathlib import Path
+
+    package, _, name = type_name.split("/")
+    generated = Path(sys.prefix) / "share" / package / "msg" / f"{name}.json"
+    hashes = {e["type_name"]: e["hash_string"]
+              for e in json.loads(generated.read_text())["type_hashes"]}  # fmt: skip
+    assert messages.type_hash(type_name) == hashes[type_name]
+    assert messages.type_hash(type_name).startswith("RIHS01_")
+
+
+def test_messages_that_cannot_be_read_name_the_problem():
+    with pytest.raises(BagError, match="cannot be decoded"):
+        messages.read_imu(ENCODED["sensor_msgs/msg/Imu"][:40])
+    with pytest.raises(BagError, match="unknown message type 'my_msgs/msg/Odd'"):
+        messages.decode(b"\x00\x01\x00\x00", "my_msgs/msg/Odd")
+    with pytest.raises(BagError, match="unknown message type"):
+        messages.type_hash("my_msgs/msg/Odd")

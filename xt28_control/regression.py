@@ -15,9 +15,9 @@ import numpy as np
 
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS
-from xt28_sim.io import cdr
 from xt28_sim.io.bag_reader import open_bag
-from xt28_sim.io.rosbag import BagError
+from xt28_sim.io.errors import BagError
+from xt28_sim.io.messages import read_imu, read_joint_state
 from xt28_sim.model import topics
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
@@ -81,11 +81,11 @@ def check_controller(
     for message in bag.messages(set(names)):
         kind = names[message.topic]
         if kind == topics.CHASSIS_IMU.name:
-            imu[message.log_time_ns] = cdr.read_imu(message.data)
+            imu[message.log_time_ns] = read_imu(message.data)
         elif kind == topics.ARM_STATES.name:
-            arms[message.log_time_ns] = cdr.read_joint_state(message.data)
+            arms[message.log_time_ns] = read_joint_state(message.data)
         else:
-            commands[message.log_time_ns] = cdr.read_joint_state(message.data).effort
+            commands[message.log_time_ns] = read_joint_state(message.data).effort
     worst, compared = 0.0, 0
     for t_ns in sorted(set(imu) & set(arms)):
         i, a = imu[t_ns], arms[t_ns]

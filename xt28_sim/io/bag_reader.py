@@ -29,7 +29,8 @@ from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 
-from xt28_sim.io.rosbag import RECORDING, BagError, parse_offered
+from xt28_sim.io.errors import BagError
+from xt28_sim.io.rosbag import RECORDING, parse_offered
 from xt28_sim.model.topics import Qos, absolute
 
 STORAGE = {".mcap": "mcap", ".db3": "sqlite3"}

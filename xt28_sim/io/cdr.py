@@ -1,17 +1,19 @@
-"""CDR (little endian, XCDR1 as ROS 2 Jazzy's rmw writes it) for the few messages a run records.
+"""CDR encoders (little endian, XCDR1 as ROS 2 Jazzy's rmw writes it) for what a run records.
 
-Hand-written for speed and to need no rclpy: rosgraph_msgs/Clock, sensor_msgs/Imu,
-sensor_msgs/JointState and geometry_msgs/PoseStamped. Layout as Fast-CDR 2 writes it: a 4-byte
+Hand-written for speed (`bench/recording.py`: the rosbags typestore takes 12-17 us to encode one
+Imu or JointState, against the goal of 10 us a message for recording it): rosgraph_msgs/Clock,
+sensor_msgs/Imu, sensor_msgs/JointState and geometry_msgs/PoseStamped, and `stamp_ns`, which a
+recorder reads from each serialised message it gets. Layout as Fast-CDR 2 writes it: a 4-byte
 encapsulation header, then the fields with each primitive aligned to its size from the start of
 the payload, and sequences of float64 aligned to 8 before their elements. Padding bytes are zero
 (rclpy leaves them uninitialised, so compare decoded values, not bytes). The test suite checks
-every encoder against rclpy's deserializer and every decoder against rclpy's serializer.
+every encoder against rclpy's deserializer and against rosbags' serializer, byte for byte.
+Decoding is `messages`' (rosbags).
 """
 
 from __future__ import annotations
 
 import struct
-from dataclasses import dataclass
 from functools import cache
 
 ENCAPSULATION = b"\x00\x01\x00\x00"
@@ -95,90 +97,3 @@ def stamp_ns(data: bytes) -> int:
     """The stamp of a message that starts with a header or a time (Clock), in ns."""
     sec, nanosec = _TIME.unpack_from(data, 4)
     return sec * 1_000_000_000 + nanosec
-
-
-@dataclass(frozen=True)
-class PoseSample:
-    sec: int
-    nanosec: int
-    frame: str
-    position: tuple[float, ...]
-    orientation_xyzw: tuple[float, ...]
-
-
-@dataclass(frozen=True)
-class ImuSample:
-    sec: int
-    nanosec: int
-    frame: str
-    orientation_xyzw: tuple[float, ...]
-    angular_velocity: tuple[float, ...]
-    linear_acceleration: tuple[float, ...]
-
-
-@dataclass(frozen=True)
-class JointStateSample:
-    sec: int
-    nanosec: int
-    frame: str
-    names: tuple[str, ...]
-    position: tuple[float, ...]
-    velocity: tuple[float, ...]
-    effort: tuple[float, ...]
-
-
-class _Reader:
-    def __init__(self, data: bytes) -> None:
-        if data[:2] != b"\x00\x01":
-            raise ValueError("not little-endian CDR")
-        self.data, self.pos = data, 4
-
-    def align(self, alignment: int) -> None:
-        self.pos += _pad(self.pos - 4, alignment)
-
-    def unpack(self, fmt: struct.Struct) -> tuple:
-        values = fmt.unpack_from(self.data, self.pos)
-        self.pos += fmt.size
-        return values
-
-    def string(self) -> str:
-        self.align(4)
-        (length,) = self.unpack(_U32)
-        text = self.data[self.pos : self.pos + length - 1].decode()
-        self.pos += length
-        return text
-
-    def doubles(self) -> tuple[float, ...]:
-        self.align(4)
-        (count,) = self.unpack(_U32)
-        self.align(8)
-        return self.unpack(struct.Struct(f"<{count}d"))
-
-
-def read_imu(data: bytes) -> ImuSample:
-    r = _Reader(data)
-    sec, nanosec = r.unpack(_TIME)
-    frame = r.string()
-    r.align(8)
-    v = r.unpack(_IMU_BODY)
-    return ImuSample(sec, nanosec, frame, v[0:4], v[13:16], v[25:28])
-
-
-def read_joint_state(data: bytes) -> JointStateSample:
-    r = _Reader(data)
-    sec, nanosec = r.unpack(_TIME)
-    frame = r.string()
-    r.align(4)
-    (count,) = r.unpack(_U32)
-    names = tuple(r.string() for _ in range(count))
-    position, velocity, effort = r.doubles(), r.doubles(), r.doubles()
-    return JointStateSample(sec, nanosec, frame, names, position, velocity, effort)
-
-
-def read_pose_stamped(data: bytes) -> PoseSample:
-    r = _Reader(data)
-    sec, nanosec = r.unpack(_TIME)
-    frame = r.string()
-    r.align(8)
-    v = r.unpack(_POSE)
-    return PoseSample(sec, nanosec, frame, v[0:3], v[3:7])

@@ -9,7 +9,7 @@ type's text; channels carry `cdr` messages (as rclpy serialises them) on absolut
 named policies: `history: keep_last`, `reliability: reliable`, durations as `{sec, nsec}`) and
 `topic_type_hash` (RIHS01); a metadata record `rosbag2` holds `serialized_metadata`, the content
 of metadata.yaml, whose topics carry the same QoS list. Log times are nanoseconds (sim time for
-simulated runs). Message definitions and type hashes come from the installed message packages.
+simulated runs). Message definitions and type hashes: `messages`.
 
 The writer takes messages already serialised, so the simulator and a graph recorder write the
 same bytes. While it writes, metadata.yaml says `status: recording` and counts the messages of
@@ -23,28 +23,20 @@ Reading is `bag_reader`'s.
 from __future__ import annotations
 
 import contextlib
-import json
 import os
-import re
-import sys
 import time
 from collections import Counter
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 import yaml
 from mcap.writer import CompressionType, Writer
 
-from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import deferred
+from xt28_sim.io.errors import BagError
+from xt28_sim.io.messages import message_definition, type_hash
 from xt28_sim.model.topics import Qos, Topic, absolute
 
-PRIMITIVES = {
-    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
-    "uint32", "int64", "uint64", "string", "wstring",
-}  # fmt: skip
-SEPARATOR = "=" * 80
 DISTRO = "jazzy"
 METADATA_VERSION = 9
 RECORDING = "recording"
@@ -53,10 +45,6 @@ METADATA_PERIOD_S = 1.0
 """While recording, metadata.yaml is rewritten after a chunk at most this often (wall time)."""
 DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 """libyaml's dumper where PyYAML has it: ten times the pure-Python one's speed."""
-
-
-class BagError(InputError):
-    """A bag or message type that cannot be used."""
 
 
 NEVER = {"sec": 9223372036, "nsec": 854775807}
@@ -97,70 +85,6 @@ def parse_offered(offered: Any) -> Qos:
         history=named("history", {1: "keep_last", 2: "keep_all"}, "keep_last"),
         depth=int(depth) if isinstance(depth, int) and depth > 0 else 10,
     )
-
-
-def _msg_path(type_name: str, suffix: str) -> Path:
-    """share/<pkg>/msg/<Type><suffix> under AMENT_PREFIX_PATH (a ROS install) or this Python's
-    prefix (the PyPI wheels)."""
-    package, kind, name = _split(type_name)
-    prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
-    for prefix in [*prefixes, sys.prefix]:
-        path = Path(prefix) / "share" / package / kind / f"{name}{suffix}"
-        if path.is_file():
-            return path
-    raise BagError(f"unknown message type {type_name!r} (no share/{package}/{kind}/{name}{suffix})")
-
-
-def _split(type_name: str) -> tuple[str, str, str]:
-    parts = type_name.split("/")
-    if len(parts) == 2:
-        parts = [parts[0], "msg", parts[1]]
-    if len(parts) != 3 or not all(parts):
-        raise BagError(f"message type must look like pkg/msg/Type, got {type_name!r}")
-    return parts[0], parts[1], parts[2]
-
-
-def _dependencies(package: str, text: str) -> list[str]:
-    """The non-primitive field types of a .msg text, as pkg/msg/Type (constants are primitive)."""
-    found = []
-    for raw in text.splitlines():
-        line = raw.split("#", 1)[0].strip()
-        if not line:
-            continue
-        base = re.sub(r"\[.*?\]$", "", line.split()[0]).split("<=")[0]
-        if base in PRIMITIVES:
-            continue
-        pkg, name = base.split("/") if "/" in base else (package, base)
-        found.append(f"{pkg}/msg/{name}")
-    return found
-
-
-@cache
-def message_definition(type_name: str) -> str:
-    """The ros2msg schema text of a type: its .msg and, after separators, every nested type's."""
-    package, _, _ = _split(type_name)
-    top = _msg_path(type_name, ".msg").read_text()
-    sections, seen, queue = [], {type_name}, _dependencies(package, top)
-    while queue:
-        dependency = queue.pop(0)
-        if dependency in seen:
-            continue
-        seen.add(dependency)
-        text = _msg_path(dependency, ".msg").read_text()
-        pkg, _, name = _split(dependency)
-        sections.append(f"{SEPARATOR}\nMSG: {pkg}/{name}\n{text}")
-        queue.extend(_dependencies(pkg, text))
-    return "\n".join([top, *sections])
-
-
-@cache
-def type_hash(type_name: str) -> str:
-    """RIHS01 type-description hash, from the package's generated type description."""
-    description = json.loads(_msg_path(type_name, ".json").read_text())
-    for entry in description.get("type_hashes", []):
-        if entry["type_name"] == type_name:
-            return entry["hash_string"]
-    raise BagError(f"no type hash for {type_name}")
 
 
 class BagWriter:

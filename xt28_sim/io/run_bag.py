@@ -21,7 +21,9 @@ from typing import TYPE_CHECKING
 from xt28_metrics.live import LiveMetrics
 from xt28_sim.io import cdr
 from xt28_sim.io.bag_reader import open_bag, read_messages
-from xt28_sim.io.rosbag import BagError, BagWriter
+from xt28_sim.io.errors import BagError
+from xt28_sim.io.messages import READERS, read_imu, read_joint_state
+from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.model import topics
 from xt28_sim.model.geometry import CORNERS
 from xt28_sim.model.signals import SensorReadings
@@ -185,12 +187,12 @@ def metrics_from_bag(
     seat, loads = [], []
     for message in bag.messages({t for t in (seat_topic, loads_topic, static_topic) if t}):
         if message.topic == seat_topic:
-            imu = cdr.read_imu(message.data)
+            imu = read_imu(message.data)
             seat.append((imu.sec * 1_000_000_000 + imu.nanosec, imu.linear_acceleration))
         elif message.topic == static_topic:
-            static = cdr.read_joint_state(message.data).effort
+            static = read_joint_state(message.data).effort
         else:
-            loads.append(cdr.read_joint_state(message.data))
+            loads.append(read_joint_state(message.data))
     if len(seat) < 2:
         where = f" ({bag.damage})" if bag.damage else ""
         raise BagError(f"{bag.path}: fewer than two {seat_topic} messages{where}")
@@ -215,19 +217,11 @@ def metrics_from_bag(
     return BagMetrics(report, notes, bag.damage)
 
 
-DECODERS = {
-    "rosgraph_msgs/msg/Clock": cdr.stamp_ns,
-    "sensor_msgs/msg/Imu": cdr.read_imu,
-    "sensor_msgs/msg/JointState": cdr.read_joint_state,
-    "geometry_msgs/msg/PoseStamped": cdr.read_pose_stamped,
-}
-
-
 def decode_run_bag(folder: str | Path) -> dict[str, list]:
     """A run bag's messages decoded, per topic in stamp order: what two bags compare by."""
     topics: dict[str, list] = {}
     for message in read_messages(folder):
-        decode = DECODERS.get(message.type)
+        decode = READERS.get(message.type)
         if decode is None:
             raise BagError(f"{folder}: {message.topic} has type {message.type}, not a run's")
         topics.setdefault(message.topic, []).append((message.log_time_ns, decode(message.data)))

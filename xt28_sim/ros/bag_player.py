@@ -19,7 +19,7 @@ import rclpy
 from rclpy.node import Node
 
 from xt28_sim.io.bag_reader import open_bag
-from xt28_sim.io.rosbag import BagError
+from xt28_sim.io.errors import BagError
 from xt28_sim.ros.contract import message_class, qos_profile
 
 

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from xt28_sim.io.rosbag import BagError
+from xt28_sim.io.errors import BagError
 from xt28_sim.model.topics import Qos, Topic
 
 
