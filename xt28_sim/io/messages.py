@@ -105,29 +105,29 @@ def decode(data: bytes, type_name: str) -> Any:
 
 
 @dataclass(frozen=True)
-class PoseSample:
+class Stamped:
+    """A message's header: its stamp and frame."""
+
     sec: int
     nanosec: int
     frame: str
+
+
+@dataclass(frozen=True)
+class PoseSample(Stamped):
     position: tuple[float, ...]
     orientation_xyzw: tuple[float, ...]
 
 
 @dataclass(frozen=True)
-class ImuSample:
-    sec: int
-    nanosec: int
-    frame: str
+class ImuSample(Stamped):
     orientation_xyzw: tuple[float, ...]
     angular_velocity: tuple[float, ...]
     linear_acceleration: tuple[float, ...]
 
 
 @dataclass(frozen=True)
-class JointStateSample:
-    sec: int
-    nanosec: int
-    frame: str
+class JointStateSample(Stamped):
     names: tuple[str, ...]
     position: tuple[float, ...]
     velocity: tuple[float, ...]
