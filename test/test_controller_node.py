@@ -124,6 +124,25 @@ def test_bad_parameters_are_refused_with_a_reason(rig):
     assert node.set_parameters([Parameter("gains.sky_damping_n_s_per_m", value=1e4)])[0].successful
 
 
+def test_every_numeric_parameter_advertises_the_range_it_accepts(rig):
+    """The descriptors come from the same ranges as the checks: each bound is accepted, a step
+    past it refused."""
+    node, checked = rig.node, 0
+    for name in sorted(node._parameters):
+        described = node.describe_parameter(name)
+        if not described.floating_point_range:
+            continue
+        span = described.floating_point_range[0]
+        assert described.description, name
+        for value, accepted in ((span.from_value, True), (span.to_value, True),
+                                (span.from_value - 1e-3 * max(1.0, abs(span.from_value)), False),
+                                (span.to_value * 1.001, False)):  # fmt: skip
+            result = node.set_parameters([Parameter(name, value=float(value))])[0]
+            assert result.successful == accepted, (name, value, result.reason)
+        checked += 1
+    assert checked >= 15  # the 13 gains, rate_hz, watchdog_s, diagnostics_period_s
+
+
 def test_lifecycle_and_commanding_on_wall_time(rig):
     start(rig)
     for _ in range(20):

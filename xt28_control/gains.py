@@ -9,46 +9,42 @@ variables, so each has a documented range and `validated` refuses anything outsi
 from __future__ import annotations
 
 import dataclasses
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from xt28_metrics.errors import InputError
+from xt28_sim.model.ranges import check_fields, ranged
 
 STRATEGIES = ("passive", "skyhook", "groundhook", "egh", "l_egh")
 MODES = ("semi_active", "active")
 
 
-def _g(low: float, high: float, doc: str) -> Any:
-    return field(default=0.0, metadata={"low": low, "high": high, "doc": doc})
+def _gain(low: float, high: float, doc: str) -> Any:
+    return ranged(low, high, doc, default=0.0)
 
 
 @dataclass(frozen=True)
 class ControlGains:
     """Extended ground-hook gains per corner, and level-controller gains for the chassis."""
 
-    sky_damping_n_s_per_m: float = _g(0.0, 1e6, "sky-hook damper on body velocity")
-    sky_stiffness_n_per_m: float = _g(0.0, 1e7, "sky-hook spring on body displacement")
-    ground_damping_n_s_per_m: float = _g(0.0, 1e6, "ground-hook damper on wheel velocity")
-    ground_stiffness_n_per_m: float = _g(0.0, 1e7, "ground-hook spring on wheel displacement")
-    heave_stiffness_n_per_m: float = _g(0.0, 1e7, "level: heave spring on ride height")
-    heave_damping_n_s_per_m: float = _g(0.0, 1e7, "level: heave damper")
-    pitch_stiffness_n_m_per_rad: float = _g(0.0, 1e8, "level: pitch spring")
-    pitch_damping_n_m_s_per_rad: float = _g(0.0, 1e8, "level: pitch damper")
-    roll_stiffness_n_m_per_rad: float = _g(0.0, 1e8, "level: roll spring")
-    roll_damping_n_m_s_per_rad: float = _g(0.0, 1e8, "level: roll damper")
-    highpass_hz: float = _g(0.01, 2.0, "corner of the drift-free integrators")
-    force_rate_limit_n_per_s: float = _g(1e3, 1e10, "largest change of a force command")
-    damping_rate_limit_n_s_per_m_per_s: float = _g(1e3, 1e12, "largest change of a damping command")
+    sky_damping_n_s_per_m: float = _gain(0.0, 1e6, "sky-hook damper on body velocity")
+    sky_stiffness_n_per_m: float = _gain(0.0, 1e7, "sky-hook spring on body displacement")
+    ground_damping_n_s_per_m: float = _gain(0.0, 1e6, "ground-hook damper on wheel velocity")
+    ground_stiffness_n_per_m: float = _gain(0.0, 1e7, "ground-hook spring on wheel displacement")
+    heave_stiffness_n_per_m: float = _gain(0.0, 1e7, "level: heave spring on ride height")
+    heave_damping_n_s_per_m: float = _gain(0.0, 1e7, "level: heave damper")
+    pitch_stiffness_n_m_per_rad: float = _gain(0.0, 1e8, "level: pitch spring")
+    pitch_damping_n_m_s_per_rad: float = _gain(0.0, 1e8, "level: pitch damper")
+    roll_stiffness_n_m_per_rad: float = _gain(0.0, 1e8, "level: roll spring")
+    roll_damping_n_m_s_per_rad: float = _gain(0.0, 1e8, "level: roll damper")
+    highpass_hz: float = _gain(0.01, 2.0, "corner of the drift-free integrators")
+    force_rate_limit_n_per_s: float = _gain(1e3, 1e10, "largest change of a force command")
+    damping_rate_limit_n_s_per_m_per_s: float = _gain(
+        1e3, 1e12, "largest change of a damping command"
+    )
 
     def validated(self) -> ControlGains:
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            low, high = f.metadata["low"], f.metadata["high"]
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise InputError(f"gain {f.name} must be a number, got {value!r}")
-            if not math.isfinite(value) or not low <= value <= high:
-                raise InputError(f"gain {f.name} = {value!r} is outside [{low:g}, {high:g}]")
+        check_fields(self, "gain ")
         return self
 
     def replace(self, **changes: float) -> ControlGains:

@@ -19,6 +19,7 @@ from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_metrics.errors import InputError
 from xt28_metrics.yaml_file import read_mapping
 from xt28_sim.model.params import MachineParams, load_params
+from xt28_sim.model.ranges import range_of
 
 SHIPPED = Path(__file__).with_name("data") / "design_spaces.yaml"
 GAIN_FIELDS = {f.name: f for f in dataclasses.fields(ControlGains)}
@@ -128,7 +129,8 @@ def _variable(item, machine: dict, where: str) -> DesignVariable:
         field = GAIN_FIELDS.get(target.removeprefix("gains."))
         if field is None:
             raise DesignSpaceError(f"{where}: no controller gain {target!r}")
-        if low < field.metadata["low"] or high > field.metadata["high"]:
+        own = range_of(field)
+        if low < own.low or high > own.high:
             raise DesignSpaceError(f"{where}: {target}: bounds outside the gain's own range")
     elif target not in machine:
         raise DesignSpaceError(f"{where}: no machine parameter {target!r}")

@@ -47,16 +47,20 @@ from xt28_sim.model import topics
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
+from xt28_sim.model.ranges import Range, range_of
 from xt28_sim.model.signals import SensorReadings, machine_readings
 from xt28_sim.ros.contract import lifecycle_publisher, publisher, subscription
 from xt28_sim.ros.node_main import run_node
-from xt28_sim.ros.parameters import accept_integers_for_doubles, declare, descriptor
+from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
 GAIN_NAMES = [f.name for f in dataclasses.fields(ControlGains)]
 LIVE = {"watchdog_s", *(f"gains.{n}" for n in GAIN_NAMES if n != "highpass_hz")}
 """What may change while active (the estimator's high-pass is built at configure)."""
-RATE_RANGE_HZ = (1.0, 2000.0)
-WATCHDOG_RANGE_S = (1e-4, 10.0)
+RATE_HZ = Range(1.0, 2000.0, "control rate, Hz")
+WATCHDOG_S = Range(
+    1e-4, 10.0, "largest sensor age before the safe command, s (default five control periods)"
+)
+DIAGNOSTICS_PERIOD_S = Range(0.01, 60.0, "/diagnostics period, s")
 WATCHDOG_PERIODS = 5.0
 """The watchdog's default in control periods: sensor jitter between processes stays far below."""
 
@@ -89,20 +93,15 @@ class ControllerNode(LifecycleNode):
         super().__init__("xt28_controller", **kwargs)
         declare(self, "strategy", "l_egh", f"one of {STRATEGIES}")
         declare(self, "mode", "semi_active", f"one of {MODES}")
-        rate = declare(self, "rate_hz", 250.0, descriptor("control rate, Hz", *RATE_RANGE_HZ))
-        declare(self, "watchdog_s", WATCHDOG_PERIODS / rate,
-                descriptor("largest sensor age before the safe command, s (default five "
-                           "control periods)", *WATCHDOG_RANGE_S))  # fmt: skip
+        rate = declare(self, "rate_hz", 250.0, RATE_HZ)
+        declare(self, "watchdog_s", WATCHDOG_PERIODS / rate, WATCHDOG_S)
         declare(self, "machine_params", "", "machine YAML ('' = shipped)")
         declare(self, "overrides", [""], "machine parameter overrides KEY=VALUE")
         lockstep_doc = "answer each sensor step at once (co-simulation) instead of on the timer"
         declare(self, "lockstep", False, lockstep_doc)
-        declare(self, "diagnostics_period_s", 1.0,
-                descriptor("/diagnostics period, s", 0.01, 60.0))  # fmt: skip
+        declare(self, "diagnostics_period_s", 1.0, DIAGNOSTICS_PERIOD_S)
         for f in dataclasses.fields(ControlGains):
-            meta = f.metadata
-            doc = descriptor(meta["doc"], meta["low"], meta["high"])
-            declare(self, f"gains.{f.name}", float(getattr(DEFAULT_GAINS, f.name)), doc)
+            declare(self, f"gains.{f.name}", float(getattr(DEFAULT_GAINS, f.name)), range_of(f))
         accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
@@ -126,9 +125,8 @@ class ControllerNode(LifecycleNode):
             raise InputError(f"strategy must be one of {STRATEGIES}, got {values['strategy']!r}")
         if values["mode"] not in MODES:
             raise InputError(f"mode must be one of {MODES}, got {values['mode']!r}")
-        for name, (low, high) in (("rate_hz", RATE_RANGE_HZ), ("watchdog_s", WATCHDOG_RANGE_S)):
-            if not low <= float(values[name]) <= high:
-                raise InputError(f"{name} must be in [{low:g}, {high:g}], got {values[name]}")
+        RATE_HZ.check("rate_hz", values["rate_hz"])
+        WATCHDOG_S.check("watchdog_s", values["watchdog_s"])
         return values | {"gains": gains}
 
     def _check_parameters(self, parameters) -> SetParametersResult:

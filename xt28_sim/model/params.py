@@ -10,9 +10,7 @@ after loading and are validated the same way.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import math
 import typing
 from dataclasses import dataclass, field
 from importlib import resources
@@ -23,6 +21,7 @@ import yaml
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.yaml_file import read_mapping
+from xt28_sim.model.ranges import range_of, ranged
 
 STATUSES = ("sourced", "assumed")
 DEFAULT_FILE = "xt28.yaml"
@@ -32,19 +31,14 @@ class ParameterError(InputError):
     """A parameter file or override that cannot be used."""
 
 
-def _p(low: float, high: float, size: int | None = None, integer: bool = False) -> Any:
-    """A schema field: inclusive physical range, vector size (None: scalar)."""
-    return field(metadata={"low": low, "high": high, "size": size, "integer": integer})
-
-
 @dataclass(frozen=True)
 class ChassisParams:
     """Front and rear frames, cabin, engine, crane and bunk as one rigid body (articulation locked:
     the steering cylinders hold the two frames in line on straight runs)."""
 
-    mass_kg: float = _p(1e3, 1e5)
-    com_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
-    box_m: tuple[float, ...] = _p(0.1, 20.0, 3)
+    mass_kg: float = ranged(1e3, 1e5)
+    com_m: tuple[float, ...] = ranged(-10.0, 10.0, size=3)
+    box_m: tuple[float, ...] = ranged(0.1, 20.0, size=3)
     """Dimensions of the uniform box whose inertia the chassis is given."""
 
 
@@ -52,62 +46,62 @@ class ChassisParams:
 class PayloadParams:
     """Logs on the bunk, rigid to the chassis."""
 
-    mass_kg: float = _p(0.0, 2e4)
-    com_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
-    box_m: tuple[float, ...] = _p(0.1, 20.0, 3)
+    mass_kg: float = ranged(0.0, 2e4)
+    com_m: tuple[float, ...] = ranged(-10.0, 10.0, size=3)
+    box_m: tuple[float, ...] = ranged(0.1, 20.0, size=3)
 
 
 @dataclass(frozen=True)
 class GeometryParams:
     """REP 103 machine axes (x forward, y left, z up), origin on ground under the middle axle."""
 
-    wheel_x_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+    wheel_x_m: tuple[float, ...] = ranged(-10.0, 10.0, size=3)
     """Wheel-centre x at static ride height: front, middle, rear axle."""
-    track_width_m: float = _p(1.0, 4.0)
-    pivot_height_m: float = _p(0.3, 3.0)
+    track_width_m: float = ranged(1.0, 4.0)
+    pivot_height_m: float = ranged(0.3, 3.0)
     """Arm pivot height above level ground at the designed ride height."""
-    arm_length_m: float = _p(0.3, 3.0)
+    arm_length_m: float = ranged(0.3, 3.0)
     """Pivot to wheel centre; the arms trail (wheel behind its pivot)."""
-    arm_travel_rad: float = _p(0.05, 1.2)
+    arm_travel_rad: float = ranged(0.05, 1.2)
     """Arm rotation either side of the static angle before the bump stops."""
 
 
 @dataclass(frozen=True)
 class MassParams:
-    wheel_kg: float = _p(10.0, 5e3)
+    wheel_kg: float = ranged(10.0, 5e3)
     """Wheel, tyre and hub motor."""
-    wheel_spin_inertia_kg_m2: float = _p(1.0, 2e3)
-    arm_kg: float = _p(10.0, 5e3)
+    wheel_spin_inertia_kg_m2: float = ranged(1.0, 2e3)
+    arm_kg: float = ranged(10.0, 5e3)
 
 
 @dataclass(frozen=True)
 class CylinderParams:
     """The suspension cylinder between chassis and arm, in the arm's vertical plane."""
 
-    arm_point_m: tuple[float, ...] = _p(-3.0, 3.0, 2)
+    arm_point_m: tuple[float, ...] = ranged(-3.0, 3.0, size=2)
     """Rod-end attachment in the arm frame: along the arm from the pivot, and normal to it (up)."""
-    chassis_point_m: tuple[float, ...] = _p(-3.0, 3.0, 2)
+    chassis_point_m: tuple[float, ...] = ranged(-3.0, 3.0, size=2)
     """Barrel attachment on the chassis: x and z from the pivot."""
-    bore_m: float = _p(0.02, 0.5)
-    rod_m: float = _p(0.01, 0.4)
-    pressure_max_pa: float = _p(1e6, 1e8)
+    bore_m: float = ranged(0.02, 0.5)
+    rod_m: float = ranged(0.01, 0.4)
+    pressure_max_pa: float = ranged(1e6, 1e8)
 
 
 @dataclass(frozen=True)
 class TireParams:
-    radius_m: float = _p(0.2, 2.0)
+    radius_m: float = ranged(0.2, 2.0)
     """Unloaded radius."""
-    width_m: float = _p(0.1, 2.0)
-    vertical_stiffness_n_per_m: float = _p(1e4, 1e8)
-    vertical_damping_n_s_per_m: float = _p(0.0, 1e6)
-    friction_coefficient: float = _p(0.05, 2.0)
-    longitudinal_slip_stiffness_n: float = _p(1e3, 1e8)
+    width_m: float = ranged(0.1, 2.0)
+    vertical_stiffness_n_per_m: float = ranged(1e4, 1e8)
+    vertical_damping_n_s_per_m: float = ranged(0.0, 1e6)
+    friction_coefficient: float = ranged(0.05, 2.0)
+    longitudinal_slip_stiffness_n: float = ranged(1e3, 1e8)
     """dFx/d(slip ratio) at zero slip."""
-    cornering_stiffness_n_per_rad: float = _p(1e3, 1e8)
-    relaxation_length_m: float = _p(0.01, 5.0)
+    cornering_stiffness_n_per_rad: float = ranged(1e3, 1e8)
+    relaxation_length_m: float = ranged(0.01, 5.0)
     """Distance over which slip forces build up (carcass deflection / slip)."""
-    enveloping_springs: int = _p(30, 720, integer=True)
-    enveloping_half_angle_rad: float = _p(0.3, 1.5)
+    enveloping_springs: int = ranged(30, 720, integer=True)
+    enveloping_half_angle_rad: float = ranged(0.3, 1.5)
     """Radial springs span the lower rim +- this angle from straight down."""
 
 
@@ -115,54 +109,54 @@ class TireParams:
 class SuspensionParams:
     """The suspension element in each cylinder (forces and rates at the cylinder)."""
 
-    spring_stiffness_n_per_m: float = _p(0.0, 1e9)
-    damping_n_s_per_m: float = _p(0.0, 1e8)
+    spring_stiffness_n_per_m: float = ranged(0.0, 1e9)
+    damping_n_s_per_m: float = ranged(0.0, 1e8)
     """Passive damper."""
-    damping_min_n_s_per_m: float = _p(0.0, 1e8)
-    damping_max_n_s_per_m: float = _p(0.0, 1e8)
-    damper_time_constant_s: float = _p(1e-4, 1.0)
-    actuator_time_constant_s: float = _p(1e-4, 1.0)
-    actuator_rate_limit_n_per_s: float = _p(1e3, 1e10)
-    active_spring_stiffness_n_per_m: float = _p(0.0, 1e9)
+    damping_min_n_s_per_m: float = ranged(0.0, 1e8)
+    damping_max_n_s_per_m: float = ranged(0.0, 1e8)
+    damper_time_constant_s: float = ranged(1e-4, 1.0)
+    actuator_time_constant_s: float = ranged(1e-4, 1.0)
+    actuator_rate_limit_n_per_s: float = ranged(1e3, 1e10)
+    active_spring_stiffness_n_per_m: float = ranged(0.0, 1e9)
     """Spring in parallel with the active actuator; its preload carries the static load."""
-    active_damping_n_s_per_m: float = _p(0.0, 1e8)
+    active_damping_n_s_per_m: float = ranged(0.0, 1e8)
 
 
 @dataclass(frozen=True)
 class BumpStopParams:
-    stiffness_n_m_per_rad: float = _p(1e3, 1e10)
-    damping_n_m_s_per_rad: float = _p(0.0, 1e8)
+    stiffness_n_m_per_rad: float = ranged(1e3, 1e10)
+    damping_n_m_s_per_rad: float = ranged(0.0, 1e8)
 
 
 @dataclass(frozen=True)
 class HubMotorParams:
     """Speed controller of each hydraulic hub motor: PI on wheel speed, torque-limited."""
 
-    torque_max_nm: float = _p(1e2, 1e6)
-    speed_gain_nm_s_per_rad: float = _p(1.0, 1e8)
-    integral_gain_nm_per_rad: float = _p(0.0, 1e9)
+    torque_max_nm: float = ranged(1e2, 1e6)
+    speed_gain_nm_s_per_rad: float = ranged(1.0, 1e8)
+    integral_gain_nm_per_rad: float = ranged(0.0, 1e9)
 
 
 @dataclass(frozen=True)
 class SensorParams:
-    seat_position_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+    seat_position_m: tuple[float, ...] = ranged(-10.0, 10.0, size=3)
     """Operator seat surface, machine axes at static ride height."""
-    chassis_imu_position_m: tuple[float, ...] = _p(-10.0, 10.0, 3)
+    chassis_imu_position_m: tuple[float, ...] = ranged(-10.0, 10.0, size=3)
 
 
 @dataclass(frozen=True)
 class LimitParams:
-    tip_roll_rad: float = _p(0.1, 1.5)
-    tip_pitch_rad: float = _p(0.1, 1.5)
-    unstable_speed_m_s: float = _p(1.0, 1e3)
+    tip_roll_rad: float = ranged(0.1, 1.5)
+    tip_pitch_rad: float = ranged(0.1, 1.5)
+    unstable_speed_m_s: float = ranged(1.0, 1e3)
     """Any body faster than this (or a NaN) ends the run as unstable."""
 
 
 @dataclass(frozen=True)
 class NumericsParams:
-    physics_step_s: float = _p(1e-4, 0.002)
+    physics_step_s: float = ranged(1e-4, 0.002)
     """The IMUs sample every physics step: at least 500 Hz, as the metrics band reaches 80 Hz."""
-    control_steps: int = _p(1, 100, integer=True)
+    control_steps: int = ranged(1, 100, integer=True)
     """Physics steps per control step (control rate = 1 / (physics_step_s * control_steps))."""
 
 
@@ -265,33 +259,10 @@ def _build(flat: dict[str, Any], origin: str) -> MachineParams:
                 raise ParameterError(
                     f"{origin}: {key} status must be sourced or assumed, got {entry['status']!r}"
                 )
-            values[f.name] = _checked(key, entry["value"], f.metadata, origin)
+            values[f.name] = range_of(f).check(f"{origin}: {key}", entry["value"], ParameterError)
             provenance[key] = (entry["status"], str(entry["source"]))
         groups[group] = kind(**values)
     unknown = sorted(set(flat) - known)
     if unknown:
         raise ParameterError(f"{origin}: unknown parameter {unknown[0]!r}")
     return MachineParams(**groups, provenance=provenance)
-
-
-def _checked(key: str, value: Any, meta: dict, origin: str) -> Any:
-    size, low, high = meta["size"], meta["low"], meta["high"]
-    items = value if isinstance(value, list) else [value]
-    if (size is None) != (not isinstance(value, list)) or (size is not None and len(items) != size):
-        shape = "a number" if size is None else f"a list of {size} numbers"
-        raise ParameterError(f"{origin}: {key} must be {shape}, got {value!r}")
-    numbers = []
-    for item in items:
-        if isinstance(item, str):  # YAML 1.1 reads 8e5 as a string
-            with contextlib.suppress(ValueError):
-                item = float(item)
-        if isinstance(item, bool) or not isinstance(item, int | float):
-            raise ParameterError(f"{origin}: {key} must be numeric, got {item!r}")
-        if not math.isfinite(item):
-            raise ParameterError(f"{origin}: {key} must be finite, got {item!r}")
-        if meta["integer"] and item != int(item):
-            raise ParameterError(f"{origin}: {key} must be a whole number, got {item!r}")
-        if not low <= item <= high:
-            raise ParameterError(f"{origin}: {key} = {item!r} is outside [{low:g}, {high:g}]")
-        numbers.append(int(item) if meta["integer"] else float(item))
-    return numbers[0] if size is None else tuple(numbers)

@@ -1,5 +1,8 @@
 """Parameters of xt28's nodes: declared with descriptors, integers accepted for doubles.
 
+A numeric parameter's descriptor comes from the `Range` its core declares (`descriptor_of`), the
+range its validation checks, so the two cannot disagree.
+
 rclpy types a parameter by its default, so `--ros-args -p rate_hz:=100` (an integer for a
 double) would stop a node at start-up and `ros2 param set /node rate_hz 100` would be refused.
 `declare` takes an integer override of a double as that double, and `accept_integers_for_doubles`
@@ -10,25 +13,29 @@ from __future__ import annotations
 
 from typing import Any
 
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-
-def descriptor(description: str, low: float | None = None, high: float | None = None):
-    """A descriptor with a description and, for a double, its inclusive range."""
-    if low is None:
-        return ParameterDescriptor(description=description)
-    return ParameterDescriptor(
-        description=description,
-        floating_point_range=[FloatingPointRange(from_value=low, to_value=high)],
-    )
+from xt28_sim.model.ranges import Range
 
 
-def declare(node: Node, name: str, default: Any, description: ParameterDescriptor | str) -> Any:
-    """Declare a parameter; an integer override of a double parameter counts as the double."""
-    if isinstance(description, str):
-        description = descriptor(description)
+def descriptor_of(limits: Range) -> ParameterDescriptor:
+    """The descriptor of a ranged number: its description and inclusive range."""
+    if limits.integer:
+        span = IntegerRange(from_value=int(limits.low), to_value=int(limits.high), step=1)
+        return ParameterDescriptor(description=limits.doc, integer_range=[span])
+    span = FloatingPointRange(from_value=float(limits.low), to_value=float(limits.high))
+    return ParameterDescriptor(description=limits.doc, floating_point_range=[span])
+
+
+def declare(node: Node, name: str, default: Any, description: Range | str) -> Any:
+    """Declare a parameter described by a text or, for a number, by its range; an integer
+    override of a double parameter counts as the double."""
+    if isinstance(description, Range):
+        description = descriptor_of(description)
+    else:
+        description = ParameterDescriptor(description=description)
     given = node._parameter_overrides.get(name)  # rclpy keeps the start-up overrides here
     if isinstance(default, float) and given is not None and given.type_ == Parameter.Type.INTEGER:
         node._parameter_overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(given.value))

@@ -40,6 +40,7 @@ from xt28_metrics.errors import InputError
 from xt28_sim.io.run_bag import block_messages, reading_messages, static_loads_message
 from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
+from xt28_sim.model.ranges import range_of
 from xt28_sim.ros.contract import publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
@@ -49,6 +50,8 @@ from xt28_sim.run.options import SIM_MODES as MODES
 from xt28_sim.run.options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
 from xt28_sim.run.runner import RunSession
 
+FAULT_CHANNEL_DOC = "sensor fault: the sensor that freezes, chassis_imu or arm_<corner> ('' none)"
+"""The one fault that is not a number (the numeric ones carry their ranges)."""
 OPTION_DOCS = {
     "speed_m_s": "forward speed, m/s",
     "duration_s": "simulated time, s",
@@ -84,7 +87,7 @@ class SimNode(Node):
         expected_doc = "~/start waits for these subscribers, TOPIC=COUNT entries ('' ignored)"
         declare(self, "expected_subscribers", [""], expected_doc)
         for f in dataclasses.fields(SensorFaults):
-            declare(self, f"faults.{f.name}", f.default, "sensor fault (see faults.py)")
+            declare(self, f"faults.{f.name}", f.default, range_of(f) or FAULT_CHANNEL_DOC)
         accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.session: RunSession | None = None

@@ -8,7 +8,6 @@ faults and seed give the same corrupted readings.
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections import deque
 from dataclasses import dataclass
 
@@ -16,6 +15,7 @@ import numpy as np
 
 from xt28_metrics.errors import InputError
 from xt28_sim.model.geometry import CORNERS
+from xt28_sim.model.ranges import check_fields, ranged
 from xt28_sim.model.signals import SensorReadings
 
 STUCK_CHANNELS = ("", "chassis_imu", *(f"arm_{c}" for c in CORNERS))
@@ -25,33 +25,31 @@ STUCK_CHANNELS = ("", "chassis_imu", *(f"arm_{c}" for c in CORNERS))
 class SensorFaults:
     """What goes wrong with the controller's sensors (all off by default)."""
 
-    accel_noise_m_s2: float = 0.0
-    """Standard deviation of white noise on the chassis IMU's specific force."""
-    rate_noise_rad_s: float = 0.0
-    """Standard deviation of white noise on the chassis IMU's angular rate."""
-    arm_angle_noise_rad: float = 0.0
-    """Standard deviation of white noise on the arm angles."""
-    delay_steps: int = 0
-    """Transport delay, control steps: the controller reads samples this old."""
-    dropout_probability: float = 0.0
-    """Chance that a control step's readings never arrive."""
+    accel_noise_m_s2: float = ranged(
+        0.0, 100.0, "white noise on the chassis IMU's specific force, std, m/s^2", default=0.0
+    )
+    rate_noise_rad_s: float = ranged(
+        0.0, 10.0, "white noise on the chassis IMU's angular rate, std, rad/s", default=0.0
+    )
+    arm_angle_noise_rad: float = ranged(
+        0.0, 1.0, "white noise on the arm angles, std, rad", default=0.0
+    )
+    delay_steps: int = ranged(
+        0, 1000, "transport delay, control steps: the controller reads samples this old",
+        default=0, integer=True,
+    )  # fmt: skip
+    dropout_probability: float = ranged(
+        0.0, 0.999, "chance that a control step's readings never arrive", default=0.0
+    )
     stuck_channel: str = ""
     """A sensor that freezes: chassis_imu or arm_<corner> ('' for none)."""
-    stuck_after_s: float = 0.0
-    """Sim time from which `stuck_channel` holds its last value."""
-    seed: int = 0
+    stuck_after_s: float = ranged(
+        0.0, 1e6, "sim time from which stuck_channel holds its last value, s", default=0.0
+    )
+    seed: int = ranged(0, 2**63 - 1, "seed of the noise and dropouts", default=0, integer=True)
 
     def validated(self) -> SensorFaults:
-        for name in ("accel_noise_m_s2", "rate_noise_rad_s", "arm_angle_noise_rad"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0.0):
-                raise InputError(f"faults.{name} must be >= 0, got {value}")
-        if not 0 <= self.delay_steps <= 1000:
-            raise InputError(f"faults.delay_steps must be in [0, 1000], got {self.delay_steps}")
-        if not 0.0 <= self.dropout_probability < 1.0:
-            raise InputError(
-                f"faults.dropout_probability must be in [0, 1), got {self.dropout_probability}"
-            )
+        check_fields(self, "faults.")
         if self.stuck_channel not in STUCK_CHANNELS:
             raise InputError(f"faults.stuck_channel must be one of {STUCK_CHANNELS[1:]} or ''")
         return self
