@@ -116,7 +116,7 @@ def start(rig):
 def test_bad_parameters_are_refused_with_a_reason(rig):
     node = rig.node
     for name, value in (("gains.sky_damping_n_s_per_m", -5.0), ("strategy", "fuzzy"),
-                        ("mode", "hydraulic"), ("rate_hz", 0.0)):  # fmt: skip
+                        ("suspension", "hydraulic"), ("rate_hz", 0.0)):  # fmt: skip
         result = node.set_parameters([Parameter(name, value=value)])[0]
         assert not result.successful and result.reason, name
     assert node.get_parameter("strategy").value == "l_egh"
@@ -242,7 +242,7 @@ def test_estop_latches_until_reset(rig):
 def test_parameters_from_a_params_file(tmp_path):
     path = tmp_path / "controller.yaml"
     path.write_text(
-        "xt28_controller:\n  ros__parameters:\n    strategy: egh\n    mode: active\n"
+        "xt28_controller:\n  ros__parameters:\n    strategy: egh\n    suspension: active\n"
         "    rate_hz: 100.0\n    gains.sky_damping_n_s_per_m: 12000.0\n"
     )
     ctx = rclpy.Context()
@@ -250,7 +250,7 @@ def test_parameters_from_a_params_file(tmp_path):
     try:
         node = ControllerNode(context=ctx)
         assert node.get_parameter("strategy").value == "egh"
-        assert node.get_parameter("mode").value == "active"
+        assert node.get_parameter("suspension").value == "active"
         assert node.get_parameter("gains.sky_damping_n_s_per_m").value == 12000.0
         assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
         assert node.supervisor.controller.gains.sky_damping_n_s_per_m == 12000.0
@@ -403,11 +403,11 @@ def test_integer_literals_for_double_parameters(context):
 def test_what_cannot_change_while_active_is_refused_and_what_is_accepted_applies(rig):
     node = rig.node
     start(rig)
-    for name, value in (("rate_hz", 100.0), ("mode", "active"), ("strategy", "skyhook"),
+    for name, value in (("rate_hz", 100.0), ("suspension", "active"), ("strategy", "skyhook"),
                         ("lockstep", True), ("gains.highpass_hz", 0.2)):  # fmt: skip
         result = node.set_parameters([Parameter(name, value=value)])[0]
         assert not result.successful and "while the controller is active" in result.reason, name
-    assert node.get_parameter("strategy").value == "l_egh" and node.mode == "semi_active"
+    assert node.get_parameter("strategy").value == "l_egh" and node.suspension == "semi_active"
     assert node.set_parameters([Parameter("gains.sky_damping_n_s_per_m", value=1e4)])[0].successful
     assert node.supervisor.controller.gains.sky_damping_n_s_per_m == 1e4  # applied live
     assert node.set_parameters([Parameter("watchdog_s", value=0.5)])[0].successful

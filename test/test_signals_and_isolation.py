@@ -163,6 +163,22 @@ def test_every_console_script_answers_help_without_starting(tmp_path, script):
     assert "pybullet build time" not in done.stderr + done.stdout
 
 
+@pytest.mark.parametrize(
+    ("script", "parameter", "message"),
+    [("controller_node", "rate_hz:=0.0", "out of range"),
+     ("controller_node", "rate_hz:=fast", "expecting type 'DOUBLE'"),
+     ("controller_node", "mode:=active", "'mode' is now 'suspension'"),
+     ("sim_node", "faults.delay_steps:=5000", "out of range")],
+)  # fmt: skip
+def test_a_refused_start_up_parameter_is_an_error_not_a_traceback(tmp_path, script, parameter,
+                                                                  message):  # fmt: skip
+    done = subprocess.run([str(BIN / script), "--ros-args", "-p", parameter], capture_output=True,
+                          text=True, cwd=tmp_path, timeout=60, check=False)  # fmt: skip
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith(f"{script}: error: ") and message in done.stderr, done.stderr
+    assert "Traceback" not in done.stderr
+
+
 def test_xt28_help_loads_no_heavy_module_and_version_answers():
     """`xt28 --help` imports neither scipy nor pybullet nor rclpy (that is what made it take a
     second); `--version` names the installed version."""

@@ -23,12 +23,12 @@ from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.run.faults import SensorFaults
-from xt28_sim.run.options import SIM_MODES as MODES
+from xt28_sim.run.options import PACINGS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     simulate.add_arguments(parser)
-    parser.add_argument("--mode", choices=MODES, default="lockstep")
+    parser.add_argument("--mode", choices=PACINGS, default="lockstep")
     parser.add_argument("--processes", action="store_true", help="one process per node")
     parser.add_argument("--command-timeout", type=float, default=2.0, metavar="S",
                         help="lockstep: longest wait for a command")  # fmt: skip
@@ -82,7 +82,7 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
     if commanded:
         parameters["xt28_controller"] = {
             "strategy": args.controller,
-            "mode": options.suspension,
+            "suspension": options.suspension,
             "rate_hz": 1.0 / period,
             "lockstep": args.mode == "lockstep",
             "use_sim_time": True,

@@ -17,10 +17,10 @@ from __future__ import annotations
 import numpy as np
 
 from xt28_control.estimator import CornerEstimator
-from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
+from xt28_control.gains import DEFAULT_GAINS, STRATEGIES, ControlGains
 from xt28_control.laws import allocation_matrix, corner_forces
 from xt28_metrics.errors import InputError
-from xt28_sim.model.commands import cylinder_capacity_n, safe_command
+from xt28_sim.model.commands import COMMANDED, cylinder_capacity_n, safe_command
 from xt28_sim.model.controller_interface import Command, ControllerContext
 from xt28_sim.model.signals import SensorReadings
 
@@ -35,13 +35,13 @@ class SuspensionController:
         self.gains = gains.validated()
 
     def reset(self, context: ControllerContext) -> None:
-        if self.strategy != "passive" and context.suspension not in MODES:
+        if self.strategy != "passive" and context.suspension not in COMMANDED:
             raise InputError(
                 f"strategy {self.strategy} needs a semi_active or active suspension, "
                 f"not {context.suspension}"
             )
         p = context.params
-        self.mode = context.suspension
+        self.suspension = context.suspension
         self.period = context.control_period_s
         self.estimator = CornerEstimator(context.geometry, context.static.arm_q_rad,
                                          self.period, self.gains.highpass_hz)  # fmt: skip
@@ -50,10 +50,11 @@ class SuspensionController:
         self.c_min = p.suspension.damping_min_n_s_per_m
         self.c_max = p.suspension.damping_max_n_s_per_m
         self.push, self.pull = cylinder_capacity_n(p.cylinder)
-        safe = safe_command(self.mode, p.suspension, p.cylinder) if self.mode in MODES else np.nan
+        kind = self.suspension
+        safe = safe_command(kind, p.suspension, p.cylinder) if kind in COMMANDED else np.nan
         self._safe = np.full(6, safe)  # NaN: a passive element holds (takes no commands)
         self.last_force = np.zeros(6)
-        self.last_damping = self.safe_command() if self.mode == "semi_active" else np.zeros(6)
+        self.last_damping = self.safe_command() if kind == "semi_active" else np.zeros(6)
 
     def safe_command(self) -> np.ndarray:
         return self._safe.copy()
@@ -70,7 +71,7 @@ class SuspensionController:
         vertical = corner_forces(self.strategy, self.gains, states, self.share)
         transmission = states.lever_m / states.wheel_offset_x_m
         force = vertical / transmission
-        if self.mode == "semi_active":
+        if self.suspension == "semi_active":
             damping = self._damping(force, states.lever_m * np.asarray(readings.arm_rate_rad_s))
             step = self.gains.damping_rate_limit_n_s_per_m_per_s * self.period
             self.last_damping = np.clip(damping, self.last_damping - step, self.last_damping + step)

@@ -16,7 +16,6 @@ from xt28_metrics.errors import InputError
 from xt28_sim.model.ranges import check_fields, ranged
 
 STRATEGIES = ("passive", "skyhook", "groundhook", "egh", "l_egh")
-MODES = ("semi_active", "active")
 
 
 def _gain(low: float, high: float, doc: str) -> Any:

@@ -40,10 +40,11 @@ from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
 from xt28_control.controller import SuspensionController
-from xt28_control.gains import DEFAULT_GAINS, MODES, STRATEGIES, ControlGains
+from xt28_control.gains import DEFAULT_GAINS, STRATEGIES, ControlGains
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_metrics.errors import InputError
 from xt28_sim.model import topics
+from xt28_sim.model.commands import COMMANDED
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
@@ -92,7 +93,12 @@ class ControllerNode(LifecycleNode):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_controller", **kwargs)
         declare(self, "strategy", "l_egh", f"one of {STRATEGIES}")
-        declare(self, "mode", "semi_active", f"one of {MODES}")
+        if "mode" in self._parameter_overrides:  # its name before 0.2: refuse, never ignore
+            raise InputError("the controller node's parameter 'mode' is now 'suspension' (the "
+                             "suspension it commands): rename it in the params file")  # fmt: skip
+        declare(
+            self, "suspension", "semi_active", f"the suspension it commands, one of {COMMANDED}"
+        )
         rate = declare(self, "rate_hz", 250.0, RATE_HZ)
         declare(self, "watchdog_s", WATCHDOG_PERIODS / rate, WATCHDOG_S)
         declare(self, "machine_params", "", "machine YAML ('' = shipped)")
@@ -116,15 +122,15 @@ class ControllerNode(LifecycleNode):
     # -- parameters ----------------------------------------------------------------------------
 
     def _settings(self, overrides: dict | None = None) -> dict:
-        names = ["strategy", "mode", "rate_hz", "watchdog_s", "machine_params", "lockstep"]
+        names = ["strategy", "suspension", "rate_hz", "watchdog_s", "machine_params", "lockstep"]
         names += ["overrides"]
         names += [f"gains.{n}" for n in GAIN_NAMES]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         gains = DEFAULT_GAINS.replace(**{n: float(values[f"gains.{n}"]) for n in GAIN_NAMES})
         if values["strategy"] not in STRATEGIES:
             raise InputError(f"strategy must be one of {STRATEGIES}, got {values['strategy']!r}")
-        if values["mode"] not in MODES:
-            raise InputError(f"mode must be one of {MODES}, got {values['mode']!r}")
+        if values["suspension"] not in COMMANDED:
+            raise InputError(f"suspension must be one of {COMMANDED}, got {values['suspension']!r}")
         RATE_HZ.check("rate_hz", values["rate_hz"])
         WATCHDOG_S.check("watchdog_s", values["watchdog_s"])
         return values | {"gains": gains}
@@ -165,12 +171,12 @@ class ControllerNode(LifecycleNode):
         geometry = Geometry(params)
         controller = SuspensionController(settings["strategy"], settings["gains"])
         period = 1.0 / float(settings["rate_hz"])
-        controller.reset(ControllerContext(settings["mode"], period, params, geometry,
+        controller.reset(ControllerContext(settings["suspension"], period, params, geometry,
                                            geometry.static_state()))  # fmt: skip
         latched = self.supervisor.latched if self.supervisor else None
         self.supervisor = Supervisor(controller, float(settings["watchdog_s"]))
         self.supervisor.latched = latched
-        self.mode = settings["mode"]
+        self.suspension = settings["suspension"]
 
     # -- lifecycle ----------------------------------------------------------------------------
 
@@ -289,7 +295,7 @@ class ControllerNode(LifecycleNode):
             command.header.stamp = Time(nanoseconds=round(decision.stamp_s * 1e9)).to_msg()
         else:
             command.header.stamp = self.get_clock().now().to_msg()
-        (self.damping_pub if self.mode == "semi_active" else self.force_pub).publish(command)
+        (self.damping_pub if self.suspension == "semi_active" else self.force_pub).publish(command)
         self._counts["commands"] += 1
         self._counts["safe_commands"] += decision.level != 0
         worst = self._period_worst
@@ -303,7 +309,7 @@ class ControllerNode(LifecycleNode):
         decision = self._period_worst or Decision(np.zeros(6), 0, "idle", None)
         if not self.active and self._period_worst is None:
             decision = Decision(np.zeros(6), 0, "inactive", None)
-        values = {"mode": self.mode, "strategy": self.supervisor.controller.strategy,
+        values = {"suspension": self.suspension, "strategy": self.supervisor.controller.strategy,
                   **{k: str(v) for k, v in self._counts.items()}}  # fmt: skip
         report = DiagnosticArray()
         report.header.stamp = self.get_clock().now().to_msg()

@@ -84,7 +84,7 @@ class GraphEvaluator(Evaluator):
                 "xt28_controller",
                 {
                     "strategy": space.strategy,
-                    "mode": space.suspension,
+                    "suspension": space.suspension,
                     "machine_params": options.params_file,
                     "overrides": overrides or [""],
                     **{f"gains.{k}": float(v) for k, v in dataclasses.asdict(gains).items()},

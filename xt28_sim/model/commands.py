@@ -13,6 +13,8 @@ from xt28_metrics.errors import InputError
 from xt28_sim.model.params import CylinderParams, SuspensionParams
 
 KINDS = ("unsuspended", "passive", "semi_active", "active")
+COMMANDED = ("semi_active", "active")
+"""The kinds that take commands (a controller's `suspension`)."""
 
 
 def cylinder_capacity_n(cylinder: CylinderParams) -> tuple[float, float]:

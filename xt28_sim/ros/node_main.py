@@ -7,7 +7,9 @@ exits 0 without a traceback. (rclpy's own handlers shut the context down under a
 callback: the callback then failed half way, and destroying its node could wait for ever on the
 handle it still held.) `--help` (or `-h`) before any `--ros-args` prints the
 node's usage, its module's description (topics, services) and its parameters with their
-defaults and descriptions, read from a node built with discovery off, and exits.
+defaults and descriptions, read from a node built with discovery off, and exits. A start-up
+parameter the node refuses (out of its range, of the wrong type, unknown choice) ends it with
+`<program>: error: ...` and exit status 2, not a traceback.
 """
 
 from __future__ import annotations
@@ -17,10 +19,12 @@ import sys
 from collections.abc import Callable, Sequence
 
 import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from xt28_metrics.errors import InputError
 from xt28_metrics.interrupts import deferred, raise_on_stop_signals
 
 HELP_FLAGS = ("-h", "--help")
@@ -71,7 +75,12 @@ def run_node(make_node: Callable[..., Node], args: list[str] | None = None) -> i
     node = executor = None
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-        node = make_node()
+        try:
+            node = make_node()
+        except (InputError, InvalidParameterValueException, InvalidParameterTypeException) as exc:
+            program = os.path.basename(sys.argv[0]) or make_node.__name__
+            print(f"{program}: error: {exc}", file=sys.stderr)
+            return 2
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         while rclpy.ok():

@@ -46,8 +46,7 @@ from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 from xt28_sim.run.command_check import CommandCheck
 from xt28_sim.run.faults import FaultInjector, SensorFaults
-from xt28_sim.run.options import SIM_MODES as MODES
-from xt28_sim.run.options import TERRAINS, TIRES, RunOptions, bag_set_up, results_json
+from xt28_sim.run.options import PACINGS, TERRAINS, TIRES, RunOptions, bag_set_up, results_json
 from xt28_sim.run.runner import RunSession
 
 FAULT_CHANNEL_DOC = "sensor fault: the sensor that freezes, chassis_imu or arm_<corner> ('' none)"
@@ -76,7 +75,7 @@ class SimNode(Node):
         for name, doc in OPTION_DOCS.items():
             value = [""] if name == "overrides" else getattr(defaults, name)
             declare(self, name, value, doc)  # [""]: a typed empty list
-        declare(self, "mode", "lockstep", f"one of {MODES}")
+        declare(self, "mode", "lockstep", f"pacing, one of {PACINGS}")
         declare(self, "controller", "none", "the controller in the loop ('none': none)")
         declare(self, "command_timeout_s", 2.0, "lockstep: longest wait for a command, s")
         late_doc = "realtime: late and missing answers, as a share of the steps, that degrade a run"
@@ -127,8 +126,8 @@ class SimNode(Node):
         faults = SensorFaults(
             **{f.name: values[f"faults.{f.name}"] for f in dataclasses.fields(SensorFaults)}
         ).validated()
-        if values["mode"] not in MODES:
-            raise InputError(f"mode must be one of {MODES}, got {values['mode']!r}")
+        if values["mode"] not in PACINGS:
+            raise InputError(f"mode must be one of {PACINGS}, got {values['mode']!r}")
         if not 0.0 < float(values["command_timeout_s"]) <= 600.0:
             raise InputError("command_timeout_s must be in (0, 600]")
         if not 0.0 <= float(values["max_late_fraction"]) <= 1.0:

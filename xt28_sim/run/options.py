@@ -22,7 +22,7 @@ from xt28_sim.terrain.surface import Terrain
 from xt28_sim.terrain.test_track import load_test_track
 
 TIRES = tuple(TIRE_MODELS)
-SIM_MODES = ("lockstep", "realtime")
+PACINGS = ("lockstep", "realtime")
 """How the simulator node steps: waiting for each command, or paced to the wall clock."""
 
 
