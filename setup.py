@@ -57,5 +57,14 @@ setup(
             "recorder_node = xt28_sim.ros.recorder_node:main",
             "optimizer_node = xt28_opt.ros.optimizer_node:main",
         ],
+        # The nodes a run's graph is composed of, by node name: the launcher finds their classes
+        # (in-process composition) and modules (one process each) here, as rclcpp_components
+        # finds registered components, so it names no other package's module.
+        "xt28.nodes": [
+            "xt28_sim = xt28_sim.ros.sim_node:SimNode",
+            "xt28_controller = xt28_control.ros.controller_node:ControllerNode",
+            "xt28_metrics = xt28_metrics.ros.metrics_node:MetricsNode",
+            "xt28_recorder = xt28_sim.ros.recorder_node:RecorderNode",
+        ],
     },
 )

@@ -17,7 +17,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
 from xt28_sim.io.bag_reader import read_metadata  # noqa: E402
-from xt28_sim.io.run_bag import RunBagRecorder  # noqa: E402
+from xt28_sim.io.run_recorder import RunBagRecorder  # noqa: E402
 from xt28_sim.model.params import load_params  # noqa: E402
 from xt28_sim.run.runner import RunConfig, Simulator  # noqa: E402
 from xt28_sim.terrain.test_track import load_test_track  # noqa: E402

@@ -18,7 +18,7 @@ from std_msgs.msg import String
 from xt28_cli.main import main
 from xt28_control.regression import check_controller
 from xt28_sim.io.bag_reader import bag_file, read_metadata
-from xt28_sim.io.run_bag import decode_run_bag, metrics_from_bag
+from xt28_sim.io.recorded_run import decode_run_bag, metrics_from_bag
 from xt28_sim.model.params import load_params
 from xt28_sim.model.topics import LATCHED_QOS
 from xt28_sim.ros.contract import qos_profile

@@ -5,6 +5,8 @@ import xml.etree.ElementTree as ET
 from importlib import metadata
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 REQUIRED_EXEC_DEPENDS = {"lifecycle_msgs", "rcl_interfaces",
     "rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "rosgraph_msgs", "std_srvs",
@@ -52,3 +54,17 @@ def test_controller_node_does_not_load_the_simulator():
     code = "import sys, xt28_control.ros.controller_node; print('pybullet' in sys.modules)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_graph_nodes_are_registered_components():
+    from rclpy.node import Node
+
+    from xt28_sim.ros.graph_launcher import GraphError, graph_node
+
+    for name in ("xt28_sim", "xt28_controller", "xt28_metrics", "xt28_recorder"):
+        entry = graph_node(name)
+        assert issubclass(entry.load(), Node), name
+        assert 'if __name__ == "__main__":' in Path(entry.load().__module__.replace(".", "/")
+                                                    + ".py").read_text(), name  # fmt: skip
+    with pytest.raises(GraphError, match=r"no graph node 'xt28_fly' .*xt28_controller"):
+        graph_node("xt28_fly")

@@ -149,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
     source = Path(args.csv)
     damage = None
     if source.is_dir() or source.suffix in BAG_SUFFIXES:
-        from xt28_sim.io.run_bag import metrics_from_bag  # the simulator's bag layout
+        from xt28_sim.io.recorded_run import metrics_from_bag  # the simulator's bag layout
 
         result = metrics_from_bag(source, args.exposure_hours, args.static_loads)
         for note in result.notes:

@@ -20,7 +20,7 @@ from xt28_control.gains import STRATEGIES
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.io.output_folder import output_folder
-from xt28_sim.io.run_bag import RunBagRecorder
+from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.controller_interface import NoOpController

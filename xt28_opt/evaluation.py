@@ -28,7 +28,7 @@ from pathlib import Path
 from xt28_control.controller import SuspensionController
 from xt28_metrics.errors import InputError
 from xt28_opt.design_space import DesignSpace
-from xt28_sim.io.run_bag import RunBagRecorder
+from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model.params import LimitParams
 from xt28_sim.run.options import RunOptions, bag_set_up
 from xt28_sim.run.runner import RunConfig, RunResult, Simulator

@@ -3,10 +3,10 @@
 Subscribes to `seat/imu` (sensor_msgs/Imu; specific force, gravity removed on z),
 `truth/wheel_loads` (sensor_msgs/JointState, effort = tyre loads) and `truth/static_wheel_loads`
 (latched: the loads Nt is taken about, as `xt28 metrics` takes them from a bag); streams them
-into `LiveMetrics`; publishes live values on /diagnostics every `diagnostics_period_s` and, on the
-`~/summary` service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics` JSON, in the
-response's message and on `metrics/summary` (std_msgs/String, latched). `~/reset` (Trigger)
-starts over for the next run.
+into `StreamingMetrics`; publishes live values on /diagnostics every `diagnostics_period_s`
+and, on the `~/summary` service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics`
+JSON, in the response's message and on `metrics/summary` (std_msgs/String, latched). `~/reset`
+(Trigger) starts over for the next run.
 
 Topics: subscribes seat/imu, truth/wheel_loads, truth/static_wheel_loads; publishes /diagnostics,
 metrics/summary. Services: ~/summary, ~/reset. Contract: docs/interfaces.md.
@@ -26,7 +26,7 @@ from std_srvs.srv import Trigger
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import check_exposure_hours
-from xt28_metrics.live import LiveMetrics
+from xt28_metrics.streaming import StreamingMetrics
 from xt28_sim.model import topics
 from xt28_sim.model.geometry import CORNERS
 from xt28_sim.ros.contract import publisher, subscription
@@ -80,7 +80,7 @@ class MetricsNode(Node):
         static = list(self.get_parameter("static_wheel_load_n").value)
         self._static_given = len(static) == 6
         rate = float(self.get_parameter("seat_rate_hz").value)
-        self.live = LiveMetrics(
+        self.live = StreamingMetrics(
             CORNERS,
             rate if rate > 0.0 else None,
             static if self._static_given else None,

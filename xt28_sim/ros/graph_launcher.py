@@ -6,13 +6,14 @@ Every graph lives in a namespace of its own (a fresh `/xt28_<hex>` unless one is
 topics or services. Node processes die with their launcher: the kernel sends them SIGTERM when
 it ends, however it ends (SIGKILL included), and they close what they write.
 
-The nodes are named by module, so this module loads none of them (nor the controller package)
-until they are made."""
+The nodes are found by node name among the package's registered graph nodes (the `xt28.nodes`
+entry points of setup.py), so this module imports none of them (nor the controller package):
+it loads a node's class when it composes the graph in process, and starts its module when the
+graph runs one process per node."""
 
 from __future__ import annotations
 
 import ctypes
-import importlib
 import json
 import os
 import signal
@@ -20,6 +21,7 @@ import subprocess
 import sys
 import time
 import uuid
+from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 
 import rclpy
@@ -39,12 +41,8 @@ from xt28_metrics.interrupts import deferred
 from xt28_sim.model import topics
 from xt28_sim.ros.contract import qos_profile
 
-NODES = {  # node name: module with main() and the node class
-    "xt28_sim": ("xt28_sim.ros.sim_node", "SimNode"),
-    "xt28_controller": ("xt28_control.ros.controller_node", "ControllerNode"),
-    "xt28_metrics": ("xt28_metrics.ros.metrics_node", "MetricsNode"),
-    "xt28_recorder": ("xt28_sim.ros.recorder_node", "RecorderNode"),
-}
+NODE_GROUP = "xt28.nodes"
+"""The entry-point group of the nodes a graph may hold (node name = module:class)."""
 DISCOVERY_TIMEOUT_S = 30.0
 """Longest wait for the nodes to discover each other before a run starts."""
 
@@ -102,12 +100,21 @@ def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_
         rclpy.try_shutdown(context=context)
 
 
+def graph_node(name: str) -> EntryPoint:
+    """The registered node called `name`."""
+    found = entry_points(group=NODE_GROUP, name=name)
+    if not found:
+        registered = ", ".join(sorted(e.name for e in entry_points(group=NODE_GROUP)))
+        raise GraphError(f"no graph node {name!r} is registered ({NODE_GROUP} entry points: "
+                         f"{registered or 'none; reinstall xt28'})")  # fmt: skip
+    return next(iter(found))
+
+
 def make_nodes(parameters: dict[str, dict], context, namespace: str) -> list:
     nodes = []
     for name, values in parameters.items():
-        module, cls = NODES[name]
         overrides = [Parameter(k, value=v) for k, v in values.items()]
-        nodes.append(getattr(importlib.import_module(module), cls)(
+        nodes.append(graph_node(name).load()(
             context=context, parameter_overrides=overrides,
             cli_args=["--ros-args", *remappings(namespace)]))  # fmt: skip
     return nodes
@@ -139,7 +146,7 @@ def start_processes(
     arguments = ["--ros-args", *remappings(namespace), "--params-file", str(params_file)]
     return {
         name: subprocess.Popen(
-            [sys.executable, "-m", NODES[name][0], *arguments],
+            [sys.executable, "-m", graph_node(name).module, *arguments],
             env=os.environ.copy(),
             preexec_fn=_die_with_parent,
         )

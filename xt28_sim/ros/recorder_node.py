@@ -22,7 +22,7 @@ from std_srvs.srv import Trigger
 
 from xt28_sim.io import cdr
 from xt28_sim.io.rosbag import BagWriter
-from xt28_sim.io.run_bag import bag_custom_data
+from xt28_sim.io.run_messages import bag_custom_data
 from xt28_sim.model import topics
 from xt28_sim.model.topics import absolute
 from xt28_sim.ros.contract import publisher, subscription

@@ -1,7 +1,7 @@
 """`sim_node`: the XT28 simulator as a ROS 2 node, publishing what the machine's sensors would.
 
 A thin wrapper around `RunSession` (the same computation as `xt28 simulate`). Topics and their
-encoding are `run_bag`'s (docs/interfaces.md): /clock, chassis/imu, arms/joint_states at the
+encoding are `run_messages`' (docs/interfaces.md): /clock, chassis/imu, arms/joint_states at the
 control rate; seat/imu and truth/* a block (0.2 s) at a time. Commands come in on
 cylinders/damping_command or cylinders/force_command.
 
@@ -37,7 +37,7 @@ from std_srvs.srv import Trigger
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_sim.io.run_bag import block_messages, reading_messages, static_loads_message
+from xt28_sim.io.run_messages import block_messages, reading_messages, static_loads_message
 from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.ranges import range_of

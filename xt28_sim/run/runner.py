@@ -28,8 +28,8 @@ import numpy as np
 from xt28_metrics import SignalError, WheelLoads, WholeBodyVibration, metrics_report, seat_axes
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import check_exposure_hours
-from xt28_metrics.live import SEAT_AXES, seat_acceleration
 from xt28_metrics.report import no_metrics_report
+from xt28_metrics.streaming import SEAT_AXES, seat_acceleration
 from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.controller_interface import Controller, ControllerContext, NoOpController

@@ -1,4 +1,5 @@
-"""Metrics of a run as its samples arrive one by one (the metrics node and the bag reader).
+"""Metrics of a run streamed from its samples as they arrive, one by one: live (the metrics node) or
+from a bag (`xt28 metrics BAG`).
 
 Samples are buffered and streamed into the accumulators in chunks, which is what keeps the
 per-sample cost low (see bench/metrics_throughput.py); `report()` flushes and reports.
@@ -45,7 +46,7 @@ def rate_from_stamps(stamps_ns: Sequence[int]) -> float:
     return 1e9 / float(np.median(intervals))
 
 
-class LiveMetrics:
+class StreamingMetrics:
     def __init__(
         self,
         wheel_names: Sequence[str],

@@ -1,0 +1,94 @@
+"""A run read back from its bag: its metrics recomputed, its messages decoded for comparison.
+
+Any rosbag2 bag is read (`bag_reader`): xt28's, `ros2 bag record`'s, a converted one, up to any
+damage; decoding is `messages`' (rosbags).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from xt28_metrics.streaming import StreamingMetrics
+from xt28_sim.io.bag_reader import open_bag, read_messages
+from xt28_sim.io.errors import BagError
+from xt28_sim.io.messages import READERS, read_imu, read_joint_state
+from xt28_sim.model import topics
+from xt28_sim.model.geometry import CORNERS
+
+
+@dataclass
+class BagMetrics:
+    """The metrics of a bag's run, and what its reader should know."""
+
+    report: dict
+    notes: list[str]
+    damage: str | None
+    """The bag is damaged: the report covers what could be read (up to here)."""
+
+
+def metrics_from_bag(
+    folder: str | Path,
+    exposure_hours: float = 8.0,
+    static_wheel_load_n: list[float] | None = None,
+) -> BagMetrics:
+    """The run's metrics recomputed from its bag: the seat IMU (its rate from its stamps) and,
+    where the bag has them, the tyre loads, Nt about `static_wheel_load_n` if given, else the
+    static loads the bag records (as the metrics node takes them from the same topic), else each
+    wheel's mean (noted). Any bag: xt28's, `ros2 bag record`'s, a converted one; up to any
+    damage."""
+    bag = open_bag(folder)
+    notes = list(bag.notes)
+    seat_topic = bag.resolve(topics.SEAT_IMU.name)
+    if seat_topic is None:
+        raise BagError(
+            f"{bag.path}: no seat IMU topic (seat/imu) to compute metrics from; its topics: "
+            f"{', '.join(bag.topics) or 'none'}"
+        )
+    loads_topic = bag.resolve(topics.WHEEL_LOADS.name)
+    static_topic = bag.resolve(topics.STATIC_WHEEL_LOADS.name)
+    recorded = bag.custom_data.get("static_wheel_load_n")
+    static = json.loads(recorded) if recorded else None
+    seat, loads = [], []
+    for message in bag.messages({t for t in (seat_topic, loads_topic, static_topic) if t}):
+        if message.topic == seat_topic:
+            imu = read_imu(message.data)
+            seat.append((imu.sec * 1_000_000_000 + imu.nanosec, imu.linear_acceleration))
+        elif message.topic == static_topic:
+            static = read_joint_state(message.data).effort
+        else:
+            loads.append(read_joint_state(message.data))
+    if len(seat) < 2:
+        where = f" ({bag.damage})" if bag.damage else ""
+        raise BagError(f"{bag.path}: fewer than two {seat_topic} messages{where}")
+    static = static_wheel_load_n or static
+    if loads and static is None:
+        notes.append(
+            "no static wheel loads in the bag (truth/static_wheel_loads or its custom data) "
+            "nor given (--static-loads): Nt is taken about each wheel's mean"
+        )
+    live = StreamingMetrics(CORNERS, None, static, exposure_hours)
+    for stamp, force in sorted(seat, key=lambda s: s[0]):  # a graph recorder writes in arrival
+        live.add_seat(force, stamp)  # order
+    for sample in sorted(loads, key=lambda m: (m.sec, m.nanosec)):
+        live.add_wheel_loads(sample.effort)
+    report = live.report() | {
+        "bag": {"status": bag.status, "complete": bag.complete, "messages_read": bag.read,
+                "damage": bag.damage},
+    }  # fmt: skip
+    if not bag.complete and not bag.damage:
+        notes.append(f"the run is incomplete (bag status {bag.status}): the metrics cover "
+                     f"{report['duration_s']:g} s")  # fmt: skip
+    return BagMetrics(report, notes, bag.damage)
+
+
+def decode_run_bag(folder: str | Path) -> dict[str, list]:
+    """A run bag's messages decoded, per topic in stamp order: what two bags compare by."""
+    topics: dict[str, list] = {}
+    for message in read_messages(folder):
+        decode = READERS.get(message.type)
+        if decode is None:
+            raise BagError(f"{folder}: {message.topic} has type {message.type}, not a run's")
+        topics.setdefault(message.topic, []).append((message.log_time_ns, decode(message.data)))
+    return {topic: sorted(values, key=lambda v: v[0]) for topic, values in topics.items()}
