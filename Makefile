@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.xt28-installed
 RUNS   := bags/demo
 
-.PHONY: demo test lint format bench constraints clean
+.PHONY: demo test test-fast lint format bench constraints clean
 
 $(STAMP): setup.py setup.cfg constraints.txt
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "xt28 needs Python 3.11 or newer, found " + sys.version.split()[0])'
@@ -21,6 +21,10 @@ demo: $(STAMP)
 
 test: $(STAMP) lint
 	$(BIN)/python -m pytest
+
+# The suite without the tests marked slow (about a minute): for the edit-test loop, not a gate.
+test-fast: $(STAMP) lint
+	$(BIN)/python -m pytest -m "not slow"
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

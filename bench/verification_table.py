@@ -2,7 +2,8 @@
 
 Not a speed benchmark: it prints what the physics and the controllers give at the default step,
 so that the figures quoted can be reproduced (the checks themselves are in `make test`,
-test/test_sim_physics.py and test/test_control.py). About three minutes on one core.
+test/integration/test_sim_physics.py and test/integration/test_control.py; the runs' figures
+are the golden runs of test/data/golden_runs.yaml). About three minutes on one core.
 Run: `python bench/verification_table.py [--only convergence|runs|controllers|statics]`.
 """
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import sqlite3
+import struct
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,12 +29,18 @@ from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Chunk, Footer, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
+from zstandard import ZstdError
 
 from xt28_sim.io.errors import BagError
 from xt28_sim.io.rosbag import RECORDING, parse_offered
 from xt28_sim.model.topics import Qos, absolute
 
 STORAGE = {".mcap": "mcap", ".db3": "sqlite3"}
+DAMAGE = (McapError, EOFError, ValueError, KeyError, OSError, MemoryError, OverflowError,
+          struct.error, RuntimeError, ZstdError)  # fmt: skip
+"""What reading a damaged MCAP file raises: the mcap reader's errors, a length or field cut
+short or past the file, and the decompressors' errors (zstd's; lz4's are RuntimeErrors) on a
+corrupted chunk."""
 FINISHED = ("finished", "closed")
 """Statuses of a bag whose writer closed it after a complete run."""
 
@@ -266,7 +273,7 @@ def _mcap_channels(file: Path) -> list[dict]:
                         },
                         "message_count": None,
                     }
-        except (McapError, EOFError, ValueError, KeyError, OSError, MemoryError):
+        except DAMAGE:
             pass
     return list(found.values())
 
@@ -326,7 +333,7 @@ def _mcap_messages(bag: Bag, topics: set[str] | None) -> Iterator[BagMessage]:
                                              item.log_time)  # fmt: skip
                 if isinstance(record, Footer):
                     return
-        except (McapError, EOFError, ValueError, KeyError, OSError, MemoryError) as exc:
+        except DAMAGE as exc:
             reason = type(exc).__name__ + (f": {exc}" if str(exc) else "")
             if end == size and bag.status == RECORDING:  # cut between records while written
                 bag.notes.append(f"the MCAP file ends without its summary: {bag.how_far()}")

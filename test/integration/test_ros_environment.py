@@ -3,9 +3,12 @@
 import os
 import time
 
+import pytest
 import rclpy
 import rclpy.executors
 from sensor_msgs.msg import Imu
+
+pytestmark = pytest.mark.ros
 
 
 def test_private_domain_and_localhost_discovery():

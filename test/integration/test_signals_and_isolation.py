@@ -14,6 +14,8 @@ from long_run import long_run
 from xt28_cli.main import main
 from xt28_sim.io.bag_reader import read_metadata
 
+pytestmark = pytest.mark.ros
+
 BIN = Path(sys.executable).parent
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
 NODES = ("sim_node", "controller_node", "metrics_node", "recorder_node")
@@ -55,6 +57,7 @@ def wait_for(condition, seconds: float) -> bool:
     return condition()
 
 
+@pytest.mark.slow
 def test_two_graphs_on_one_domain_run_at_once_and_each_gives_its_in_process_result(tmp_path):
     runs = {
         "active": ["--suspension", "active", "--controller", "l_egh"],
@@ -78,6 +81,7 @@ def test_two_graphs_on_one_domain_run_at_once_and_each_gives_its_in_process_resu
             assert graph[key] == pytest.approx(simulated[key], rel=1e-9, abs=0.0), (name, key)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGTERM])
 def test_node_processes_die_with_their_launcher(tmp_path, how):
     launcher = xt28("run", "--terrain", "iso8608", "--speed", "0.5", "--duration", "120",
@@ -101,6 +105,7 @@ def test_node_processes_die_with_their_launcher(tmp_path, how):
     assert read_metadata(tmp_path / "bag")["custom_data"]["status"] == "interrupted"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("node", NODES)
 def test_sigterm_ends_every_node_cleanly(node):
     process = subprocess.Popen([str(BIN / node)], stdout=subprocess.PIPE,
@@ -111,6 +116,7 @@ def test_sigterm_ends_every_node_cleanly(node):
     assert "Traceback" not in process.stderr.read()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGINT])
 def test_a_signal_stops_simulate_with_its_outputs_closed_and_marked(tmp_path, how):
     with long_run(tmp_path, messages=1000) as run:
@@ -125,6 +131,7 @@ def test_a_signal_stops_simulate_with_its_outputs_closed_and_marked(tmp_path, ho
     assert results["a_v"] > 0.0  # the metrics of what ran
 
 
+@pytest.mark.slow
 def test_sigterm_stops_the_optimizer_node_resumable(tmp_path):
     config = tmp_path / "study.yaml"
     config.write_text(
@@ -151,6 +158,7 @@ def test_sigterm_stops_the_optimizer_node_resumable(tmp_path):
 CONSOLE_SCRIPTS = ("xt28", *NODES, "optimizer_node")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script", CONSOLE_SCRIPTS)
 def test_every_console_script_answers_help_without_starting(tmp_path, script):
     done = subprocess.run([str(BIN / script), "--help"], capture_output=True, text=True,
@@ -163,6 +171,7 @@ def test_every_console_script_answers_help_without_starting(tmp_path, script):
     assert "pybullet build time" not in done.stderr + done.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("script", "parameter", "message"),
     [("controller_node", "rate_hz:=0.0", "out of range"),

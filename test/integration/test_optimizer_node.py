@@ -5,6 +5,7 @@ import json
 import threading
 import time
 
+import pytest
 import rclpy
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
@@ -17,6 +18,8 @@ from xt28_opt.ros.optimizer_node import OptimizerNode
 from xt28_opt.study_table import StudyTable
 from xt28_sim.io.bag_reader import read_metadata
 
+pytestmark = pytest.mark.ros
+
 CONFIG = {
     "name": "graph",
     "nsga": {"pop_size": 4, "n_gen": 1, "seed": 4},
@@ -25,6 +28,7 @@ CONFIG = {
 }
 
 
+@pytest.mark.slow
 def test_a_study_through_the_node_graph_matches_the_in_process_one(tmp_path):
     config = tmp_path / "graph.yaml"
     config.write_text(yaml.safe_dump(CONFIG))

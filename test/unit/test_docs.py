@@ -9,7 +9,7 @@ import pytest
 
 from xt28_sim.model.topics import CONTRACT
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def shell_blocks(text: str) -> list[list[str]]:
@@ -53,3 +53,51 @@ def test_interface_contract_describes_every_topic_with_its_type_and_qos():
             assert depths in ([], [topic.qos.depth]), (topic.name, row)
             latched = topic.qos.durability == "transient_local"
             assert ("transient local" in row) == latched, (topic.name, row)
+
+
+CONTROL_ROWS = {  # docs/control.md's row label: golden run
+    **{f"track, {label}": f"track_{run}" for label, run in (
+        ("passive", "passive"), ("semi-active EGH", "semi_active_egh"),
+        ("semi-active L-EGH", "semi_active_l_egh"), ("active EGH", "active_egh"),
+        ("active L-EGH", "active_l_egh"))},
+    "class F 6 km/h, passive": "class_f_passive",
+    **{f"class F, {label}": f"class_f_{run}" for label, run in (
+        ("semi-active EGH", "semi_active_egh"), ("semi-active L-EGH", "semi_active_l_egh"),
+        ("active EGH", "active_egh"), ("active L-EGH", "active_l_egh"))},
+}  # fmt: skip
+
+
+def test_the_controller_table_quotes_the_golden_runs():
+    """docs/control.md's table: a_v, Nt, roll and pitch r.m.s. as the golden runs give them."""
+    from golden import golden
+
+    runs = golden()["runs"]
+    rows = {}
+    for line in (ROOT / "docs" / "control.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if cells[0] in CONTROL_ROWS:
+            rows[cells[0]] = cells[1:]
+    assert sorted(rows) == sorted(CONTROL_ROWS)
+    for label, cells in rows.items():
+        run = runs[CONTROL_ROWS[label]]
+        expected = [f"{run['a_v']:.3f}", f"{run['nt_kn']:.1f}", f"{run['roll_rms_rad']:.4f}",
+                    f"{run['pitch_rms_rad']:.4f}"]  # fmt: skip
+        assert cells == expected, label
+
+
+def test_the_verification_table_quotes_the_golden_runs():
+    """docs/validation.md's unsuspended and passive runs: a_v, VDV, Nt of the golden runs."""
+    from golden import golden
+
+    runs = golden()["runs"]
+    text = (ROOT / "docs" / "validation.md").read_text()
+    for terrain, label in (("track", "test track, point tyre, a_v / VDV / Nt"),
+                           ("class_f", "class F, 6 km/h, 40 s, point tyre")):  # fmt: skip
+        row = next(line for line in text.splitlines() if line.startswith(f"| {label} |"))
+        parts = [
+            f"{s} {r['a_v']:.2f}{' m/s²' if s == 'unsuspended' else ''}, {r['vdv']:.2f}, "
+            f"{r['nt_kn']:.1f} kN"
+            for s, r in (("unsuspended", runs[f"{terrain}_unsuspended"]),
+                         ("passive", runs[f"{terrain}_passive"]))
+        ]  # fmt: skip
+        assert row == f"| {label} | {'; '.join(parts)} |"

@@ -23,6 +23,8 @@ from xt28_sim.model.params import load_params
 from xt28_sim.model.topics import LATCHED_QOS
 from xt28_sim.ros.contract import qos_profile
 
+pytestmark = pytest.mark.ros
+
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
 NUMERICS = load_params().numerics
 SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)
@@ -42,6 +44,7 @@ def assert_same_metrics(a, b):
     assert a["status"] == b["status"] == "finished"
 
 
+@pytest.mark.slow
 def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
     simulated, graph = run_both(tmp_path, "--suspension", "active", "--controller", "l_egh")
     assert_same_metrics(simulated, graph)
@@ -69,6 +72,7 @@ def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
     )
 
 
+@pytest.mark.slow
 def test_one_process_per_node_matches_simulate(tmp_path):
     simulated, graph = run_both(
         tmp_path, "--suspension", "semi_active", "--controller", "egh",
@@ -80,6 +84,7 @@ def test_one_process_per_node_matches_simulate(tmp_path):
     assert decode_run_bag(tmp_path / "graph/bag") == decode_run_bag(tmp_path / "simulate/bag")
 
 
+@pytest.mark.slow
 def test_single_threaded_executor_and_no_controller(tmp_path):
     simulated, graph = run_both(tmp_path, "--suspension", "passive", graph=["--executor", "single"])
     assert_same_metrics(simulated, graph)
@@ -95,17 +100,22 @@ def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
     assert main(args) == 0
     assert time.monotonic() - start >= 2.0
     result = json.loads((tmp_path / "metrics.json").read_text())
-    assert result["status"] == "finished" and result["wall_time_s"] >= 1.9
+    assert result["wall_time_s"] >= 1.9
     bag = decode_run_bag(tmp_path / "bag")
     assert len(bag["/seat/imu"]) == 2 * SEAT_HZ
     assert 200 <= len(bag["/cylinders/damping_command"]) <= 700  # its own timer, not lockstep
     custom = read_metadata(tmp_path / "bag")["custom_data"]
-    assert custom["status"] == "finished"
     counts = result["commands"]  # every step's answer accounted for, in the result and the bag
     assert counts["answered_steps"] == round(2.0 / CONTROL_PERIOD_S) - 1
     assert counts["on_time"] + counts["late"] + counts["missing"] == counts["answered_steps"]
-    assert counts["on_time"] > 0.5 * counts["answered_steps"]
+    assert counts["on_time"] > 0.25 * counts["answered_steps"]
     assert json.loads(custom["commands"]) == counts
+    # How many answers miss their step depends on how fast this machine runs the two nodes'
+    # callbacks beside the 250 Hz physics (a loaded 2-core machine misses up to half): the
+    # status is what the counts make it, in the result and the bag alike.
+    degraded = counts["late"] + counts["missing"] > 0.25 * counts["answered_steps"]
+    assert result["status"] == custom["status"] == ("degraded" if degraded else "finished")
+    assert bool(counts["reasons"]) == degraded
 
 
 def test_faulty_sensors_reach_the_controller_and_the_run_goes_on(tmp_path):
@@ -206,6 +216,7 @@ def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
         rig.close()
 
 
+@pytest.mark.slow
 def test_commands_not_finite_or_beyond_the_actuator_are_refused_limited_and_flagged(tmp_path):
     rig = SimRig(tmp_path)
     try:

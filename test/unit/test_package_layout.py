@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 REQUIRED_EXEC_DEPENDS = {"lifecycle_msgs", "rcl_interfaces",
     "rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "rosgraph_msgs", "std_srvs",
     "diagnostic_msgs", "python3-numpy", "python3-scipy", "python3-yaml", "python3-pybullet",
@@ -46,6 +46,7 @@ def test_umbrella_command_is_a_console_script():
     assert scripts.get("optimizer_node") == "xt28_opt.ros.optimizer_node:main"
 
 
+@pytest.mark.ros
 def test_controller_node_does_not_load_the_simulator():
     """On the machine the controller runs without pybullet."""
     import subprocess
@@ -56,6 +57,7 @@ def test_controller_node_does_not_load_the_simulator():
     assert done.stdout.strip().splitlines()[-1] == "False"
 
 
+@pytest.mark.ros
 def test_graph_nodes_are_registered_components():
     from rclpy.node import Node
 

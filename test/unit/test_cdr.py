@@ -13,6 +13,8 @@ from xt28_sim.io import cdr, messages
 from xt28_sim.io.errors import BagError
 from xt28_sim.model import topics
 
+pytestmark = pytest.mark.ros
+
 
 @pytest.mark.parametrize("frame", ["", "seat_imu", "a", "chassis_imu_long"])
 def test_imu_both_ways(frame):

@@ -46,6 +46,7 @@ def test_standing_equilibrium_weight_and_ride_height(params, suspension):
     assert result.status == "finished"
 
 
+@pytest.mark.slow
 def test_heave_and_pitch_modes_match_the_analytic_estimate():
     """A small drop in each body mode's shape; free-rolling wheels, light damping."""
     rig = rig_params()
@@ -66,6 +67,7 @@ def metrics_at(params, terrain, speed, duration, step_s, tire="point"):
 REFERENCE_STEP_S = 0.0005
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("terrain", ["track", "class_f"])
 def test_metrics_converge_at_the_default_step(params, class_f, terrain):
     """a_v, VDV and Nt at the default step within 0.5 % of a run at 0.5 ms."""
@@ -77,6 +79,7 @@ def test_metrics_converge_at_the_default_step(params, class_f, terrain):
     np.testing.assert_allclose(default, fine, rtol=0.005)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("terrain", ["track", "class_f"])
 def test_passive_beats_unsuspended(params, class_f, terrain):
     profile, speed, duration = (
@@ -89,6 +92,7 @@ def test_passive_beats_unsuspended(params, class_f, terrain):
     assert runs["passive"]["nt_n"] < runs["unsuspended"]["nt_n"]
 
 
+@pytest.mark.slow
 def test_enveloping_tire_lowers_the_peak_wheel_load_over_obstacles(params):
     peaks = {}
     for tire in ("point", "enveloping"):
@@ -127,6 +131,7 @@ def test_viewer_shapes_build(params):
         plant.close()
 
 
+@pytest.mark.slow
 def test_hub_motors_hold_the_speed_and_the_run_stays_straight(params):
     ts = simulate(params, load_test_track(), 0.5, 30.0).timeseries
     velocity = ts["truth_chassis_velocity_m_s"][:, 0]

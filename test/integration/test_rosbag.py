@@ -16,6 +16,8 @@ from xt28_sim.io.rosbag import BagError, BagWriter, message_definition
 from xt28_sim.model.params import load_params
 from xt28_sim.model.topics import Qos, Topic
 
+pytestmark = pytest.mark.ros
+
 NUMERICS = load_params().numerics
 SEAT_HZ = round(1.0 / NUMERICS.physics_step_s)
 CONTROL_HZ = round(SEAT_HZ / NUMERICS.control_steps)
@@ -123,6 +125,7 @@ def test_bad_types_topics_and_paths(tmp_path):
         list(read_messages(tmp_path / "missing"))
 
 
+@pytest.mark.slow
 def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, capsys):
     import json
 
@@ -193,6 +196,7 @@ def test_replay_publishes_the_recorded_messages(tmp_path):
         rclpy.shutdown(context=context)
 
 
+@pytest.mark.slow
 def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path, capsys):
     import json
     import threading

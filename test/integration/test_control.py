@@ -172,6 +172,7 @@ TERRAINS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("terrain", "mode"), [("track", "semi_active"), ("track", "active"), ("class_f", "active")]
 )
@@ -189,6 +190,7 @@ def test_levelling_reduces_pitch_and_roll(params, terrain, mode):
     assert roll_l < roll_egh and pitch_l < pitch_egh
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("terrain", sorted(TERRAINS))
 def test_active_l_egh_beats_passive_in_a_v(params, terrain):
     make, speed, duration = TERRAINS[terrain]
@@ -199,6 +201,7 @@ def test_active_l_egh_beats_passive_in_a_v(params, terrain):
     assert active.report["a_v"] < passive.report["a_v"]
 
 
+@pytest.mark.slow
 def test_recorded_controller_run_is_reproduced_from_its_bag(tmp_path):
     from xt28_cli.main import main
     from xt28_control.regression import check_controller
@@ -223,6 +226,7 @@ def test_recorded_controller_run_is_reproduced_from_its_bag(tmp_path):
     assert main(["replay", str(passive / "bag"), "--check-controller"]) == 2
 
 
+@pytest.mark.ros
 def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
     """One conversion of the chassis IMU and the arm joint states: the controller node's (rclpy
     messages, joints by name in any order) and the bag check's give the same readings; what the

@@ -8,13 +8,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from long_run import long_run
 
 from xt28_cli.main import main
 from xt28_sim.io.bag_reader import open_bag, read_metadata
 
 BIN = Path(sys.executable).parent
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 RUN = ["simulate", "--speed", "0.5", "--duration", "2"]
 
 
@@ -56,6 +57,7 @@ def _limit_file_size():
     resource.setrlimit(resource.RLIMIT_FSIZE, (300_000, 300_000))
 
 
+@pytest.mark.slow
 def test_a_full_disk_is_one_line_and_the_bag_is_closed_as_far_as_it_got(tmp_path):
     out = tmp_path / "full"
     done = subprocess.run([str(BIN / "xt28"), "simulate", "--speed", "0.5", "--duration", "30",

@@ -21,9 +21,12 @@ from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import Imu
 
 from xt28_cli.main import main
+from xt28_metrics.errors import InputError
 from xt28_sim.io.bag_reader import open_bag, read_metadata
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.model.topics import Qos, Topic
+
+pytestmark = pytest.mark.ros
 
 BIN = Path(sys.executable).parent
 METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
@@ -92,6 +95,7 @@ def test_metadata_is_rosbag2_version_9_as_rosbags_writes_it(tmp_path, run):
 # -- bags xt28 did not write ---------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_a_bag_converted_by_rosbags_gives_the_same_metrics_replay_and_controller_check(
     tmp_path, run
 ):
@@ -113,6 +117,7 @@ def test_a_bag_converted_by_rosbags_gives_the_same_metrics_replay_and_controller
     assert code == 2 and "give --controller and --suspension" in err
 
 
+@pytest.mark.slow
 def test_a_bag_recorded_as_ros2_bag_record_would_in_a_namespace_and_sqlite3(tmp_path, run):
     """No custom data, no static loads, the machine's namespace, sqlite3 storage: metrics from
     the seat IMU with warnings naming what was taken instead, and a replay of its topics."""
@@ -142,6 +147,7 @@ def readable(bag_path):
     return bag, count
 
 
+@pytest.mark.slow
 def test_a_run_killed_outright_leaves_a_bag_that_is_true_of_its_file(tmp_path):
     out = tmp_path / "killed"
     with long_run(out, messages=5000) as run:  # a few chunks on disk
@@ -155,6 +161,7 @@ def test_a_run_killed_outright_leaves_a_bag_that_is_true_of_its_file(tmp_path):
     assert "never closed" in err and "incomplete" in err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM])
 def test_an_interrupted_run_counts_what_its_bag_holds(tmp_path, how):
     out = tmp_path / "stopped"
@@ -199,6 +206,30 @@ DAMAGE = {
     ),
     "metadata of the wrong shape": lambda f: (f / "metadata.yaml").write_text("- 1\n- 2\n"),
 }
+
+
+def test_any_corruption_of_a_bag_reads_or_is_a_bag_error(tmp_path):
+    """Random bytes changed anywhere in the file (a seeded 300): the bag is read, or refused
+    with an InputError naming the damage; never another exception (a zstd or struct error
+    escaped before, as a traceback)."""
+    from xt28_sim.io.recorded_run import metrics_from_bag
+
+    folder = small_bag(tmp_path / "b")
+    mcap = next(folder.glob("*.mcap"))
+    good = mcap.read_bytes()
+    rng = np.random.default_rng(3)
+    outcomes = {"read": 0, "refused": 0}
+    for _ in range(300):
+        data = bytearray(good)
+        for i in rng.integers(0, len(data), size=rng.integers(1, 5)):
+            data[i] ^= int(rng.integers(1, 256))
+        mcap.write_bytes(bytes(data))
+        try:
+            metrics_from_bag(folder)
+            outcomes["read"] += 1
+        except InputError:
+            outcomes["refused"] += 1
+    assert min(outcomes.values()) > 30, outcomes  # both paths taken
 
 
 @pytest.mark.parametrize("case", sorted(DAMAGE))

@@ -289,6 +289,8 @@ from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import Imu, JointState
 from xt28_sim.model.topics import ARM_JOINTS, CONTROL_QOS
 from xt28_sim.ros.contract import qos_profile
+
+pytestmark = pytest.mark.ros
 SENSOR_QOS = qos_profile(CONTROL_QOS)
 rate, seconds, q = float(sys.argv[1]), float(sys.argv[2]), [float(v) for v in sys.argv[3:9]]
 rclpy.init()
@@ -317,6 +319,7 @@ rclpy.shutdown()
 """
 
 
+@pytest.mark.slow
 def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_stop(context):
     """Sensors at a steady 220 Hz from another process (below the 250 Hz control rate, as a
     real IMU beside a timer): no safe command while they flow; the safe command within

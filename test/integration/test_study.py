@@ -62,6 +62,7 @@ def test_a_design_is_scored_and_a_bad_one_is_an_infeasible_point_with_its_reason
     assert crashed["status"] == "failed" and "solver blew up" in crashed["reason"]
 
 
+@pytest.mark.slow
 def test_nsga2_beats_random_search_with_the_same_budget(tmp_path):
     space = SPACES["active_l_egh"]
     options = SHORT
@@ -133,6 +134,7 @@ def small_study(tmp_path_factory):
     return config, out
 
 
+@pytest.mark.slow
 def test_the_study_writes_its_table_fronts_report_and_table1(small_study):
     _, out = small_study
     rows = StudyTable(out / "study.csv").rows
@@ -171,6 +173,7 @@ def test_the_study_writes_its_table_fronts_report_and_table1(small_study):
     assert fronts[0].startswith("problem,run_id,a_v_m_s2,nt_kn")
 
 
+@pytest.mark.slow
 def test_a_finished_study_resumes_to_the_same_results_and_refuses_to_be_overwritten(small_study):
     config, out = small_study
     before = (out / "table1.json").read_text()
@@ -225,6 +228,7 @@ def test_bad_study_configs_are_named(tmp_path, capsys):
     assert StudyConfig.from_dict({"terrains": {"t": {"terrain": "track"}}}).name == "study"
 
 
+@pytest.mark.slow
 def test_a_study_killed_mid_way_resumes_to_the_uninterrupted_result(small_study, tmp_path):
     import signal
     import subprocess
@@ -268,6 +272,7 @@ def test_table1_prints_a_change_with_its_sign():
     assert "eq. 4" in text  # the VDV column is the paper's, without axis factors
 
 
+@pytest.mark.slow
 def test_a_moved_study_folder_still_works_and_its_table_holds_no_absolute_paths(
     small_study, tmp_path, capsys
 ):

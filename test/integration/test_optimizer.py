@@ -37,6 +37,7 @@ def zdt1_optimization(folder, settings, name="zdt1"):
     )
 
 
+@pytest.mark.slow
 def test_nsga2_reaches_the_zdt1_front(tmp_path):
     optimization = zdt1_optimization(tmp_path, NsgaSettings(pop_size=100, n_gen=150, seed=1))
     result = optimization.run(InProcess())
@@ -120,6 +121,7 @@ def test_local_workers_give_the_serial_result(tmp_path):
     assert [r["run_id"] for r in parallel.front] == [r["run_id"] for r in serial.front]
 
 
+@pytest.mark.slow
 def test_the_dask_path_gives_the_serial_result(tmp_path):
     from distributed import LocalCluster
 

@@ -250,6 +250,7 @@ def test_bad_input_is_one_line_and_status_2(case, tmp_path, capsys):
     assert message in err
 
 
+@pytest.mark.slow
 def test_installed_console_script(tmp_path):
     """The `xt28` entry point is installed and behaves like main()."""
     xt28 = Path(sys.executable).with_name("xt28")
