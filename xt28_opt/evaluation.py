@@ -18,7 +18,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import math
 import time
 import traceback
 from collections.abc import Callable
@@ -30,6 +29,7 @@ from xt28_metrics.errors import InputError
 from xt28_opt.design_space import DesignSpace
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model.params import LimitParams
+from xt28_sim.model.ranges import check_fields, ranged
 from xt28_sim.run.options import RunOptions, bag_set_up
 from xt28_sim.run.runner import RunConfig, RunResult, Simulator
 
@@ -41,20 +41,19 @@ FAILED_OBJECTIVES = (1e3, 1e4)
 
 @dataclass(frozen=True)
 class ConstraintLimits:
-    tip_fraction: float = 0.5
-    """Peak roll or pitch allowed, as a share of the machine's tip-over limits."""
-    unloaded_fraction: float = 0.02
-    """Share of time a wheel may be off the ground."""
-    saturation_fraction: float = 0.01
-    """Share of corner-steps a cylinder may sit at its capacity."""
+    tip_fraction: float = ranged(
+        0.001, 1.0, "peak roll or pitch allowed, as a share of the machine's tip-over limits",
+        default=0.5,
+    )  # fmt: skip
+    unloaded_fraction: float = ranged(
+        0.0, 1.0, "share of time a wheel may be off the ground", default=0.02
+    )
+    saturation_fraction: float = ranged(
+        0.0, 1.0, "share of corner-steps a cylinder may sit at its capacity", default=0.01
+    )
 
     def validated(self) -> ConstraintLimits:
-        for name in ("tip_fraction", "unloaded_fraction", "saturation_fraction"):
-            value = getattr(self, name)
-            share = isinstance(value, int | float) and math.isfinite(value) and 0 <= value <= 1
-            if not share or (name == "tip_fraction" and value == 0.0):
-                low = "(0" if name == "tip_fraction" else "[0"
-                raise InputError(f"limits: {name} must be a share in {low}, 1], got {value!r}")
+        check_fields(self, "limits: ")
         return self
 
 

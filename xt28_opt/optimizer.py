@@ -12,6 +12,7 @@ number of generations) stay apart, as in pymoo.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -26,27 +27,17 @@ from xt28_metrics.errors import InputError
 from xt28_opt import checkpoint as checkpoints
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.study_table import StudyTable
+from xt28_sim.model.ranges import check_fields, ranged
 
 
 @dataclass(frozen=True)
 class NsgaSettings:
-    pop_size: int = 40
-    n_gen: int = 25
-    seed: int = 1
+    pop_size: int = ranged(4, 100_000, "designs per generation", default=40, integer=True)
+    n_gen: int = ranged(1, 100_000, "generations", default=25, integer=True)
+    seed: int = ranged(0, 2**32 - 1, "seed of the algorithm", default=1, integer=True)
 
     def validated(self) -> NsgaSettings:
-        for name in ("pop_size", "n_gen", "seed"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int):
-                raise InputError(f"NSGA-II {name} must be a whole number, got {value!r}")
-        if self.pop_size < 4 or self.n_gen < 1:
-            raise InputError(
-                f"NSGA-II needs a population of 4 or more and 1 or more generations, "
-                f"got {self.pop_size} and {self.n_gen}"
-            )
-        if not 0 <= self.seed < 2**32:
-            raise InputError(f"the NSGA-II seed must be in [0, 2^32), got {self.seed}")
-        return self
+        return dataclasses.replace(self, **check_fields(self, "NSGA-II "))
 
 
 @dataclass

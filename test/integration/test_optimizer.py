@@ -61,7 +61,7 @@ def test_an_existing_checkpoint_is_not_overwritten(tmp_path):
         zdt1_optimization(tmp_path, settings).run(InProcess())
     with pytest.raises(InputError, match="other settings"):
         zdt1_optimization(tmp_path, NsgaSettings(8, 3, 4)).run(InProcess(), resume=True)
-    with pytest.raises(InputError, match="population of 4"):
+    with pytest.raises(InputError, match=r"pop_size = 2 is outside \[4, 100000\]"):
         NsgaSettings(pop_size=2).validated()
 
 

@@ -206,7 +206,10 @@ def test_rerun_reproduces_a_row_bit_for_bit_even_after_its_bag_was_dropped(small
 def test_bad_study_configs_are_named(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     for text, expected in [
-        ("nsga: {pop_size: 2}\nterrains: {t: {terrain: track}}", "population of 4"),
+        (
+            "nsga: {pop_size: 2}\nterrains: {t: {terrain: track}}",
+            "pop_size = 2 is outside [4, 100000]",
+        ),
         ("terrains: {t: {terrain: track}}\nproblems: [sporty]", "unknown problem 'sporty'"),
         ("terrain: track", "unknown key 'terrain'"),
         ("terrains: {}", "at least one terrain"),
@@ -356,9 +359,9 @@ def test_study_configs_are_validated_whole_before_anything_is_made(tmp_path, cap
     for text, expected in [
         (track + "nsga: {pop_size: many}", "pop_size must be a whole number, got 'many'"),
         (track + "nsga: {pop_size: 4.5}", "pop_size must be a whole number, got 4.5"),
-        (track + "nsga: {seed: -5}", "seed must be in [0, 2^32), got -5"),
+        (track + "nsga: {seed: -5}", "NSGA-II seed = -5 is outside [0, 4294967295]"),
         ("terrains: {t: {terrain: track, duration_s: 1e9}}", "profile too short"),
-        (track + "limits: {tip_fraction: -1}", "tip_fraction must be a share in (0, 1]"),
+        (track + "limits: {tip_fraction: -1}", "tip_fraction = -1.0 is outside [0.001, 1]"),
         (track + "limits: {unloaded_fraction: .nan}", "unloaded_fraction must be a finite"),
         ("terrains: {t: {terrain: moon}}", "terrain must be one of"),
         ("terrains: {t: {terrain: track, road_class: C}}", "only apply to the iso8608"),
@@ -374,7 +377,7 @@ def test_study_configs_are_validated_whole_before_anything_is_made(tmp_path, cap
 
     assert StudyConfig.from_yaml(bad).problems == ("passive",)
     assert main(["study", "--quick", "--seed", "-1", "--out", str(tmp_path / "s")]) == 2
-    assert "seed must be in" in capsys.readouterr().err
+    assert "seed = -1 is outside" in capsys.readouterr().err
 
 
 def test_workers_are_capped_at_the_machine_s_cores():

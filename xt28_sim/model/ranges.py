@@ -4,8 +4,8 @@ A dataclass field made with `ranged` carries a `Range`: inclusive physical bound
 vector (None: a number), whether it is a whole number, and what it is. `Range.check` validates a
 value with an error that names the setting; the nodes build their parameter descriptors from the
 same `Range` (`xt28_sim.ros.parameters.descriptor_of`), so what a node advertises and what it
-accepts cannot disagree. Machine parameters, controller gains, sensor faults and the controller
-node's own settings are declared this way.
+accepts cannot disagree. Machine parameters, controller gains, sensor faults, the controller
+node's own settings, NSGA-II's settings and a study's constraint limits are declared this way.
 """
 
 from __future__ import annotations
@@ -52,7 +52,8 @@ class Range:
         if self.integer and item != int(item):
             raise error(f"{name} must be a whole number, got {item!r}")
         if not self.low <= item <= self.high:
-            raise error(f"{name} = {item!r} is outside [{self.low:g}, {self.high:g}]")
+            low, high = (int(v) if self.integer else f"{v:g}" for v in (self.low, self.high))
+            raise error(f"{name} = {item!r} is outside [{low}, {high}]")
         return int(item) if self.integer else float(item)
 
 
@@ -76,9 +77,14 @@ def range_of(f: dataclasses.Field) -> Range | None:
     return f.metadata.get("range")
 
 
-def check_fields(instance: Any, prefix: str, error: type[InputError] = InputError) -> None:
-    """Check every ranged field of a dataclass instance; errors name `prefix` + the field."""
+def check_fields(
+    instance: Any, prefix: str, error: type[InputError] = InputError
+) -> dict[str, Any]:
+    """Check every ranged field of a dataclass instance (errors name `prefix` + the field); the
+    checked values by field name (whole numbers as int)."""
+    checked = {}
     for f in dataclasses.fields(instance):
         limits = range_of(f)
         if limits is not None:
-            limits.check(f"{prefix}{f.name}", getattr(instance, f.name), error)
+            checked[f.name] = limits.check(f"{prefix}{f.name}", getattr(instance, f.name), error)
+    return checked
