@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from xt28_control.controller import SuspensionController
-from xt28_control.gains import STRATEGIES
+from xt28_control.laws import STRATEGIES
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_sim.io.output_folder import output_folder

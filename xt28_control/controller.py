@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from xt28_control.estimator import CornerEstimator
-from xt28_control.gains import DEFAULT_GAINS, STRATEGIES, ControlGains
-from xt28_control.laws import allocation_matrix, corner_forces
+from xt28_control.gains import DEFAULT_GAINS, ControlGains
+from xt28_control.laws import STRATEGIES, allocation_matrix, corner_forces
 from xt28_metrics.errors import InputError
 from xt28_sim.model.commands import COMMANDED, cylinder_capacity_n, safe_command
 from xt28_sim.model.controller_interface import Command, ControllerContext

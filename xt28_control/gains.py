@@ -15,8 +15,6 @@ from typing import Any
 from xt28_metrics.errors import InputError
 from xt28_sim.model.ranges import check_fields, ranged
 
-STRATEGIES = ("passive", "skyhook", "groundhook", "egh", "l_egh")
-
 
 def _gain(low: float, high: float, doc: str) -> Any:
     return ranged(low, high, doc, default=0.0)

@@ -20,6 +20,8 @@ x_i gives the moment -x_i f about y; roll about +x, moment y_i f): the least-squ
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from xt28_control.estimator import CornerStates
@@ -39,16 +41,26 @@ def allocate(share: np.ndarray, heave_n: float, pitch_n_m: float, roll_n_m: floa
     return share @ np.array([heave_n, pitch_n_m, roll_n_m])
 
 
-def egh_forces(strategy: str, g: ControlGains, s: CornerStates) -> np.ndarray:
-    """Vertical corner forces of the (extended) ground-hook family."""
-    force = np.zeros(6)
-    if strategy in ("skyhook", "egh", "l_egh"):
-        force -= g.sky_damping_n_s_per_m * s.body_velocity_m_s
-        force -= g.sky_stiffness_n_per_m * s.body_displacement_m
-    if strategy in ("groundhook", "egh", "l_egh"):
-        force += g.ground_damping_n_s_per_m * s.wheel_velocity_m_s
-        force += g.ground_stiffness_n_per_m * s.wheel_displacement_m
-    return force
+Term = Callable[[np.ndarray, ControlGains, CornerStates, np.ndarray], None]
+"""One term of a law: adds its vertical corner forces to `force` (gains, states, the share of
+`allocate`)."""
+
+
+def sky_hook(force: np.ndarray, g: ControlGains, s: CornerStates, share: np.ndarray) -> None:
+    """Sky-hook damper and spring on the body's corner motion."""
+    force -= g.sky_damping_n_s_per_m * s.body_velocity_m_s
+    force -= g.sky_stiffness_n_per_m * s.body_displacement_m
+
+
+def ground_hook(force: np.ndarray, g: ControlGains, s: CornerStates, share: np.ndarray) -> None:
+    """Ground-hook damper and spring on the wheel's motion."""
+    force += g.ground_damping_n_s_per_m * s.wheel_velocity_m_s
+    force += g.ground_stiffness_n_per_m * s.wheel_displacement_m
+
+
+def levelling(force: np.ndarray, g: ControlGains, s: CornerStates, share: np.ndarray) -> None:
+    """The heave, pitch and roll loops, shared out to the corners."""
+    force += level_forces(g, s, share)
 
 
 def level_forces(g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndarray:
@@ -68,9 +80,21 @@ def level_forces(g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndar
     return allocate(share, heave, pitch, roll)
 
 
+LAWS: dict[str, tuple[Term, ...]] = {
+    "passive": (),
+    "skyhook": (sky_hook,),
+    "groundhook": (ground_hook,),
+    "egh": (sky_hook, ground_hook),
+    "l_egh": (sky_hook, ground_hook, levelling),
+}
+"""The strategies by name, each the sum of its terms in this order: every choice of a strategy
+(command line, controller node, design spaces) is one of these; a new law is its terms here."""
+STRATEGIES = tuple(LAWS)
+
+
 def corner_forces(strategy: str, g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndarray:
     """Desired vertical corner forces of a strategy (zeros for passive); `share` as `allocate`."""
-    force = egh_forces(strategy, g, s)
-    if strategy == "l_egh":
-        force = force + level_forces(g, s, share)
+    force = np.zeros(6)
+    for term in LAWS[strategy]:
+        term(force, g, s, share)
     return force

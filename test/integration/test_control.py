@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 from xt28_control.controller import SuspensionController
 from xt28_control.estimator import CornerEstimator, CornerStates
 from xt28_control.gains import DEFAULT_GAINS
-from xt28_control.laws import allocate, allocation_matrix, egh_forces
+from xt28_control.laws import allocate, allocation_matrix, corner_forces
 from xt28_metrics.errors import InputError
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
@@ -24,6 +24,9 @@ from xt28_sim.terrain.test_track import load_test_track
 @pytest.fixture(scope="module")
 def params():
     return load_params()
+
+
+NO_SHARE = np.zeros((6, 3))  # the levelling share: the laws tested here take none
 
 
 def states(body_v=0.0, body_z=0.0, wheel_v=0.0, wheel_z=0.0):
@@ -40,17 +43,21 @@ def gains_with(**kw):
 
 def test_sky_hook_opposes_body_motion_and_ground_hook_wheel_motion():
     sky = gains_with(sky_damping_n_s_per_m=1e4, sky_stiffness_n_per_m=1e5)
-    assert np.all(egh_forces("skyhook", sky, states(body_v=0.3)) < 0)  # body rising: pull down
-    assert np.all(egh_forces("skyhook", sky, states(body_z=-0.02)) > 0)  # body low: push up
-    assert np.all(egh_forces("skyhook", sky, states(wheel_v=0.3)) == 0)
+    assert np.all(
+        corner_forces("skyhook", sky, states(body_v=0.3), NO_SHARE) < 0
+    )  # body rising: pull down
+    assert np.all(
+        corner_forces("skyhook", sky, states(body_z=-0.02), NO_SHARE) > 0
+    )  # body low: push up
+    assert np.all(corner_forces("skyhook", sky, states(wheel_v=0.3), NO_SHARE) == 0)
     ground = gains_with(ground_damping_n_s_per_m=1e4, ground_stiffness_n_per_m=1e5)
     # F pushes the wheel down: a rising wheel is pushed down, a low wheel pulled up.
-    assert np.all(egh_forces("groundhook", ground, states(wheel_v=0.3)) > 0)
-    assert np.all(egh_forces("groundhook", ground, states(wheel_z=-0.02)) < 0)
-    assert np.all(egh_forces("groundhook", ground, states(body_v=0.3)) == 0)
+    assert np.all(corner_forces("groundhook", ground, states(wheel_v=0.3), NO_SHARE) > 0)
+    assert np.all(corner_forces("groundhook", ground, states(wheel_z=-0.02), NO_SHARE) < 0)
+    assert np.all(corner_forces("groundhook", ground, states(body_v=0.3), NO_SHARE) == 0)
     both = gains_with(sky_damping_n_s_per_m=1e4, ground_damping_n_s_per_m=2e3)
-    np.testing.assert_allclose(egh_forces("egh", both, states(body_v=0.1, wheel_v=0.2)),
-                               -1e4 * 0.1 + 2e3 * 0.2)  # fmt: skip
+    egh = corner_forces("egh", both, states(body_v=0.1, wheel_v=0.2), NO_SHARE)
+    np.testing.assert_allclose(egh, -1e4 * 0.1 + 2e3 * 0.2)
 
 
 def test_allocation_reproduces_heave_and_moments(params):

@@ -40,7 +40,8 @@ from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
 from xt28_control.controller import SuspensionController
-from xt28_control.gains import DEFAULT_GAINS, STRATEGIES, ControlGains
+from xt28_control.gains import DEFAULT_GAINS, ControlGains
+from xt28_control.laws import STRATEGIES
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_metrics.errors import InputError
 from xt28_sim.model import topics
