@@ -25,7 +25,7 @@ setup(
     python_requires=">=3.11",
     package_data={
         "xt28_sim": ["data/*.csv", "data/*.md", "data/*.yaml"],
-        "xt28_opt": ["data/*.yaml"],
+        "xt28_opt.study": ["data/*.yaml"],
     },
     install_requires=[
         "numpy>=1.26",

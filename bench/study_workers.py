@@ -18,9 +18,9 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 
-from xt28_opt.design_space import load_design_spaces  # noqa: E402
-from xt28_opt.evaluation import Task, evaluate  # noqa: E402
 from xt28_opt.evaluators import make_evaluator  # noqa: E402
+from xt28_opt.study.design_space import load_design_spaces  # noqa: E402
+from xt28_opt.study.evaluation import Task, evaluate  # noqa: E402
 from xt28_sim.run.options import RunOptions  # noqa: E402
 
 DESIGNS = 8

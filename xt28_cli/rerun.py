@@ -15,9 +15,9 @@ from pathlib import Path
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_opt.evaluation import CONSTRAINTS, OBJECTIVES, evaluate
-from xt28_opt.study import Study
-from xt28_opt.study_config import StudyConfig
+from xt28_opt.study.config import StudyConfig
+from xt28_opt.study.evaluation import CONSTRAINTS, OBJECTIVES, evaluate
+from xt28_opt.study.study import Study
 from xt28_opt.study_table import StudyTable
 
 

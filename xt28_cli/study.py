@@ -15,9 +15,9 @@ from pathlib import Path
 
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.progress_bar import ProgressBar
-from xt28_opt.report import table1_markdown, write_report
-from xt28_opt.study import Study, table1
-from xt28_opt.study_config import StudyConfig, preset
+from xt28_opt.study.config import StudyConfig, preset
+from xt28_opt.study.report import table1_markdown, write_report
+from xt28_opt.study.study import Study, table1
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

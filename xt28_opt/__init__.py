@@ -1,7 +1,9 @@
 """xt28_opt: NSGA-II optimisation of the XT28's suspensions and the seed paper's whole study.
 
-Pure Python cores (no rclpy): `design_space` (what may change), `evaluation` (one recorded run,
-its objectives and constraints), `optimizer` (NSGA-II with checkpoints), `evaluators` (workers and
-Dask), `study` (fronts, verification, Table 1), `report`; `ros/` (`optimizer_node`,
-`graph_evaluator`) is the ROS side. Guide: docs/optimiser.md.
+Pure Python cores (no rclpy). The generic optimiser: `optimizer` (NSGA-II with checkpoints,
+`checkpoint`), `evaluators` (this process, workers, Dask), `study_table`, `benchmarks` (ZDT1).
+Above it, `study/`: `design_space` (what may change), `evaluation` (one recorded run, its
+objectives and constraints), `study` (fronts, verification, Table 1), `config`, `report`,
+`bag_budget`. `ros/` (`optimizer_node`, `graph_evaluator`) is the ROS side. Guide:
+docs/optimiser.md.
 """

@@ -11,12 +11,12 @@ import pytest
 
 from xt28_cli.main import main
 from xt28_metrics.errors import InputError
-from xt28_opt import bag_budget
-from xt28_opt.design_space import DesignSpace, DesignVariable, load_design_spaces
-from xt28_opt.evaluation import OBJECTIVES, Task, evaluate
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.optimizer import NsgaSettings, Optimization
-from xt28_opt.study_config import StudyConfig
+from xt28_opt.study import bag_budget
+from xt28_opt.study.config import StudyConfig
+from xt28_opt.study.design_space import DesignSpace, DesignVariable, load_design_spaces
+from xt28_opt.study.evaluation import OBJECTIVES, Task, evaluate
 from xt28_opt.study_table import StudyTable
 from xt28_sim.io.bag_reader import read_metadata
 from xt28_sim.run.options import RunOptions
@@ -264,7 +264,7 @@ def test_a_study_killed_mid_way_resumes_to_the_uninterrupted_result(small_study,
 
 def test_table1_prints_a_change_with_its_sign():
     """A reduction is negative, an increase positive, in the CLI, Markdown and HTML table alike."""
-    from xt28_opt.report import table1_markdown
+    from xt28_opt.study.report import table1_markdown
 
     entry = {"nt_n": 30e3, "a_v": 0.5, "vdv_max_unfactored": 1.5, "vdv_8h": 9.0,
              "directive_2002_44": "below the action value", "status": "finished",
@@ -373,7 +373,7 @@ def test_study_configs_are_validated_whole_before_anything_is_made(tmp_path, cap
         assert expected in capsys.readouterr().err, text
         assert not out.exists(), text  # refused before the folder (or any worker) existed
     bad.write_text(track + "problems: passive")  # one problem, named on its own
-    from xt28_opt.study_config import StudyConfig
+    from xt28_opt.study.config import StudyConfig
 
     assert StudyConfig.from_yaml(bad).problems == ("passive",)
     assert main(["study", "--quick", "--seed", "-1", "--out", str(tmp_path / "s")]) == 2

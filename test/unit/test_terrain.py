@@ -188,7 +188,7 @@ def test_the_terrain_plot_reads_at_a_glance(tmp_path):
 def test_the_report_figures_read_at_a_glance():
     from types import SimpleNamespace
 
-    from xt28_opt.report import _pyplot, fronts_figure, hypervolume_figure
+    from xt28_opt.study.report import _pyplot, fronts_figure, hypervolume_figure
 
     plt = _pyplot()
     history = [{"generation": g, "hypervolume": 10.0 * g} for g in (1, 2, 3)]

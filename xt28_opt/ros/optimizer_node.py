@@ -30,9 +30,9 @@ from xt28_metrics.interrupts import exit_status, raise_on_stop_signals
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.optimizer import Progress
 from xt28_opt.progress_bar import ProgressBar
-from xt28_opt.report import write_report
-from xt28_opt.study import Study
-from xt28_opt.study_config import StudyConfig, preset
+from xt28_opt.study.config import StudyConfig, preset
+from xt28_opt.study.report import write_report
+from xt28_opt.study.study import Study
 from xt28_sim.model import topics
 from xt28_sim.ros.contract import publisher
 from xt28_sim.ros.node_main import node_help, wants_help

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_opt.study import StudyResult, by_a_v, table1
+from xt28_opt.study.study import StudyResult, by_a_v, table1
 from xt28_sim.terrain.plot import plot_terrain
 
 LABELS = {

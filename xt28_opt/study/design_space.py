@@ -1,6 +1,6 @@
 """Design spaces: what the optimiser may change in each suspension, with bounds and units.
 
-Read from a YAML file (the shipped one: `xt28_opt/data/design_spaces.yaml`). Each variable
+Read from a YAML file (the shipped one: `xt28_opt/study/data/design_spaces.yaml`). Each variable
 targets a machine parameter (`group.name`, SI units as in xt28.yaml) or a controller gain
 (`gains.name`), within bounds; `scale: log` variables are searched as log10 of the value, so the
 optimiser sees a box of unit-free coordinates and `values(x)` turns a point back into SI values.

@@ -26,7 +26,7 @@ from pathlib import Path
 
 from xt28_control.controller import SuspensionController
 from xt28_metrics.errors import InputError
-from xt28_opt.design_space import DesignSpace
+from xt28_opt.study.design_space import DesignSpace
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model.params import LimitParams
 from xt28_sim.model.ranges import check_fields, ranged

@@ -23,9 +23,12 @@ import numpy as np
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_opt import bag_budget
-from xt28_opt.design_space import DesignSpace, load_design_spaces
-from xt28_opt.evaluation import (
+from xt28_opt.evaluators import Evaluator
+from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
+from xt28_opt.study import bag_budget
+from xt28_opt.study.config import SYSTEMS, StudyConfig
+from xt28_opt.study.design_space import DesignSpace, load_design_spaces
+from xt28_opt.study.evaluation import (
     CONSTRAINTS,
     OBJECTIVES,
     Task,
@@ -33,9 +36,6 @@ from xt28_opt.evaluation import (
     scores,
     simulate,
 )
-from xt28_opt.evaluators import Evaluator
-from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
-from xt28_opt.study_config import SYSTEMS, StudyConfig
 from xt28_opt.study_table import StudyTable
 from xt28_sim.io.output_folder import folder_lock
 

@@ -15,8 +15,8 @@ from pathlib import Path
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.yaml_file import read_mapping
-from xt28_opt.evaluation import ConstraintLimits
 from xt28_opt.optimizer import NsgaSettings
+from xt28_opt.study.evaluation import ConstraintLimits
 from xt28_sim.run.options import TIRES, RunOptions
 
 PROBLEMS = ("passive", "semi_active_egh", "semi_active_l_egh", "active_egh", "active_l_egh")
