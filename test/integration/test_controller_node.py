@@ -23,6 +23,8 @@ from xt28_sim.model.params import load_params
 from xt28_sim.model.topics import ARM_JOINTS
 from xt28_sim.ros.contract import qos_profile
 
+pytestmark = pytest.mark.ros
+
 SENSOR_QOS = qos_profile(topics.CONTROL_QOS)
 LATCHED_QOS = qos_profile(topics.LATCHED_QOS)
 STATIC_Q = Geometry(load_params()).static_state().arm_q_rad.tolist()
@@ -290,7 +292,6 @@ from sensor_msgs.msg import Imu, JointState
 from xt28_sim.model.topics import ARM_JOINTS, CONTROL_QOS
 from xt28_sim.ros.contract import qos_profile
 
-pytestmark = pytest.mark.ros
 SENSOR_QOS = qos_profile(CONTROL_QOS)
 rate, seconds, q = float(sys.argv[1]), float(sys.argv[2]), [float(v) for v in sys.argv[3:9]]
 rclpy.init()
