@@ -37,13 +37,14 @@ setup(
         "pymoo>=0.6.2",
         "distributed>=2024.1",  # Dask clusters for parallel studies
         "rosbags>=0.11",  # message decoding and type hashes of bags, no ROS install needed
+        "numba>=0.60",  # the compiled per-step models, cached on disk (xt28_sim.model.compiled)
     ],
     extras_require={
         "ros": ROS_WHEELS,
         # import-linter: the layer contracts (.importlinter)
         "dev": ["pytest>=8", "pytest-xdist>=3.5", "ruff>=0.6", "import-linter>=2.17"],
     },
-    zip_safe=True,
+    zip_safe=False,  # numba caches compiled code beside the sources
     maintainer="xt28 developers",
     maintainer_email="xt28-dev@users.noreply.github.com",
     license="Apache-2.0",

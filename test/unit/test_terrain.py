@@ -225,7 +225,8 @@ def test_an_inclined_terrain_builds_its_slopes_up_and_then_holds_them():
     x = np.linspace(0.3, 35.0, 400)
     for track in (LEFT, RIGHT):  # scalar and vector paths agree; slopes are the heights' rate
         assert [t.height_slope(v, track)[0] for v in x] == pytest.approx(t.track_heights(x, track))
-        inside = np.abs(x - 10.0) > 0.01  # away from the ramp's end, where the rate steps
+        # Away from the grid's points (the slopes are added there), where the rate steps.
+        inside = np.abs(x / 0.05 - np.round(x / 0.05)) > 1e-3
         rate = (t.track_heights(x + 1e-6, track) - t.track_heights(x - 1e-6, track)) / 2e-6
         assert rate[inside] == pytest.approx(t.slopes(x, track)[inside], abs=1e-6)
     with pytest.raises(TerrainError, match="within"):

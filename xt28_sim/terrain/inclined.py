@@ -2,8 +2,8 @@
 
 Both slopes build up linearly from the terrain's start over `ramp_m` (the run starts level, in
 its static equilibrium, and drives onto the slope); past it the grade and the cross slope are
-full. A positive grade climbs; a positive cross slope raises the left track (REP 103: y left),
-so the machine leans right.
+full. The slopes are added at the base's grid points (`grid`). A positive grade climbs; a
+positive cross slope raises the left track (REP 103: y left), so the machine leans right.
 """
 
 from __future__ import annotations
@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_sim.terrain.surface import LEFT, Terrain, TerrainError
+from xt28_sim.terrain.profile import TerrainProfile
+from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, TerrainError
 
 
 @dataclass(frozen=True)
@@ -49,42 +50,32 @@ class Inclined:
     def x_end_m(self) -> float:
         return self.base.x_end_m
 
-    def _share(self, x_m):
-        """How much of the slopes is built up at x (0 to 1), and its rate along x."""
-        u = np.clip((np.asarray(x_m, dtype=float) - self.x0_m) / self.ramp_m, 0.0, 1.0)
-        return u, np.where((u > 0.0) & (u < 1.0), 1.0 / self.ramp_m, 0.0)
-
-    def _rise(self, x_m, track):
-        """Height added at x on the track(s), and its slope dz/dx."""
-        x = np.asarray(x_m, dtype=float)
-        u, du = self._share(x)
-        grade, side = math.tan(self.grade_rad), self._side(track)
-        along = np.where(u < 1.0, 0.5 * self.ramp_m * u * u,
-                         x - self.x0_m - 0.5 * self.ramp_m)  # fmt: skip
-        return grade * along + side * u, grade * u + side * du
-
-    def _side(self, track):
+    def _rise(self, x_m: np.ndarray, track: int) -> np.ndarray:
+        """Height the slopes add at x on one track."""
+        u = np.clip((x_m - self.x0_m) / self.ramp_m, 0.0, 1.0)
+        along = np.where(u < 1.0, 0.5 * self.ramp_m * u * u, x_m - self.x0_m - 0.5 * self.ramp_m)
         half = 0.5 * self.track_width_m * math.tan(self.cross_slope_rad)
-        return np.where(np.asarray(track) == LEFT, half, -half)
+        return math.tan(self.grade_rad) * along + (half if track == LEFT else -half) * u
+
+    def grid(self) -> TerrainProfile:
+        """The base's grid with the slopes added at its points (linear between them: 0.4 um off
+        the ramp's parabola on a 1 cm grid over 10 m at a 17 degree grade)."""
+        if "_grid" not in self.__dict__:
+            base = self.base.grid()
+            x = base.x_m
+            z = np.column_stack([base.z_m[:, k] + self._rise(x, k) for k in (LEFT, RIGHT)])
+            grid = TerrainProfile(base.x0_m, base.step_m, z, self.name, base.stationary_from_m)
+            object.__setattr__(self, "_grid", grid)
+        return self.__dict__["_grid"]
 
     def height_slope(self, x_m: float, track: int) -> tuple[float, float]:
-        """The scalar path of the tyres (as `_rise`, in floats)."""
-        z, slope = self.base.height_slope(x_m, track)
-        u = (x_m - self.x0_m) / self.ramp_m
-        grade, ramp = math.tan(self.grade_rad), self.ramp_m
-        half = 0.5 * self.track_width_m * math.tan(self.cross_slope_rad)
-        side = half if track == LEFT else -half
-        if u <= 0.0:
-            return z, slope
-        if u >= 1.0:
-            return z + grade * (x_m - self.x0_m - 0.5 * ramp) + side, slope + grade
-        return z + grade * 0.5 * ramp * u * u + side * u, slope + grade * u + side / ramp
+        return self.grid().height_slope(x_m, track)
 
     def track_heights(self, x_m: np.ndarray, track: int) -> np.ndarray:
-        return self.base.track_heights(x_m, track) + self._rise(x_m, track)[0]
+        return self.grid().track_heights(x_m, track)
 
     def slopes(self, x_m: np.ndarray, track: int | np.ndarray) -> np.ndarray:
-        return self.base.slopes(x_m, track) + self._rise(x_m, track)[1]
+        return self.grid().slopes(x_m, track)
 
     def require_covers(self, x_from_m: float, x_to_m: float) -> None:
         self.base.require_covers(x_from_m, x_to_m)

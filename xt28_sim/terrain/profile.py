@@ -2,7 +2,8 @@
 
 A profile is a CSV `x, z_left, z_right` in metres, x increasing (REP 103: x forward, z up).
 Internally it lives on a uniform grid so that a height look-up is one index computation; a
-measured profile with uneven spacing is resampled linearly onto its finest spacing.
+measured profile with uneven spacing is resampled linearly onto its finest spacing. Every terrain
+gives its `grid()`, a profile: the compiled tyres read the ground through `uniform_lookup`.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 
 from xt28_metrics.csv_table import read_columns
 from xt28_metrics.errors import CsvError
+from xt28_sim.model.compiled import uniform_lookup
 from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
 
 MAX_STEP_M = 0.05
@@ -43,9 +45,7 @@ class TerrainProfile:
             raise TerrainError(
                 f"{self.name}: grid step {self.step_m:g} m, must be in (0, {MAX_STEP_M:g}] m"
             )
-        object.__setattr__(
-            self, "_tracks", (self.z_m[:, LEFT].tolist(), self.z_m[:, RIGHT].tolist())
-        )
+        object.__setattr__(self, "z_m", np.ascontiguousarray(self.z_m, dtype=float))
         object.__setattr__(self, "_grid", self.x_m)
 
     @property
@@ -73,17 +73,11 @@ class TerrainProfile:
         return (self.z_m[i + 1, track] - self.z_m[i, track]) / self.step_m
 
     def height_slope(self, x_m: float, track: int) -> tuple[float, float]:
-        """Height and slope at one x on one track: the scalar fast path of the simulator."""
-        z = self._tracks[track]
-        u = (x_m - self.x0_m) / self.step_m
-        last = len(z) - 2
-        if u <= 0.0:
-            return z[0], 0.0
-        i = int(u)
-        if i > last:
-            return z[-1], 0.0
-        z0, z1 = z[i], z[i + 1]
-        return z0 + (u - i) * (z1 - z0), (z1 - z0) / self.step_m
+        """Height and slope at one x on one track, as the tyres see them."""
+        return uniform_lookup(self.z_m, self.x0_m, self.step_m, float(x_m), int(track))
+
+    def grid(self) -> TerrainProfile:
+        return self
 
     def require_covers(self, x_from_m: float, x_to_m: float) -> None:
         """Raise unless the profile spans [x_from_m, x_to_m] (a run must stay on it)."""

@@ -1,17 +1,21 @@
 """The terrain seam: what tyres, the plant and the run loop ask of the ground under the machine.
 
 A terrain is two tracks (left and right wheel tracks, REP 103: x forward, z up) with a height
-and a slope at any x along them, over a known extent. Any class with these members is a terrain
-(`TerrainProfile` is the gridded one); a run picks one by name from `run.options.TERRAIN_CHOICES`.
+and a slope at any x along them, over a known extent, and its uniform grid (`grid`). Any class
+with these members is a terrain (`TerrainProfile` is the gridded one); a run picks one by name
+from `run.options.TERRAIN_CHOICES`.
 """
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from xt28_metrics.errors import InputError
+
+if TYPE_CHECKING:
+    from xt28_sim.terrain.profile import TerrainProfile
 
 LEFT, RIGHT = 0, 1
 """The two tracks, as indices."""
@@ -51,4 +55,9 @@ class Terrain(Protocol):
 
     def require_covers(self, x_from_m: float, x_to_m: float) -> None:
         """Raise `TerrainError` unless the terrain spans [x_from_m, x_to_m]."""
+        ...
+
+    def grid(self) -> TerrainProfile:
+        """The terrain on a uniform grid, linear between its points: what the compiled tyres
+        read (every look-up above agrees with it)."""
         ...

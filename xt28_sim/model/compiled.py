@@ -1,0 +1,59 @@
+"""Compiled per-step code: the decorator of every per-step kernel, and the shared look-up.
+
+The physics step's models (kinematics, tyres, suspension elements, drives) are numba functions,
+compiled on first use on this machine and cached on disk beside their modules (`__pycache__`), so
+that a later process loads them in milliseconds. A cold compile takes some seconds: it is
+reported on stderr as it starts and ends, not left as a silent pause.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numba
+from numba.core import event
+
+compiled = numba.njit(cache=True, nogil=True, error_model="numpy")
+"""Decorator of a per-step kernel: no Python objects, cached on disk, IEEE division (a zero
+divisor gives inf or NaN, as numpy does, and no check per division)."""
+
+
+class _CompileReport(event.Listener):
+    """Reports each top-level cold compile (a cache miss): what, and how long it took."""
+
+    def __init__(self) -> None:
+        self._depth = 0
+        self._started = 0.0
+
+    def on_start(self, ev: event.Event) -> None:
+        self._depth += 1
+        if self._depth == 1:
+            self._started = time.perf_counter()
+            name = ev.data["dispatcher"].py_func.__qualname__
+            print(f"xt28: compiling {name} (first use on this machine; cached afterwards)...",
+                  file=sys.stderr, flush=True)  # fmt: skip
+
+    def on_end(self, ev: event.Event) -> None:
+        self._depth -= 1
+        if self._depth == 0:
+            took = time.perf_counter() - self._started
+            print(f"xt28: compiled in {took:.1f} s", file=sys.stderr, flush=True)
+
+
+event.register("numba:compile", _CompileReport())
+
+
+@compiled
+def uniform_lookup(table, x0, step, x, column):
+    """Value and slope d/dx at x of the linear interpolant of table[:, column] sampled at
+    x0 + i * step, held at the end values (zero slope) outside: terrain grids and geometry
+    tables."""
+    u = (x - x0) / step
+    if u <= 0.0:
+        return table[0, column], 0.0
+    i = int(u)
+    if i > table.shape[0] - 2:
+        return table[-1, column], 0.0
+    v0, v1 = table[i, column], table[i + 1, column]
+    return v0 + (u - i) * (v1 - v0), (v1 - v0) / step
