@@ -1,10 +1,11 @@
-"""Benchmark: real-time factor of the simulator runner against bare pybullet stepping, one core.
+"""Benchmark: the simulator runner's cost per physics step against bare pybullet stepping, one core.
 
-For the point and the enveloping tyre (passive suspension, default physics step, the test track
-at 0.5 m/s for 30 s) it reports the runner's real-time factor (simulated seconds per wall
-second, plant build included) and, for the same multibody at the same step, that of a bare
-`stepSimulation` loop with no forces; their ratio is the runner's overhead. Goals (issue 3):
-RTF >= 100 (point), >= 30 (enveloping), overhead at most half the bare stepping time.
+For the point and the enveloping tyre (passive suspension) and active L-EGH with its controller
+in the loop (point tyre), at the default physics step on the test track at 0.5 m/s for 30 s, it
+reports the runner's wall time per physics step (plant build included) as a multiple of a bare
+`stepSimulation` of the same multibody at the same step with no forces, measured in the same
+run, and the real-time factor. Goals (issue 13): point <= 3.5 x, enveloping <= 4.5 x, L-EGH
+with the controller <= 4 x bare stepping.
 Run: `make bench` or `python bench/sim_realtime.py [--repeats 3]`.
 """
 
@@ -17,6 +18,7 @@ import time
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
+from xt28_control.controller import SuspensionController  # noqa: E402
 from xt28_sim.model.params import load_params  # noqa: E402
 from xt28_sim.physics.bullet import pybullet  # noqa: E402
 from xt28_sim.physics.plant import XT28Plant  # noqa: E402
@@ -50,15 +52,21 @@ def main() -> None:
     bare = min(bare_step_seconds(params, terrain) for _ in range(args.repeats))
     print(f"physics step {dt * 1e3:g} ms; bare stepSimulation {bare * 1e6:.1f} us/step, "
           f"RTF {dt / bare:.0f}")  # fmt: skip
-    for tire, goal in (("point", 100), ("enveloping", 30)):
-        config = RunConfig(params, terrain, 0.5, DURATION_S, "passive", tire)
-        wall = min(Simulator().run(config).wall_time_s for _ in range(args.repeats))
-        per_step = wall / (DURATION_S / dt)
-        print(
-            f"runner, {tire:10s} tyre: RTF {DURATION_S / wall:6.1f} (goal >= {goal}), "
-            f"{per_step * 1e6:5.1f} us/step = {per_step / bare:4.1f} x bare stepping "
-            f"(overhead {per_step / bare - 1:4.1f} x, goal <= 0.5 x)"
-        )
+    cases = (
+        ("point tyre", "passive", "point", None, 3.5),
+        ("enveloping tyre", "passive", "enveloping", None, 4.5),
+        ("active L-EGH", "active", "point", "l_egh", 4.0),
+    )
+    for name, suspension, tire, strategy, goal in cases:
+        walls = []
+        for _ in range(args.repeats):
+            controller = SuspensionController(strategy) if strategy else None
+            config = RunConfig(params, terrain, 0.5, DURATION_S, suspension, tire,
+                               controller=controller)  # fmt: skip
+            walls.append(Simulator().run(config).wall_time_s)
+        per_step = min(walls) / (DURATION_S / dt)
+        print(f"runner, {name:16s}: {per_step * 1e6:6.1f} us/step = {per_step / bare:4.1f} x bare "
+              f"(goal <= {goal:g} x), RTF {dt / per_step:5.1f}")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -3,7 +3,6 @@ the comparisons the seed paper's method rests on."""
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import load_params
@@ -142,38 +141,79 @@ def test_the_drives_hold_the_speed_and_the_run_stays_straight(params):
     assert ripple["constant_speed"] < 0.02 and ripple["constant_speed"] < ripple["hub_pi"] / 5
 
 
-@pytest.mark.parametrize(("suspension", "tire"), [("passive", "point"), ("active", "enveloping")])
+@pytest.mark.parametrize(
+    ("suspension", "tire"),
+    [("passive", "point"), ("active", "enveloping"), ("unsuspended", "point")],
+)
 def test_tyres_see_the_wheel_centres_of_the_step_they_act_in(params, suspension, tire):
-    """The wheel centre each tyre is given equals the forward kinematics of the state the same
-    step read (base pose and arm angles), not the link frames pybullet cached a step before."""
-    from xt28_sim.physics.plant import XT28Plant
+    """The wheel kinematics each tyre is given (the plant's own, from the base and joint states
+    the step read) equal pybullet's forward kinematics of that state: centres, their velocities,
+    the wheels' spin; and the step's record holds the state it read."""
+    from xt28_sim.physics.bullet import pybullet
+    from xt28_sim.physics.plant import WHEELS, XT28Plant
 
     plant = XT28Plant(params, load_test_track(), suspension, tire, 2.0, 3.0)
-    seen = []
-    forces = plant.tire.forces
-
-    def spy(centres, velocities, spins):
-        seen.append(np.array(centres))
-        return forces(centres, velocities, spins)
-
-    plant.tire.forces = spy
-    geometry = plant.geometry
-    pivot = np.stack(
-        [geometry.pivot_x_m, geometry.corner_y_m, np.full(6, params.geometry.pivot_height_m)],
-        axis=1,
-    )
-    principal = Rotation.from_matrix(plant.inertial_rotation)
     try:
         for _ in range(200):
+            links = pybullet.getLinkStates(
+                plant.body, WHEELS, computeLinkVelocity=1, computeForwardKinematics=1,
+                physicsClientId=plant.client,
+            )  # fmt: skip
+            pose = pybullet.getBasePositionAndOrientation(plant.body, physicsClientId=plant.client)
             plant.step(np.full(6, np.nan))
-            state = plant.last
-            chassis = Rotation.from_quat(state.base_inertial_quaternion) * principal.inv()
-            origin = np.array(state.base_position_m) - chassis.apply(geometry.sprung.com_m)
-            dx, dz = geometry.wheel_offset(np.array(state.arm_q_rad))
-            local = pivot + np.stack([dx, np.zeros(6), dz], axis=1)
-            np.testing.assert_allclose(seen[-1], origin + chassis.apply(local), rtol=0, atol=1e-9)
+            wheels = plant._wheels
+            np.testing.assert_allclose(wheels[:, 0:3], [s[0] for s in links], rtol=0, atol=1e-9)
+            np.testing.assert_allclose(wheels[:, 3:6], [s[6] for s in links], rtol=0, atol=1e-9)
+            np.testing.assert_allclose(wheels[:, 6], [s[7][1] for s in links], rtol=0, atol=1e-9)
+            state = plant.log.latest(1)
+            np.testing.assert_array_equal(state.base_position_m[0], pose[0])
+            np.testing.assert_array_equal(state.base_inertial_quaternion[0], pose[1])
     finally:
         plant.close()
+
+
+@pytest.mark.parametrize("suspension", ["passive", "unsuspended"])
+def test_tyre_forces_as_generalised_forces_move_the_machine_as_the_forces_do(
+    params, monkeypatch, suspension
+):
+    """The plant applies the tyres' forces as a base force and torque and joint torques (their
+    virtual work): over 1000 steps on the track it moves as when pybullet applies each force at
+    its point on the wheel, to the last bits."""
+    from xt28_sim.physics import kinematics
+    from xt28_sim.physics.bullet import pybullet
+    from xt28_sim.physics.plant import WHEELS, XT28Plant
+    from xt28_sim.physics.plant_states import NORMAL_LOAD
+
+    plants = [XT28Plant(params, load_test_track(), suspension, "point", 2.0, 5.8) for _ in "ab"]
+    as_generalised = kinematics.generalised_forces
+    try:
+        for plant in plants:
+
+            def at_the_wheels(forces, wheels, pivots, axle, row, load, plant=plant):
+                row[NORMAL_LOAD] = forces[:, 6]
+                # applyExternalForce takes the lever from the link frames pybullet last computed
+                pybullet.getLinkStates(
+                    plant.body, WHEELS, computeForwardKinematics=1, physicsClientId=plant.client
+                )
+                for i, link in enumerate(WHEELS):
+                    pybullet.applyExternalForce(
+                        plant.body, link, forces[i, 0:3].tolist(), forces[i, 3:6].tolist(),
+                        pybullet.WORLD_FRAME, physicsClientId=plant.client,
+                    )  # fmt: skip
+
+            monkeypatch.setattr(
+                kinematics,
+                "generalised_forces",
+                as_generalised if plant is plants[0] else at_the_wheels,
+            )
+            for _ in range(1000):
+                plant.step(np.full(6, np.nan))
+        a, b = (plant.log.latest(1).rows[0] for plant in plants)
+        assert np.ptp(plants[0].log.rows[: plants[0].log.n, 2]) > 0.005  # it rode the obstacles
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    finally:
+        for plant in plants:
+            plant.close()
 
 
 def test_a_run_reports_the_travel_it_used(params):

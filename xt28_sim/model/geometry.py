@@ -158,13 +158,21 @@ class Geometry:
         length = np.hypot(rx, rz)
         return length, -(rx * dpx + rz * dpz) / length
 
-    def cylinder_tabled(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """`cylinder` by interpolation in a 0.5 mrad table (error below 1e-7 m): the fast path."""
+    TABLE_Q_RAD = (-1.2, 0.0005, 4801)
+    """The cylinder table's first arm angle, spacing and size: 0.5 mrad (error below 1e-7 m)."""
+
+    def cylinder_table(self) -> np.ndarray:
+        """(n, 2): cylinder length and lever at the TABLE_Q_RAD angles, for `uniform_lookup`."""
         if not hasattr(self, "_table"):
-            grid = np.linspace(-1.2, 1.2, 4801)
-            self._table = (grid, *self.cylinder(grid))
-        grid, length, lever = self._table
-        return np.interp(q_rad, grid, length), np.interp(q_rad, grid, lever)
+            first, step, n = self.TABLE_Q_RAD
+            self._table = np.column_stack(self.cylinder(first + step * np.arange(n)))
+        return self._table
+
+    def cylinder_tabled(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`cylinder` by interpolation in the table: the fast path."""
+        first, step, n = self.TABLE_Q_RAD
+        grid, table = first + step * np.arange(n), self.cylinder_table()
+        return np.interp(q_rad, grid, table[:, 0]), np.interp(q_rad, grid, table[:, 1])
 
     def unsprung_moment_n_m(self, q_rad: np.ndarray) -> np.ndarray:
         """Gravity torque of wheel and arm about the pivot, in the +q (wheel up) sense."""

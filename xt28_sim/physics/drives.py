@@ -1,10 +1,11 @@
 """The drive seam: what moves the machine forward, as torques on the wheel hubs and a force on the
 sprung body.
 
-A drive is given, each physics step, the hub speeds (relative to the arms, as the motors'
-encoders see them) and the machine's forward speed, and answers with six hub torques and a force
-along world x on the sprung body's centre of mass. The plant applies both and knows no drive by
-name; a run picks one from `DRIVES`.
+A drive is given, each physics step, the step's state row (`plant_states`: the hub speeds
+relative to the arms, as the motors' encoders see them, and the machine's forward speed) and
+adds six hub torques and a force along world x on the sprung body's centre of mass to the
+generalised forces (`kinematics.LOAD_SIZE`); its per-step work is compiled. The plant applies them
+and knows no drive by name; a run picks one from `DRIVES`.
 
 - `constant_speed` (`SpeedHold`): the seed paper's condition, "a constant velocity and a straight
   travelling path". The forward speed is held at the set value, as a multibody tool's motion on
@@ -22,9 +23,15 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
-from xt28_sim.model.params import MachineParams
+import numpy as np
 
-NO_TORQUE = [0.0] * 6
+from xt28_sim.model.compiled import compiled
+from xt28_sim.model.params import MachineParams
+from xt28_sim.physics.kinematics import BASE_FORCE, HUB_TORQUES
+from xt28_sim.physics.plant_states import BASE_VELOCITY, WHEEL_SPEED
+
+_FORWARD, _PUSH = BASE_VELOCITY.start, BASE_FORCE.start
+_HUB, _HUB_TORQUE = WHEEL_SPEED.start, HUB_TORQUES.start
 
 
 @dataclass(frozen=True)
@@ -39,8 +46,8 @@ class DriveSetting:
 
 
 class Drive(Protocol):
-    def forces(self, hub_speed_rad_s: list[float], forward_speed_m_s: float) -> tuple[list, float]:
-        """(six hub torques N m, force on the sprung body along world x N) for this step."""
+    def apply(self, row: np.ndarray, load: np.ndarray) -> None:
+        """Add this step's hub torques (N m) and push on the sprung body (N) to load."""
         ...
 
 
@@ -50,40 +57,48 @@ class SpeedHold:
 
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
         tau, mass = params.drive.speed_hold_time_constant_s, setting.machine_mass_kg
-        self.kp = mass / tau
-        self.ki = mass / (4.0 * tau * tau)
-        self.speed = setting.speed_m_s
-        self.dt = setting.dt_s
-        self._integral = 0.0
+        self.gains = np.array([mass / tau, mass / (4.0 * tau * tau), setting.speed_m_s,
+                               setting.dt_s])  # fmt: skip
+        """Proportional gain (N s/m), integral gain (N/m), set speed (m/s), step (s)."""
+        self.integral = np.zeros(1)
 
-    def forces(self, hub_speed_rad_s, forward_speed_m_s):
-        error = self.speed - forward_speed_m_s
-        self._integral += error * self.dt
-        return NO_TORQUE, self.kp * error + self.ki * self._integral
+    def apply(self, row, load):
+        speed_hold(row, self.gains, self.integral, load)
+
+
+@compiled
+def speed_hold(row, gains, integral, load):
+    error = gains[2] - row[_FORWARD]
+    integral[0] += error * gains[3]
+    load[_PUSH] += gains[0] * error + gains[1] * integral[0]
 
 
 class HubSpeedLoops:
     """Torque-limited PI loops holding each wheel at its set speed (no wind-up while saturated)."""
 
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
-        self.p = params.hub_motor
-        self.target = setting.wheel_speed_rad_s
-        self.dt = setting.dt_s
-        self._integral = [0.0] * 6
+        hub = params.hub_motor
+        self.target = np.asarray(setting.wheel_speed_rad_s, dtype=float)
+        self.gains = np.array([hub.speed_gain_nm_s_per_rad, hub.integral_gain_nm_per_rad,
+                               hub.torque_max_nm, setting.dt_s])  # fmt: skip
+        """Proportional gain (N m s/rad), integral gain (N m/rad), torque limit (N m), step (s)."""
+        self.integral = np.zeros(6)
 
-    def forces(self, hub_speed_rad_s, forward_speed_m_s):
-        hub, dt, integral = self.p, self.dt, self._integral
-        kp, ki, limit = hub.speed_gain_nm_s_per_rad, hub.integral_gain_nm_per_rad, hub.torque_max_nm
-        torques = []
-        for i in range(6):
-            error = self.target[i] - hub_speed_rad_s[i]
-            raw = kp * error + ki * integral[i]
-            if -limit <= raw <= limit:
-                integral[i] += error * dt
-                torques.append(raw)
-            else:
-                torques.append(limit if raw > 0.0 else -limit)
-        return torques, 0.0
+    def apply(self, row, load):
+        hub_speed_loops(row, self.target, self.gains, self.integral, load)
+
+
+@compiled
+def hub_speed_loops(row, target, gains, integral, load):
+    kp, ki, limit, dt = gains[0], gains[1], gains[2], gains[3]
+    for i in range(6):
+        error = target[i] - row[_HUB + i]
+        raw = kp * error + ki * integral[i]
+        if -limit <= raw <= limit:
+            integral[i] += error * dt
+            load[_HUB_TORQUE + i] += raw
+        else:
+            load[_HUB_TORQUE + i] += limit if raw > 0.0 else -limit
 
 
 class FreeRolling:
@@ -92,8 +107,8 @@ class FreeRolling:
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
         pass
 
-    def forces(self, hub_speed_rad_s, forward_speed_m_s):
-        return NO_TORQUE, 0.0
+    def apply(self, row, load):
+        pass
 
 
 DRIVES: dict[str, Callable[[MachineParams, DriveSetting], Drive]] = {

@@ -1,7 +1,8 @@
 """The force-element seam: what acts about the machine's joints besides gravity and the tyres.
 
-An element gives a torque about each of the six arm pivots from their angles and rates and the
-controller's held command, keeping whatever state its hardware has. The plant sums its elements
+An element adds a torque about each of the six arm pivots from their angles and rates and the
+controller's held command, keeping whatever state its hardware has; its per-step work is
+compiled (`xt28_sim.model.compiled`). The plant sums its elements
 and applies the totals; it knows no
 element by name, so a new one (a hydraulic actuator, a friction) is a class here, added to
 the plant's element list.
@@ -20,31 +21,19 @@ from typing import Protocol
 
 import numpy as np
 
+from xt28_sim.model.compiled import compiled, uniform_lookup
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import BumpStopParams
 from xt28_sim.physics.suspension import SuspensionElement
 
 
 class ForceElement(Protocol):
-    def torques(
-        self, q_rad: list[float], rate_rad_s: list[float], command: np.ndarray
-    ) -> list[float] | None:
-        """Torque about each of the six joints for this physics step (N m, in the joints'
-        positive sense); None when the element exerts none this step."""
+    def apply(
+        self, q_rad: np.ndarray, rate_rad_s: np.ndarray, command: np.ndarray, torques: np.ndarray
+    ) -> None:
+        """Add the torque about each of the six joints for this physics step to torques (N m,
+        in the joints' positive sense)."""
         ...
-
-
-def total_torques(
-    elements: list[ForceElement], q_rad: list[float], rate_rad_s: list[float], command: np.ndarray
-) -> list[float]:
-    """The elements' torques summed per joint, in list order (zeros without any)."""
-    total = None
-    for element in elements:
-        torques = element.torques(q_rad, rate_rad_s, command)
-        if torques is None:
-            continue
-        total = torques if total is None else [a + b for a, b in zip(total, torques, strict=True)]
-    return [0.0] * len(q_rad) if total is None else total
 
 
 class CylinderElements:
@@ -52,15 +41,34 @@ class CylinderElements:
 
     def __init__(self, element: SuspensionElement, geometry: Geometry) -> None:
         self.element = element
-        self.geometry = geometry
-        self.force_n: list[float] = [0.0] * 6
+        self.table = geometry.cylinder_table()
+        self._grid = geometry.TABLE_Q_RAD[:2]
+        self.length_m, self.lever_m, self.rate_m_s = np.zeros(6), np.zeros(6), np.zeros(6)
+        self.force_n = np.zeros(6)
         """Applied cylinder force of the last step (push > 0), as the load cells read it."""
 
-    def torques(self, q_rad, rate_rad_s, command):
-        length, lever = (v.tolist() for v in self.geometry.cylinder_tabled(np.array(q_rad)))
-        rate = [dl * w for dl, w in zip(lever, rate_rad_s, strict=True)]
-        self.force_n = self.element.force(length, rate, command)
-        return [f * dl for f, dl in zip(self.force_n, lever, strict=True)]
+    def apply(self, q_rad, rate_rad_s, command, torques):
+        cylinder_motion(q_rad, rate_rad_s, self.table, *self._grid, self.length_m, self.lever_m,
+                        self.rate_m_s)  # fmt: skip
+        self.element.apply(self.length_m, self.rate_m_s, command, self.force_n)
+        add_products(torques, self.force_n, self.lever_m)
+
+
+@compiled
+def cylinder_motion(q, rate, table, q0, step, length, lever, length_rate):
+    """Cylinder length, lever dL/dq and rate dL/dt from the arm angles and rates (the table of
+    `Geometry.cylinder_table`)."""
+    for i in range(6):
+        length[i] = uniform_lookup(table, q0, step, q[i], 0)[0]
+        lever[i] = uniform_lookup(table, q0, step, q[i], 1)[0]
+        length_rate[i] = lever[i] * rate[i]
+
+
+@compiled
+def add_products(total, a, b):
+    """total += a * b, element by element."""
+    for i in range(total.size):
+        total[i] += a[i] * b[i]
 
 
 class BumpStops:
@@ -68,27 +76,30 @@ class BumpStops:
     (low) and fully closed (high); counts each new contact."""
 
     def __init__(self, params: BumpStopParams, low_rad: float, high_rad: float) -> None:
-        self.p = params
-        self.low, self.high = low_rad, high_rad
-        self._clear = [False] * 6
-        self.active = self._clear
+        self.limits = np.array([low_rad, high_rad, params.stiffness_n_m_per_rad,
+                                params.damping_n_m_s_per_rad])  # fmt: skip
+        self.active = np.zeros(6, dtype=np.bool_)
         """Which arms touched a stop in the last step."""
         self.contacts = 0
         """New contacts over the run (an arm reaching a stop it did not touch the step before)."""
 
-    def torques(self, q_rad, rate_rad_s, command):
-        low, high = self.low, self.high
-        if max(q_rad) <= high and min(q_rad) >= low:
-            self.active = self._clear
-            return None
-        k, c = self.p.stiffness_n_m_per_rad, self.p.damping_n_m_s_per_rad
-        torques, touching = [], []
-        for angle, speed in zip(q_rad, rate_rad_s, strict=True):
-            over = angle - high if angle > high else (angle - low if angle < low else 0.0)
-            torque = -k * over - c * speed if over != 0.0 else 0.0
+    def apply(self, q_rad, rate_rad_s, command, torques):
+        self.contacts += bump_stop_torques(q_rad, rate_rad_s, self.limits, self.active, torques)
+
+
+@compiled
+def bump_stop_torques(q, rate, limits, active, torques):
+    """Add the stops' torques (limits: low and high angle, stiffness, damping); the arms
+    touching a stop into active; the number of new contacts."""
+    low, high, k, c = limits[0], limits[1], limits[2], limits[3]
+    new = 0
+    for i in range(6):
+        over = q[i] - high if q[i] > high else (q[i] - low if q[i] < low else 0.0)
+        touching = over != 0.0
+        if touching:
+            torque = -k * over - c * rate[i]
             # A stop pushes back, never pulls the arm in.
-            torques.append(min(torque, 0.0) if over > 0.0 else max(torque, 0.0))
-            touching.append(over != 0.0)
-        self.contacts += sum(t and not a for t, a in zip(touching, self.active, strict=True))
-        self.active = touching
-        return torques
+            torques[i] += min(torque, 0.0) if over > 0.0 else max(torque, 0.0)
+            new += not active[i]
+        active[i] = touching
+    return new

@@ -5,12 +5,14 @@ articulation joints are locked, as the steering cylinders hold them on straight 
 base; six arms hang on revolute pivots about y (fixed joints at the static angle when
 unsuspended); six wheels spin on revolute hubs at the arm ends. Nothing has a collision shape:
 pybullet integrates the multibody, and every ground force is this project's tyre model (the
-`tires` seam) applied as an external force. Everything else acting about the joints is a force
-element (the `force_elements` seam): cylinders and bump stops on the arm pivots. The drive (the
-`drives` seam) acts on the wheel hubs and the sprung body.
+`tires` seam), applied as the generalised forces it exerts (`kinematics`). Everything else
+acting about the joints is a force element (the `force_elements` seam): cylinders and bump stops
+on the arm pivots. The drive (the `drives` seam) acts on the wheel hubs and the sprung body.
 
-One `step` is one physics step. The plant exposes the raw state it reads; `sensors` turns it into
-what the machine's sensors would show.
+One `step` is one physics step: one read of the base and joint states, the compiled models of
+each seam, one write of the joint torques and the base's force and torque. The plant records
+the raw state it read, a row per step (`plant_states`); `sensors` turns rows into what the
+machine's sensors would show.
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -26,36 +27,25 @@ from scipy.spatial.transform import Rotation
 from xt28_metrics.errors import InputError
 from xt28_sim.model.geometry import G_M_S2, Geometry, StaticState
 from xt28_sim.model.params import MachineParams
+from xt28_sim.physics import kinematics
 from xt28_sim.physics.bullet import pybullet
 from xt28_sim.physics.drives import DRIVES, DriveSetting
-from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement, total_torques
+from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement
+from xt28_sim.physics.kinematics import MachineFrame
+from xt28_sim.physics.plant_states import (
+    ARM_ANGLE,
+    ARM_RATE,
+    CYLINDER_FORCE,
+    PlantStates,
+    StateLog,
+)
 from xt28_sim.physics.suspension import SuspensionElement, make_element
-from xt28_sim.physics.tires import TireForces, make_tire
+from xt28_sim.physics.tires import make_tire
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
 
 ARMS = list(range(0, 12, 2))
 WHEELS = list(range(1, 12, 2))
 """Link (and joint) indices: pybullet orders links depth-first, each arm followed by its wheel."""
-
-
-@dataclass
-class PlantState:
-    """The state one step read before stepping, as pybullet gave it (world axes, SI)."""
-
-    base_position_m: tuple[float, float, float]
-    """Centre of mass of the sprung body."""
-    base_inertial_quaternion: tuple[float, float, float, float]
-    """Principal axes of the sprung body, [x, y, z, w]; `SensorModel` gives the chassis'."""
-    base_velocity_m_s: tuple[float, float, float]
-    base_angular_velocity_rad_s: tuple[float, float, float]
-    arm_q_rad: list[float]
-    arm_rate_rad_s: list[float]
-    wheel_speed_rad_s: list[float]
-    """Hub speed relative to the arm, as the motor's encoder sees it."""
-    cylinder_force_n: list[float]
-    tire: TireForces
-    command: np.ndarray
-    """The controller's command held during this step (NaN: none)."""
 
 
 def _principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -115,10 +105,10 @@ class XT28Plant:
         if gui and not os.environ.get("DISPLAY"):
             raise InputError("--gui needs a display: DISPLAY is not set")
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
-        self._zeros, self._nan = [0.0] * 6, [math.nan] * 6
-        self._static_q = self.static.arm_q_rad.tolist()
-        self._states: list[PlantState] = []
-        self.last: PlantState | None = None
+        self.log = StateLog()
+        self._wheels = np.zeros((6, kinematics.WHEEL_COLUMNS))
+        self._forces = np.zeros((6, kinematics.FORCE_COLUMNS))
+        self._load = np.zeros(kinematics.LOAD_SIZE)
         self._rolling_radius = params.tire.radius_m - self.tire.static_deflection_m(
             self.static.wheel_load_n
         )
@@ -142,6 +132,10 @@ class XT28Plant:
         length = p.geometry.arm_length_m
         arm_com = 0.5 * length * g.arm_direction
         wheel_at = length * g.arm_direction
+        pivots = np.column_stack([g.pivot_x_m, g.corner_y_m, np.full(6, p.geometry.pivot_height_m)])
+        self.frame = MachineFrame(
+            axes, g.sprung.com_m, pivots, wheel_at, None if suspended else self.static.arm_q_rad
+        )
         link = {
             k: []
             for k in ("mass", "col", "vis", "pos", "orn", "ipos", "iorn", "parent", "joint", "axis")
@@ -213,6 +207,8 @@ class XT28Plant:
         for j, setting in settings:
             pybullet.changeDynamics(self.body, j, physicsClientId=c, **setting)
         self.joints = (ARMS if suspended else []) + WHEELS
+        self._torque_slice = slice(0, 12) if suspended else kinematics.HUB_TORQUES
+        """The generalised forces of the joints, in `joints` order."""
         omega = self.speed_m_s / self._rolling_radius
         pybullet.setJointMotorControlArray(
             self.body,
@@ -278,55 +274,39 @@ class XT28Plant:
     # -- stepping ---------------------------------------------------------------------------
 
     def step(self, command: np.ndarray) -> None:
-        """Read the state, apply the tyre forces and the elements' torques under `command`, step.
-
-        The state read (before the step) lands in `last` and among the `take_states()`.
-        """
-        c, body = self.client, self.body
-        # Without computeForwardKinematics pybullet returns the link frames cached before the
-        # last stepSimulation: the tyres would act on wheel centres one step old.
-        links = pybullet.getLinkStates(
-            body, WHEELS, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=c
+        """Read the state, apply the tyre forces, the elements' torques under `command` and the
+        drive's, step. The state read (before the step) is the log's next row."""
+        c, body, log = self.client, self.body, self.log
+        base_pose = pybullet.getBasePositionAndOrientation(body, physicsClientId=c)
+        base_twist = pybullet.getBaseVelocity(body, physicsClientId=c)
+        q, qd, _, _ = zip(
+            *pybullet.getJointStates(body, self.joints, physicsClientId=c), strict=True
         )
-        joints = pybullet.getJointStates(body, self.joints, physicsClientId=c)
-        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=c)
-        velocity, angular = pybullet.getBaseVelocity(body, physicsClientId=c)
-        centres = [s[0] for s in links]
-        tire = self.tire.forces(centres, [s[6] for s in links], [s[7][1] for s in links])
-        for i, link in enumerate(WHEELS):
-            pybullet.applyExternalForce(
-                body,
-                link,
-                (tire.fx[i], tire.fy[i], tire.fz[i]),
-                (tire.at_x[i], centres[i][1], tire.at_z[i]),
-                pybullet.WORLD_FRAME,
-                physicsClientId=c,
-            )
-        wheel_speed = [j[1] for j in joints[-6:]]
-        torques, push = self.drive.forces(wheel_speed, velocity[0])
-        if push:
-            pybullet.applyExternalForce(
-                body, -1, (push, 0.0, 0.0), pos, pybullet.WORLD_FRAME, physicsClientId=c
-            )
-        if self.cylinders is None:
-            arm_q, arm_rate, force = self._static_q, self._zeros, self._nan
-        else:
-            arm_q, arm_rate = [j[0] for j in joints[:6]], [j[1] for j in joints[:6]]
-            torques = total_torques(self.arm_elements, arm_q, arm_rate, command) + torques
-            force = self.cylinders.force_n
-        pybullet.setJointMotorControlArray(
-            body, self.joints, pybullet.TORQUE_CONTROL, forces=torques, physicsClientId=c
-        )
+        row = log.next_row()
+        wheels, forces, load, frame = self._wheels, self._forces, self._load, self.frame
+        kinematics.wheel_kinematics(base_pose, base_twist, q, qd, command, row, wheels, load,
+                                    *frame.arrays)  # fmt: skip
+        self.tire.contact(wheels, forces)
+        kinematics.generalised_forces(forces, wheels, frame.pivots_world, frame.axle_world, row,
+                                      load)  # fmt: skip
+        self.drive.apply(row, load)
+        if self.cylinders is not None:
+            arm_q, arm_rate = row[ARM_ANGLE], row[ARM_RATE]
+            for element in self.arm_elements:
+                element.apply(arm_q, arm_rate, command, load[kinematics.ARM_TORQUES])
+            row[CYLINDER_FORCE] = self.cylinders.force_n
+        pybullet.setJointMotorControlArray(body, self.joints, pybullet.TORQUE_CONTROL,
+                                           forces=load[self._torque_slice].tolist(),
+                                           physicsClientId=c)  # fmt: skip
+        pybullet.applyExternalForce(body, -1, load[kinematics.BASE_FORCE].tolist(), base_pose[0],
+                                    pybullet.WORLD_FRAME, physicsClientId=c)  # fmt: skip
+        pybullet.applyExternalTorque(body, -1, load[kinematics.BASE_TORQUE].tolist(),
+                                     pybullet.WORLD_FRAME, physicsClientId=c)  # fmt: skip
         pybullet.stepSimulation(physicsClientId=c)
-        self.last = PlantState(
-            pos, quat, velocity, angular, arm_q, arm_rate, wheel_speed, force, tire, command
-        )
-        self._states.append(self.last)
 
-    def take_states(self) -> list[PlantState]:
+    def take_states(self) -> PlantStates:
         """The states read since the last call, oldest first (they are then forgotten)."""
-        states, self._states = self._states, []
-        return states
+        return self.log.take()
 
     @property
     def bump_stop_contacts(self) -> int:
@@ -358,7 +338,8 @@ class XT28Plant:
 
     def show(self, sim_time_s: float, wall_start_s: float) -> None:
         """Viewer: follow the machine and pace the run to the wall clock."""
-        position = self.last.base_position_m if self.last is not None else (0.0, 0.0, 1.0)
+        latest = self.log.latest(1)
+        position = latest.base_position_m[0].tolist() if latest is not None else [0.0, 0.0, 1.0]
         pybullet.resetDebugVisualizerCamera(9.0, 35.0, -20.0, list(position),
                                             physicsClientId=self.client)  # fmt: skip
         ahead = sim_time_s - (time.perf_counter() - wall_start_s)

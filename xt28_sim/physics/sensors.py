@@ -6,8 +6,6 @@ is exact for pybullet's semi-implicit Euler integrator.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -15,9 +13,7 @@ from xt28_sim.model import quaternion
 from xt28_sim.model.geometry import G_M_S2
 from xt28_sim.model.params import SensorParams
 from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock
-
-if TYPE_CHECKING:
-    from xt28_sim.physics.plant import PlantState
+from xt28_sim.physics.plant_states import PlantStates
 
 GRAVITY = np.array([0.0, 0.0, -G_M_S2])
 
@@ -47,24 +43,22 @@ class SensorModel:
 
     def process(
         self,
-        states: list[PlantState],
+        states: PlantStates,
         first_step: int,
-        before: PlantState | None = None,
+        before: PlantStates | None = None,
         truth: bool = True,
     ) -> tuple[SensorBlock, GroundTruthBlock | None]:
         """Readings of consecutive states, the first being physics step `first_step`.
 
-        `before` is the state preceding the first (for the IMUs' first acceleration); without
+        `before` ends with the state preceding the first (for the IMUs' first acceleration); without
         it the first acceleration is zero. With truth=False only the sensors are computed.
         """
-        block = states if before is None else [before, *states]
+        block = states if before is None else before.tail().then(states)
         skip = 0 if before is None else 1
-        quat = quaternion.multiply(
-            np.array([s.base_inertial_quaternion for s in block]), self._principal_inverse
-        )  # chassis in world
-        matrix = quaternion.to_matrix(quat)
-        velocity = np.array([s.base_velocity_m_s for s in block])
-        angular = np.array([s.base_angular_velocity_rad_s for s in block])
+        quat = quaternion.multiply(block.base_inertial_quaternion, self._principal_inverse)
+        matrix = quaternion.to_matrix(quat)  # chassis in world
+        velocity = block.base_velocity_m_s
+        angular = block.base_angular_velocity_rad_s
         # Both IMUs at once: velocity of each sensor point, its change over a step, in body axes.
         levers = np.einsum("nij,kj->nki", matrix, self._offsets)
         points = velocity[:, None, :] + quaternion.cross(angular[:, None, :], levers)
@@ -77,16 +71,16 @@ class SensorModel:
             t_s=(first_step + np.arange(len(states))) * self.dt,
             seat_imu=ImuBlock(specific[:, 0], rate, quat),
             chassis_imu=ImuBlock(specific[:, 1], rate, quat),
-            arm_angle_rad=np.array([s.arm_q_rad for s in states]),
-            arm_rate_rad_s=np.array([s.arm_rate_rad_s for s in states]),
-            cylinder_force_n=np.array([s.cylinder_force_n for s in states]),
-            wheel_speed_rad_s=np.array([s.wheel_speed_rad_s for s in states]),
+            arm_angle_rad=states.arm_q_rad,
+            arm_rate_rad_s=states.arm_rate_rad_s,
+            cylinder_force_n=states.cylinder_force_n,
+            wheel_speed_rad_s=states.wheel_speed_rad_s,
         )
         if not truth:
             return sensors, None
-        position = np.array([s.base_position_m for s in states])
+        position = states.base_position_m
         return sensors, GroundTruthBlock(
-            wheel_load_n=np.array([s.tire.normal_n for s in states]),
+            wheel_load_n=states.normal_load_n,
             chassis_position_m=position + body @ self._origin,
             chassis_rpy_rad=quaternion.roll_pitch_yaw(body),
             chassis_velocity_m_s=velocity[skip:],

@@ -13,6 +13,10 @@ height: F_spring = F0 + k (L0 - L), with L0, F0 of the static state.
 - `active`: actuator force following the command with a first-order lag and a rate limit, in
   parallel with a spring (whose preload carries the static load) and a damper; the total stays
   within the cylinder's push and pull capacity. Command: actuator force, N (NaN keeps the last).
+
+Each element's law is a compiled kernel (`xt28_sim.model.compiled`) of one signature, `law`:
+(length, rate, command, static length, static force, parameters, state, force out, damper force
+out) -> corners at capacity; its parameters and state are arrays the element holds.
 """
 
 from __future__ import annotations
@@ -20,13 +24,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
+
 from xt28_metrics.errors import InputError
 from xt28_sim.model.commands import KINDS, cylinder_capacity_n
+from xt28_sim.model.compiled import compiled
 from xt28_sim.model.params import CylinderParams, SuspensionParams
-
-
-def _clip(value: float, low: float, high: float) -> float:
-    return low if value < low else (high if value > high else value)
 
 
 class SuspensionElement:
@@ -39,99 +42,144 @@ class SuspensionElement:
         params: SuspensionParams,
         static_length_m: Sequence[float],
         static_force_n: Sequence[float],
-        stiffness_n_per_m: float,
-        dt_s: float,
+        law_params: Sequence[float],
+        state_rows: int,
     ) -> None:
         self.p = params
-        self.l0 = [float(v) for v in static_length_m]
-        self.f0 = [float(v) for v in static_force_n]
-        self.k = stiffness_n_per_m
-        self.dt = dt_s
-        self.damper_force_n = [0.0] * 6
+        self.l0 = np.asarray(static_length_m, dtype=float).copy()
+        self.f0 = np.asarray(static_force_n, dtype=float).copy()
+        self.params = np.asarray(law_params, dtype=float)
+        """The law's parameters (spring stiffness N/m first)."""
+        self.state = np.zeros((max(state_rows, 1), 6))
+        self.damper_force_n = np.zeros(6)
         """Force of the dissipative part in the last step (for energy checks)."""
         self.saturated_steps = 0
         """Corner-steps at the cylinder's push or pull capacity (an actuator limit)."""
 
-    def springs(self, length_m: Sequence[float]) -> list[float]:
-        k = self.k
-        return [f0 + k * (l0 - x) for f0, l0, x in zip(self.f0, self.l0, length_m, strict=True)]
+    @property
+    def k(self) -> float:
+        """Spring stiffness (N/m)."""
+        return float(self.params[0])
 
-    def force(
-        self, length_m: Sequence[float], rate_m_s: Sequence[float], command: Sequence[float]
-    ) -> list[float]:
-        """Applied cylinder force of each corner for this physics step."""
-        raise NotImplementedError
+    def springs(self, length_m: np.ndarray) -> np.ndarray:
+        """The preloaded spring's force at these lengths."""
+        return self.f0 + self.k * (self.l0 - np.asarray(length_m, dtype=float))
 
     @staticmethod
-    def _held(previous: list[float], command: Sequence[float]) -> list[float]:
-        """The new command where one is given, the previous where it is NaN."""
-        return [p if math.isnan(c) else float(c) for p, c in zip(previous, command, strict=True)]
+    def law(length, rate, command, l0, f0, params, state, force, damper):
+        raise NotImplementedError
+
+    def apply(self, length: np.ndarray, rate: np.ndarray, command: np.ndarray,
+              force_out: np.ndarray) -> None:  # fmt: skip
+        """Applied cylinder force of each corner for this physics step into force_out."""
+        self.saturated_steps += self.law(length, rate, command, self.l0, self.f0, self.params,
+                                         self.state, force_out, self.damper_force_n)  # fmt: skip
+
+    def force(self, length_m, rate_m_s, command) -> list[float]:
+        """`apply` to sequences: the applied forces."""
+        out = np.empty(6)
+        self.apply(*(np.asarray(v, dtype=float) for v in (length_m, rate_m_s, command)), out)
+        return out.tolist()
+
+
+@compiled
+def _held(state, command):
+    """The new command where one is given, the previous (state[1]) where it is NaN."""
+    for i in range(6):
+        if not np.isnan(command[i]):
+            state[1, i] = command[i]
+
+
+@compiled
+def passive_law(length, rate, command, l0, f0, params, state, force, damper):
+    """Spring and linear damper; params: stiffness, damping."""
+    k, c = params[0], params[1]
+    for i in range(6):
+        damper[i] = -c * rate[i]
+        force[i] = f0[i] + k * (l0[i] - length[i]) + damper[i]
+    return 0
+
+
+@compiled
+def semi_active_law(length, rate, command, l0, f0, params, state, force, damper):
+    """Spring and a damper whose coefficient (state[0]) follows the held command (state[1])
+    clipped, with a first-order lag; params: stiffness, c_min, c_max, lag blend per step."""
+    k, low, high, blend = params[0], params[1], params[2], params[3]
+    _held(state, command)
+    for i in range(6):
+        c = state[0, i]
+        c = c + (min(max(state[1, i], low), high) - c) * blend
+        state[0, i] = c
+        damper[i] = -c * rate[i]
+        force[i] = f0[i] + k * (l0[i] - length[i]) + damper[i]
+    return 0
+
+
+@compiled
+def active_law(length, rate, command, l0, f0, params, state, force, damper):
+    """Actuator force (state[0]) following the held command (state[1]) with a lag and a rate
+    limit, with a spring and a damper, within the capacity; params: stiffness, damping, lag
+    blend, largest change per step, push and pull capacity."""
+    k, c, blend, step, push, pull = params[0], params[1], params[2], params[3], params[4], params[5]
+    _held(state, command)
+    saturated = 0
+    for i in range(6):
+        a = state[0, i]
+        # first-order lag, rate limit, and no wind-up past the capacity
+        a = min(max(a + min(max((state[1, i] - a) * blend, -step), step), -pull), push)
+        state[0, i] = a
+        damper[i] = -c * rate[i]
+        total = min(max(f0[i] + k * (l0[i] - length[i]) + damper[i] + a, -pull), push)
+        force[i] = total
+        saturated += (total == push) + (total == -pull)
+    return saturated
 
 
 class Passive(SuspensionElement):
     kind = "passive"
+    law = staticmethod(passive_law)
 
     def __init__(self, params, static_length_m, static_force_n, dt_s) -> None:
-        super().__init__(
-            params, static_length_m, static_force_n, params.spring_stiffness_n_per_m, dt_s
-        )
-
-    def force(self, length_m, rate_m_s, command):
-        c = self.p.damping_n_s_per_m
-        self.damper_force_n = [-c * v for v in rate_m_s]
-        return [f + d for f, d in zip(self.springs(length_m), self.damper_force_n, strict=True)]
+        p = params
+        super().__init__(p, static_length_m, static_force_n,
+                         (p.spring_stiffness_n_per_m, p.damping_n_s_per_m), 0)  # fmt: skip
 
 
 class SemiActive(SuspensionElement):
     kind = "semi_active"
+    law = staticmethod(semi_active_law)
 
     def __init__(self, params, static_length_m, static_force_n, dt_s) -> None:
-        super().__init__(
-            params, static_length_m, static_force_n, params.spring_stiffness_n_per_m, dt_s
-        )
-        c0 = _clip(params.damping_n_s_per_m, params.damping_min_n_s_per_m,
-                   params.damping_max_n_s_per_m)  # fmt: skip
-        self.damping = [c0] * 6
-        self._command = [c0] * 6
-        self._blend = 1.0 - math.exp(-dt_s / params.damper_time_constant_s)
+        p = params
+        blend = 1.0 - math.exp(-dt_s / p.damper_time_constant_s)
+        super().__init__(p, static_length_m, static_force_n,
+                         (p.spring_stiffness_n_per_m, p.damping_min_n_s_per_m,
+                          p.damping_max_n_s_per_m, blend), 2)  # fmt: skip
+        self.state[:] = min(max(p.damping_n_s_per_m, p.damping_min_n_s_per_m),
+                            p.damping_max_n_s_per_m)  # fmt: skip
 
-    def force(self, length_m, rate_m_s, command):
-        self._command = self._held(self._command, command)
-        low, high, blend = self.p.damping_min_n_s_per_m, self.p.damping_max_n_s_per_m, self._blend
-        self.damping = [
-            c + (_clip(target, low, high) - c) * blend
-            for c, target in zip(self.damping, self._command, strict=True)
-        ]
-        self.damper_force_n = [-c * v for c, v in zip(self.damping, rate_m_s, strict=True)]
-        return [f + d for f, d in zip(self.springs(length_m), self.damper_force_n, strict=True)]
+    @property
+    def damping(self) -> np.ndarray:
+        """The damping coefficient of each corner (N s/m)."""
+        return self.state[0]
 
 
 class Active(SuspensionElement):
     kind = "active"
+    law = staticmethod(active_law)
 
     def __init__(self, params, static_length_m, static_force_n, dt_s, capacity_n) -> None:
-        super().__init__(
-            params, static_length_m, static_force_n, params.active_spring_stiffness_n_per_m, dt_s
-        )
-        self.actuator_n = [0.0] * 6
-        self._command = [0.0] * 6
-        self._blend = 1.0 - math.exp(-dt_s / params.actuator_time_constant_s)
-        self._max_change = params.actuator_rate_limit_n_per_s * dt_s
-        self.push_n, self.pull_n = capacity_n
+        p = params
+        push, pull = capacity_n
+        super().__init__(p, static_length_m, static_force_n,
+                         (p.active_spring_stiffness_n_per_m, p.active_damping_n_s_per_m,
+                          1.0 - math.exp(-dt_s / p.actuator_time_constant_s),
+                          p.actuator_rate_limit_n_per_s * dt_s, push, pull), 2)  # fmt: skip
 
-    def force(self, length_m, rate_m_s, command):
-        self._command = self._held(self._command, command)
-        step, push, pull = self._max_change, self.push_n, self.pull_n
-        self.actuator_n = [  # first-order lag, rate limit, and no wind-up past the capacity
-            _clip(a + _clip((c - a) * self._blend, -step, step), -pull, push)
-            for a, c in zip(self.actuator_n, self._command, strict=True)
-        ]
-        c = self.p.active_damping_n_s_per_m
-        self.damper_force_n = [-c * v for v in rate_m_s]
-        parts = zip(self.springs(length_m), self.damper_force_n, self.actuator_n, strict=True)
-        applied = [_clip(f + d + a, -pull, push) for f, d, a in parts]
-        self.saturated_steps += applied.count(push) + applied.count(-pull)
-        return applied
+    @property
+    def actuator_n(self) -> np.ndarray:
+        """The actuator force of each corner (N)."""
+        return self.state[0]
 
 
 def make_element(

@@ -15,6 +15,10 @@ wheel, in world axes, with the point to apply it at. They never pull (lift-off g
 
 Longitudinal and lateral forces come from the same Fiala-type saturating slip law with a
 relaxation length, limited by mu N and combined on the friction circle.
+
+A model's `contact` is its per-step law, compiled (`xt28_sim.model.compiled`): wheels in, forces
+out, as arrays (`kinematics.WHEEL_COLUMNS`, `FORCE_COLUMNS`); `forces` is the same law for rigs and
+tests, one call with sequences.
 """
 
 from __future__ import annotations
@@ -28,7 +32,9 @@ import numpy as np
 from scipy import optimize
 
 from xt28_metrics.errors import InputError
+from xt28_sim.model.compiled import compiled, uniform_lookup
 from xt28_sim.model.params import TireParams
+from xt28_sim.physics.kinematics import FORCE_COLUMNS, WHEEL_COLUMNS
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
 
 TRACKS = (LEFT, RIGHT) * 3
@@ -52,13 +58,16 @@ Vec3 = tuple[float, float, float]
 
 
 class TireModel(Protocol):
+    def contact(self, wheels: np.ndarray, out: np.ndarray) -> None:
+        """Forces of the six tyres on their wheels for this physics step into out (6,
+        FORCE_COLUMNS) from the wheels' kinematics (6, WHEEL_COLUMNS): centres and velocities in
+        world axes, spins about the axles. Advances the slip state one step."""
+        ...
+
     def forces(
         self, centres: Sequence[Vec3], velocities: Sequence[Vec3], spins: Sequence[float]
     ) -> TireForces:
-        """Forces on the six wheels for this physics step (advances the slip state one step).
-
-        centres and velocities of the wheel centres in world axes; spins about the axles.
-        """
+        """`contact` of wheels given as sequences (rigs, tests)."""
         ...
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
@@ -67,14 +76,44 @@ class TireModel(Protocol):
         ...
 
 
-def fiala(slip: float, stiffness: float, limit_n: float) -> float:
+@compiled
+def fiala(slip, stiffness, limit_n):
     """Saturating slip force: slope `stiffness` at zero slip, limit_n (mu N) at full sliding."""
     if limit_n <= 0.0:
         return 0.0
     u = abs(slip) * stiffness / (3.0 * limit_n)
     if u >= 1.0:
-        return math.copysign(limit_n, slip)
-    return math.copysign(limit_n * u * (3.0 - 3.0 * u + u * u), slip)
+        return np.copysign(limit_n, slip)
+    return np.copysign(limit_n * u * (3.0 - 3.0 * u + u * u), slip)
+
+
+@compiled
+def slip_force(i, vx, vy, roll_speed, normal, state, p, dt):
+    """Longitudinal and lateral slip force of wheel i moving at (vx, vy) with its tread at
+    roll_speed under this normal load; advances its carcass deflections state[:, i] one step
+    (see `SlipForces`). p: relaxation length, friction coefficient, slip stiffness, cornering
+    stiffness."""
+    sigma, mu, cx, cy = p[0], p[1], p[2], p[3]
+    decay = abs(vx) / sigma
+    if decay * dt > 1e-9:
+        keep = np.exp(-decay * dt)
+        gain = (1.0 - keep) / decay
+    else:
+        keep, gain = 1.0, dt
+    limit = mu * normal
+    if limit <= 0.0:  # airborne: the carcass relaxes freely
+        state[0, i] *= keep
+        state[1, i] *= keep
+        return 0.0, 0.0
+    slide_x, slide_y = 3.0 * limit * sigma / cx, 3.0 * limit * sigma / cy
+    ux = min(max(state[0, i] * keep + (roll_speed - vx) * gain, -slide_x), slide_x)
+    uy = min(max(state[1, i] * keep - vy * gain, -slide_y), slide_y)
+    state[0, i], state[1, i] = ux, uy
+    fx, fy = fiala(ux / sigma, cx, limit), fiala(uy / sigma, cy, limit)
+    total = np.hypot(fx, fy)
+    if total > limit:
+        fx, fy = fx * limit / total, fy * limit / total
+    return fx, fy
 
 
 class SlipForces:
@@ -87,84 +126,71 @@ class SlipForces:
     """
 
     def __init__(self, params: TireParams, dt_s: float) -> None:
-        self.p = params
         self.dt = dt_s
-        self.ux = [0.0] * 6
-        self.uy = [0.0] * 6
+        self.params = np.array([params.relaxation_length_m, params.friction_coefficient,
+                                params.longitudinal_slip_stiffness_n,
+                                params.cornering_stiffness_n_per_rad])  # fmt: skip
+        self.state = np.zeros((2, 6))
+        """Carcass deflections u (m), longitudinal and lateral, per wheel."""
 
-    def forces(
-        self, vx: list[float], vy: list[float], roll_speed: list[float], normal: list[float]
-    ) -> tuple[list[float], list[float]]:
+    def forces(self, vx, vy, roll_speed, normal) -> tuple[list[float], list[float]]:
         """Slip forces of the six wheels, moving at (vx, vy) with their treads at roll_speed."""
-        p, dt, ux_all, uy_all = self.p, self.dt, self.ux, self.uy
-        sigma, mu = p.relaxation_length_m, p.friction_coefficient
-        cx, cy = p.longitudinal_slip_stiffness_n, p.cornering_stiffness_n_per_rad
-        exp, hypot = math.exp, math.hypot
-        fxs, fys = [], []
-        for i in range(6):
-            v = vx[i]
-            decay = (v if v > 0.0 else -v) / sigma
-            if decay * dt > 1e-9:
-                keep = exp(-decay * dt)
-                gain = (1.0 - keep) / decay
-            else:
-                keep, gain = 1.0, dt
-            limit = mu * normal[i]
-            if limit <= 0.0:  # airborne: the carcass relaxes freely
-                ux_all[i] *= keep
-                uy_all[i] *= keep
-                fxs.append(0.0)
-                fys.append(0.0)
-                continue
-            slide_x, slide_y = 3.0 * limit * sigma / cx, 3.0 * limit * sigma / cy
-            ux = ux_all[i] * keep + (roll_speed[i] - v) * gain
-            uy = uy_all[i] * keep - vy[i] * gain
-            ux = slide_x if ux > slide_x else (-slide_x if ux < -slide_x else ux)
-            uy = slide_y if uy > slide_y else (-slide_y if uy < -slide_y else uy)
-            ux_all[i], uy_all[i] = ux, uy
-            fx, fy = fiala(ux / sigma, cx, limit), fiala(uy / sigma, cy, limit)
-            total = hypot(fx, fy)
-            if total > limit:
-                fx, fy = fx * limit / total, fy * limit / total
-            fxs.append(fx)
-            fys.append(fy)
-        return fxs, fys
+        pairs = [slip_force(i, float(vx[i]), float(vy[i]), float(roll_speed[i]),
+                            float(normal[i]), self.state, self.params, self.dt)
+                 for i in range(6)]  # fmt: skip
+        return [f[0] for f in pairs], [f[1] for f in pairs]
 
 
-class PointTire:
+class _Tire:
+    """What every tyre model shares: `forces` from its `contact`, and its slip state."""
+
+    slip: SlipForces
+
+    def contact(self, wheels: np.ndarray, out: np.ndarray) -> None:
+        raise NotImplementedError
+
+    def forces(self, centres, velocities, spins) -> TireForces:
+        wheels = np.empty((6, WHEEL_COLUMNS))
+        wheels[:, 0:3], wheels[:, 3:6], wheels[:, 6] = centres, velocities, spins
+        out = np.empty((6, FORCE_COLUMNS))
+        self.contact(wheels, out)
+        return TireForces(*(out[:, k].tolist() for k in (0, 1, 2, 3, 5, 6)))
+
+
+class PointTire(_Tire):
     """Radial spring-damper at the point under the wheel centre."""
 
     def __init__(self, params: TireParams, terrain: Terrain, dt_s: float) -> None:
         self.p = params
-        self.terrain = terrain
+        self.grid = terrain.grid()
         self.slip = SlipForces(params, dt_s)
+        self._spring = np.array([params.radius_m, params.vertical_stiffness_n_per_m,
+                                 params.vertical_damping_n_s_per_m])  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
 
-    def forces(self, centres, velocities, spins) -> TireForces:
-        p = self.p
-        r0, k, c = p.radius_m, p.vertical_stiffness_n_per_m, p.vertical_damping_n_s_per_m
-        height_slope = self.terrain.height_slope
-        normals, xs, grounds, vxs, vys, rolls = [], [], [], [], [], []
-        for i in range(6):
-            x, _, z = centres[i]
-            vx, vy, vz = velocities[i]
-            ground, slope = height_slope(x, TRACKS[i])
-            deflection = r0 - (z - ground)
-            if deflection > 0.0:
-                normal = k * deflection + c * (slope * vx - vz)
-                normals.append(normal if normal > 0.0 else 0.0)
-                rolls.append(spins[i] * (r0 - deflection))
-            else:
-                normals.append(0.0)
-                rolls.append(spins[i] * r0)
-            xs.append(x)
-            grounds.append(ground)
-            vxs.append(vx)
-            vys.append(vy)
-        fx, fy = self.slip.forces(vxs, vys, rolls, normals)
-        return TireForces(fx, fy, normals, xs, grounds, normals)
+    def contact(self, wheels, out):
+        g, slip = self.grid, self.slip
+        point_contact(wheels, g.z_m, g.x0_m, g.step_m, self._spring, slip.params, slip.state,
+                      slip.dt, out)  # fmt: skip
+
+
+@compiled
+def point_contact(wheels, z_m, x0_m, step_m, spring, slip_params, slip_state, dt, out):
+    """The point tyre's forces (see `TireModel.contact`); spring: radius, stiffness, damping."""
+    r0, k, c = spring[0], spring[1], spring[2]
+    for i in range(6):
+        x, z, vx, vz, spin = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5], wheels[i, 6]
+        ground, slope = uniform_lookup(z_m, x0_m, step_m, x, i % 2)  # tracks left, right
+        deflection = r0 - (z - ground)
+        normal, roll = 0.0, spin * r0
+        if deflection > 0.0:
+            normal = max(k * deflection + c * (slope * vx - vz), 0.0)
+            roll = spin * (r0 - deflection)
+        fx, fy = slip_force(i, vx, wheels[i, 4], roll, normal, slip_state, slip_params, dt)
+        out[i, 0], out[i, 1], out[i, 2] = fx, fy, normal
+        out[i, 3], out[i, 4], out[i, 5], out[i, 6] = x, wheels[i, 1], ground, normal
 
 
 def _positive_part(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -205,7 +231,7 @@ class LevelContact:
     """d load / d (compression rate): the vertical damping."""
 
 
-class RadialSpringTire:
+class RadialSpringTire(_Tire):
     """Radial springs over the lower rim; each force is normal to the local surface it touches.
 
     Each spring's free length is the tyre radius; its distance to the ground along its ray is
@@ -271,10 +297,9 @@ class RadialSpringTire:
             low, high = np.where(deep, mid, low), np.where(deep, high, mid)
         return r0 - 0.5 * (low + high)
 
-    def forces(self, centres, velocities, spins) -> TireForces:
+    def contact(self, wheels, out):
         r0 = self.p.radius_m
-        centre = np.array(centres)
-        velocity = np.array(velocities)
+        centre, velocity, spins = wheels[:, 0:3], wheels[:, 3:6], wheels[:, 6]
         x, z = centre[:, :1], centre[:, 2:]
         rho = np.full((6, self.angles.size), r0)
         ground = np.empty_like(rho)
@@ -303,9 +328,8 @@ class RadialSpringTire:
         rolls = [spins[i] * (math.hypot(at_dx[i], at_dz[i]) if loaded[i] else r0) for i in range(6)]
         slips, fys = self.slip.forces(velocity[:, 0].tolist(), velocity[:, 1].tolist(), rolls,
                                       normals)  # fmt: skip
-        out = TireForces([], fys, [], [], [], normals)
         for i in range(6):
-            cx_i, _, cz_i = centres[i]
+            cx_i, cz_i = centre[i, 0], centre[i, 2]
             if not loaded[i]:
                 values = (0.0, 0.0, cx_i, cz_i - r0)
             else:
@@ -317,12 +341,11 @@ class RadialSpringTire:
                 total_moment = moments[i] + sz * slip * ux - sx * slip * uz
                 shift = (sz * fx - total_moment) / fz if abs(fz) > 1e-6 else sx
                 values = (fx, fz, cx_i + shift, cz_i + sz)
-            for column, value in zip((out.fx, out.fz, out.at_x, out.at_z), values, strict=True):
-                column.append(value)
-        return out
+            out[i, 0], out[i, 2], out[i, 3], out[i, 5] = values
+        out[:, 1], out[:, 4], out[:, 6] = fys, centre[:, 1], normals
 
 
-class TandemCamTire:
+class TandemCamTire(_Tire):
     """A radial spring-damper on the effective road of Schmeitz's tandem elliptical cams.
 
     Two cams of the shape (x / a_e)^c + (z / b_e)^c = 1 (a_e, b_e: the tyre radius scaled by
@@ -344,7 +367,7 @@ class TandemCamTire:
         self, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float
     ) -> None:
         self.p = params
-        self.terrain = terrain
+        self.grid = terrain.grid()
         r0 = params.radius_m
         deflection = nominal_load_n / params.vertical_stiffness_n_per_m
         self.contact_half_length_m = math.sqrt(2.0 * r0 * deflection - deflection * deflection)
@@ -357,49 +380,65 @@ class TandemCamTire:
         ratio = np.clip(1.0 - np.abs(self.cam_x_m / a_e) ** params.cam_order, 0.0, 1.0)
         self.cam_z_m = b_e * (1.0 - ratio ** (1.0 / params.cam_order))
         """Height of each cam sample above the cam's lowest point."""
-        offsets = np.concatenate(
-            [self.cam_x_m - 0.5 * self.base_m, self.cam_x_m + 0.5 * self.base_m]
-        )
-        self._offsets = offsets  # rear cam's samples, then the front cam's
+        # Cam samples less their heights above the lowest point: the rear cam's, the front's.
+        self._cams = np.array([
+            np.concatenate([self.cam_x_m - 0.5 * self.base_m, self.cam_x_m + 0.5 * self.base_m]),
+            np.tile(self.cam_z_m, 2),
+        ])  # fmt: skip
         self.slip = SlipForces(params, dt_s)
+        self._spring = np.array([r0, params.vertical_stiffness_n_per_m,
+                                 params.vertical_damping_n_s_per_m, self.base_m])  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
 
-    def effective_road(self, x_m: np.ndarray, tracks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Effective height (m) and slope dz/dx under wheel centres at x_m on these tracks."""
-        x = np.asarray(x_m, dtype=float)
-        samples = x[:, None] + self._offsets[None, :]
-        ground = np.empty_like(samples)
-        for track in (LEFT, RIGHT):
-            rows = tracks == track
-            if rows.any():
-                ground[rows] = self.terrain.track_heights(samples[rows], track)
-        n = self.cam_x_m.size
-        lift = ground - np.tile(self.cam_z_m, 2)[None, :]
-        rear, front = lift[:, :n].max(axis=1), lift[:, n:].max(axis=1)
-        return 0.5 * (rear + front), (front - rear) / self.base_m
+    def contact(self, wheels, out):
+        g, slip = self.grid, self.slip
+        tandem_cam_contact(wheels, g.z_m, g.x0_m, g.step_m, self._cams, self._spring,
+                           slip.params, slip.state, slip.dt, out)  # fmt: skip
 
-    def forces(self, centres, velocities, spins) -> TireForces:
-        p = self.p
-        r0, k, c = p.radius_m, p.vertical_stiffness_n_per_m, p.vertical_damping_n_s_per_m
-        centre, velocity = np.asarray(centres, dtype=float), np.asarray(velocities, dtype=float)
-        height, slope = self.effective_road(centre[:, 0], np.array(TRACKS))
+
+@compiled
+def tandem_cam_road(z_m, x0_m, step_m, x, track, cams, base_m):
+    """Effective road height (m) and slope dz/dx under a wheel centre at x: the plane through
+    the highest lift of each cam's samples (cams: offsets along x, heights above the lowest
+    point; the rear cam's half first)."""
+    n = cams.shape[1] // 2
+    rear = front = -np.inf
+    for j in range(2 * n):
+        lift = uniform_lookup(z_m, x0_m, step_m, x + cams[0, j], track)[0] - cams[1, j]
+        if j < n:
+            rear = max(rear, lift)
+        else:
+            front = max(front, lift)
+    return 0.5 * (rear + front), (front - rear) / base_m
+
+
+@compiled
+def tandem_cam_contact(wheels, z_m, x0_m, step_m, cams, spring, slip_params, slip_state, dt,
+                       out):  # fmt: skip
+    """The tandem-cam tyre's forces (see `TireModel.contact`); spring: radius, stiffness,
+    damping, cam base."""
+    r0, k, c = spring[0], spring[1], spring[2]
+    for i in range(6):
+        x, z, vx, vz = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5]
+        height, slope = tandem_cam_road(z_m, x0_m, step_m, x, i % 2, cams, spring[3])
         secant = np.sqrt(1.0 + slope * slope)
-        deflection = r0 - (centre[:, 2] - height) / secant
-        rate = (slope * velocity[:, 0] - velocity[:, 2]) / secant
-        normal = np.where(deflection > 0.0, np.maximum(k * deflection + c * rate, 0.0), 0.0)
-        lever = r0 - np.maximum(deflection, 0.0)  # centre to the plane
-        rolls = (np.asarray(spins) * lever).tolist()
-        normals = normal.tolist()
-        fx_slip, fys = self.slip.forces(velocity[:, 0].tolist(), velocity[:, 1].tolist(), rolls,
-                                        normals)  # fmt: skip
-        along = np.asarray(fx_slip) / secant  # slip force along the plane, (1, slope)
-        fx = -normal * slope / secant + along
-        fz = normal / secant + along * slope
-        at_x = centre[:, 0] + lever * slope / secant  # the foot of the centre on the plane
-        at_z = centre[:, 2] - lever / secant
-        return TireForces(fx.tolist(), fys, fz.tolist(), at_x.tolist(), at_z.tolist(), normals)
+        deflection = r0 - (z - height) / secant
+        normal = 0.0
+        if deflection > 0.0:
+            normal = max(k * deflection + c * (slope * vx - vz) / secant, 0.0)
+        lever = r0 - max(deflection, 0.0)  # centre to the plane
+        slip, fy = slip_force(i, vx, wheels[i, 4], wheels[i, 6] * lever, normal, slip_state,
+                              slip_params, dt)  # fmt: skip
+        along = slip / secant  # slip force along the plane, (1, slope)
+        out[i, 0] = -normal * slope / secant + along
+        out[i, 1] = fy
+        out[i, 2] = normal / secant + along * slope
+        out[i, 3] = x + lever * slope / secant  # the foot of the centre on the plane
+        out[i, 4] = wheels[i, 1]
+        out[i, 5] = z - lever / secant
+        out[i, 6] = normal
 
 
 def _along(a: np.ndarray) -> np.ndarray:

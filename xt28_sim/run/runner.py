@@ -43,6 +43,7 @@ from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import GroundTruthBlock, SensorBlock, SensorReadings
 from xt28_sim.physics.drives import DEFAULT_DRIVE
 from xt28_sim.physics.plant import XT28Plant
+from xt28_sim.physics.plant_states import PlantStates
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.terrain.surface import Terrain
 
@@ -243,7 +244,6 @@ class RunSession:
         self.steps_checked = 0
         self._in_block = 0  # physics steps stepped since the last block closed
         self._before = None  # the state before the block being filled
-        self._previous = None  # the state before plant.last, for the IMUs' acceleration
 
     @property
     def done(self) -> bool:
@@ -251,11 +251,11 @@ class RunSession:
 
     def readings(self) -> SensorReadings | None:
         """What the sensors show at this control step (the latest physics step); None at first."""
-        if self.plant.last is None:
+        recent = self.plant.log.latest(2)
+        if recent is None:
             return None
-        readings, _ = self.sensors.process(
-            [self.plant.last], self.step_index - 1, self._previous, truth=False
-        )
+        before = PlantStates(recent.rows[:1]) if len(recent) == 2 else None
+        readings, _ = self.sensors.process(recent.tail(), self.step_index - 1, before, truth=False)
         return readings.latest()
 
     def control_readings(self, block: Block) -> list[SensorReadings]:
@@ -271,7 +271,6 @@ class RunSession:
         command = np.asarray(command, dtype=float)
         plant, blocks = self.plant, []
         for _ in range(min(self.control_steps, self.n_steps - self.step_index)):
-            self._previous = plant.last
             plant.step(command)
             self.step_index += 1
             self._in_block += 1
@@ -286,12 +285,12 @@ class RunSession:
         states, self._in_block = self.plant.take_states(), 0
         first = self.step_index - len(states)
         sensor_block, truth = self.sensors.process(states, first, self._before)
-        self._before = states[-1]
+        self._before = states.tail()
         self.status = self._checks(sensor_block, truth)
         self.steps_checked = first + len(states)
         if self.status != "finished":
             return None
-        block = Block(first, sensor_block, truth, np.array([s.command for s in states]))
+        block = Block(first, sensor_block, truth, states.command)
         for observer in self._observers:
             observer.on_block(block)
         return block

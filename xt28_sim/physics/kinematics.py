@@ -1,0 +1,161 @@
+"""The machine's own kinematics: wheel frames from the base and joint states, and tyre forces as
+the generalised forces they are.
+
+pybullet's link states cost more than the whole model: the plant reads the base pose and velocity
+and the joint states once per step, and these kernels give what the tyres need (each wheel
+centre's position, velocity and spin) and turn the tyres' forces into a force and a torque on
+the base and a torque about each arm pivot and hub (the force's virtual work: J^T F), which
+pybullet applies exactly as the force itself.
+
+All the pivots and hubs turn about the chassis' y axis (an arm swings in the chassis' x-z plane,
+its wheel spins on an axle parallel to the pivot).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from xt28_sim.model.compiled import compiled
+from xt28_sim.physics import plant_states as columns
+
+WHEEL_COLUMNS = 7
+"""Per wheel: centre x, y, z (m), its velocity x, y, z (m/s), spin about world y (rad/s)."""
+FORCE_COLUMNS = 7
+"""Per tyre: force fx, fy, fz (N) on the wheel at the point x, y, z (m), world axes; normal load."""
+LOAD_SIZE = 18
+"""Generalised forces: arm pivot torques (6), hub torques (6), base force (3), base torque (3)."""
+ARM_TORQUES, HUB_TORQUES = slice(0, 6), slice(6, 12)
+BASE_FORCE, BASE_TORQUE = slice(12, 15), slice(15, 18)
+
+_POSITION, _QUATERNION = columns.BASE_POSITION.start, columns.BASE_QUATERNION.start
+_VELOCITY, _ANGULAR = columns.BASE_VELOCITY.start, columns.BASE_ANGULAR_VELOCITY.start
+_ARM, _RATE, _HUB = columns.ARM_ANGLE.start, columns.ARM_RATE.start, columns.WHEEL_SPEED.start
+_COMMAND = columns.COMMAND.start
+
+
+class MachineFrame:
+    """Where the joints sit on the chassis (base link frame, m) and the arms' reach."""
+
+    def __init__(
+        self,
+        principal_axes: np.ndarray,
+        com_m: np.ndarray,
+        pivots_m: np.ndarray,
+        arm_vector_m: np.ndarray,
+        fixed_arm_q_rad: np.ndarray | None,
+    ) -> None:
+        """principal_axes: the sprung body's principal axes (columns) in chassis axes; com_m its
+        centre of mass; pivots_m (6, 3) the arm pivots; arm_vector_m (x, z) of the wheel centre
+        from its pivot in the arm's frame; fixed_arm_q_rad the arms' angles when they are fixed
+        (unsuspended), None when they swing on their joints."""
+        self.principal_to_chassis = np.ascontiguousarray(principal_axes.T)
+        self.com_m = np.asarray(com_m, dtype=float)
+        self.pivots_m = np.ascontiguousarray(pivots_m, dtype=float)
+        self.arm_vector_m = np.asarray(arm_vector_m, dtype=float)
+        self.fixed_arm_q_rad = (
+            np.full(6, np.nan) if fixed_arm_q_rad is None else np.asarray(fixed_arm_q_rad, float)
+        )
+        self.pivots_world = np.zeros((6, 3))
+        """The pivots in world axes at the last step."""
+        self.axle_world = np.zeros(3)
+        """The chassis' y axis in world axes at the last step."""
+
+        self.arrays = (self.principal_to_chassis, self.com_m, self.pivots_m, self.arm_vector_m,
+                       self.fixed_arm_q_rad, self.pivots_world, self.axle_world)  # fmt: skip
+        """What `wheel_kinematics` takes after the state, the command and the row."""
+
+
+@compiled
+def _rotation(q):
+    """Rotation matrix of a unit quaternion [x, y, z, w]."""
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    return np.array(
+        [
+            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
+            [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
+            [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+        ]
+    )
+
+
+@compiled
+def wheel_kinematics(base_pose, base_twist, q, qd, command, row, wheels, load, principal_to_chassis,
+                     com, pivots, arm_vector, fixed_q, pivots_world, axle):  # fmt: skip
+    """Each wheel centre's position, velocity and spin about world y from the base (its centre
+    of mass and principal axes, as pybullet gives them) and the joints (arms then hubs when the
+    arms swing, hubs alone when they are fixed); the inputs and the command recorded in the
+    step's row, the generalised forces zeroed for the step's models to add theirs."""
+    position, quaternion = base_pose
+    velocity, angular = base_twist
+    load[:] = 0.0
+    row[_COMMAND : _COMMAND + 6] = command
+    swinging = len(q) == 12
+    first_hub = 6 if swinging else 0
+    for k in range(3):
+        row[_POSITION + k] = position[k]
+        row[_VELOCITY + k] = velocity[k]
+        row[_ANGULAR + k] = angular[k]
+    for k in range(4):
+        row[_QUATERNION + k] = quaternion[k]
+    chassis = _rotation(quaternion) @ principal_to_chassis
+    origin = np.empty(3)
+    for k in range(3):
+        origin[k] = position[k] - (chassis[k, 0] * com[0] + chassis[k, 1] * com[1]
+                                   + chassis[k, 2] * com[2])  # fmt: skip
+        axle[k] = chassis[k, 1]
+    for i in range(6):
+        angle = q[i] if swinging else fixed_q[i]
+        rate = qd[i] if swinging else 0.0
+        hub = qd[first_hub + i]
+        row[_ARM + i], row[_RATE + i], row[_HUB + i] = angle, rate, hub
+        c, s = np.cos(angle), np.sin(angle)
+        reach_x = arm_vector[0] * c + arm_vector[1] * s  # R_y(angle) (x, 0, z), chassis axes
+        reach_z = arm_vector[1] * c - arm_vector[0] * s
+        for k in range(3):
+            pivot = origin[k] + (chassis[k, 0] * pivots[i, 0] + chassis[k, 1] * pivots[i, 1]
+                                 + chassis[k, 2] * pivots[i, 2])  # fmt: skip
+            pivots_world[i, k] = pivot
+            wheels[i, k] = pivot + chassis[k, 0] * reach_x + chassis[k, 2] * reach_z
+        # v = v_com + w x (p - com) + rate * axle x (p - pivot)
+        rx, ry, rz = (wheels[i, 0] - position[0], wheels[i, 1] - position[1],
+                      wheels[i, 2] - position[2])  # fmt: skip
+        ax, ay, az = (wheels[i, 0] - pivots_world[i, 0], wheels[i, 1] - pivots_world[i, 1],
+                      wheels[i, 2] - pivots_world[i, 2])  # fmt: skip
+        wheels[i, 3] = (velocity[0] + angular[1] * rz - angular[2] * ry
+                        + rate * (axle[1] * az - axle[2] * ay))  # fmt: skip
+        wheels[i, 4] = (velocity[1] + angular[2] * rx - angular[0] * rz
+                        + rate * (axle[2] * ax - axle[0] * az))  # fmt: skip
+        wheels[i, 5] = (velocity[2] + angular[0] * ry - angular[1] * rx
+                        + rate * (axle[0] * ay - axle[1] * ax))  # fmt: skip
+        wheels[i, 6] = angular[1] + (rate + hub) * axle[1]
+
+
+@compiled
+def _axial_moment(axis, rx, ry, rz, fx, fy, fz):
+    """The moment of a force f at lever r about an axis: axis . (r x f)."""
+    return (axis[0] * (ry * fz - rz * fy) + axis[1] * (rz * fx - rx * fz)
+            + axis[2] * (rx * fy - ry * fx))  # fmt: skip
+
+
+@compiled
+def generalised_forces(forces, wheels, pivots_world, axle, row, load):
+    """Add the tyres' forces to the generalised forces (see LOAD_SIZE) as their virtual work:
+    on the base at its centre of mass, about each pivot and each hub; their normal loads to the
+    step's row."""
+    px, py, pz = row[_POSITION], row[_POSITION + 1], row[_POSITION + 2]
+    normal = columns.NORMAL_LOAD.start
+    for i in range(6):
+        fx, fy, fz = forces[i, 0], forces[i, 1], forces[i, 2]
+        x, y, z = forces[i, 3], forces[i, 4], forces[i, 5]
+        load[12] += fx
+        load[13] += fy
+        load[14] += fz
+        rx, ry, rz = x - px, y - py, z - pz
+        load[15] += ry * fz - rz * fy
+        load[16] += rz * fx - rx * fz
+        load[17] += rx * fy - ry * fx
+        load[i] += _axial_moment(axle, x - pivots_world[i, 0], y - pivots_world[i, 1],
+                                 z - pivots_world[i, 2], fx, fy, fz)  # fmt: skip
+        load[6 + i] += _axial_moment(axle, x - wheels[i, 0], y - wheels[i, 1], z - wheels[i, 2],
+                                     fx, fy, fz)  # fmt: skip
+        row[normal + i] = forces[i, 6]
