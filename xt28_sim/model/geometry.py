@@ -165,13 +165,14 @@ class Geometry:
         """(n, 2): cylinder length and lever at the TABLE_Q_RAD angles, for `uniform_lookup`."""
         if not hasattr(self, "_table"):
             first, step, n = self.TABLE_Q_RAD
-            self._table = np.column_stack(self.cylinder(first + step * np.arange(n)))
+            self._table_q = first + step * np.arange(n)
+            self._table = np.column_stack(self.cylinder(self._table_q))
         return self._table
 
     def cylinder_tabled(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """`cylinder` by interpolation in the table: the fast path."""
-        first, step, n = self.TABLE_Q_RAD
-        grid, table = first + step * np.arange(n), self.cylinder_table()
+        table = self.cylinder_table()
+        grid = self._table_q
         return np.interp(q_rad, grid, table[:, 0]), np.interp(q_rad, grid, table[:, 1])
 
     def unsprung_moment_n_m(self, q_rad: np.ndarray) -> np.ndarray:

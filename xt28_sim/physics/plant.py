@@ -31,7 +31,7 @@ from xt28_sim.physics import kinematics
 from xt28_sim.physics.bullet import pybullet
 from xt28_sim.physics.drives import DRIVES, DriveSetting
 from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement
-from xt28_sim.physics.kinematics import MachineFrame
+from xt28_sim.physics.kinematics import ARM_TORQUES, MachineFrame
 from xt28_sim.physics.plant_states import (
     ARM_ANGLE,
     ARM_RATE,
@@ -291,9 +291,9 @@ class XT28Plant:
                                       load)  # fmt: skip
         self.drive.apply(row, load)
         if self.cylinders is not None:
-            arm_q, arm_rate = row[ARM_ANGLE], row[ARM_RATE]
+            arm_q, arm_rate, arm_torques = row[ARM_ANGLE], row[ARM_RATE], load[ARM_TORQUES]
             for element in self.arm_elements:
-                element.apply(arm_q, arm_rate, command, load[kinematics.ARM_TORQUES])
+                element.apply(arm_q, arm_rate, command, arm_torques)
             row[CYLINDER_FORCE] = self.cylinders.force_n
         pybullet.setJointMotorControlArray(body, self.joints, pybullet.TORQUE_CONTROL,
                                            forces=load[self._torque_slice].tolist(),

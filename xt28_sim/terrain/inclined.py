@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -60,13 +61,13 @@ class Inclined:
     def grid(self) -> TerrainProfile:
         """The base's grid with the slopes added at its points (linear between them: 0.4 um off
         the ramp's parabola on a 1 cm grid over 10 m at a 17 degree grade)."""
-        if "_grid" not in self.__dict__:
-            base = self.base.grid()
-            x = base.x_m
-            z = np.column_stack([base.z_m[:, k] + self._rise(x, k) for k in (LEFT, RIGHT)])
-            grid = TerrainProfile(base.x0_m, base.step_m, z, self.name, base.stationary_from_m)
-            object.__setattr__(self, "_grid", grid)
-        return self.__dict__["_grid"]
+        return self._gridded
+
+    @cached_property
+    def _gridded(self) -> TerrainProfile:
+        base = self.base.grid()
+        z = np.column_stack([base.z_m[:, k] + self._rise(base.x_m, k) for k in (LEFT, RIGHT)])
+        return TerrainProfile(base.x0_m, base.step_m, z, self.name, base.stationary_from_m)
 
     def height_slope(self, x_m: float, track: int) -> tuple[float, float]:
         return self.grid().height_slope(x_m, track)
