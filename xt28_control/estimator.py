@@ -14,7 +14,9 @@ vertical displacement of the body (at the arm pivot) and of the wheel centre, in
 - The wheel centre moves with its pivot, with the chassis's rotation and with its arm: the arm
   kinematics (angle and rate sensors) give its offset from the pivot and that offset's rate.
 
-Inputs it cannot use (NaN, inf, wrong sizes) raise; the controller turns that into a safe command.
+The update is one compiled kernel (`estimate`), the same in the in-process run and the controller
+node. Inputs it cannot use (NaN, inf, wrong sizes) raise; the controller turns that into a safe
+command.
 """
 
 from __future__ import annotations
@@ -25,9 +27,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from xt28_metrics.errors import InputError
-from xt28_sim.model import quaternion
+from xt28_sim.model.compiled import compiled, uniform_lookup
 from xt28_sim.model.geometry import G_M_S2, Geometry
+from xt28_sim.model.quaternion import rotation
 from xt28_sim.model.signals import SensorReadings
+
+READINGS = (("arm angles", "arm_angle_rad", 6), ("arm rates", "arm_rate_rad_s", 6),
+            ("chassis specific force", "chassis_specific_force_m_s2", 3),
+            ("chassis angular rate", "chassis_angular_rate_rad_s", 3),
+            ("chassis orientation", "chassis_orientation_xyzw", 4))  # fmt: skip
+"""What the estimator reads, in the order of `estimate`'s values: name, field, size."""
+
+BODY_V, BODY_Z, WHEEL_V, WHEEL_Z, LEVER, OFFSET_X = range(6)
+"""Columns of the (6, 6) corner states."""
+PITCH, ROLL, PITCH_RATE, ROLL_RATE, RIDE, RIDE_RATE = range(6)
+"""Entries of the chassis states."""
 
 
 @dataclass(frozen=True)
@@ -50,74 +64,116 @@ class CornerStates:
     wheel_offset_x_m: np.ndarray
     """Wheel centre x from its pivot at the measured angle (negative: the arms trail)."""
 
+    @classmethod
+    def of(cls, corners: np.ndarray, chassis: np.ndarray) -> CornerStates:
+        return cls(*corners[:, :4].T, *(float(v) for v in chassis), *corners[:, 4:].T)
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """The (6, 6) corner states and the chassis states that the compiled laws take."""
+        corners = np.column_stack([self.body_velocity_m_s, self.body_displacement_m,
+                                   self.wheel_velocity_m_s, self.wheel_displacement_m,
+                                   self.lever_m, self.wheel_offset_x_m])  # fmt: skip
+        chassis = np.array(
+            [
+                self.pitch_rad,
+                self.roll_rad,
+                self.pitch_rate_rad_s,
+                self.roll_rate_rad_s,
+                self.ride_height_m,
+                self.ride_height_rate_m_s,
+            ]
+        )
+        return corners, chassis  # fmt: skip
+
+
+@compiled
+def estimate(values, integrators, pivot_from_imu, static_wheel_z, arm, table, table_at, dt, leak,
+             corners, chassis):  # fmt: skip
+    """One update from `values` (READINGS' order): the leaky integrators (velocity,
+    displacement) advance by dt, the corner and chassis states are written. arm: (length,
+    angle at q = 0); table, table_at: the cylinder table and its (first angle, spacing)."""
+    q, q_rate, f, w, quat = values[:6], values[6:12], values[12:15], values[15:18], values[18:]
+    m = rotation(quat / math.sqrt(quat[0] ** 2 + quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2))
+    vertical_acceleration = m[2, 0] * f[0] + m[2, 1] * f[1] + m[2, 2] * f[2] - G_M_S2
+    # Leaky (high-passed) integration of the IMU point's vertical motion.
+    integrators[0] += (vertical_acceleration - leak * integrators[0]) * dt
+    integrators[1] += (integrators[0] - leak * integrators[1]) * dt
+    velocity, displacement = integrators[0], integrators[1]
+    wx = m[0, 0] * w[0] + m[0, 1] * w[1] + m[0, 2] * w[2]  # angular velocity, world
+    wy = m[1, 0] * w[0] + m[1, 1] * w[1] + m[1, 2] * w[2]
+    rise = 0.0
+    rise_rate = 0.0
+    for i in range(6):
+        r = pivot_from_imu[i]  # IMU -> pivot, chassis axes; world: m r
+        px = m[0, 0] * r[0] + m[0, 1] * r[1] + m[0, 2] * r[2]
+        py = m[1, 0] * r[0] + m[1, 1] * r[1] + m[1, 2] * r[2]
+        pz = m[2, 0] * r[0] + m[2, 1] * r[1] + m[2, 2] * r[2]
+        # Only vertical components are needed: (omega x r)_z = omega_x r_y - omega_y r_x.
+        body_v = velocity + wx * py - wy * px
+        body_z = displacement + pz - r[2]
+        angle = arm[1] - q[i]
+        ax, az = -arm[0] * math.cos(angle), -arm[0] * math.sin(angle)  # pivot -> wheel, chassis
+        arm_x = m[0, 0] * ax + m[0, 2] * az
+        arm_y = m[1, 0] * ax + m[1, 2] * az
+        arm_z = m[2, 0] * ax + m[2, 2] * az
+        # d(wheel offset)/dq is the offset turned a quarter about +y: (az, -ax).
+        arm_rate_z = (m[2, 0] * az - m[2, 2] * ax) * q_rate[i]
+        corners[i, BODY_V] = body_v
+        corners[i, BODY_Z] = body_z
+        corners[i, WHEEL_V] = body_v + wx * arm_y - wy * arm_x + arm_rate_z
+        corners[i, WHEEL_Z] = body_z + arm_z - static_wheel_z[i]
+        corners[i, LEVER] = uniform_lookup(table, table_at[0], table_at[1], q[i], 1)[0]
+        corners[i, OFFSET_X] = ax
+        rise += static_wheel_z[i] - az
+        rise_rate += ax * q_rate[i]
+    chassis[PITCH] = -math.asin(max(-1.0, min(1.0, m[2, 0])))
+    chassis[ROLL] = math.atan2(m[2, 1], m[2, 2])
+    chassis[PITCH_RATE] = wy
+    chassis[ROLL_RATE] = wx
+    chassis[RIDE] = rise / 6.0
+    chassis[RIDE_RATE] = rise_rate / 6.0
+
 
 class CornerEstimator:
     def __init__(self, geometry: Geometry, static_arm_q_rad: np.ndarray, dt_s: float,
                  highpass_hz: float) -> None:  # fmt: skip
         p = geometry.params
-        self.geometry = geometry
         self.dt = dt_s
-        self.static_q = np.asarray(static_arm_q_rad, dtype=float)
         imu = np.array(p.sensors.chassis_imu_position_m)
         pivots = np.column_stack([geometry.pivot_x_m, geometry.corner_y_m,
                                   np.full(6, p.geometry.pivot_height_m)])  # fmt: skip
-        self.pivot_from_imu = pivots - imu  # chassis axes
-        _, self.static_wheel_z = geometry.wheel_offset(self.static_q)
+        self.pivot_from_imu = np.ascontiguousarray(pivots - imu)  # chassis axes
+        _, self.static_wheel_z = geometry.wheel_offset(np.asarray(static_arm_q_rad, dtype=float))
+        self.arm = np.array([p.geometry.arm_length_m, geometry.theta0_rad])
+        self.table = geometry.cylinder_table()
+        self.table_at = np.array(geometry.TABLE_Q_RAD[:2])
         self.leak = 2.0 * math.pi * highpass_hz
-        self.velocity = 0.0
-        self.displacement = 0.0
+        self.integrators = np.zeros(2)
+        """The IMU point's high-passed vertical velocity and displacement."""
+        self.corners = np.zeros((6, 6))
+        self.chassis = np.zeros(6)
+        """The latest corner and chassis states (`BODY_V`... and `PITCH`... say which is which)."""
+
+    def advance(self, values: np.ndarray) -> None:
+        """One update from usable values (`readings_vector`): corners and chassis are written."""
+        estimate(values, self.integrators, self.pivot_from_imu, self.static_wheel_z, self.arm,
+                 self.table, self.table_at, self.dt, self.leak, self.corners,
+                 self.chassis)  # fmt: skip
 
     def update(self, r: SensorReadings) -> CornerStates:
-        values = _checked(r)
-        q, q_rate, f, w, quat = values[:6], values[6:12], values[12:15], values[15:18], values[18:]
-        m = quaternion.to_matrix(quat / math.sqrt(quat @ quat))
-        vertical_acceleration = m[2] @ f - G_M_S2
-        # Leaky (high-passed) integration of the IMU point's vertical motion.
-        self.velocity += (vertical_acceleration - self.leak * self.velocity) * self.dt
-        self.displacement += (self.velocity - self.leak * self.displacement) * self.dt
-        wx_, wy_, _ = m @ w  # angular velocity, world
-        pivot = self.pivot_from_imu @ m.T  # world offsets IMU -> pivots
-        # Only vertical components are needed: (omega x r)_z = omega_x r_y - omega_y r_x.
-        body_v = self.velocity + wx_ * pivot[:, 1] - wy_ * pivot[:, 0]
-        body_z = self.displacement + pivot[:, 2] - self.pivot_from_imu[:, 2]
-        ax, az = self.geometry.wheel_offset(q)  # pivot -> wheel centre, chassis x and z
-        arm_x, arm_y, arm_z = (
-            m[0, 0] * ax + m[0, 2] * az,
-            m[1, 0] * ax + m[1, 2] * az,
-            (m[2, 0] * ax + m[2, 2] * az),
-        )
-        # d(wheel offset)/dq is the offset turned a quarter about +y: (az, -ax).
-        arm_rate_z = (m[2, 0] * az - m[2, 2] * ax) * q_rate
-        wheel_v = body_v + wx_ * arm_y - wy_ * arm_x + arm_rate_z
-        wheel_z = body_z + arm_z - self.static_wheel_z
-        _, lever = self.geometry.cylinder_tabled(q)
-        rise = self.static_wheel_z - az
-        return CornerStates(
-            body_velocity_m_s=body_v,
-            body_displacement_m=body_z,
-            wheel_velocity_m_s=wheel_v,
-            wheel_displacement_m=wheel_z,
-            pitch_rad=-math.asin(max(-1.0, min(1.0, m[2, 0]))),
-            roll_rad=math.atan2(m[2, 1], m[2, 2]),
-            pitch_rate_rad_s=float(wy_),
-            roll_rate_rad_s=float(wx_),
-            ride_height_m=float(rise.sum()) / 6.0,
-            ride_height_rate_m_s=float((ax * q_rate).sum()) / 6.0,
-            lever_m=lever,
-            wheel_offset_x_m=ax,
-        )
+        self.advance(readings_vector(r))
+        return CornerStates.of(self.corners.copy(), self.chassis)
 
 
-def _checked(r: SensorReadings) -> np.ndarray:
+def readings_vector(r: SensorReadings) -> np.ndarray:
     """The readings the estimator uses, in one array; wrong sizes or non-finite values raise."""
-    parts = (("arm angles", r.arm_angle_rad, 6), ("arm rates", r.arm_rate_rad_s, 6),
-             ("chassis specific force", r.chassis_specific_force_m_s2, 3),
-             ("chassis angular rate", r.chassis_angular_rate_rad_s, 3),
-             ("chassis orientation", r.chassis_orientation_xyzw, 4))  # fmt: skip
-    for name, value, size in parts:
+    parts = []
+    for name, field, size in READINGS:
+        value = getattr(r, field)
         if np.shape(value) != (size,):
             raise InputError(f"{name}: expected {size} values, got shape {np.shape(value)}")
-    values = np.concatenate([np.asarray(v, dtype=float) for _, v, _ in parts])
+        parts.append(value)
+    values = np.concatenate(parts).astype(float, copy=False)
     if not np.isfinite(values).all():
         raise InputError("sensor readings contain NaN or infinite values")
     return values

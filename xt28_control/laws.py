@@ -20,12 +20,12 @@ x_i gives the moment -x_i f about y; roll about +x, moment y_i f): the least-squ
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
+from xt28_control import estimator
 from xt28_control.estimator import CornerStates
 from xt28_control.gains import ControlGains
+from xt28_sim.model.compiled import compiled
 
 
 def allocation_matrix(corner_x_m: np.ndarray, corner_y_m: np.ndarray) -> np.ndarray:
@@ -41,60 +41,62 @@ def allocate(share: np.ndarray, heave_n: float, pitch_n_m: float, roll_n_m: floa
     return share @ np.array([heave_n, pitch_n_m, roll_n_m])
 
 
-Term = Callable[[np.ndarray, ControlGains, CornerStates, np.ndarray], None]
-"""One term of a law: adds its vertical corner forces to `force` (gains, states, the share of
-`allocate`)."""
+TERMS = ("sky_hook", "ground_hook", "levelling")
+"""The terms a law sums, in this order:
+- sky_hook: damper and spring on the body's corner motion;
+- ground_hook: damper and spring on the wheel's motion;
+- levelling: the heave, pitch and roll PD loops, shared out to the corners."""
 
-
-def sky_hook(force: np.ndarray, g: ControlGains, s: CornerStates, share: np.ndarray) -> None:
-    """Sky-hook damper and spring on the body's corner motion."""
-    force -= g.sky_damping_n_s_per_m * s.body_velocity_m_s
-    force -= g.sky_stiffness_n_per_m * s.body_displacement_m
-
-
-def ground_hook(force: np.ndarray, g: ControlGains, s: CornerStates, share: np.ndarray) -> None:
-    """Ground-hook damper and spring on the wheel's motion."""
-    force += g.ground_damping_n_s_per_m * s.wheel_velocity_m_s
-    force += g.ground_stiffness_n_per_m * s.wheel_displacement_m
-
-
-def levelling(force: np.ndarray, g: ControlGains, s: CornerStates, share: np.ndarray) -> None:
-    """The heave, pitch and roll loops, shared out to the corners."""
-    force += level_forces(g, s, share)
-
-
-def level_forces(g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndarray:
-    """Corner forces of the heave, pitch and roll PD loops (restoring level and ride height)."""
-    heave = (
-        -g.heave_stiffness_n_per_m * s.ride_height_m
-        - g.heave_damping_n_s_per_m * s.ride_height_rate_m_s
-    )
-    pitch = (
-        -g.pitch_stiffness_n_m_per_rad * s.pitch_rad
-        - g.pitch_damping_n_m_s_per_rad * s.pitch_rate_rad_s
-    )
-    roll = (
-        -g.roll_stiffness_n_m_per_rad * s.roll_rad
-        - g.roll_damping_n_m_s_per_rad * s.roll_rate_rad_s
-    )
-    return allocate(share, heave, pitch, roll)
-
-
-LAWS: dict[str, tuple[Term, ...]] = {
+LAWS: dict[str, tuple[str, ...]] = {
     "passive": (),
-    "skyhook": (sky_hook,),
-    "groundhook": (ground_hook,),
-    "egh": (sky_hook, ground_hook),
-    "l_egh": (sky_hook, ground_hook, levelling),
+    "skyhook": ("sky_hook",),
+    "groundhook": ("ground_hook",),
+    "egh": ("sky_hook", "ground_hook"),
+    "l_egh": ("sky_hook", "ground_hook", "levelling"),
 }
-"""The strategies by name, each the sum of its terms in this order: every choice of a strategy
-(command line, controller node, design spaces) is one of these; a new law is its terms here."""
+"""The strategies by name, each the sum of its terms: every choice of a strategy (command line,
+controller node, design spaces) is one of these; a new law is its terms here."""
 STRATEGIES = tuple(LAWS)
+
+GAINS = ("sky_damping_n_s_per_m", "sky_stiffness_n_per_m", "ground_damping_n_s_per_m",
+         "ground_stiffness_n_per_m", "heave_stiffness_n_per_m", "heave_damping_n_s_per_m",
+         "pitch_stiffness_n_m_per_rad", "pitch_damping_n_m_s_per_rad",
+         "roll_stiffness_n_m_per_rad", "roll_damping_n_m_s_per_rad")  # fmt: skip
+"""The gains `law` takes, in its order."""
+
+
+def gain_vector(g: ControlGains) -> np.ndarray:
+    return np.array([getattr(g, name) for name in GAINS])
+
+
+def term_flags(strategy: str) -> np.ndarray:
+    """Which of TERMS the strategy sums."""
+    return np.array([term in LAWS[strategy] for term in TERMS])
+
+
+@compiled
+def law(corners, chassis, gains, terms, share, force):
+    """Desired vertical corner forces of the terms flagged in `terms` (TERMS' order) into force,
+    from the corner and chassis states (`estimator`), gains (GAINS' order) and `allocate`'s
+    share."""
+    c_sky, k_sky, c_gnd, k_gnd = gains[0], gains[1], gains[2], gains[3]
+    force[:] = 0.0
+    if terms[0]:
+        force -= c_sky * corners[:, estimator.BODY_V]
+        force -= k_sky * corners[:, estimator.BODY_Z]
+    if terms[1]:
+        force += c_gnd * corners[:, estimator.WHEEL_V]
+        force += k_gnd * corners[:, estimator.WHEEL_Z]
+    if terms[2]:
+        heave = -gains[4] * chassis[estimator.RIDE] - gains[5] * chassis[estimator.RIDE_RATE]
+        pitch = -gains[6] * chassis[estimator.PITCH] - gains[7] * chassis[estimator.PITCH_RATE]
+        roll = -gains[8] * chassis[estimator.ROLL] - gains[9] * chassis[estimator.ROLL_RATE]
+        for i in range(6):
+            force[i] += share[i, 0] * heave + share[i, 1] * pitch + share[i, 2] * roll
 
 
 def corner_forces(strategy: str, g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndarray:
     """Desired vertical corner forces of a strategy (zeros for passive); `share` as `allocate`."""
     force = np.zeros(6)
-    for term in LAWS[strategy]:
-        term(force, g, s, share)
+    law(*s.arrays(), gain_vector(g), term_flags(strategy), np.ascontiguousarray(share), force)
     return force

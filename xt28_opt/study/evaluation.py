@@ -32,7 +32,7 @@ from pathlib import Path
 
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import ControlGains
-from xt28_control.laws import LAWS, levelling
+from xt28_control.laws import LAWS
 from xt28_metrics.errors import InputError
 from xt28_opt.study.design_space import DesignSpace
 from xt28_sim.io.run_recorder import RunBagRecorder
@@ -145,7 +145,7 @@ def load_cases(
 ) -> dict:
     """The design's statics the constraints hold it to (see the module docstring). An active
     suspension whose law levels holds its roll statically with its roll stiffness gain."""
-    levels = space.suspension == "active" and levelling in LAWS.get(space.strategy, ())
+    levels = space.suspension == "active" and "levelling" in LAWS.get(space.strategy, ())
     slope = math.radians(limits.side_slope_deg)
     holding = gains.roll_stiffness_n_m_per_rad if levels else 0.0
     return {

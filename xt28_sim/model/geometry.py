@@ -165,15 +165,8 @@ class Geometry:
         """(n, 2): cylinder length and lever at the TABLE_Q_RAD angles, for `uniform_lookup`."""
         if not hasattr(self, "_table"):
             first, step, n = self.TABLE_Q_RAD
-            self._table_q = first + step * np.arange(n)
-            self._table = np.column_stack(self.cylinder(self._table_q))
+            self._table = np.column_stack(self.cylinder(first + step * np.arange(n)))
         return self._table
-
-    def cylinder_tabled(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """`cylinder` by interpolation in the table: the fast path."""
-        table = self.cylinder_table()
-        grid = self._table_q
-        return np.interp(q_rad, grid, table[:, 0]), np.interp(q_rad, grid, table[:, 1])
 
     def unsprung_moment_n_m(self, q_rad: np.ndarray) -> np.ndarray:
         """Gravity torque of wheel and arm about the pivot, in the +q (wheel up) sense."""

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from xt28_sim.model.compiled import compiled
+from xt28_sim.model.quaternion import rotation
 from xt28_sim.physics import plant_states as columns
 
 WHEEL_COLUMNS = 7
@@ -66,19 +67,6 @@ class MachineFrame:
 
 
 @compiled
-def _rotation(q):
-    """Rotation matrix of a unit quaternion [x, y, z, w]."""
-    x, y, z, w = q[0], q[1], q[2], q[3]
-    return np.array(
-        [
-            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
-            [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
-            [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
-        ]
-    )
-
-
-@compiled
 def wheel_kinematics(base_pose, base_twist, q, qd, command, row, wheels, load, principal_to_chassis,
                      com, pivots, arm_vector, fixed_q, pivots_world, axle):  # fmt: skip
     """Each wheel centre's position, velocity and spin about world y from the base (its centre
@@ -97,7 +85,7 @@ def wheel_kinematics(base_pose, base_twist, q, qd, command, row, wheels, load, p
         row[_ANGULAR + k] = angular[k]
     for k in range(4):
         row[_QUATERNION + k] = quaternion[k]
-    chassis = _rotation(quaternion) @ principal_to_chassis
+    chassis = rotation(quaternion) @ principal_to_chassis
     origin = np.empty(3)
     for k in range(3):
         origin[k] = position[k] - (chassis[k, 0] * com[0] + chassis[k, 1] * com[1]

@@ -1,7 +1,9 @@
 """The XT28's sensors computed from the plant's state (`xt28_sim.model.signals` says what they are).
 
 The IMU's acceleration is the change of the sensor point's velocity over the physics step, which
-is exact for pybullet's semi-implicit Euler integrator.
+is exact for pybullet's semi-implicit Euler integrator. One compiled kernel computes the IMUs of
+any run of rows: a whole block for publishing and the metrics, the latest row for a controller
+in the loop, so both see the same values to the bit.
 """
 
 from __future__ import annotations
@@ -10,16 +12,58 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from xt28_sim.model import quaternion
+from xt28_sim.model.compiled import compiled
 from xt28_sim.model.geometry import G_M_S2
 from xt28_sim.model.params import SensorParams
-from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock
+from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock, SensorReadings
 from xt28_sim.physics.plant_states import PlantStates
 
-GRAVITY = np.array([0.0, 0.0, -G_M_S2])
+
+@compiled
+def imu_rows(quat, velocity, angular, skip, principal_inverse, offsets, dt, specific, rate,
+             chassis_quat, matrix):  # fmt: skip
+    """IMUs of rows[skip:] (the row before them, if skip is 1, gives the first acceleration;
+    without it that is zero): specific force (m, k, 3) of each sensor k at `offsets` from the
+    centre of mass, the angular rate (m, 3), both in chassis axes, the chassis' quaternion and
+    rotation (m, 3, 3) in the world. quat, velocity, angular: the rows' base state."""
+    n, sensors = quat.shape[0], offsets.shape[0]
+    points = np.empty((2, sensors, 3))
+    orientation = np.empty(4)
+    for j in range(n):
+        quaternion.product(quat[j], principal_inverse, orientation)
+        m = quaternion.rotation(orientation)
+        now = j % 2
+        wx, wy, wz = angular[j, 0], angular[j, 1], angular[j, 2]
+        for k in range(sensors):
+            ox, oy, oz = offsets[k, 0], offsets[k, 1], offsets[k, 2]
+            lx = m[0, 0] * ox + m[0, 1] * oy + m[0, 2] * oz
+            ly = m[1, 0] * ox + m[1, 1] * oy + m[1, 2] * oz
+            lz = m[2, 0] * ox + m[2, 1] * oy + m[2, 2] * oz
+            points[now, k, 0] = velocity[j, 0] + (wy * lz - wz * ly)
+            points[now, k, 1] = velocity[j, 1] + (wz * lx - wx * lz)
+            points[now, k, 2] = velocity[j, 2] + (wx * ly - wy * lx)
+        if j < skip:
+            continue
+        out = j - skip
+        chassis_quat[out] = orientation
+        matrix[out] = m
+        for i in range(3):
+            rate[out, i] = m[0, i] * wx + m[1, i] * wy + m[2, i] * wz
+        for k in range(sensors):
+            ax = ay = az = 0.0
+            if j > 0:
+                ax = (points[now, k, 0] - points[1 - now, k, 0]) / dt
+                ay = (points[now, k, 1] - points[1 - now, k, 1]) / dt
+                az = (points[now, k, 2] - points[1 - now, k, 2]) / dt
+            az += G_M_S2  # specific force: the acceleration less gravity's (0, 0, -g)
+            for i in range(3):
+                specific[out, k, i] = m[0, i] * ax + m[1, i] * ay + m[2, i] * az
 
 
 class SensorModel:
-    """Turns consecutive plant states into sensor readings and ground truth, vectorised."""
+    """Turns consecutive plant states into sensor readings and ground truth."""
+
+    SEAT, CHASSIS = 0, 1
 
     def __init__(
         self,
@@ -33,13 +77,22 @@ class SensorModel:
         columns in chassis axes), sampled every physics step dt_s."""
         self.dt = dt_s
         com = np.asarray(sprung_com_m)
-        self._offsets = (
+        self._offsets = np.ascontiguousarray(
             np.array([params.seat_position_m, params.chassis_imu_position_m]) - com
         )  # seat, chassis IMU from the sprung centre of mass
         self._origin = -com
         self._principal_inverse = quaternion.conjugate(
             Rotation.from_matrix(inertial_rotation).as_quat()
         )
+
+    def _imus(self, block: PlantStates, skip: int):
+        m = len(block) - skip
+        specific, rate = np.empty((m, 2, 3)), np.empty((m, 3))
+        chassis_quat, matrix = np.empty((m, 4)), np.empty((m, 3, 3))
+        imu_rows(block.base_inertial_quaternion, block.base_velocity_m_s,
+                 block.base_angular_velocity_rad_s, skip, self._principal_inverse, self._offsets,
+                 self.dt, specific, rate, chassis_quat, matrix)  # fmt: skip
+        return specific, rate, chassis_quat, matrix
 
     def process(
         self,
@@ -55,22 +108,11 @@ class SensorModel:
         """
         block = states if before is None else before.tail().then(states)
         skip = 0 if before is None else 1
-        quat = quaternion.multiply(block.base_inertial_quaternion, self._principal_inverse)
-        matrix = quaternion.to_matrix(quat)  # chassis in world
-        velocity = block.base_velocity_m_s
-        angular = block.base_angular_velocity_rad_s
-        # Both IMUs at once: velocity of each sensor point, its change over a step, in body axes.
-        levers = np.einsum("nij,kj->nki", matrix, self._offsets)
-        points = velocity[:, None, :] + quaternion.cross(angular[:, None, :], levers)
-        acceleration = np.diff(points, axis=0, prepend=points[:1]) / self.dt
-        body = matrix[skip:]
-        specific = np.einsum("nji,nkj->nki", body, acceleration[skip:] - GRAVITY)
-        rate = np.einsum("nji,nj->ni", body, angular[skip:])  # one rigid chassis: one rate
-        quat = quat[skip:]
+        specific, rate, quat, matrix = self._imus(block, skip)
         sensors = SensorBlock(
             t_s=(first_step + np.arange(len(states))) * self.dt,
-            seat_imu=ImuBlock(specific[:, 0], rate, quat),
-            chassis_imu=ImuBlock(specific[:, 1], rate, quat),
+            seat_imu=ImuBlock(specific[:, self.SEAT], rate, quat),
+            chassis_imu=ImuBlock(specific[:, self.CHASSIS], rate, quat),
             arm_angle_rad=states.arm_q_rad,
             arm_rate_rad_s=states.arm_rate_rad_s,
             cylinder_force_n=states.cylinder_force_n,
@@ -81,7 +123,27 @@ class SensorModel:
         position = states.base_position_m
         return sensors, GroundTruthBlock(
             wheel_load_n=states.normal_load_n,
-            chassis_position_m=position + body @ self._origin,
-            chassis_rpy_rad=quaternion.roll_pitch_yaw(body),
-            chassis_velocity_m_s=velocity[skip:],
+            chassis_position_m=position + matrix @ self._origin,
+            chassis_rpy_rad=quaternion.roll_pitch_yaw(matrix),
+            chassis_velocity_m_s=block.base_velocity_m_s[skip:],
+        )
+
+    def latest(self, recent: PlantStates, step: int) -> SensorReadings:
+        """What the sensors show at physics step `step`, the last of `recent` (one or two rows:
+        the one before gives the IMUs' acceleration), as `process` gives it for that step."""
+        skip = len(recent) - 1
+        specific, rate, quat, _ = self._imus(recent, skip)
+        states = PlantStates(recent.rows[-1:])
+        return SensorReadings(
+            t_s=step * self.dt,
+            seat_specific_force_m_s2=specific[0, self.SEAT],
+            seat_angular_rate_rad_s=rate[0],
+            seat_orientation_xyzw=quat[0],
+            chassis_specific_force_m_s2=specific[0, self.CHASSIS],
+            chassis_angular_rate_rad_s=rate[0],
+            chassis_orientation_xyzw=quat[0],
+            arm_angle_rad=states.arm_q_rad[0],
+            arm_rate_rad_s=states.arm_rate_rad_s[0],
+            cylinder_force_n=states.cylinder_force_n[0],
+            wheel_speed_rad_s=states.wheel_speed_rad_s[0],
         )

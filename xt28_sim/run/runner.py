@@ -43,7 +43,6 @@ from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import GroundTruthBlock, SensorBlock, SensorReadings
 from xt28_sim.physics.drives import DEFAULT_DRIVE
 from xt28_sim.physics.plant import XT28Plant
-from xt28_sim.physics.plant_states import PlantStates
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.terrain.surface import Terrain
 
@@ -254,9 +253,7 @@ class RunSession:
         recent = self.plant.log.latest(2)
         if recent is None:
             return None
-        before = PlantStates(recent.rows[:1]) if len(recent) == 2 else None
-        readings, _ = self.sensors.process(recent.tail(), self.step_index - 1, before, truth=False)
-        return readings.latest()
+        return self.sensors.latest(recent, self.step_index - 1)
 
     def control_readings(self, block: Block) -> list[SensorReadings]:
         """The block's samples that control steps read (what `readings()` gave at each), for
