@@ -1,18 +1,45 @@
 """Compiled per-step code: the decorator of every per-step kernel, and the shared look-up.
 
-The physics step's models (kinematics, tyres, suspension elements, drives) are numba functions,
-compiled on first use on this machine and cached on disk beside their modules (`__pycache__`), so
-that a later process loads them in milliseconds. A cold compile takes some seconds: it is
-reported on stderr as it starts and ends, not left as a silent pause.
+The per-step models (kinematics, tyres, suspension elements, drives, sensors, controllers) are
+numba functions, compiled on first use on this machine and cached on disk, so that a later
+process loads them in milliseconds. A cold compile takes some seconds: it is reported on stderr
+as it starts and ends, not left as a silent pause.
+
+numba checks a cached kernel against its own source file only, not against the kernels and
+constants it takes from other modules; so the cache lives in a folder named by a hash of every
+source the kernels may read (`xt28_sim`, `xt28_control`): any edit there starts a fresh cache.
+The folder is under $NUMBA_CACHE_DIR if set, else $XDG_CACHE_HOME/xt28 (~/.cache/xt28).
 """
 
 from __future__ import annotations
 
+import hashlib
+import os
 import sys
 import time
+from pathlib import Path
 
 import numba
 from numba.core import event
+
+KERNEL_PACKAGES = ("xt28_sim", "xt28_control")
+
+
+def kernel_cache_dir() -> Path:
+    """The cache folder of this state of the kernels' sources."""
+    root = Path(__file__).resolve().parents[2]
+    digest = hashlib.sha256()
+    for package in KERNEL_PACKAGES:
+        for path in sorted((root / package).rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode())
+            digest.update(path.read_bytes())
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "xt28"
+    )
+    return Path(base) / f"kernels-{digest.hexdigest()[:16]}"
+
+
+numba.config.CACHE_DIR = str(kernel_cache_dir())
 
 compiled = numba.njit(cache=True, nogil=True, error_model="numpy")
 """Decorator of a per-step kernel: no Python objects, cached on disk, IEEE division (a zero
