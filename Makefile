@@ -4,6 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.xt28-installed
 RUNS   := bags/demo
+BRIDGE := xt28_sim/physics/xt28-bullet-bridge.so
 
 .PHONY: demo test test-fast lint format bench constraints clean
 
@@ -14,7 +15,12 @@ $(STAMP): setup.py setup.cfg constraints.txt
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --use-pep517 -c constraints.txt -e '.[ros,dev]'
 	touch $@
 
-demo: $(STAMP)
+# The compiled stepping loop's way into pybullet (its C API, through a plugin of its own):
+# built against the installed pybullet and its source distribution's headers.
+$(BRIDGE): xt28_sim/physics/bullet_bridge.cpp tools/build_bullet_bridge.py $(STAMP)
+	$(BIN)/python tools/build_bullet_bridge.py
+
+demo: $(STAMP) $(BRIDGE)
 	rm -rf $(RUNS)/study_quick
 	$(BIN)/xt28 study --quick --workers 2 --out $(RUNS)/study_quick
 	@echo "report: $(RUNS)/study_quick/report/report.html"
@@ -22,12 +28,12 @@ demo: $(STAMP)
 # Two passes: what computes runs on every logical CPU (pytest-xdist, a test file per worker, so a
 # module's fixtures are built once), then the tests of live ROS traffic on the wall clock run
 # alone, where no other load skews their timing.
-test: $(STAMP) lint
+test: $(STAMP) $(BRIDGE) lint
 	$(BIN)/python -m pytest -n logical --dist loadfile -m "not live"
 	$(BIN)/python -m pytest -m live
 
 # The suite without the tests marked slow (about a minute): for the edit-test loop, not a gate.
-test-fast: $(STAMP) lint
+test-fast: $(STAMP) $(BRIDGE) lint
 	$(BIN)/python -m pytest -m "not slow"
 
 lint: $(STAMP)
@@ -39,7 +45,7 @@ format: $(STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-bench: $(STAMP)
+bench: $(STAMP) $(BRIDGE)
 	$(BIN)/python bench/metrics_throughput.py
 	$(BIN)/python bench/sim_realtime.py
 	$(BIN)/python bench/recording.py
@@ -58,4 +64,4 @@ constraints:
 	rm -rf build/pin-venv
 
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache
+	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache $(BRIDGE)

@@ -161,7 +161,7 @@ def test_tyres_see_the_wheel_centres_of_the_step_they_act_in(params, suspension,
             )  # fmt: skip
             pose = pybullet.getBasePositionAndOrientation(plant.body, physicsClientId=plant.client)
             plant.step(np.full(6, np.nan))
-            wheels = plant._wheels
+            wheels = plant.stepping.model.wheels
             np.testing.assert_allclose(wheels[:, 0:3], [s[0] for s in links], rtol=0, atol=1e-9)
             np.testing.assert_allclose(wheels[:, 3:6], [s[6] for s in links], rtol=0, atol=1e-9)
             np.testing.assert_allclose(wheels[:, 6], [s[7][1] for s in links], rtol=0, atol=1e-9)
@@ -179,40 +179,80 @@ def test_tyre_forces_as_generalised_forces_move_the_machine_as_the_forces_do(
     """The plant applies the tyres' forces as a base force and torque and joint torques (their
     virtual work): over 1000 steps on the track it moves as when pybullet applies each force at
     its point on the wheel, to the last bits."""
-    from xt28_sim.physics import kinematics
+    from xt28_sim.physics import drives, force_elements, stepping
     from xt28_sim.physics.bullet import pybullet
+    from xt28_sim.physics.kinematics import ARM_TORQUES
     from xt28_sim.physics.plant import WHEELS, XT28Plant
     from xt28_sim.physics.plant_states import NORMAL_LOAD
 
-    plants = [XT28Plant(params, load_test_track(), suspension, "point", 2.0, 5.8) for _ in "ab"]
-    as_generalised = kinematics.generalised_forces
+    generalised, at_wheels = (XT28Plant(params, load_test_track(), suspension, "point", 2.0, 5.8)
+                              for _ in "ab")  # fmt: skip
+    model = generalised.stepping.model
+    at_wheels.stepping = stepping.PythonApiStepping(
+        at_wheels.client, at_wheels.body, at_wheels.joints, at_wheels._torque_slice,
+        at_wheels.stepping.model, at_wheels.log, at_wheels.tire,
+    )  # fmt: skip
+
+    def loads_at_the_wheels(model, command, row):
+        forces, load = model.forces, model.load
+        row[NORMAL_LOAD] = forces[:, 6]
+        # applyExternalForce takes the lever from the link frames pybullet last computed
+        pybullet.getLinkStates(at_wheels.body, WHEELS, computeForwardKinematics=1,
+                               physicsClientId=at_wheels.client)  # fmt: skip
+        for i, link in enumerate(WHEELS):
+            pybullet.applyExternalForce(
+                at_wheels.body, link, forces[i, 0:3].tolist(), forces[i, 3:6].tolist(),
+                pybullet.WORLD_FRAME, physicsClientId=at_wheels.client,
+            )  # fmt: skip
+        drives.KERNELS[type(model.drive)](model.drive, row, load)
+        for element in model.elements:
+            force_elements.KERNELS[type(element)](element, row, command, load[ARM_TORQUES])
+
+    monkeypatch.setattr(stepping, "loads", loads_at_the_wheels)
     try:
-        for plant in plants:
-
-            def at_the_wheels(forces, wheels, pivots, axle, row, load, plant=plant):
-                row[NORMAL_LOAD] = forces[:, 6]
-                # applyExternalForce takes the lever from the link frames pybullet last computed
-                pybullet.getLinkStates(
-                    plant.body, WHEELS, computeForwardKinematics=1, physicsClientId=plant.client
-                )
-                for i, link in enumerate(WHEELS):
-                    pybullet.applyExternalForce(
-                        plant.body, link, forces[i, 0:3].tolist(), forces[i, 3:6].tolist(),
-                        pybullet.WORLD_FRAME, physicsClientId=plant.client,
-                    )  # fmt: skip
-
-            monkeypatch.setattr(
-                kinematics,
-                "generalised_forces",
-                as_generalised if plant is plants[0] else at_the_wheels,
-            )
-            for _ in range(1000):
-                plant.step(np.full(6, np.nan))
-        a, b = (plant.log.latest(1).rows[0] for plant in plants)
-        assert np.ptp(plants[0].log.rows[: plants[0].log.n, 2]) > 0.005  # it rode the obstacles
+        for plant in (generalised, at_wheels):
+            plant.advance(np.full(6, np.nan), 1000)
+        a, b = (plant.log.latest(1).rows[0] for plant in (generalised, at_wheels))
+        assert model is not at_wheels.stepping.model
+        assert np.ptp(generalised.log.rows[: generalised.log.n, 2]) > 0.005  # rode the obstacles
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
     finally:
-        for plant in plants:
+        for plant in (generalised, at_wheels):
+            plant.close()
+
+
+@pytest.mark.parametrize(
+    ("suspension", "tire", "drive", "command"),
+    [("passive", "point", "constant_speed", np.nan), ("active", "enveloping", "hub_pi", 2e4),
+     ("semi_active", "point", "free_rolling", 3e4), ("unsuspended", "point", "constant_speed",
+                                                     np.nan)],
+)  # fmt: skip
+def test_the_compiled_c_api_loop_steps_as_the_python_api_does_to_the_bit(
+    params, suspension, tire, drive, command
+):
+    """The same model stepped through pybullet's C API (the bridge plugin, a compiled loop) and
+    through its Python API: every row of 1500 steps identical, in steps of 1, 2 and 100."""
+    from xt28_sim.physics import stepping
+    from xt28_sim.physics.plant import XT28Plant
+
+    c_api, python_api = (XT28Plant(params, load_test_track(), suspension, tire, 1.0, 4.0,
+                                   drive=drive) for _ in "ab")  # fmt: skip
+    assert isinstance(c_api.stepping, stepping.CApiStepping)
+    python_api.stepping = stepping.PythonApiStepping(
+        python_api.client, python_api.body, python_api.joints, python_api._torque_slice,
+        python_api.stepping.model, python_api.log, python_api.tire,
+    )  # fmt: skip
+    held = np.full(6, float(command))
+    try:
+        for n in (1, 2, 100) * 5:
+            for plant in (c_api, python_api):
+                plant.advance(held, n)
+        a, b = (plant.take_states().rows for plant in (c_api, python_api))
+        assert a.shape == (515, 49) and np.ptp(a[:, 2]) > 0.002
+        np.testing.assert_array_equal(a, b)
+        assert c_api.bump_stop_contacts == python_api.bump_stop_contacts
+    finally:
+        for plant in (c_api, python_api):
             plant.close()
 
 

@@ -184,19 +184,23 @@ def test_active_actuator_lag_rate_and_force_limits(params):
 
 
 def test_the_plant_state_log_grows_and_gives_the_latest_steps_across_takes():
-    """Rows are written where next_row says, beyond the first capacity; a take hands over what
+    """Rows are written where next_rows says, beyond the first capacity; a take hands over what
     was written; latest(2) still gives the step before after a take (the IMUs need it)."""
     from xt28_sim.physics.plant_states import WIDTH, StateLog
 
     log = StateLog(capacity=4)
     assert log.latest(2) is None
-    for step in range(10):
-        log.next_row()[:] = step
+    for step in range(7):
+        rows, first = log.next_rows(1)
+        rows[first] = step
+    rows, first = log.next_rows(3)
+    rows[first : first + 3] = np.arange(7, 10)[:, None]
     assert log.rows.shape == (16, WIDTH)
     taken = log.take()
     assert taken.rows[:, 0].tolist() == list(range(10))
     assert log.latest(2).rows[:, 0].tolist() == [8, 9]
-    log.next_row()[:] = 10
+    rows, first = log.next_rows(1)
+    rows[first] = 10
     assert log.latest(2).rows[:, 0].tolist() == [9, 10]
     assert log.take().rows[:, 0].tolist() == [10]
     assert log.latest(2).rows[:, 0].tolist() == [9, 10]

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numba
 from numba.core import event
+from numba.core.errors import TypingError
+from numba.extending import overload
 
 KERNEL_PACKAGES = ("xt28_sim", "xt28_control")
 
@@ -41,9 +43,32 @@ def kernel_cache_dir() -> Path:
 
 numba.config.CACHE_DIR = str(kernel_cache_dir())
 
-compiled = numba.njit(cache=True, nogil=True, error_model="numpy")
+JIT_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
+compiled = numba.njit(**JIT_OPTIONS)
 """Decorator of a per-step kernel: no Python objects, cached on disk, IEEE division (a zero
 divisor gives inf or NaN, as numpy does, and no check per division)."""
+
+
+def seam(verb, what: str) -> dict:
+    """Make `verb` (a Python function `verb(data, *args)`, callable from compiled code) call the
+    kernel registered for the class of its `data`, a NamedTuple of one model's arrays and
+    numbers, as `kernel(data, *args)`. The choice is made when the caller compiles, from data's
+    type: a compiled loop over a seam's models costs no dispatch per call. Returns the registry
+    (data class -> kernel) that each model of the seam adds itself to."""
+    kernels: dict = {}
+
+    def choose(data, *args):
+        kernel = kernels.get(getattr(data, "instance_class", None))
+        if kernel is None:
+            raise TypingError(f"no compiled {what} for {data}")
+
+        def call(data, *args):
+            return kernel(data, *args)
+
+        return call
+
+    overload(verb, jit_options=JIT_OPTIONS)(choose)
+    return kernels
 
 
 class _CompileReport(event.Listener):

@@ -1,15 +1,16 @@
 """The force-element seam: what acts about the machine's joints besides gravity and the tyres.
 
-An element adds a torque about each of the six arm pivots from their angles and rates and the
-controller's held command, keeping whatever state its hardware has; its per-step work is
-compiled (`xt28_sim.model.compiled`). The plant sums its elements
-and applies the totals; it knows no
-element by name, so a new one (a hydraulic actuator, a friction) is a class here, added to
-the plant's element list.
+An element adds a torque about each of the six arm pivots from their angles and rates (in the
+step's state row, `plant_states`) and the controller's held command, keeping whatever state its
+hardware has. Its per-step work is compiled: its arrays are its `data`, a NamedTuple whose class
+it registers with its kernel in `KERNELS`, and compiled code calls
+`arm_torques(data, row, command, torques)`. The plant sums its elements and applies the totals;
+it knows no element by name, so a new one (a hydraulic actuator, a friction) is a class here,
+added to the plant's element list.
 
 - `CylinderElements`: the suspension cylinders (passive, semi-active or active, see
   `suspension`), their force along the cylinder turned into a pivot torque F dL/dq (virtual
-  work);
+  work); they record their applied forces in the row, as the load cells read them;
 - `BumpStops`: stiff one-sided torques past the arm travel.
 
 What drives the wheel hubs is the drive seam's (`drives`).
@@ -17,89 +18,137 @@ What drives the wheel hubs is the drive seam's (`drives`).
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
-from xt28_sim.model.compiled import compiled, uniform_lookup
+from xt28_sim.model.compiled import compiled, seam, uniform_lookup
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import BumpStopParams
-from xt28_sim.physics.suspension import SuspensionElement
+from xt28_sim.physics.plant_states import ARM_ANGLE, ARM_RATE, CYLINDER_FORCE
+from xt28_sim.physics.suspension import LawData, SuspensionElement, suspension_law
+
+_ARM, _RATE, _FORCE = ARM_ANGLE.start, ARM_RATE.start, CYLINDER_FORCE.start
+
+
+def arm_torques(data, row, command, torques):
+    """Compiled code only: add the torque about each of the six arm pivots for this physics
+    step to torques (N m, in the joints' positive sense), by the element whose data this is."""
+
+
+KERNELS = seam(arm_torques, "force element")
 
 
 class ForceElement(Protocol):
-    def apply(
-        self, q_rad: np.ndarray, rate_rad_s: np.ndarray, command: np.ndarray, torques: np.ndarray
-    ) -> None:
-        """Add the torque about each of the six joints for this physics step to torques (N m,
-        in the joints' positive sense)."""
+    data: NamedTuple
+    """Its arrays and numbers (registered in KERNELS)."""
+
+    def apply(self, row: np.ndarray, command: np.ndarray, torques: np.ndarray) -> None:
+        """`arm_torques` from Python."""
         ...
 
 
-class CylinderElements:
+class _Element:
+    data: NamedTuple
+
+    def apply(self, row: np.ndarray, command: np.ndarray, torques: np.ndarray) -> None:
+        KERNELS[type(self.data)](self.data, row, command, torques)
+
+
+class CylindersData(NamedTuple):
+    table: np.ndarray
+    """`Geometry.cylinder_table`, at `grid` (first angle, spacing: rad)."""
+    grid: np.ndarray
+    length_m: np.ndarray
+    lever_m: np.ndarray
+    rate_m_s: np.ndarray
+    force_n: np.ndarray
+    """Applied cylinder force of the last step (push > 0)."""
+    law: LawData
+
+
+class CylinderElements(_Element):
     """The six suspension cylinders acting on the arm pivots (torque F dL/dq)."""
 
     def __init__(self, element: SuspensionElement, geometry: Geometry) -> None:
         self.element = element
-        self.table = geometry.cylinder_table()
-        self._grid = geometry.TABLE_Q_RAD[:2]
-        self.length_m, self.lever_m, self.rate_m_s = np.zeros(6), np.zeros(6), np.zeros(6)
-        self.force_n = np.zeros(6)
+        grid = np.array(geometry.TABLE_Q_RAD[:2])
+        self.data = CylindersData(geometry.cylinder_table(), grid, np.zeros(6), np.zeros(6),
+                                  np.zeros(6), np.zeros(6), element.data)  # fmt: skip
+        self.force_n = self.data.force_n
         """Applied cylinder force of the last step (push > 0), as the load cells read it."""
 
-    def apply(self, q_rad, rate_rad_s, command, torques):
-        cylinder_motion(q_rad, rate_rad_s, self.table, *self._grid, self.length_m, self.lever_m,
-                        self.rate_m_s)  # fmt: skip
-        self.element.apply(self.length_m, self.rate_m_s, command, self.force_n)
-        add_products(torques, self.force_n, self.lever_m)
-
 
 @compiled
-def cylinder_motion(q, rate, table, q0, step, length, lever, length_rate):
-    """Cylinder length, lever dL/dq and rate dL/dt from the arm angles and rates (the table of
-    `Geometry.cylinder_table`)."""
+def cylinders(d, row, command, torques):
+    """Cylinder length, lever dL/dq and rate dL/dt from the arm angles and rates, the element's
+    force, its torque about the pivot."""
+    q0, step = d.grid[0], d.grid[1]
     for i in range(6):
-        length[i] = uniform_lookup(table, q0, step, q[i], 0)[0]
-        lever[i] = uniform_lookup(table, q0, step, q[i], 1)[0]
-        length_rate[i] = lever[i] * rate[i]
+        d.length_m[i] = uniform_lookup(d.table, q0, step, row[_ARM + i], 0)[0]
+        d.lever_m[i] = uniform_lookup(d.table, q0, step, row[_ARM + i], 1)[0]
+        d.rate_m_s[i] = d.lever_m[i] * row[_RATE + i]
+    suspension_law(d.law, d.length_m, d.rate_m_s, command, d.force_n)
+    for i in range(6):
+        torques[i] += d.force_n[i] * d.lever_m[i]
+        row[_FORCE + i] = d.force_n[i]
 
 
-@compiled
-def add_products(total, a, b):
-    """total += a * b, element by element."""
-    for i in range(total.size):
-        total[i] += a[i] * b[i]
+KERNELS[CylindersData] = cylinders
 
 
-class BumpStops:
+class BumpStopsData(NamedTuple):
+    limits: np.ndarray
+    """Low and high arm angle (rad), stiffness (N m/rad), damping (N m s/rad)."""
+    active: np.ndarray
+    """Which arms touched a stop in the last step."""
+    contacts: np.ndarray
+    """New contacts so far (one count)."""
+
+
+class BumpStops(_Element):
     """One-sided stiff torques past the arm coordinates where the cylinder is fully extended
     (low) and fully closed (high); counts each new contact."""
 
     def __init__(self, params: BumpStopParams, low_rad: float, high_rad: float) -> None:
-        self.limits = np.array([low_rad, high_rad, params.stiffness_n_m_per_rad,
-                                params.damping_n_m_s_per_rad])  # fmt: skip
-        self.active = np.zeros(6, dtype=np.bool_)
-        """Which arms touched a stop in the last step."""
-        self.contacts = 0
-        """New contacts over the run (an arm reaching a stop it did not touch the step before)."""
+        limits = np.array([low_rad, high_rad, params.stiffness_n_m_per_rad,
+                           params.damping_n_m_s_per_rad])  # fmt: skip
+        self.data = BumpStopsData(limits, np.zeros(6, dtype=np.bool_), np.zeros(1, np.int64))
+        self.active = self.data.active
 
-    def apply(self, q_rad, rate_rad_s, command, torques):
-        self.contacts += bump_stop_torques(q_rad, rate_rad_s, self.limits, self.active, torques)
+    @property
+    def contacts(self) -> int:
+        """New contacts over the run (an arm reaching a stop it did not touch the step before)."""
+        return int(self.data.contacts[0])
 
 
 @compiled
-def bump_stop_torques(q, rate, limits, active, torques):
-    """Add the stops' torques (limits: low and high angle, stiffness, damping); the arms
-    touching a stop into active; the number of new contacts."""
-    low, high, k, c = limits[0], limits[1], limits[2], limits[3]
-    new = 0
+def bump_stops(d, row, command, torques):
+    """Add the stops' torques; the arms touching a stop into active; count new contacts."""
+    low, high, k, c = d.limits[0], d.limits[1], d.limits[2], d.limits[3]
     for i in range(6):
-        over = q[i] - high if q[i] > high else (q[i] - low if q[i] < low else 0.0)
+        q = row[_ARM + i]
+        over = q - high if q > high else (q - low if q < low else 0.0)
         touching = over != 0.0
         if touching:
-            torque = -k * over - c * rate[i]
+            torque = -k * over - c * row[_RATE + i]
             # A stop pushes back, never pulls the arm in.
             torques[i] += min(torque, 0.0) if over > 0.0 else max(torque, 0.0)
-            new += not active[i]
-        active[i] = touching
-    return new
+            d.contacts[0] += not d.active[i]
+        d.active[i] = touching
+
+
+KERNELS[BumpStopsData] = bump_stops
+
+
+class NoTorque(NamedTuple):
+    """An element that adds nothing: the element list of arms without any (fixed arms), as
+    compiled loops need at least one."""
+
+
+@compiled
+def no_torque(d, row, command, torques):
+    pass
+
+
+KERNELS[NoTorque] = no_torque

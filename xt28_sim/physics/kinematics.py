@@ -13,6 +13,8 @@ its wheel spins on an axle parallel to the pivot).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from xt28_sim.model.compiled import compiled
@@ -34,47 +36,55 @@ _ARM, _RATE, _HUB = columns.ARM_ANGLE.start, columns.ARM_RATE.start, columns.WHE
 _COMMAND = columns.COMMAND.start
 
 
-class MachineFrame:
-    """Where the joints sit on the chassis (base link frame, m) and the arms' reach."""
+BASE_STATE = 13
+"""The base's state as pybullet gives it: centre of mass position (3), principal axes'
+quaternion [x, y, z, w] (4), velocity (3), angular velocity (3), world axes."""
 
-    def __init__(
-        self,
+
+class MachineFrame(NamedTuple):
+    """Where the joints sit on the chassis (base link frame, m) and the arms' reach, and the
+    pivots and axle direction of the last step."""
+
+    principal_to_chassis: np.ndarray
+    com_m: np.ndarray
+    pivots_m: np.ndarray
+    arm_vector_m: np.ndarray
+    fixed_arm_q_rad: np.ndarray
+    pivots_world: np.ndarray
+    """The pivots in world axes at the last step."""
+    axle_world: np.ndarray
+    """The chassis' y axis in world axes at the last step."""
+
+    @classmethod
+    def of(
+        cls,
         principal_axes: np.ndarray,
         com_m: np.ndarray,
         pivots_m: np.ndarray,
         arm_vector_m: np.ndarray,
         fixed_arm_q_rad: np.ndarray | None,
-    ) -> None:
+    ) -> MachineFrame:
         """principal_axes: the sprung body's principal axes (columns) in chassis axes; com_m its
         centre of mass; pivots_m (6, 3) the arm pivots; arm_vector_m (x, z) of the wheel centre
         from its pivot in the arm's frame; fixed_arm_q_rad the arms' angles when they are fixed
         (unsuspended), None when they swing on their joints."""
-        self.principal_to_chassis = np.ascontiguousarray(principal_axes.T)
-        self.com_m = np.asarray(com_m, dtype=float)
-        self.pivots_m = np.ascontiguousarray(pivots_m, dtype=float)
-        self.arm_vector_m = np.asarray(arm_vector_m, dtype=float)
-        self.fixed_arm_q_rad = (
-            np.full(6, np.nan) if fixed_arm_q_rad is None else np.asarray(fixed_arm_q_rad, float)
-        )
-        self.pivots_world = np.zeros((6, 3))
-        """The pivots in world axes at the last step."""
-        self.axle_world = np.zeros(3)
-        """The chassis' y axis in world axes at the last step."""
-
-        self.arrays = (self.principal_to_chassis, self.com_m, self.pivots_m, self.arm_vector_m,
-                       self.fixed_arm_q_rad, self.pivots_world, self.axle_world)  # fmt: skip
-        """What `wheel_kinematics` takes after the state, the command and the row."""
+        fixed = np.full(6, np.nan) if fixed_arm_q_rad is None else fixed_arm_q_rad
+        return cls(np.ascontiguousarray(principal_axes.T), np.asarray(com_m, dtype=float),
+                   np.ascontiguousarray(pivots_m, dtype=float),
+                   np.asarray(arm_vector_m, dtype=float), np.asarray(fixed, dtype=float),
+                   np.zeros((6, 3)), np.zeros(3))  # fmt: skip
 
 
 @compiled
-def wheel_kinematics(base_pose, base_twist, q, qd, command, row, wheels, load, principal_to_chassis,
-                     com, pivots, arm_vector, fixed_q, pivots_world, axle):  # fmt: skip
-    """Each wheel centre's position, velocity and spin about world y from the base (its centre
-    of mass and principal axes, as pybullet gives them) and the joints (arms then hubs when the
-    arms swing, hubs alone when they are fixed); the inputs and the command recorded in the
-    step's row, the generalised forces zeroed for the step's models to add theirs."""
-    position, quaternion = base_pose
-    velocity, angular = base_twist
+def wheel_kinematics(base, q, qd, command, row, wheels, load, frame):
+    """Each wheel centre's position, velocity and spin about world y from the base (BASE_STATE)
+    and the joints (arms then hubs when the arms swing, hubs alone when they are fixed); the
+    inputs and the command recorded in the step's row, the generalised forces zeroed for the
+    step's models to add theirs."""
+    position, quaternion, velocity, angular = base[0:3], base[3:7], base[7:10], base[10:13]
+    principal_to_chassis, com, pivots = frame.principal_to_chassis, frame.com_m, frame.pivots_m
+    arm_vector, fixed_q = frame.arm_vector_m, frame.fixed_arm_q_rad
+    pivots_world, axle = frame.pivots_world, frame.axle_world
     load[:] = 0.0
     row[_COMMAND : _COMMAND + 6] = command
     swinging = len(q) == 12

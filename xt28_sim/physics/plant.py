@@ -9,10 +9,10 @@ pybullet integrates the multibody, and every ground force is this project's tyre
 acting about the joints is a force element (the `force_elements` seam): cylinders and bump stops
 on the arm pivots. The drive (the `drives` seam) acts on the wheel hubs and the sprung body.
 
-One `step` is one physics step: one read of the base and joint states, the compiled models of
-each seam, one write of the joint torques and the base's force and torque. The plant records
-the raw state it read, a row per step (`plant_states`); `sensors` turns rows into what the
-machine's sensors would show.
+A physics step is one read of the base and joint states, the compiled models of each seam, one
+write of the joint torques and the base's force and torque (`stepping`: a compiled loop over
+pybullet's C API, or its Python API). The plant records the raw state it read, a row per step
+(`plant_states`); `sensors` turns rows into what the machine's sensors would show.
 """
 
 from __future__ import annotations
@@ -27,18 +27,13 @@ from scipy.spatial.transform import Rotation
 from xt28_metrics.errors import InputError
 from xt28_sim.model.geometry import G_M_S2, Geometry, StaticState
 from xt28_sim.model.params import MachineParams
-from xt28_sim.physics import kinematics
+from xt28_sim.physics import bullet_bridge, kinematics
 from xt28_sim.physics.bullet import pybullet
 from xt28_sim.physics.drives import DRIVES, DriveSetting
-from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement
-from xt28_sim.physics.kinematics import ARM_TORQUES, MachineFrame
-from xt28_sim.physics.plant_states import (
-    ARM_ANGLE,
-    ARM_RATE,
-    CYLINDER_FORCE,
-    PlantStates,
-    StateLog,
-)
+from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement, NoTorque
+from xt28_sim.physics.kinematics import MachineFrame
+from xt28_sim.physics.plant_states import PlantStates, StateLog
+from xt28_sim.physics.stepping import CApiStepping, Model, PythonApiStepping
 from xt28_sim.physics.suspension import SuspensionElement, make_element
 from xt28_sim.physics.tires import make_tire
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
@@ -106,13 +101,22 @@ class XT28Plant:
             raise InputError("--gui needs a display: DISPLAY is not set")
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         self.log = StateLog()
-        self._wheels = np.zeros((6, kinematics.WHEEL_COLUMNS))
-        self._forces = np.zeros((6, kinematics.FORCE_COLUMNS))
-        self._load = np.zeros(kinematics.LOAD_SIZE)
         self._rolling_radius = params.tire.radius_m - self.tire.static_deflection_m(
             self.static.wheel_load_n
         )
         self._build(x_start_m, start_offset, gui)
+        elements = tuple(e.data for e in self.arm_elements) or (NoTorque(),)
+        model = Model(self.frame, self.tire.data, self.drive.data, elements,
+                      np.zeros((6, kinematics.WHEEL_COLUMNS)),
+                      np.zeros((6, kinematics.FORCE_COLUMNS)),
+                      np.zeros(kinematics.LOAD_SIZE))  # fmt: skip
+        setting = (self.client, self.body, self.joints, self._torque_slice, model, self.log)
+        self.stepping: CApiStepping | PythonApiStepping
+        if not gui and self.tire.data is not None and bullet_bridge.available():
+            self.stepping = CApiStepping(*setting)
+        else:
+            self.stepping = PythonApiStepping(*setting, self.tire)
+        """How steps talk to pybullet (`stepping`)."""
         if gui:
             self._show_terrain()
 
@@ -133,7 +137,7 @@ class XT28Plant:
         arm_com = 0.5 * length * g.arm_direction
         wheel_at = length * g.arm_direction
         pivots = np.column_stack([g.pivot_x_m, g.corner_y_m, np.full(6, p.geometry.pivot_height_m)])
-        self.frame = MachineFrame(
+        self.frame = MachineFrame.of(
             axes, g.sprung.com_m, pivots, wheel_at, None if suspended else self.static.arm_q_rad
         )
         link = {
@@ -274,35 +278,14 @@ class XT28Plant:
     # -- stepping ---------------------------------------------------------------------------
 
     def step(self, command: np.ndarray) -> None:
-        """Read the state, apply the tyre forces, the elements' torques under `command` and the
-        drive's, step. The state read (before the step) is the log's next row."""
-        c, body, log = self.client, self.body, self.log
-        base_pose = pybullet.getBasePositionAndOrientation(body, physicsClientId=c)
-        base_twist = pybullet.getBaseVelocity(body, physicsClientId=c)
-        q, qd, _, _ = zip(
-            *pybullet.getJointStates(body, self.joints, physicsClientId=c), strict=True
-        )
-        row = log.next_row()
-        wheels, forces, load, frame = self._wheels, self._forces, self._load, self.frame
-        kinematics.wheel_kinematics(base_pose, base_twist, q, qd, command, row, wheels, load,
-                                    *frame.arrays)  # fmt: skip
-        self.tire.contact(wheels, forces)
-        kinematics.generalised_forces(forces, wheels, frame.pivots_world, frame.axle_world, row,
-                                      load)  # fmt: skip
-        self.drive.apply(row, load)
-        if self.cylinders is not None:
-            arm_q, arm_rate, arm_torques = row[ARM_ANGLE], row[ARM_RATE], load[ARM_TORQUES]
-            for element in self.arm_elements:
-                element.apply(arm_q, arm_rate, command, arm_torques)
-            row[CYLINDER_FORCE] = self.cylinders.force_n
-        pybullet.setJointMotorControlArray(body, self.joints, pybullet.TORQUE_CONTROL,
-                                           forces=load[self._torque_slice].tolist(),
-                                           physicsClientId=c)  # fmt: skip
-        pybullet.applyExternalForce(body, -1, load[kinematics.BASE_FORCE].tolist(), base_pose[0],
-                                    pybullet.WORLD_FRAME, physicsClientId=c)  # fmt: skip
-        pybullet.applyExternalTorque(body, -1, load[kinematics.BASE_TORQUE].tolist(),
-                                     pybullet.WORLD_FRAME, physicsClientId=c)  # fmt: skip
-        pybullet.stepSimulation(physicsClientId=c)
+        """One physics step: read the state, apply the tyre forces, the elements' torques under
+        `command` and the drive's, step. The state read (before the step) is the log's next
+        row."""
+        self.stepping.advance(command, 1)
+
+    def advance(self, command: np.ndarray, n: int) -> None:
+        """n physics steps with `command` held."""
+        self.stepping.advance(command, n)
 
     def take_states(self) -> PlantStates:
         """The states read since the last call, oldest first (they are then forgotten)."""

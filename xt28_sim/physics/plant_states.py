@@ -70,12 +70,13 @@ class StateLog:
         """Rows written since the last `take`: the next step writes row n."""
         self._taken = np.empty((0, WIDTH))  # the last rows taken, for `latest`
 
-    def next_row(self) -> np.ndarray:
-        """The row the next step writes, a view to write into (growing the log when full)."""
-        if self.n == self.rows.shape[0]:
+    def next_rows(self, n: int) -> tuple[np.ndarray, int]:
+        """The buffer and the first of the n rows the next n steps write (growing the log when
+        it is short of them)."""
+        while self.n + n > self.rows.shape[0]:
             self.rows = np.concatenate([self.rows, np.full_like(self.rows, np.nan)])
-        self.n += 1
-        return self.rows[self.n - 1]
+        self.n += n
+        return self.rows, self.n - n
 
     def take(self) -> PlantStates:
         """The rows written since the last call (they are then forgotten)."""

@@ -14,28 +14,52 @@ height: F_spring = F0 + k (L0 - L), with L0, F0 of the static state.
   parallel with a spring (whose preload carries the static load) and a damper; the total stays
   within the cylinder's push and pull capacity. Command: actuator force, N (NaN keeps the last).
 
-Each element's law is a compiled kernel (`xt28_sim.model.compiled`) of one signature, `law`:
-(length, rate, command, static length, static force, parameters, state, force out, damper force
-out) -> corners at capacity; its parameters and state are arrays the element holds.
+Each element's law is a compiled kernel (`xt28_sim.model.compiled`) on its `data` (a `LawData`
+of the element's own class, registered in `LAWS`), called from compiled code as
+`suspension_law(data, length, rate, command, force out)`.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
 from xt28_metrics.errors import InputError
 from xt28_sim.model.commands import KINDS, cylinder_capacity_n
-from xt28_sim.model.compiled import compiled
+from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.params import CylinderParams, SuspensionParams
+
+
+class LawData(NamedTuple):
+    """An element's arrays: its static lengths and forces, law parameters (spring stiffness N/m
+    first), state rows, the damper's force of the last step (N) and the corner-steps at the
+    cylinder's capacity so far (one count). Each element has its own subclass: the law is
+    chosen by it."""
+
+    l0: np.ndarray
+    f0: np.ndarray
+    params: np.ndarray
+    state: np.ndarray
+    damper: np.ndarray
+    saturated: np.ndarray
+
+
+def suspension_law(data, length, rate, command, force):
+    """Compiled code only: the applied cylinder force of each corner into force, by the element
+    whose data this is."""
+
+
+LAWS = seam(suspension_law, "suspension law")
 
 
 class SuspensionElement:
     """Base: the preloaded spring shared by every suspended element. Values per corner (6)."""
 
     kind = "passive"
+    Data: type[LawData] = LawData
 
     def __init__(
         self,
@@ -46,15 +70,22 @@ class SuspensionElement:
         state_rows: int,
     ) -> None:
         self.p = params
-        self.l0 = np.asarray(static_length_m, dtype=float).copy()
-        self.f0 = np.asarray(static_force_n, dtype=float).copy()
-        self.params = np.asarray(law_params, dtype=float)
-        """The law's parameters (spring stiffness N/m first)."""
-        self.state = np.zeros((max(state_rows, 1), 6))
-        self.damper_force_n = np.zeros(6)
+        self.data = self.Data(
+            np.asarray(static_length_m, dtype=float).copy(),
+            np.asarray(static_force_n, dtype=float).copy(),
+            np.asarray(law_params, dtype=float),
+            np.zeros((max(state_rows, 1), 6)),
+            np.zeros(6),
+            np.zeros(1, dtype=np.int64),
+        )
+        self.l0, self.f0, self.params, self.state = self.data[:4]
+        self.damper_force_n = self.data.damper
         """Force of the dissipative part in the last step (for energy checks)."""
-        self.saturated_steps = 0
+
+    @property
+    def saturated_steps(self) -> int:
         """Corner-steps at the cylinder's push or pull capacity (an actuator limit)."""
+        return int(self.data.saturated[0])
 
     @property
     def k(self) -> float:
@@ -65,15 +96,10 @@ class SuspensionElement:
         """The preloaded spring's force at these lengths."""
         return self.f0 + self.k * (self.l0 - np.asarray(length_m, dtype=float))
 
-    @staticmethod
-    def law(length, rate, command, l0, f0, params, state, force, damper):
-        raise NotImplementedError
-
     def apply(self, length: np.ndarray, rate: np.ndarray, command: np.ndarray,
               force_out: np.ndarray) -> None:  # fmt: skip
-        """Applied cylinder force of each corner for this physics step into force_out."""
-        self.saturated_steps += self.law(length, rate, command, self.l0, self.f0, self.params,
-                                         self.state, force_out, self.damper_force_n)  # fmt: skip
+        """`suspension_law` from Python."""
+        LAWS[type(self.data)](self.data, length, rate, command, force_out)
 
     def force(self, length_m, rate_m_s, command) -> list[float]:
         """`apply` to sequences: the applied forces."""
@@ -90,37 +116,49 @@ def _held(state, command):
             state[1, i] = command[i]
 
 
+class PassiveLaw(LawData):
+    __slots__ = ()
+
+
 @compiled
-def passive_law(length, rate, command, l0, f0, params, state, force, damper):
+def passive_law(d, length, rate, command, force):
     """Spring and linear damper; params: stiffness, damping."""
-    k, c = params[0], params[1]
+    k, c = d.params[0], d.params[1]
     for i in range(6):
-        damper[i] = -c * rate[i]
-        force[i] = f0[i] + k * (l0[i] - length[i]) + damper[i]
-    return 0
+        d.damper[i] = -c * rate[i]
+        force[i] = d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i]
+
+
+class SemiActiveLaw(LawData):
+    __slots__ = ()
 
 
 @compiled
-def semi_active_law(length, rate, command, l0, f0, params, state, force, damper):
+def semi_active_law(d, length, rate, command, force):
     """Spring and a damper whose coefficient (state[0]) follows the held command (state[1])
     clipped, with a first-order lag; params: stiffness, c_min, c_max, lag blend per step."""
-    k, low, high, blend = params[0], params[1], params[2], params[3]
+    k, low, high, blend = d.params[0], d.params[1], d.params[2], d.params[3]
+    state = d.state
     _held(state, command)
     for i in range(6):
         c = state[0, i]
         c = c + (min(max(state[1, i], low), high) - c) * blend
         state[0, i] = c
-        damper[i] = -c * rate[i]
-        force[i] = f0[i] + k * (l0[i] - length[i]) + damper[i]
-    return 0
+        d.damper[i] = -c * rate[i]
+        force[i] = d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i]
+
+
+class ActiveLaw(LawData):
+    __slots__ = ()
 
 
 @compiled
-def active_law(length, rate, command, l0, f0, params, state, force, damper):
+def active_law(d, length, rate, command, force):
     """Actuator force (state[0]) following the held command (state[1]) with a lag and a rate
     limit, with a spring and a damper, within the capacity; params: stiffness, damping, lag
     blend, largest change per step, push and pull capacity."""
-    k, c, blend, step, push, pull = params[0], params[1], params[2], params[3], params[4], params[5]
+    p, state = d.params, d.state
+    k, c, blend, step, push, pull = p[0], p[1], p[2], p[3], p[4], p[5]
     _held(state, command)
     saturated = 0
     for i in range(6):
@@ -128,16 +166,21 @@ def active_law(length, rate, command, l0, f0, params, state, force, damper):
         # first-order lag, rate limit, and no wind-up past the capacity
         a = min(max(a + min(max((state[1, i] - a) * blend, -step), step), -pull), push)
         state[0, i] = a
-        damper[i] = -c * rate[i]
-        total = min(max(f0[i] + k * (l0[i] - length[i]) + damper[i] + a, -pull), push)
+        d.damper[i] = -c * rate[i]
+        total = min(max(d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i] + a, -pull), push)
         force[i] = total
         saturated += (total == push) + (total == -pull)
-    return saturated
+    d.saturated[0] += saturated
+
+
+LAWS[PassiveLaw] = passive_law
+LAWS[SemiActiveLaw] = semi_active_law
+LAWS[ActiveLaw] = active_law
 
 
 class Passive(SuspensionElement):
     kind = "passive"
-    law = staticmethod(passive_law)
+    Data = PassiveLaw
 
     def __init__(self, params, static_length_m, static_force_n, dt_s) -> None:
         p = params
@@ -147,7 +190,7 @@ class Passive(SuspensionElement):
 
 class SemiActive(SuspensionElement):
     kind = "semi_active"
-    law = staticmethod(semi_active_law)
+    Data = SemiActiveLaw
 
     def __init__(self, params, static_length_m, static_force_n, dt_s) -> None:
         p = params
@@ -166,7 +209,7 @@ class SemiActive(SuspensionElement):
 
 class Active(SuspensionElement):
     kind = "active"
-    law = staticmethod(active_law)
+    Data = ActiveLaw
 
     def __init__(self, params, static_length_m, static_force_n, dt_s, capacity_n) -> None:
         p = params

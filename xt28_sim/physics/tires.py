@@ -16,9 +16,12 @@ wheel, in world axes, with the point to apply it at. They never pull (lift-off g
 Longitudinal and lateral forces come from the same Fiala-type saturating slip law with a
 relaxation length, limited by mu N and combined on the friction circle.
 
-A model's `contact` is its per-step law, compiled (`xt28_sim.model.compiled`): wheels in, forces
-out, as arrays (`kinematics.WHEEL_COLUMNS`, `FORCE_COLUMNS`); `forces` is the same law for rigs and
-tests, one call with sequences.
+A model's `contact` is its per-step law: wheels in, forces out, as arrays
+(`kinematics.WHEEL_COLUMNS`, `FORCE_COLUMNS`); `forces` is the same law for rigs and tests, one
+call with sequences. A compiled model (`xt28_sim.model.compiled`) keeps its arrays and numbers
+in `data`, a NamedTuple whose class it registers with its kernel in `CONTACTS`: compiled loops
+call `tire_contact(data, wheels, out)`. The radial-spring comparison model is numpy (`data`
+None): runs with it step through pybullet's Python API.
 """
 
 from __future__ import annotations
@@ -26,13 +29,13 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 from scipy import optimize
 
 from xt28_metrics.errors import InputError
-from xt28_sim.model.compiled import compiled, uniform_lookup
+from xt28_sim.model.compiled import compiled, seam, uniform_lookup
 from xt28_sim.model.params import TireParams
 from xt28_sim.physics.kinematics import FORCE_COLUMNS, WHEEL_COLUMNS
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
@@ -58,6 +61,9 @@ Vec3 = tuple[float, float, float]
 
 
 class TireModel(Protocol):
+    data: NamedTuple | None
+    """The compiled model's arrays and numbers (registered in CONTACTS); None if not compiled."""
+
     def contact(self, wheels: np.ndarray, out: np.ndarray) -> None:
         """Forces of the six tyres on their wheels for this physics step into out (6,
         FORCE_COLUMNS) from the wheels' kinematics (6, WHEEL_COLUMNS): centres and velocities in
@@ -141,13 +147,21 @@ class SlipForces:
         return [f[0] for f in pairs], [f[1] for f in pairs]
 
 
+def tire_contact(data, wheels, out):
+    """Compiled code only: `TireModel.contact` of the model whose data this is."""
+
+
+CONTACTS = seam(tire_contact, "tyre contact")
+
+
 class _Tire:
     """What every tyre model shares: `forces` from its `contact`, and its slip state."""
 
     slip: SlipForces
+    data: NamedTuple | None = None
 
     def contact(self, wheels: np.ndarray, out: np.ndarray) -> None:
-        raise NotImplementedError
+        CONTACTS[type(self.data)](self.data, wheels, out)
 
     def forces(self, centres, velocities, spins) -> TireForces:
         wheels = np.empty((6, WHEEL_COLUMNS))
@@ -163,34 +177,49 @@ class PointTire(_Tire):
     def __init__(self, params: TireParams, terrain: Terrain, dt_s: float) -> None:
         self.p = params
         self.grid = terrain.grid()
-        self.slip = SlipForces(params, dt_s)
-        self._spring = np.array([params.radius_m, params.vertical_stiffness_n_per_m,
-                                 params.vertical_damping_n_s_per_m])  # fmt: skip
+        self.slip = slip = SlipForces(params, dt_s)
+        spring = np.array([params.radius_m, params.vertical_stiffness_n_per_m,
+                           params.vertical_damping_n_s_per_m])  # fmt: skip
+        g = self.grid
+        self.data = PointContact(g.z_m, g.x0_m, g.step_m, spring, slip.params, slip.state, dt_s)
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
 
-    def contact(self, wheels, out):
-        g, slip = self.grid, self.slip
-        point_contact(wheels, g.z_m, g.x0_m, g.step_m, self._spring, slip.params, slip.state,
-                      slip.dt, out)  # fmt: skip
+
+class PointContact(NamedTuple):
+    """The point tyre's data: the terrain grid (`TerrainProfile`), the spring (radius m,
+    stiffness N/m, damping N s/m), the slip law's parameters and state (`SlipForces`), the step
+    (s)."""
+
+    z_m: np.ndarray
+    x0_m: float
+    step_m: float
+    spring: np.ndarray
+    slip_params: np.ndarray
+    slip_state: np.ndarray
+    dt_s: float
 
 
 @compiled
-def point_contact(wheels, z_m, x0_m, step_m, spring, slip_params, slip_state, dt, out):
-    """The point tyre's forces (see `TireModel.contact`); spring: radius, stiffness, damping."""
-    r0, k, c = spring[0], spring[1], spring[2]
+def point_contact(d, wheels, out):
+    """The point tyre's forces (see `TireModel.contact`)."""
+    r0, k, c = d.spring[0], d.spring[1], d.spring[2]
     for i in range(6):
         x, z, vx, vz, spin = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5], wheels[i, 6]
-        ground, slope = uniform_lookup(z_m, x0_m, step_m, x, i % 2)  # tracks left, right
+        ground, slope = uniform_lookup(d.z_m, d.x0_m, d.step_m, x, i % 2)  # tracks left, right
         deflection = r0 - (z - ground)
         normal, roll = 0.0, spin * r0
         if deflection > 0.0:
             normal = max(k * deflection + c * (slope * vx - vz), 0.0)
             roll = spin * (r0 - deflection)
-        fx, fy = slip_force(i, vx, wheels[i, 4], roll, normal, slip_state, slip_params, dt)
+        fx, fy = slip_force(i, vx, wheels[i, 4], roll, normal, d.slip_state, d.slip_params,
+                            d.dt_s)  # fmt: skip
         out[i, 0], out[i, 1], out[i, 2] = fx, fy, normal
         out[i, 3], out[i, 4], out[i, 5], out[i, 6] = x, wheels[i, 1], ground, normal
+
+
+CONTACTS[PointContact] = point_contact
 
 
 def _positive_part(p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -381,21 +410,34 @@ class TandemCamTire(_Tire):
         self.cam_z_m = b_e * (1.0 - ratio ** (1.0 / params.cam_order))
         """Height of each cam sample above the cam's lowest point."""
         # Cam samples less their heights above the lowest point: the rear cam's, the front's.
-        self._cams = np.array([
+        cams = np.array([
             np.concatenate([self.cam_x_m - 0.5 * self.base_m, self.cam_x_m + 0.5 * self.base_m]),
             np.tile(self.cam_z_m, 2),
         ])  # fmt: skip
-        self.slip = SlipForces(params, dt_s)
-        self._spring = np.array([r0, params.vertical_stiffness_n_per_m,
-                                 params.vertical_damping_n_s_per_m, self.base_m])  # fmt: skip
+        self.slip = slip = SlipForces(params, dt_s)
+        spring = np.array([r0, params.vertical_stiffness_n_per_m,
+                           params.vertical_damping_n_s_per_m, self.base_m])  # fmt: skip
+        g = self.grid
+        self.data = TandemCamContact(g.z_m, g.x0_m, g.step_m, cams, spring, slip.params,
+                                     slip.state, dt_s)  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
 
-    def contact(self, wheels, out):
-        g, slip = self.grid, self.slip
-        tandem_cam_contact(wheels, g.z_m, g.x0_m, g.step_m, self._cams, self._spring,
-                           slip.params, slip.state, slip.dt, out)  # fmt: skip
+
+class TandemCamContact(NamedTuple):
+    """The tandem-cam tyre's data: as `PointContact`, with the cams (offsets along x, heights
+    above the lowest point; the rear cam's half first) and the spring's fourth entry the cam
+    base (m)."""
+
+    z_m: np.ndarray
+    x0_m: float
+    step_m: float
+    cams: np.ndarray
+    spring: np.ndarray
+    slip_params: np.ndarray
+    slip_state: np.ndarray
+    dt_s: float
 
 
 @compiled
@@ -415,22 +457,20 @@ def tandem_cam_road(z_m, x0_m, step_m, x, track, cams, base_m):
 
 
 @compiled
-def tandem_cam_contact(wheels, z_m, x0_m, step_m, cams, spring, slip_params, slip_state, dt,
-                       out):  # fmt: skip
-    """The tandem-cam tyre's forces (see `TireModel.contact`); spring: radius, stiffness,
-    damping, cam base."""
-    r0, k, c = spring[0], spring[1], spring[2]
+def tandem_cam_contact(d, wheels, out):
+    """The tandem-cam tyre's forces (see `TireModel.contact`)."""
+    r0, k, c = d.spring[0], d.spring[1], d.spring[2]
     for i in range(6):
         x, z, vx, vz = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5]
-        height, slope = tandem_cam_road(z_m, x0_m, step_m, x, i % 2, cams, spring[3])
+        height, slope = tandem_cam_road(d.z_m, d.x0_m, d.step_m, x, i % 2, d.cams, d.spring[3])
         secant = np.sqrt(1.0 + slope * slope)
         deflection = r0 - (z - height) / secant
         normal = 0.0
         if deflection > 0.0:
             normal = max(k * deflection + c * (slope * vx - vz) / secant, 0.0)
         lever = r0 - max(deflection, 0.0)  # centre to the plane
-        slip, fy = slip_force(i, vx, wheels[i, 4], wheels[i, 6] * lever, normal, slip_state,
-                              slip_params, dt)  # fmt: skip
+        slip, fy = slip_force(i, vx, wheels[i, 4], wheels[i, 6] * lever, normal, d.slip_state,
+                              d.slip_params, d.dt_s)  # fmt: skip
         along = slip / secant  # slip force along the plane, (1, slope)
         out[i, 0] = -normal * slope / secant + along
         out[i, 1] = fy
@@ -439,6 +479,9 @@ def tandem_cam_contact(wheels, z_m, x0_m, step_m, cams, spring, slip_params, sli
         out[i, 4] = wheels[i, 1]
         out[i, 5] = z - lever / secant
         out[i, 6] = normal
+
+
+CONTACTS[TandemCamContact] = tandem_cam_contact
 
 
 def _along(a: np.ndarray) -> np.ndarray:

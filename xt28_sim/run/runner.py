@@ -265,12 +265,15 @@ class RunSession:
 
     def advance(self, command: np.ndarray) -> list[Block]:
         """Hold `command` for one control period (or to the run's end); the blocks completed."""
-        command = np.asarray(command, dtype=float)
-        plant, blocks = self.plant, []
-        for _ in range(min(self.control_steps, self.n_steps - self.step_index)):
-            plant.step(command)
-            self.step_index += 1
-            self._in_block += 1
+        command = np.ascontiguousarray(command, dtype=float)
+        blocks = []
+        left = min(self.control_steps, self.n_steps - self.step_index)
+        while left > 0:
+            n = min(left, self._block - self._in_block)
+            self.plant.advance(command, n)
+            left -= n
+            self.step_index += n
+            self._in_block += n
             if self._in_block == self._block or self.step_index == self.n_steps:
                 block = self._close_block()
                 if block is None:

@@ -1,0 +1,188 @@
+"""Physics steps: one read of pybullet's state, the compiled per-step model, one write, a step.
+
+The model between the read and the write is the same compiled code whichever way the plant
+talks to pybullet (`model_step`: wheel kinematics, tyre contact, the tyres' generalised forces,
+the drive, the force elements):
+
+- `CApiStepping`: a compiled loop over pybullet's C API (`bullet_bridge`) runs any number of
+  steps in one call: no Python per step. The default wherever it can run: the bridge is built,
+  the connection is DIRECT (the server is in this thread), the tyre model is compiled.
+- `PythonApiStepping`: each step through pybullet's Python API (the GUI, the radial-spring
+  tyre, a machine without the bridge). The same results to the bit (test_sim_physics).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import literal_unroll
+
+from xt28_metrics.errors import InputError
+from xt28_sim.model.compiled import compiled
+from xt28_sim.physics import bullet_bridge, kinematics
+from xt28_sim.physics.bullet import pybullet
+from xt28_sim.physics.drives import drive_load
+from xt28_sim.physics.force_elements import arm_torques
+from xt28_sim.physics.kinematics import (
+    ARM_TORQUES,
+    BASE_FORCE,
+    BASE_STATE,
+    BASE_TORQUE,
+    MachineFrame,
+)
+from xt28_sim.physics.plant_states import StateLog
+from xt28_sim.physics.tires import TireModel, tire_contact
+
+
+class Model(NamedTuple):
+    """The plant's per-step model: its frame, the seams' data, and the work arrays."""
+
+    frame: MachineFrame
+    tire: NamedTuple | None
+    """The tyre's compiled data (None: a numpy model, `tire_model` steps it)."""
+    drive: NamedTuple
+    elements: tuple
+    """The force elements' data, in the order they add their torques."""
+    wheels: np.ndarray
+    forces: np.ndarray
+    load: np.ndarray
+    """The generalised forces (kinematics.LOAD_SIZE)."""
+
+
+@compiled
+def loads(model, command, row):
+    """The tyres' forces as generalised forces, then the drive's and the force elements'."""
+    frame, load = model.frame, model.load
+    kinematics.generalised_forces(model.forces, model.wheels, frame.pivots_world,
+                                  frame.axle_world, row, load)  # fmt: skip
+    drive_load(model.drive, row, load)
+    arms = load[ARM_TORQUES]
+    for element in literal_unroll(model.elements):
+        arm_torques(element, row, command, arms)
+
+
+@compiled
+def model_step(model, base, q, qd, command, row):
+    kinematics.wheel_kinematics(base, q, qd, command, row, model.wheels, model.load, model.frame)
+    tire_contact(model.tire, model.wheels, model.forces)
+    loads(model, command, row)
+
+
+_FORCE, _TORQUE = BASE_FORCE.start, BASE_TORQUE.start
+
+
+class Joints(NamedTuple):
+    """The bridge's view of the multibody: slot, body, the driven joints' q and u indices, and
+    which generalised forces are their torques."""
+
+    slot: int
+    body: int
+    q_index: np.ndarray
+    u_index: np.ndarray
+    torques: tuple[int, int]
+
+
+@compiled
+def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, push):
+    """n physics steps with the command held, the state of step k into rows[first + k]; the
+    number of steps done (fewer if pybullet refused a call)."""
+    count, start = joints.q_index.shape[0], joints.torques[0]
+    for k in range(n):
+        if (
+            bullet_bridge.read(
+                joints.slot,
+                joints.body,
+                count,
+                joints.q_index.ctypes,
+                joints.u_index.ctypes,
+                base.ctypes,
+                q.ctypes,
+                qd.ctypes,
+            )
+            != 0
+        ):
+            return k  # fmt: skip
+        model_step(model, base, q, qd, command, rows[first + k])
+        load = model.load
+        for j in range(count):
+            torques[j] = load[start + j]
+        for j in range(3):
+            push[j] = load[_FORCE + j]  # at the centre of mass
+            push[3 + j] = base[j]
+            push[6 + j] = load[_TORQUE + j]
+        if (
+            bullet_bridge.write(
+                joints.slot,
+                joints.body,
+                count,
+                joints.u_index.ctypes,
+                torques.ctypes,
+                push[0:3].ctypes,
+                push[3:6].ctypes,
+                push[6:9].ctypes,
+            )
+            != 0
+            or bullet_bridge.step(joints.slot) != 0
+        ):
+            return k  # fmt: skip
+    return n
+
+
+class CApiStepping:
+    """Steps in a compiled loop over pybullet's C API."""
+
+    def __init__(self, client: int, body: int, joints: list[int], torques: slice,
+                 model: Model, log: StateLog) -> None:  # fmt: skip
+        info = [pybullet.getJointInfo(body, j, physicsClientId=client) for j in joints]
+        self.joints = Joints(bullet_bridge.attach(client), body,
+                             np.array([i[3] for i in info], dtype=np.int32),
+                             np.array([i[4] for i in info], dtype=np.int32),
+                             (torques.start, torques.stop))  # fmt: skip
+        self.model, self.log = model, log
+        n = len(joints)
+        self._base, self._q, self._qd = np.zeros(BASE_STATE), np.zeros(n), np.zeros(n)
+        self._torques, self._push = np.zeros(n), np.zeros(9)
+
+    def advance(self, command: np.ndarray, n: int) -> None:
+        rows, first = self.log.next_rows(n)
+        done = c_api_steps(self.joints, self.model, n, command, rows, first, self._base, self._q,
+                           self._qd, self._torques, self._push)  # fmt: skip
+        if done != n:
+            raise InputError(f"pybullet refused a call of the C-API loop at its step {done + 1}")
+
+
+class PythonApiStepping:
+    """Steps through pybullet's Python API, one call per read and write."""
+
+    def __init__(self, client: int, body: int, joints: list[int], torques: slice,
+                 model: Model, log: StateLog, tire_model: TireModel) -> None:  # fmt: skip
+        self.client, self.body, self.joints, self.torques = client, body, joints, torques
+        self.model, self.log, self.tire_model = model, log, tire_model
+        self._base = np.zeros(BASE_STATE)
+
+    def advance(self, command: np.ndarray, n: int) -> None:
+        c, body, model, base = self.client, self.body, self.model, self._base
+        for _ in range(n):
+            position, quaternion = pybullet.getBasePositionAndOrientation(body, physicsClientId=c)
+            base[0:3], base[3:7] = position, quaternion
+            base[7:10], base[10:13] = pybullet.getBaseVelocity(body, physicsClientId=c)
+            states = pybullet.getJointStates(body, self.joints, physicsClientId=c)
+            q = np.array([s[0] for s in states])
+            qd = np.array([s[1] for s in states])
+            rows, first = self.log.next_rows(1)
+            row = rows[first]
+            kinematics.wheel_kinematics(base, q, qd, command, row, model.wheels, model.load,
+                                        model.frame)  # fmt: skip
+            self.tire_model.contact(model.wheels, model.forces)
+            loads(model, command, row)
+            load = model.load
+            pybullet.setJointMotorControlArray(body, self.joints, pybullet.TORQUE_CONTROL,
+                                               forces=load[self.torques].tolist(),
+                                               physicsClientId=c)  # fmt: skip
+            push = load[kinematics.BASE_FORCE].tolist()
+            pybullet.applyExternalForce(body, -1, push, position, pybullet.WORLD_FRAME,
+                                        physicsClientId=c)  # fmt: skip
+            pybullet.applyExternalTorque(body, -1, load[kinematics.BASE_TORQUE].tolist(),
+                                         pybullet.WORLD_FRAME, physicsClientId=c)  # fmt: skip
+            pybullet.stepSimulation(physicsClientId=c)
