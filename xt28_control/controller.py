@@ -17,23 +17,45 @@ call the same ones, so they compute the same commands to the bit.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
-from xt28_control.estimator import LEVER, OFFSET_X, CornerEstimator, readings_vector
+from xt28_control.estimator import (
+    LEVER,
+    OFFSET_X,
+    CornerEstimator,
+    EstimatorData,
+    estimate,
+    readings_vector,
+)
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_control.laws import STRATEGIES, allocation_matrix, gain_vector, law, term_flags
 from xt28_metrics.errors import InputError
 from xt28_sim.model.commands import COMMANDED, cylinder_capacity_n, safe_command
-from xt28_sim.model.compiled import compiled
-from xt28_sim.model.controller_interface import Command, ControllerContext
-from xt28_sim.model.signals import SensorReadings
+from xt28_sim.model.compiled import compiled, seam
+from xt28_sim.model.controller_interface import CONTROLLERS, Command, ControllerContext
+from xt28_sim.model.signals import ARM_RATES, SensorReadings
+
+
+def realise(data, vertical, corners, arm_rate, last):
+    """Compiled code only: the commands (into `last`, the previous ones) that realise vertical
+    corner forces on the suspension whose realisation data this is."""
+
+
+REALISATIONS = seam(realise, "realisation")
+
+
+class SemiActiveRealisation(NamedTuple):
+    limits: np.ndarray
+    """c_min, c_max (N s/m), largest change per period."""
 
 
 @compiled
-def realise_semi_active(vertical, corners, arm_rate, limits, last):
-    """Damping commands (into `last`, the previous ones) for vertical corner forces; limits:
-    (c_min, c_max, largest change per period)."""
-    c_min, c_max, step = limits[0], limits[1], limits[2]
+def realise_semi_active(d, vertical, corners, arm_rate, last):
+    """Damping commands: where the force and the cylinder's motion oppose, the damping that
+    gives it, else c_min; clipped, rate-limited."""
+    c_min, c_max, step = d.limits[0], d.limits[1], d.limits[2]
     for i in range(6):
         force = vertical[i] / (corners[i, LEVER] / corners[i, OFFSET_X])
         cylinder_rate = corners[i, LEVER] * arm_rate[i]
@@ -43,19 +65,61 @@ def realise_semi_active(vertical, corners, arm_rate, limits, last):
         last[i] = min(max(damping, last[i] - step), last[i] + step)
 
 
+class ActiveRealisation(NamedTuple):
+    limits: np.ndarray
+    """Pull and push capacity (N), largest change per period."""
+
+
 @compiled
-def realise_active(vertical, corners, arm_rate, limits, last):
-    """Actuator force commands (into `last`, the previous ones) for vertical corner forces;
-    limits: (pull capacity, push capacity, largest change per period)."""
-    pull, push, step = limits[0], limits[1], limits[2]
+def realise_active(d, vertical, corners, arm_rate, last):
+    """Actuator force commands: the cylinder force that gives the corner force, rate-limited
+    and within the capacity."""
+    pull, push, step = d.limits[0], d.limits[1], d.limits[2]
     for i in range(6):
         force = vertical[i] / (corners[i, LEVER] / corners[i, OFFSET_X])
         force = min(max(force, last[i] - step), last[i] + step)
         last[i] = min(max(force, -pull), push)
 
 
-REALISATIONS = {"semi_active": realise_semi_active, "active": realise_active}
-"""How a suspension kind turns corner forces into its commands."""
+REALISATIONS[SemiActiveRealisation] = realise_semi_active
+REALISATIONS[ActiveRealisation] = realise_active
+
+
+class ControlData(NamedTuple):
+    """A reset controller's arrays: what `control_step` reads and keeps."""
+
+    estimator: EstimatorData
+    gains: np.ndarray
+    terms: np.ndarray
+    share: np.ndarray
+    vertical: np.ndarray
+    realisation: NamedTuple
+    last: np.ndarray
+    """The last commands."""
+    resting: np.ndarray
+    """The last commands before any (after unusable readings too): safe damping, or no force."""
+    safe: np.ndarray
+
+
+@compiled
+def control_step(d, values, command):
+    """The commands for readings `values` (`signals.MACHINE_READINGS`) into command; False,
+    and the safe command, if a value is NaN or infinite."""
+    for v in values:
+        if not np.isfinite(v):
+            d.last[:] = d.resting
+            command[:] = d.safe
+            return False
+    e = d.estimator
+    estimate(values, e.integrators, e.pivot_from_imu, e.static_wheel_z, e.arm, e.table,
+             e.table_at, e.dt, e.leak, e.corners, e.chassis)  # fmt: skip
+    law(e.corners, e.chassis, d.gains, d.terms, d.share, d.vertical)
+    realise(d.realisation, d.vertical, e.corners, values[ARM_RATES], d.last)
+    command[:] = d.last
+    return True
+
+
+CONTROLLERS[ControlData] = control_step
 
 
 class SuspensionController:
@@ -65,7 +129,28 @@ class SuspensionController:
         if strategy not in STRATEGIES:
             raise InputError(f"unknown strategy {strategy!r} ({', '.join(STRATEGIES)})")
         self.strategy = strategy
-        self.gains = gains.validated()
+        self._gains = gains.validated()
+        self.data: ControlData | None = None
+        """The compiled step's arrays once reset (None for the passive strategy)."""
+
+    @property
+    def gains(self) -> ControlGains:
+        return self._gains
+
+    @gains.setter
+    def gains(self, gains: ControlGains) -> None:
+        """New gains, from the next step on (the high-pass corner only at the next reset)."""
+        self._gains = gains.validated()
+        if self.data is not None:
+            self.data.gains[:] = gain_vector(self._gains)
+            self.data.realisation.limits[2] = self._rate_limit() * self.period
+
+    def _rate_limit(self) -> float:
+        """The largest change of a command per second."""
+        g = self._gains
+        if self.suspension == "semi_active":
+            return g.damping_rate_limit_n_s_per_m_per_s
+        return g.force_rate_limit_n_per_s
 
     def reset(self, context: ControllerContext) -> None:
         if self.strategy != "passive" and context.suspension not in COMMANDED:
@@ -74,44 +159,41 @@ class SuspensionController:
                 f"not {context.suspension}"
             )
         p, g = context.params, self.gains
-        self.suspension = kind = context.suspension
-        self.period = context.control_period_s
-        self.estimator = CornerEstimator(context.geometry, context.static.arm_q_rad,
-                                         self.period, g.highpass_hz)  # fmt: skip
+        kind = self.suspension = context.suspension
+        period = self.period = context.control_period_s
+        self.estimator = CornerEstimator(context.geometry, context.static.arm_q_rad, period,
+                                         g.highpass_hz)  # fmt: skip
+        if self.strategy == "passive":
+            self.data = None
+            return
         allocation = allocation_matrix(context.static.wheel_x_m, context.geometry.corner_y_m)
-        self.share = np.ascontiguousarray(np.linalg.pinv(allocation))
-        self._gains, self._terms = gain_vector(g), term_flags(self.strategy)
-        self._vertical = np.zeros(6)
-        safe = safe_command(kind, p.suspension, p.cylinder) if kind in COMMANDED else np.nan
-        self._safe = np.full(6, safe)  # NaN: a passive element holds (takes no commands)
-        self._realise = REALISATIONS.get(kind)
+        safe = np.full(6, safe_command(kind, p.suspension, p.cylinder))
+        step = self._rate_limit() * period
         if kind == "semi_active":
             s = p.suspension
-            step = g.damping_rate_limit_n_s_per_m_per_s * self.period
-            self._limits = np.array([s.damping_min_n_s_per_m, s.damping_max_n_s_per_m, step])
+            realisation = SemiActiveRealisation(
+                np.array([s.damping_min_n_s_per_m, s.damping_max_n_s_per_m, step])
+            )
+            resting = safe.copy()
         else:
             push, pull = cylinder_capacity_n(p.cylinder)
-            self._limits = np.array([pull, push, g.force_rate_limit_n_per_s * self.period])
-        self._last = self._resting()
-
-    def _resting(self) -> np.ndarray:
-        """The last command before any: the safe damping, or no actuator force."""
-        return self.safe_command() if self.suspension == "semi_active" else np.zeros(6)
+            realisation = ActiveRealisation(np.array([pull, push, step]))
+            resting = np.zeros(6)
+        self.data = ControlData(self.estimator.data, gain_vector(g), term_flags(self.strategy),
+                                np.ascontiguousarray(np.linalg.pinv(allocation)), np.zeros(6),
+                                realisation, resting.copy(), resting, safe)  # fmt: skip
 
     def safe_command(self) -> np.ndarray:
-        return self._safe.copy()
+        return np.full(6, np.nan) if self.data is None else self.data.safe.copy()
 
     def step(self, readings: SensorReadings) -> Command:
-        if self.strategy == "passive":
+        if self.data is None:
             return Command(np.full(6, np.nan))
         try:
             values = readings_vector(readings)
         except InputError:
-            self._last = self._resting()
+            self.data.last[:] = self.data.resting
             return Command(self.safe_command(), safe=True)
-        estimator = self.estimator
-        estimator.advance(values)
-        law(estimator.corners, estimator.chassis, self._gains, self._terms, self.share,
-            self._vertical)  # fmt: skip
-        self._realise(self._vertical, estimator.corners, values[6:12], self._limits, self._last)
-        return Command(self._last.copy())
+        command = np.empty(6)
+        usable = control_step(self.data, values, command)
+        return Command(command, safe=not usable)

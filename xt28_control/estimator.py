@@ -15,28 +15,24 @@ vertical displacement of the body (at the arm pivot) and of the wheel centre, in
   kinematics (angle and rate sensors) give its offset from the pivot and that offset's rate.
 
 The update is one compiled kernel (`estimate`), the same in the in-process run and the controller
-node. Inputs it cannot use (NaN, inf, wrong sizes) raise; the controller turns that into a safe
-command.
+node. Readings of wrong sizes raise; the controller turns them, and NaN or infinite values, into
+a safe command.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from xt28_metrics.errors import InputError
+from xt28_sim.model import signals
 from xt28_sim.model.compiled import compiled, uniform_lookup
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.quaternion import rotation
-from xt28_sim.model.signals import SensorReadings
-
-READINGS = (("arm angles", "arm_angle_rad", 6), ("arm rates", "arm_rate_rad_s", 6),
-            ("chassis specific force", "chassis_specific_force_m_s2", 3),
-            ("chassis angular rate", "chassis_angular_rate_rad_s", 3),
-            ("chassis orientation", "chassis_orientation_xyzw", 4))  # fmt: skip
-"""What the estimator reads, in the order of `estimate`'s values: name, field, size."""
+from xt28_sim.model.signals import MACHINE_READINGS, SensorReadings
 
 BODY_V, BODY_Z, WHEEL_V, WHEEL_Z, LEVER, OFFSET_X = range(6)
 """Columns of the (6, 6) corner states."""
@@ -89,10 +85,12 @@ class CornerStates:
 @compiled
 def estimate(values, integrators, pivot_from_imu, static_wheel_z, arm, table, table_at, dt, leak,
              corners, chassis):  # fmt: skip
-    """One update from `values` (READINGS' order): the leaky integrators (velocity,
+    """One update from `values` (`signals.MACHINE_READINGS`): the leaky integrators (velocity,
     displacement) advance by dt, the corner and chassis states are written. arm: (length,
     angle at q = 0); table, table_at: the cylinder table and its (first angle, spacing)."""
-    q, q_rate, f, w, quat = values[:6], values[6:12], values[12:15], values[15:18], values[18:]
+    q, q_rate = values[signals.ARM_ANGLES], values[signals.ARM_RATES]
+    f, w = values[signals.SPECIFIC_FORCE], values[signals.ANGULAR_RATE]
+    quat = values[signals.ORIENTATION]
     m = rotation(quat / math.sqrt(quat[0] ** 2 + quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2))
     vertical_acceleration = m[2, 0] * f[0] + m[2, 1] * f[1] + m[2, 2] * f[2] - G_M_S2
     # Leaky (high-passed) integration of the IMU point's vertical motion.
@@ -134,46 +132,54 @@ def estimate(values, integrators, pivot_from_imu, static_wheel_z, arm, table, ta
     chassis[RIDE_RATE] = rise_rate / 6.0
 
 
+class EstimatorData(NamedTuple):
+    """What `estimate` takes besides the readings: the IMU -> pivot offsets (chassis axes), the
+    static wheel heights, the arm (length, angle at q = 0), the cylinder table and its (first
+    angle, spacing), the period and the integrators' leak (1/s); the integrators (the IMU
+    point's high-passed vertical velocity and displacement) and the latest corner and chassis
+    states (`BODY_V`... and `PITCH`... say which is which)."""
+
+    integrators: np.ndarray
+    pivot_from_imu: np.ndarray
+    static_wheel_z: np.ndarray
+    arm: np.ndarray
+    table: np.ndarray
+    table_at: np.ndarray
+    dt: float
+    leak: float
+    corners: np.ndarray
+    chassis: np.ndarray
+
+
 class CornerEstimator:
     def __init__(self, geometry: Geometry, static_arm_q_rad: np.ndarray, dt_s: float,
                  highpass_hz: float) -> None:  # fmt: skip
         p = geometry.params
-        self.dt = dt_s
         imu = np.array(p.sensors.chassis_imu_position_m)
         pivots = np.column_stack([geometry.pivot_x_m, geometry.corner_y_m,
                                   np.full(6, p.geometry.pivot_height_m)])  # fmt: skip
-        self.pivot_from_imu = np.ascontiguousarray(pivots - imu)  # chassis axes
-        _, self.static_wheel_z = geometry.wheel_offset(np.asarray(static_arm_q_rad, dtype=float))
-        self.arm = np.array([p.geometry.arm_length_m, geometry.theta0_rad])
-        self.table = geometry.cylinder_table()
-        self.table_at = np.array(geometry.TABLE_Q_RAD[:2])
-        self.leak = 2.0 * math.pi * highpass_hz
-        self.integrators = np.zeros(2)
-        """The IMU point's high-passed vertical velocity and displacement."""
-        self.corners = np.zeros((6, 6))
-        self.chassis = np.zeros(6)
-        """The latest corner and chassis states (`BODY_V`... and `PITCH`... say which is which)."""
-
-    def advance(self, values: np.ndarray) -> None:
-        """One update from usable values (`readings_vector`): corners and chassis are written."""
-        estimate(values, self.integrators, self.pivot_from_imu, self.static_wheel_z, self.arm,
-                 self.table, self.table_at, self.dt, self.leak, self.corners,
-                 self.chassis)  # fmt: skip
+        _, static_wheel_z = geometry.wheel_offset(np.asarray(static_arm_q_rad, dtype=float))
+        self.data = EstimatorData(
+            np.zeros(2), np.ascontiguousarray(pivots - imu), static_wheel_z,
+            np.array([p.geometry.arm_length_m, geometry.theta0_rad]), geometry.cylinder_table(),
+            np.array(geometry.TABLE_Q_RAD[:2]), float(dt_s), 2.0 * math.pi * highpass_hz,
+            np.zeros((6, 6)), np.zeros(6),
+        )  # fmt: skip
 
     def update(self, r: SensorReadings) -> CornerStates:
-        self.advance(readings_vector(r))
-        return CornerStates.of(self.corners.copy(), self.chassis)
+        d = self.data
+        estimate(readings_vector(r), d.integrators, d.pivot_from_imu, d.static_wheel_z, d.arm,
+                 d.table, d.table_at, d.dt, d.leak, d.corners, d.chassis)  # fmt: skip
+        return CornerStates.of(d.corners.copy(), d.chassis)
 
 
 def readings_vector(r: SensorReadings) -> np.ndarray:
-    """The readings the estimator uses, in one array; wrong sizes or non-finite values raise."""
+    """The readings the estimator uses, in one array; wrong sizes raise (NaN and infinite values
+    are the compiled control step's to refuse, in the loop as here)."""
     parts = []
-    for name, field, size in READINGS:
-        value = getattr(r, field)
+    for name, field, where in MACHINE_READINGS:
+        value, size = getattr(r, field), where.stop - where.start
         if np.shape(value) != (size,):
             raise InputError(f"{name}: expected {size} values, got shape {np.shape(value)}")
         parts.append(value)
-    values = np.concatenate(parts).astype(float, copy=False)
-    if not np.isfinite(values).all():
-        raise InputError("sensor readings contain NaN or infinite values")
-    return values
+    return np.concatenate(parts).astype(float, copy=False)

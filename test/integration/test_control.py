@@ -157,6 +157,29 @@ def test_active_commands_respect_rate_and_capacity(params):
     assert np.all(np.abs(first) <= DEFAULT_GAINS.force_rate_limit_n_per_s * 0.004 + 1e-9)
 
 
+def test_gains_set_while_running_apply_from_the_next_step(params):
+    """The controller node sets gains live: the next command is the new gains', and a new rate
+    limit holds from then on."""
+    rng = np.random.default_rng(2)
+    kept, changed = (SuspensionController("l_egh") for _ in "ab")
+    for c in (kept, changed):
+        c.reset(context(params, "active"))
+    upright = np.array([0, 0, 9.81])
+    sample = [readings(params, rate=rng.normal(0, 0.2, 3), force=upright + rng.normal(0, 2.0, 3))
+              for _ in range(40)]  # fmt: skip
+    for r in sample[:20]:
+        np.testing.assert_array_equal(kept.step(r).values, changed.step(r).values)
+    slower = DEFAULT_GAINS.replace(force_rate_limit_n_per_s=1e4)
+    changed.gains = slower
+    assert changed.gains is slower
+    before = changed.step(sample[20]).values
+    assert not np.array_equal(before, kept.step(sample[20]).values)
+    for r in sample[21:]:
+        after = changed.step(r).values
+        assert np.all(np.abs(after - before) <= 1e4 * 0.004 * (1 + 1e-12))
+        before = after
+
+
 def test_gains_and_strategy_errors(params):
     with pytest.raises(InputError, match="outside"):
         DEFAULT_GAINS.replace(sky_damping_n_s_per_m=-1.0)
@@ -268,3 +291,55 @@ def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
     assert np.isnan(node.seat_specific_force_m_s2).all() and np.isnan(node.wheel_speed_rad_s).all()
     arms.name = [*arms.name[:5], "arm_xx"]
     assert np.isnan(readings_from(imu, arms).arm_angle_rad).all()
+
+
+class _Controls:
+    """An observer that keeps what a run's controller read and answered, and its blocks."""
+
+    def __init__(self):
+        self.controls, self.blocks = [], []
+
+    def start(self, session, commanded):
+        pass
+
+    def on_control(self, readings, command):
+        self.controls.append((readings, None if command is None else command.copy()))
+
+    def on_block(self, block):
+        self.blocks.append(block.first_step)
+
+    def close(self, status):
+        pass
+
+
+@pytest.mark.parametrize(("suspension", "strategy"), [("semi_active", "l_egh"),
+                                                      ("active", "egh")])  # fmt: skip
+def test_the_controller_in_the_compiled_loop_commands_as_it_does_from_python(
+    params, monkeypatch, suspension, strategy
+):
+    """A controller stepped inside the compiled loop and the same controller called from Python
+    each control period: the same readings, commands, metrics and end states, to the bit."""
+    from xt28_sim.run.runner import RunSession
+
+    def run(in_loop: bool):
+        if not in_loop:
+            monkeypatch.setattr(RunSession, "in_loop", lambda self, controller: False)
+        config = RunConfig(params, load_test_track(), 0.5, 6.0, suspension, "point",
+                           controller=SuspensionController(strategy), record=True)  # fmt: skip
+        seen = _Controls()
+        result = Simulator().run(config, seen)
+        monkeypatch.undo()
+        return result, seen
+
+    (compiled, in_loop), (python, from_python) = run(True), run(False)
+    assert len(in_loop.controls) == 6.0 / 0.004 - 1 and in_loop.blocks == from_python.blocks
+    for (a, command_a), (b, command_b) in zip(in_loop.controls, from_python.controls,
+                                              strict=True):  # fmt: skip
+        np.testing.assert_array_equal(command_a, command_b)
+        for field in a.__dataclass_fields__:
+            np.testing.assert_array_equal(getattr(a, field), getattr(b, field), field)
+    record_a, record_b = compiled.record(), python.record()
+    record_a.pop("wall_time_s"), record_b.pop("wall_time_s")
+    assert record_a == record_b
+    for name, series in compiled.timeseries.items():
+        np.testing.assert_array_equal(series, python.timeseries[name], name)

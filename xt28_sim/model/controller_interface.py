@@ -7,15 +7,21 @@ element takes: a damping coefficient (N s/m) for `semi_active`, an actuator forc
 control step. A controller that cannot use its readings (NaN, inf, wrong sizes) answers with its
 safe command and says so (`Command.safe`), which is what a supervisor acts on. The same seam
 carries the controllers of `xt28_control` and, over ROS, the nodes.
+
+A controller may also offer its step compiled (`data`, a NamedTuple whose class it registers
+with its kernel in `CONTROLLERS`): compiled code calls `controller_step(data, values,
+command)` (values: `signals.MACHINE_READINGS`; False and the safe command when they cannot be
+used), so the simulator's compiled loop can run it between physics steps, as `step` would.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
+from xt28_sim.model.compiled import seam
 from xt28_sim.model.geometry import Geometry, StaticState
 from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import SensorReadings
@@ -42,7 +48,18 @@ class Command:
     """The safe command, given because the readings could not be used."""
 
 
+def controller_step(data, values, command):
+    """Compiled code only: the step of the controller whose data this is."""
+
+
+CONTROLLERS = seam(controller_step, "controller step")
+
+
 class Controller(Protocol):
+    data: NamedTuple | None
+    """Its compiled step's arrays after `reset` (registered in CONTROLLERS); None: no compiled
+    step (it is called from Python)."""
+
     def reset(self, context: ControllerContext) -> None:
         """Prepare for a new run."""
         ...
@@ -54,6 +71,8 @@ class Controller(Protocol):
 
 class NoOpController:
     """No commands: drives `unsuspended` and `passive`, and leaves other elements at rest."""
+
+    data = None
 
     def reset(self, context: ControllerContext) -> None:
         self._command = np.full(6, np.nan)

@@ -79,6 +79,21 @@ class SensorReadings:
     wheel_speed_rad_s: np.ndarray
 
 
+MACHINE_READINGS = (
+    ("arm angles", "arm_angle_rad", slice(0, 6)),
+    ("arm rates", "arm_rate_rad_s", slice(6, 12)),
+    ("chassis specific force", "chassis_specific_force_m_s2", slice(12, 15)),
+    ("chassis angular rate", "chassis_angular_rate_rad_s", slice(15, 18)),
+    ("chassis orientation", "chassis_orientation_xyzw", slice(18, 22)),
+)
+"""What a controller of the real machine reads, laid out in one array of READING_SIZE values as
+compiled controllers take it: name, `SensorReadings` field, where."""
+READING_SIZE = 22
+(ARM_ANGLES, ARM_RATES, SPECIFIC_FORCE, ANGULAR_RATE, ORIENTATION) = (
+    where for _, _, where in MACHINE_READINGS
+)
+
+
 def machine_readings(
     t_s: float,
     chassis_specific_force_m_s2,

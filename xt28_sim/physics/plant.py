@@ -33,7 +33,7 @@ from xt28_sim.physics.drives import DRIVES, DriveSetting
 from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement, NoTorque
 from xt28_sim.physics.kinematics import MachineFrame
 from xt28_sim.physics.plant_states import PlantStates, StateLog
-from xt28_sim.physics.stepping import CApiStepping, Model, PythonApiStepping
+from xt28_sim.physics.stepping import CApiStepping, ControlLoop, Model, PythonApiStepping
 from xt28_sim.physics.suspension import SuspensionElement, make_element
 from xt28_sim.physics.tires import make_tire
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
@@ -286,6 +286,19 @@ class XT28Plant:
     def advance(self, command: np.ndarray, n: int) -> None:
         """n physics steps with `command` held."""
         self.stepping.advance(command, n)
+
+    @property
+    def loops_compiled(self) -> bool:
+        """Whether the steps run in a compiled loop, which can hold a compiled controller."""
+        return isinstance(self.stepping, CApiStepping)
+
+    def advance_controlled(self, command: np.ndarray, n: int, step0: int,
+                           loop: ControlLoop) -> np.ndarray:  # fmt: skip
+        """n physics steps from step number step0 with the loop's controller stepping at each
+        control step (its commands into `command`); its records (`stepping.c_api_steps`)."""
+        if not isinstance(self.stepping, CApiStepping):
+            raise InputError("a compiled controller needs the compiled loop (loops_compiled)")
+        return self.stepping.advance(command, n, step0, loop)
 
     def take_states(self) -> PlantStates:
         """The states read since the last call, oldest first (they are then forgotten)."""

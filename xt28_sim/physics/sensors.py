@@ -8,15 +8,27 @@ in the loop, so both see the same values to the bit.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from xt28_sim.model import quaternion
+from xt28_sim.model import quaternion, signals
 from xt28_sim.model.compiled import compiled
 from xt28_sim.model.geometry import G_M_S2
 from xt28_sim.model.params import SensorParams
 from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock, SensorReadings
+from xt28_sim.physics import plant_states as columns
 from xt28_sim.physics.plant_states import PlantStates
+
+_QUAT, _VELOCITY = columns.BASE_QUATERNION.start, columns.BASE_VELOCITY.start
+_ANGULAR, _ARM, _RATE = (
+    columns.BASE_ANGULAR_VELOCITY.start,
+    columns.ARM_ANGLE.start,
+    columns.ARM_RATE.start,
+)
+SEAT, CHASSIS = 0, 1
+"""The IMUs, in the order of `imu_rows`' sensors."""
 
 
 @compiled
@@ -60,10 +72,34 @@ def imu_rows(quat, velocity, angular, skip, principal_inverse, offsets, dt, spec
                 specific[out, k, i] = m[0, i] * ax + m[1, i] * ay + m[2, i] * az
 
 
+class ImuData(NamedTuple):
+    """The IMUs for compiled code: the inverse of the principal axes' rotation from chassis
+    axes, the sensors' offsets from the centre of mass (SEAT, CHASSIS), the step (s)."""
+
+    principal_inverse: np.ndarray
+    offsets: np.ndarray
+    dt_s: float
+
+
+@compiled
+def controller_values(imu, rows, values):
+    """What a controller reads at the last of `rows` (one or two consecutive rows: the one
+    before gives the IMU's acceleration), into values (`signals.MACHINE_READINGS`)."""
+    specific, rate = np.empty((1, 2, 3)), np.empty((1, 3))
+    quat, matrix = np.empty((1, 4)), np.empty((1, 3, 3))
+    imu_rows(rows[:, _QUAT : _QUAT + 4], rows[:, _VELOCITY : _VELOCITY + 3],
+             rows[:, _ANGULAR : _ANGULAR + 3], rows.shape[0] - 1, imu.principal_inverse,
+             imu.offsets, imu.dt_s, specific, rate, quat, matrix)  # fmt: skip
+    last = rows[rows.shape[0] - 1]
+    values[signals.ARM_ANGLES] = last[_ARM : _ARM + 6]
+    values[signals.ARM_RATES] = last[_RATE : _RATE + 6]
+    values[signals.SPECIFIC_FORCE] = specific[0, CHASSIS]
+    values[signals.ANGULAR_RATE] = rate[0]
+    values[signals.ORIENTATION] = quat[0]
+
+
 class SensorModel:
     """Turns consecutive plant states into sensor readings and ground truth."""
-
-    SEAT, CHASSIS = 0, 1
 
     def __init__(
         self,
@@ -84,6 +120,7 @@ class SensorModel:
         self._principal_inverse = quaternion.conjugate(
             Rotation.from_matrix(inertial_rotation).as_quat()
         )
+        self.data = ImuData(self._principal_inverse, self._offsets, float(dt_s))
 
     def _imus(self, block: PlantStates, skip: int):
         m = len(block) - skip
@@ -111,8 +148,8 @@ class SensorModel:
         specific, rate, quat, matrix = self._imus(block, skip)
         sensors = SensorBlock(
             t_s=(first_step + np.arange(len(states))) * self.dt,
-            seat_imu=ImuBlock(specific[:, self.SEAT], rate, quat),
-            chassis_imu=ImuBlock(specific[:, self.CHASSIS], rate, quat),
+            seat_imu=ImuBlock(specific[:, SEAT], rate, quat),
+            chassis_imu=ImuBlock(specific[:, CHASSIS], rate, quat),
             arm_angle_rad=states.arm_q_rad,
             arm_rate_rad_s=states.arm_rate_rad_s,
             cylinder_force_n=states.cylinder_force_n,
@@ -136,10 +173,10 @@ class SensorModel:
         states = PlantStates(recent.rows[-1:])
         return SensorReadings(
             t_s=step * self.dt,
-            seat_specific_force_m_s2=specific[0, self.SEAT],
+            seat_specific_force_m_s2=specific[0, SEAT],
             seat_angular_rate_rad_s=rate[0],
             seat_orientation_xyzw=quat[0],
-            chassis_specific_force_m_s2=specific[0, self.CHASSIS],
+            chassis_specific_force_m_s2=specific[0, CHASSIS],
             chassis_angular_rate_rad_s=rate[0],
             chassis_orientation_xyzw=quat[0],
             arm_angle_rad=states.arm_q_rad[0],

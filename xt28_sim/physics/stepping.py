@@ -20,6 +20,8 @@ from numba import literal_unroll
 
 from xt28_metrics.errors import InputError
 from xt28_sim.model.compiled import compiled
+from xt28_sim.model.controller_interface import controller_step
+from xt28_sim.model.signals import READING_SIZE
 from xt28_sim.physics import bullet_bridge, kinematics
 from xt28_sim.physics.bullet import pybullet
 from xt28_sim.physics.drives import drive_load
@@ -31,7 +33,8 @@ from xt28_sim.physics.kinematics import (
     BASE_TORQUE,
     MachineFrame,
 )
-from xt28_sim.physics.plant_states import StateLog
+from xt28_sim.physics.plant_states import WIDTH, StateLog
+from xt28_sim.physics.sensors import ImuData, controller_values
 from xt28_sim.physics.tires import TireModel, tire_contact
 
 
@@ -83,12 +86,57 @@ class Joints(NamedTuple):
     torques: tuple[int, int]
 
 
+class ControlLoop(NamedTuple):
+    """A controller in the compiled loop: its compiled step's data (`controller_interface`),
+    the IMUs (`sensors`), its period in physics steps; the last two rows read and how many of
+    them there are yet, and the values it reads."""
+
+    controller: NamedTuple
+    imu: ImuData
+    period_steps: int
+    window: np.ndarray
+    filled: np.ndarray
+    values: np.ndarray
+
+    @classmethod
+    def of(cls, controller: NamedTuple, imu: ImuData, period_steps: int) -> ControlLoop:
+        window, filled = np.zeros((2, WIDTH)), np.zeros(1, dtype=np.int64)
+        return cls(controller, imu, int(period_steps), window, filled, np.zeros(READING_SIZE))
+
+
 @compiled
-def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, push):
-    """n physics steps with the command held, the state of step k into rows[first + k]; the
-    number of steps done (fewer if pybullet refused a call)."""
+def control(loop, step, command, record):
+    """At a control step (a whole number of periods, after the first step): the controller's
+    commands for the readings of the latest row into command, and into record with whether
+    they could be used (1, else 0)."""
+    filled = loop.filled[0]
+    if step == 0 or step % loop.period_steps != 0 or filled == 0:
+        return
+    controller_values(loop.imu, loop.window[2 - filled :], loop.values)
+    usable = controller_step(loop.controller, loop.values, command)
+    record[:6] = command
+    record[6] = 1.0 if usable else 0.0
+
+
+@compiled
+def remember(loop, row):
+    """The row just read is the controller's latest."""
+    loop.window[0] = loop.window[1]
+    loop.window[1] = row
+    loop.filled[0] = min(loop.filled[0] + 1, 2)
+
+
+@compiled
+def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, push, step0, loop,
+                records):  # fmt: skip
+    """n physics steps, the state of step k into rows[first + k]; the number of steps done
+    (fewer if pybullet refused a call). The command is held, or, with a control loop, the
+    controller's at each control step (step0: the first step's number in the run); records:
+    (n, 7) each control step's command and whether it was usable (NaN at other steps)."""
     count, start = joints.q_index.shape[0], joints.torques[0]
     for k in range(n):
+        if loop is not None:
+            control(loop, step0 + k, command, records[k])
         if (
             bullet_bridge.read(
                 joints.slot,
@@ -104,6 +152,8 @@ def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, pu
         ):
             return k  # fmt: skip
         model_step(model, base, q, qd, command, rows[first + k])
+        if loop is not None:
+            remember(loop, rows[first + k])
         load = model.load
         for j in range(count):
             torques[j] = load[start + j]
@@ -144,12 +194,17 @@ class CApiStepping:
         self._base, self._q, self._qd = np.zeros(BASE_STATE), np.zeros(n), np.zeros(n)
         self._torques, self._push = np.zeros(n), np.zeros(9)
 
-    def advance(self, command: np.ndarray, n: int) -> None:
+    def advance(self, command: np.ndarray, n: int, step0: int = 0,
+                loop: ControlLoop | None = None) -> np.ndarray | None:  # fmt: skip
+        """n steps from step number step0, the command held or the loop's controller's; with
+        a loop, its records (see `c_api_steps`)."""
         rows, first = self.log.next_rows(n)
+        records = None if loop is None else np.full((n, 7), np.nan)
         done = c_api_steps(self.joints, self.model, n, command, rows, first, self._base, self._q,
-                           self._qd, self._torques, self._push)  # fmt: skip
+                           self._qd, self._torques, self._push, step0, loop, records)  # fmt: skip
         if done != n:
             raise InputError(f"pybullet refused a call of the C-API loop at its step {done + 1}")
+        return records
 
 
 class PythonApiStepping:

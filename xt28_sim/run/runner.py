@@ -44,6 +44,7 @@ from xt28_sim.model.signals import GroundTruthBlock, SensorBlock, SensorReadings
 from xt28_sim.physics.drives import DEFAULT_DRIVE
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
+from xt28_sim.physics.stepping import ControlLoop
 from xt28_sim.terrain.surface import Terrain
 
 BLOCK_S = 0.2
@@ -243,6 +244,8 @@ class RunSession:
         self.steps_checked = 0
         self._in_block = 0  # physics steps stepped since the last block closed
         self._before = None  # the state before the block being filled
+        self._held = np.full(6, np.nan)  # the command a compiled loop holds and updates
+        self._last_readings: SensorReadings | None = None  # the last block's last sample
 
     @property
     def done(self) -> bool:
@@ -281,6 +284,41 @@ class RunSession:
                 blocks.append(block)
         return blocks
 
+    def in_loop(self, controller: Controller) -> ControlLoop | bool | None:
+        """How `run_block` can run this (reset) controller in the compiled loop: its loop, None
+        when there is nothing to run (no commands), False when it cannot (the plant steps
+        through pybullet's Python API, or the controller has no compiled step)."""
+        if not self.plant.loops_compiled:
+            return False
+        if isinstance(controller, NoOpController):
+            return None
+        if controller.data is None:
+            return False
+        return ControlLoop.of(controller.data, self.sensors.data, self.control_steps)
+
+    def run_block(self, loop: ControlLoop | None) -> tuple[Block | None, list]:
+        """Step to the block's end (or the run's) with the loop's controller, if any, in the
+        compiled loop; the block (None if it failed the end-state checks) and the control
+        steps in it: (readings, command) as `Simulator.run` gives them to an observer."""
+        n = min(self._block - self._in_block, self.n_steps - self.step_index)
+        first = self.step_index
+        if loop is None:
+            self.plant.advance(self._held, n)
+            records = None
+        else:
+            records = self.plant.advance_controlled(self._held, n, first, loop)
+        self.step_index += n
+        self._in_block += n
+        before = self._last_readings
+        block = self._close_block()
+        if block is None or records is None:
+            return block, []
+        controls = []
+        for k in np.flatnonzero(~np.isnan(records[:, 6])):
+            readings = before if k == 0 else block.sensors.row(int(k) - 1)
+            controls.append((readings, records[k, :6].copy()))
+        return block, controls
+
     def _close_block(self) -> Block | None:
         states, self._in_block = self.plant.take_states(), 0
         first = self.step_index - len(states)
@@ -291,6 +329,7 @@ class RunSession:
         if self.status != "finished":
             return None
         block = Block(first, sensor_block, truth, states.command)
+        self._last_readings = sensor_block.latest()
         for observer in self._observers:
             observer.on_block(block)
         return block
@@ -356,19 +395,16 @@ class Simulator:
             active = not isinstance(controller, NoOpController)
             if observer is not None:
                 observer.start(session, active)
-            command = np.full(6, np.nan)
+            loop = session.in_loop(controller)
+            if loop is False:
+                self._step_from_python(session, controller, active, observer)
             while not session.done:
-                readings = session.readings() if active else None
-                if readings is not None:
-                    command = np.asarray(controller.step(readings).values, dtype=float)
-                    if observer is not None:
-                        observer.on_control(readings, command)
-                for block in session.advance(command):
-                    if observer is None:
-                        continue
-                    for passive in [] if active else session.control_readings(block):
-                        observer.on_control(passive, None)
-                    observer.on_block(block)
+                block, controls = session.run_block(loop)
+                if observer is None or block is None:
+                    continue
+                for readings, command in controls:
+                    observer.on_control(readings, command)
+                self._observe(session, block, active, observer)
             status = session.status
             return session.result()
         except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: what ran, marked interrupted
@@ -379,6 +415,28 @@ class Simulator:
             if observer is not None:
                 observer.close(status)
             session.close()
+
+    def _step_from_python(self, session: RunSession, controller: Controller, active: bool,
+                          observer: RunObserver | None) -> None:  # fmt: skip
+        """The whole run, the controller called from Python each control period."""
+        command = np.full(6, np.nan)
+        while not session.done:
+            readings = session.readings() if active else None
+            if readings is not None:
+                command = np.asarray(controller.step(readings).values, dtype=float)
+                if observer is not None:
+                    observer.on_control(readings, command)
+            for block in session.advance(command):
+                if observer is not None:
+                    self._observe(session, block, active, observer)
+
+    @staticmethod
+    def _observe(session: RunSession, block: Block, active: bool, observer: RunObserver) -> None:
+        """A block to the observer, after the samples a controller would have read in it when
+        none did."""
+        for passive in [] if active else session.control_readings(block):
+            observer.on_control(passive, None)
+        observer.on_block(block)
 
 
 class _EndStates:
