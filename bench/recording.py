@@ -1,13 +1,15 @@
-"""Benchmark: the cost of recording a run to a rosbag2 MCAP bag, per message, one core.
+"""Benchmark: the cost of recording a run (its rosbag2 MCAP bag, its time series), one core.
 
-Runs the test track (passive, point tyre, 30 s) with and without its bag (messages encoded and
-written with zstd while the run goes, as `xt28 simulate` does) and reports the cost per message
-and both real-time factors. Goal (issue 5): at most 10 µs per message and a recorded run at
-least 40 x real time. Run: `python bench/recording.py`.
+Runs the test track (passive, point tyre, 30 s) without any output, with its bag (messages
+encoded and written with zstd while the run goes, as `xt28 simulate` does), and with its time
+series kept (`RunConfig.record`), alternately, and reports what each output adds to the run's
+time and per message. Goal (issue 13): each at most 25 % of the run without it.
+Run: `python bench/recording.py [--repeats 3]`.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import tempfile
 import time
@@ -25,31 +27,37 @@ from xt28_sim.terrain.test_track import load_test_track  # noqa: E402
 DURATION_S = 30.0
 
 
-def timed_run(recorder: RunBagRecorder | None) -> float:
-    config = RunConfig(load_params(), load_test_track(), 0.5, DURATION_S)
+def timed_run(recorder: RunBagRecorder | None, series: bool = False) -> float:
+    config = RunConfig(load_params(), load_test_track(), 0.5, DURATION_S, record=series)
     start = time.perf_counter()
     Simulator().run(config, recorder)
     return time.perf_counter() - start
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
-    plain = min(timed_run(None) for _ in range(2))
+    timed_run(None)  # the compiled models loaded, the files read
+    plain, recorded, series = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
-        recorded = []
-        for k in range(2):
+        for k in range(args.repeats):
+            plain.append(timed_run(None))
             folder = Path(tmp) / f"bag{k}"
             recorded.append(timed_run(RunBagRecorder(folder, {})))
+            series.append(timed_run(None, series=True))
         count = read_metadata(folder)["message_count"]
         size = sum(f.stat().st_size for f in folder.iterdir())
-    recorded_s = min(recorded)
-    per_message = (recorded_s - plain) / count
-    print(f"run without a bag: {DURATION_S:g} s in {plain:.2f} s, RTF {DURATION_S / plain:.1f}")
-    print(f"run with its bag:  {DURATION_S:g} s in {recorded_s:.2f} s, "
-          f"RTF {DURATION_S / recorded_s:.1f} (goal >= 40)")  # fmt: skip
-    print(f"bag: {count} messages, {size / 1e6:.1f} MB; recording "
-          f"{per_message * 1e6:.1f} us/message (goal <= 10)")  # fmt: skip
+    base, bag, kept = min(plain), min(recorded), min(series)
+    print(f"run without outputs:   {DURATION_S:g} s in {base:.3f} s, RTF {DURATION_S / base:.0f}")
+    print(
+        f"run with its bag:      {bag:.3f} s, +{100 * (bag / base - 1):.0f} % (goal <= 25 %); "
+        f"{count} messages, {size / 1e6:.1f} MB, {(bag - base) / count * 1e6:.1f} us/message"
+    )
+    print(f"run with time series:  {kept:.3f} s, +{100 * (kept / base - 1):.0f} % "
+          "(goal <= 25 %)")  # fmt: skip
 
 
 if __name__ == "__main__":

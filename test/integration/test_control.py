@@ -294,19 +294,18 @@ def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
 
 
 class _Controls:
-    """An observer that keeps what a run's controller read and answered, and its blocks."""
+    """An observer that keeps its run's blocks' control steps: the steps read, the commands."""
 
     def __init__(self):
-        self.controls, self.blocks = [], []
+        self.steps, self.commands, self.blocks = [], [], []
 
     def start(self, session, commanded):
         pass
 
-    def on_control(self, readings, command):
-        self.controls.append((readings, None if command is None else command.copy()))
-
     def on_block(self, block):
         self.blocks.append(block.first_step)
+        self.steps.append(block.controls.read_steps)
+        self.commands.append(block.controls.commands)
 
     def close(self, status):
         pass
@@ -318,7 +317,7 @@ def test_the_controller_in_the_compiled_loop_commands_as_it_does_from_python(
     params, monkeypatch, suspension, strategy
 ):
     """A controller stepped inside the compiled loop and the same controller called from Python
-    each control period: the same readings, commands, metrics and end states, to the bit."""
+    each control period: the same commands, states, metrics and end states, to the bit."""
     from xt28_sim.run.runner import RunSession
 
     def run(in_loop: bool):
@@ -332,12 +331,12 @@ def test_the_controller_in_the_compiled_loop_commands_as_it_does_from_python(
         return result, seen
 
     (compiled, in_loop), (python, from_python) = run(True), run(False)
-    assert len(in_loop.controls) == 6.0 / 0.004 - 1 and in_loop.blocks == from_python.blocks
-    for (a, command_a), (b, command_b) in zip(in_loop.controls, from_python.controls,
-                                              strict=True):  # fmt: skip
-        np.testing.assert_array_equal(command_a, command_b)
-        for field in a.__dataclass_fields__:
-            np.testing.assert_array_equal(getattr(a, field), getattr(b, field), field)
+    steps = np.concatenate(in_loop.steps)
+    np.testing.assert_array_equal(steps, np.arange(1, 2998, 2))  # every 4 ms, from the first
+    assert in_loop.blocks == from_python.blocks
+    np.testing.assert_array_equal(steps, np.concatenate(from_python.steps))
+    np.testing.assert_array_equal(np.concatenate(in_loop.commands),
+                                  np.concatenate(from_python.commands))  # fmt: skip
     record_a, record_b = compiled.record(), python.record()
     record_a.pop("wall_time_s"), record_b.pop("wall_time_s")
     assert record_a == record_b

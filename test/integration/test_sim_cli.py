@@ -11,7 +11,7 @@ from xt28_metrics import json_output
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock
 from xt28_sim.run.options import results_json
-from xt28_sim.run.runner import RunConfig, Simulator, _EndStates
+from xt28_sim.run.runner import BLOCK_S, RunConfig, Simulator, _EndStates
 from xt28_sim.terrain.profile import TerrainProfile
 
 STEP_S = load_params().numerics.physics_step_s
@@ -89,7 +89,7 @@ def test_a_run_that_ends_before_the_metrics_window_reports_null_metrics(tmp_path
         json_output.dumps(results_json(result, config, {"terrain": "flat"}, "none")),
         parse_constant=_refuse,
     )
-    assert report["status"] == "tipped_over" and report["sim_time_s"] < 1.0
+    assert report["status"] == "tipped_over" and report["sim_time_s"] <= BLOCK_S
     for key in ("a_v", "vdv_max_unfactored", "vdv_max_factored", "a8", "nt_n"):
         assert report[key] is None, key
     assert "no metrics" in report["error"]

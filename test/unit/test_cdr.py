@@ -117,3 +117,21 @@ def test_messages_that_cannot_be_read_name_the_problem():
         messages.decode(b"\x00\x01\x00\x00", "my_msgs/msg/Odd")
     with pytest.raises(BagError, match="unknown message type"):
         messages.type_hash("my_msgs/msg/Odd")
+
+
+def test_a_block_of_messages_has_each_message_s_bytes():
+    """`Layout.many` (a block at once) gives, row by row, what `one` gives each message."""
+    import numpy as np
+
+    rng = np.random.default_rng(4)
+    n = 7
+    sec, nanosec = rng.integers(0, 2**31 - 1, n), rng.integers(0, 10**9, n)
+    layouts = ((cdr.imu_layout("seat_imu"), (4, 3, 3)), (cdr.pose_stamped_layout("world"), (7,)),
+               (cdr.joint_state_layout("base_link", tuple(topics.WHEEL_JOINTS)), (6, 6, 6)),
+               (cdr.clock_layout(), ()))  # fmt: skip
+    for layout, sizes in layouts:
+        values = [rng.normal(size=(n, k)) for k in sizes]
+        block = layout.many(sec, nanosec, *values)
+        for i in range(n):
+            one = layout.one(int(sec[i]), int(nanosec[i]), *(v[i].tolist() for v in values))
+            assert block[i].tobytes() == one

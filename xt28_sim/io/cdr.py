@@ -1,99 +1,156 @@
 """CDR encoders (little endian, XCDR1 as ROS 2 Jazzy's rmw writes it) for what a run records.
 
 Hand-written for speed (`bench/recording.py`: the rosbags typestore takes 12-17 us to encode one
-Imu or JointState, against the goal of 10 us a message for recording it): rosgraph_msgs/Clock,
-sensor_msgs/Imu, sensor_msgs/JointState and geometry_msgs/PoseStamped, and `stamp_ns`, which a
-recorder reads from each serialised message it gets. Layout as Fast-CDR 2 writes it: a 4-byte
-encapsulation header, then the fields with each primitive aligned to its size from the start of
-the payload, and sequences of float64 aligned to 8 before their elements. Padding bytes are zero
-(rclpy leaves them uninitialised, so compare decoded values, not bytes). The test suite checks
-every encoder against rclpy's deserializer and against rosbags' serializer, byte for byte.
-Decoding is `messages`' (rosbags).
+Imu or JointState): rosgraph_msgs/Clock, sensor_msgs/Imu, sensor_msgs/JointState and
+geometry_msgs/PoseStamped, and `stamp_ns`, which a recorder reads from each serialised message
+it gets. Layout as Fast-CDR 2 writes it: a 4-byte encapsulation header, then the fields with each
+primitive aligned to its size from the start of the payload, and sequences of float64 aligned to
+8 before their elements. Padding bytes are zero (rclpy leaves them uninitialised, so compare
+decoded values, not bytes). The test suite checks every encoder against rclpy's deserializer and
+against rosbags' serializer, byte for byte.
+
+A message of these types with a given frame (and joint names) always has the same length: only
+its stamp and its float64 values change. So each is a `Layout`, a template with the places of
+the stamp and of each float64 field, which encodes one message (`one`) or a block of them at once
+(`many`, numpy: a row of bytes per message). Decoding is `messages`' (rosbags).
 """
 
 from __future__ import annotations
 
 import struct
+from dataclasses import dataclass
 from functools import cache
+
+import numpy as np
 
 ENCAPSULATION = b"\x00\x01\x00\x00"
 _TIME = struct.Struct("<iI")
 _U32 = struct.Struct("<I")
-_IMU_BODY = struct.Struct("<37d")
-_ZERO_COVARIANCE = (0.0,) * 9
-_POSE = struct.Struct("<7d")
+STAMP_AT = 4
+"""Every message here starts with its stamp (a header's, or Clock's time) after the
+encapsulation."""
+
+
+@dataclass(frozen=True)
+class Layout:
+    """One message type's bytes for a frame and names: a template (zero stamp and values) and
+    the byte offset and length of each float64 field, in the order `one` and `many` take them."""
+
+    template: bytes
+    fields: tuple[tuple[int, int], ...]
+
+    def one(self, sec: int, nanosec: int, *values) -> bytes:
+        out = bytearray(self.template)
+        _TIME.pack_into(out, STAMP_AT, sec, nanosec)
+        for (at, n), value in zip(self.fields, values, strict=True):
+            struct.pack_into(f"<{n}d", out, at, *value)
+        return bytes(out)
+
+    def many(self, sec: np.ndarray, nanosec: np.ndarray, *values: np.ndarray) -> np.ndarray:
+        """(n, size) uint8: n messages, stamps and values (each (n, field length)) by row."""
+        n = len(sec)
+        out = np.tile(np.frombuffer(self.template, dtype=np.uint8), (n, 1))
+        stamp = np.empty((n, 2), dtype="<u4")
+        stamp[:, 0] = np.asarray(sec, dtype="<i4").view("<u4")
+        stamp[:, 1] = nanosec
+        out[:, STAMP_AT : STAMP_AT + 8] = stamp.view(np.uint8)
+        for (at, k), value in zip(self.fields, values, strict=True):
+            block = np.ascontiguousarray(value, dtype="<f8").reshape(n, k)
+            out[:, at : at + 8 * k] = block.view(np.uint8)
+        return out
 
 
 def _pad(length: int, alignment: int) -> int:
     return (-length) % alignment
 
 
+def _align(out: bytearray, alignment: int) -> None:
+    out += b"\x00" * _pad(len(out) - 4, alignment)
+
+
 def _string(out: bytearray, text: str) -> None:
     data = text.encode() + b"\x00"
-    out += b"\x00" * _pad(len(out) - 4, 4)
+    _align(out, 4)
     out += _U32.pack(len(data)) + data
 
 
-def _header(out: bytearray, sec: int, nanosec: int, frame: str) -> None:
-    out += _TIME.pack(sec, nanosec)
+def _header(frame: str) -> bytearray:
+    out = bytearray(ENCAPSULATION + _TIME.pack(0, 0))
     _string(out, frame)
+    return out
 
 
-def clock(sec: int, nanosec: int) -> bytes:
-    return ENCAPSULATION + _TIME.pack(sec, nanosec)
+def _doubles(out: bytearray, n: int) -> tuple[int, int]:
+    """n float64 (aligned to 8) appended as zeros; their field."""
+    _align(out, 8)
+    at = len(out)
+    out += bytes(8 * n)
+    return at, n
 
 
 @cache
-def _after_stamp(frame: str, names: tuple[str, ...] | None, n: int) -> tuple[bytes, struct.Struct]:
-    """What follows a header's stamp for a frame (and joint names), and the float64 layout.
+def clock_layout() -> Layout:
+    return Layout(ENCAPSULATION + _TIME.pack(0, 0), ())
 
-    Both only depend on the frame, the names and the sequence length, so they are built once.
-    """
-    out = bytearray(ENCAPSULATION + _TIME.pack(0, 0))
-    _string(out, frame)
-    if names is None:  # Imu: 37 float64 aligned to 8
-        out += b"\x00" * _pad(len(out) - 4, 8)
-        return bytes(out[12:]), _IMU_BODY
-    out += b"\x00" * _pad(len(out) - 4, 4)
+
+@cache
+def imu_layout(frame: str) -> Layout:
+    """sensor_msgs/Imu with zero (unknown) covariances, as REP 145 allows: orientation [x, y, z,
+    w], angular velocity, linear acceleration."""
+    out = _header(frame)
+    fields = []
+    for n in (4, 3, 3):
+        fields.append(_doubles(out, n))
+        _doubles(out, 9)  # its covariance
+    return Layout(bytes(out), tuple(fields))
+
+
+@cache
+def joint_state_layout(frame: str, names: tuple[str, ...]) -> Layout:
+    """sensor_msgs/JointState: position, velocity, effort of each named joint."""
+    out = _header(frame)
+    _align(out, 4)
     out += _U32.pack(len(names))
     for name in names:
         _string(out, name)
-    fmt, length = "<", len(out) - 4
-    for _ in range(3):  # position, velocity, effort: count, padding to 8, values
-        pad = _pad(length, 4)
-        length += pad + 4
-        fmt += f"{pad}xI{_pad(length, 8)}x{n}d"
-        length += _pad(length, 8) + 8 * n
-    return bytes(out[12:]), struct.Struct(fmt)
+    fields = []
+    for _ in range(3):
+        _align(out, 4)
+        out += _U32.pack(len(names))
+        fields.append(_doubles(out, len(names)))
+    return Layout(bytes(out), tuple(fields))
+
+
+@cache
+def pose_stamped_layout(frame: str) -> Layout:
+    """geometry_msgs/PoseStamped: position and orientation [x, y, z, w], one field of 7."""
+    out = _header(frame)
+    field = _doubles(out, 7)
+    return Layout(bytes(out), (field,))
+
+
+def clock(sec: int, nanosec: int) -> bytes:
+    return clock_layout().one(sec, nanosec)
 
 
 def imu(sec: int, nanosec: int, frame: str, orientation_xyzw, angular_velocity,
         linear_acceleration) -> bytes:  # fmt: skip
-    """sensor_msgs/Imu with zero (unknown) covariances, as REP 145 allows."""
-    middle, body = _after_stamp(frame, None, 0)
-    values = body.pack(*orientation_xyzw, *_ZERO_COVARIANCE, *angular_velocity,
-                       *_ZERO_COVARIANCE, *linear_acceleration, *_ZERO_COVARIANCE)  # fmt: skip
-    return b"".join((ENCAPSULATION, _TIME.pack(sec, nanosec), middle, values))
+    return imu_layout(frame).one(sec, nanosec, orientation_xyzw, angular_velocity,
+                                 linear_acceleration)  # fmt: skip
 
 
 def joint_state(sec: int, nanosec: int, frame: str, names, position, velocity, effort) -> bytes:
     n = len(names)
     if not len(position) == len(velocity) == len(effort) == n:
         raise ValueError("position, velocity and effort must each have one value per name")
-    middle, body = _after_stamp(frame, tuple(names), n)
-    return b"".join((ENCAPSULATION, _TIME.pack(sec, nanosec), middle,
-                     body.pack(n, *position, n, *velocity, n, *effort)))  # fmt: skip
+    return joint_state_layout(frame, tuple(names)).one(sec, nanosec, position, velocity, effort)
 
 
 def pose_stamped(sec: int, nanosec: int, frame: str, position, orientation_xyzw) -> bytes:
-    out = bytearray(ENCAPSULATION)
-    _header(out, sec, nanosec, frame)
-    out += b"\x00" * _pad(len(out) - 4, 8)
-    out += _POSE.pack(*position, *orientation_xyzw)
-    return bytes(out)
+    return pose_stamped_layout(frame).one(sec, nanosec, (*position, *orientation_xyzw))
 
 
 def stamp_ns(data: bytes) -> int:
     """The stamp of a message that starts with a header or a time (Clock), in ns."""
-    sec, nanosec = _TIME.unpack_from(data, 4)
+    sec, nanosec = _TIME.unpack_from(data, STAMP_AT)
     return sec * 1_000_000_000 + nanosec

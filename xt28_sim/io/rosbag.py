@@ -26,14 +26,16 @@ import contextlib
 import os
 import time
 from collections import Counter
+from functools import cache
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
-from mcap.writer import CompressionType, Writer
 
 from xt28_metrics.interrupts import deferred
 from xt28_sim.io.errors import BagError
+from xt28_sim.io.mcap_file import COMPRESSIONS, McapFile
 from xt28_sim.io.messages import message_definition, type_hash
 from xt28_sim.model.topics import Qos, Topic, absolute
 
@@ -61,6 +63,7 @@ def offered_profile(qos: Qos) -> dict[str, Any]:
     }  # fmt: skip
 
 
+@cache
 def offered_yaml(qos: Qos) -> str:
     """An MCAP channel's `offered_qos_profiles`: the list of profiles as a YAML string."""
     return yaml.safe_dump([offered_profile(qos)], sort_keys=False)
@@ -98,9 +101,7 @@ class BagWriter:
         compression: str = "zstd",
         chunk_size_bytes: int = 256 * 1024,
     ) -> None:
-        kinds = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
-                 "none": CompressionType.NONE}  # fmt: skip
-        if compression not in kinds:
+        if compression not in COMPRESSIONS:
             raise BagError(f"compression must be zstd, lz4 or none, got {compression!r}")
         self.folder = Path(folder)
         try:
@@ -110,10 +111,7 @@ class BagWriter:
         except OSError as exc:
             raise BagError(f"cannot write the bag {self.folder}: {exc.strerror or exc}") from None
         # Smallish chunks: a bag cut short keeps all but its last chunk.
-        self._writer = Writer(
-            self._stream, chunk_size=chunk_size_bytes, compression=kinds[compression]
-        )
-        self._writer.start(profile="ros2", library="xt28")
+        self._writer = McapFile(self._stream, "ros2", "xt28", compression, chunk_size_bytes)
         self.topics = {t.absolute: t for t in topics}
         self.custom_data = {str(k): str(v) for k, v in custom_data.items()}
         self._channels: dict[str, int] = {}
@@ -141,28 +139,53 @@ class BagWriter:
         """The counts of the messages in chunks already on disk (what a failed bag holds)."""
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        """One serialised message."""
+        name, channel = self._channel(topic)
+        with deferred():  # a stop signal lands between records, never inside one
+            try:
+                self._writer.add_message(channel, log_time_ns, data)
+                self._count(name, 1, log_time_ns, log_time_ns)
+                self._after_write()
+            except OSError as exc:
+                self._fail(exc)
+
+    def write_many(self, batches: list[tuple[str, np.ndarray, np.ndarray]]) -> None:
+        """Batches of messages at once, each (topic, (n, size) uint8 payloads: a message per row,
+        as `cdr.Layout.many` gives them, log times (n,) ns), in log-time order."""
+        named = [(*self._channel(topic), payloads, np.asarray(times, dtype=np.int64))
+                 for topic, payloads, times in batches if len(times)]  # fmt: skip
+        if not named:
+            return
+        with deferred():
+            try:
+                self._writer.add_messages([(c, t, p) for _, c, p, t in named])
+                for name, _, _, times in named:
+                    self._count(name, len(times), int(times.min()), int(times.max()))
+                self._after_write()
+            except OSError as exc:
+                self._fail(exc)
+
+    def _channel(self, topic: str) -> tuple[str, int]:
         name = absolute(topic)
         channel = self._channels.get(name)
         if channel is None:
             raise BagError(f"topic {topic!r} was not declared for this bag")
-        with deferred():  # a stop signal lands between records, never inside one
-            try:
-                self._writer.add_message(channel, log_time_ns, data, log_time_ns,
-                                         self.counts[name])  # fmt: skip
-                self.counts[name] += 1
-                first = self.first_ns
-                self.first_ns = log_time_ns if first is None else min(first, log_time_ns)
-                self.last_ns = max(self.last_ns, log_time_ns)
-                if self._stream.tell() != self._on_disk:  # a chunk went out: its messages are
-                    self._stream.flush()  # on disk
-                    self._on_disk = self._stream.tell()
-                    self._disk_counts = Counter(self.counts)
-                    now = time.monotonic()
-                    if now >= self._next_metadata:
-                        self._next_metadata = now + METADATA_PERIOD_S
-                        self._write_metadata(RECORDING)
-            except OSError as exc:
-                self._fail(exc)
+        return name, channel
+
+    def _count(self, name: str, n: int, first_ns: int, last_ns: int) -> None:
+        self.counts[name] += n
+        self.first_ns = first_ns if self.first_ns is None else min(self.first_ns, first_ns)
+        self.last_ns = max(self.last_ns, last_ns)
+
+    def _after_write(self) -> None:
+        if self._stream.tell() != self._on_disk:  # a chunk went out: its messages are on disk
+            self._stream.flush()
+            self._on_disk = self._stream.tell()
+            self._disk_counts = Counter(self.counts)
+            now = time.monotonic()
+            if now >= self._next_metadata:
+                self._next_metadata = now + METADATA_PERIOD_S
+                self._write_metadata(RECORDING)
 
     def _fail(self, exc: OSError) -> None:
         """A write failed (a full disk): close the bag as far as it got, then say so, once."""

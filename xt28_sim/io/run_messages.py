@@ -5,7 +5,7 @@ of the contract (`xt28_sim.model.topics`, described in docs/interfaces.md); the 
 on topics of its own (`truth/...`) that controllers do not use. The controller's inputs
 (/clock, chassis/imu, arms/joint_states) are the last physics step before each control step,
 published as the step comes; a command is stamped with the sample it answers. Seat and truth
-topics come a block (0.2 s) at a time, after the block is checked, so their queues hold a block.
+topics come a block (1 s) at a time, after the block is checked, so their queues hold a block.
 Log times are the messages' stamps (sim time). custom_data: `params` and `run` (JSON),
 `controller_gains`, `status`, `version`, `static_wheel_load_n` (the loads Nt is taken about).
 """
@@ -16,6 +16,8 @@ import json
 from importlib import metadata
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from xt28_sim.io import cdr
 from xt28_sim.model import topics
 from xt28_sim.model.signals import SensorReadings
@@ -23,88 +25,96 @@ from xt28_sim.model.signals import SensorReadings
 if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
     from xt28_sim.run.runner import Block
 
-ZEROS = [0.0] * 6
 Message = tuple[str, bytes, int]
 """(topic, CDR bytes, stamp in ns)."""
+Batch = tuple[str, np.ndarray, np.ndarray]
+"""Messages of one topic: (topic, CDR bytes (n, size) uint8 a message per row, stamps (n,) ns)."""
 
 
-def _stamp(t_s: float) -> tuple[int, int, int]:
-    t_ns = round(t_s * 1e9)
-    sec, nanosec = divmod(t_ns, 1_000_000_000)
+def _stamps(t_s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Seconds, nanoseconds and ns of times in s (rounded to the ns)."""
+    t_ns = np.round(np.asarray(t_s, dtype=float) * 1e9).astype(np.int64)
+    sec, nanosec = np.divmod(t_ns, 1_000_000_000)
     return sec, nanosec, t_ns
 
 
-def reading_messages(r: SensorReadings) -> list[Message]:
-    """/clock, chassis/imu and arms/joint_states of one control step's readings."""
-    sec, nanosec, t_ns = _stamp(r.t_s)
-    imu = cdr.imu(
-        sec,
-        nanosec,
-        "chassis_imu",
-        r.chassis_orientation_xyzw.tolist(),
-        r.chassis_angular_rate_rad_s.tolist(),
-        r.chassis_specific_force_m_s2.tolist(),
-    )
-    arms = cdr.joint_state(sec, nanosec, "base_link", topics.ARM_JOINTS, r.arm_angle_rad.tolist(),
-                           r.arm_rate_rad_s.tolist(), r.cylinder_force_n.tolist())  # fmt: skip
-    return [
-        (topics.CLOCK.name, cdr.clock(sec, nanosec), t_ns),
-        (topics.CHASSIS_IMU.name, imu, t_ns),
-        (topics.ARM_STATES.name, arms, t_ns),
-    ]
+def reading_batches(t_s, orientation_xyzw, angular_rate, specific_force, arm_angle, arm_rate,
+                    cylinder_force) -> list[Batch]:  # fmt: skip
+    """/clock, chassis/imu and arms/joint_states of control steps' readings (a row each)."""
+    if len(t_s) == 0:
+        return []
+    sec, nanosec, t_ns = _stamps(t_s)
+    imu = cdr.imu_layout("chassis_imu").many(sec, nanosec, orientation_xyzw, angular_rate,
+                                             specific_force)  # fmt: skip
+    arms = cdr.joint_state_layout("base_link", tuple(topics.ARM_JOINTS)).many(
+        sec, nanosec, arm_angle, arm_rate, cylinder_force)  # fmt: skip
+    return [(topics.CLOCK.name, cdr.clock_layout().many(sec, nanosec), t_ns),
+            (topics.CHASSIS_IMU.name, imu, t_ns), (topics.ARM_STATES.name, arms, t_ns)]  # fmt: skip
 
 
-def command_message(suspension: str, t_s: float, command) -> Message:
-    """A controller's six commands as the controller node publishes them (position, velocity 0)."""
-    sec, nanosec, t_ns = _stamp(t_s)
-    data = cdr.joint_state(
-        sec, nanosec, "", topics.CYLINDER_JOINTS, ZEROS, ZEROS, [float(v) for v in command]
-    )
+def command_batch(suspension: str, t_s, commands: np.ndarray) -> Batch:
+    """Controllers' commands, six per row, as the controller node publishes them (effort;
+    position and velocity 0), each stamped with the sample it answers."""
+    sec, nanosec, t_ns = _stamps(t_s)
+    commands = np.asarray(commands, dtype=float).reshape(len(t_ns), 6)
+    zeros = np.zeros_like(commands)
+    data = cdr.joint_state_layout("", tuple(topics.CYLINDER_JOINTS)).many(
+        sec, nanosec, zeros, zeros, commands)  # fmt: skip
     return topics.COMMANDS[suspension].name, data, t_ns
 
 
 def static_loads_message(static_wheel_load_n) -> Message:
     """The run's static wheel loads (effort, N), stamped at the run's start."""
     loads = [float(v) for v in static_wheel_load_n]
+    zeros = [0.0] * 6
     return (
         topics.STATIC_WHEEL_LOADS.name,
-        cdr.joint_state(0, 0, "base_link", topics.WHEEL_JOINTS, ZEROS, ZEROS, loads),
+        cdr.joint_state(0, 0, "base_link", topics.WHEEL_JOINTS, zeros, zeros, loads),
         0,
     )
 
 
-def block_messages(block: Block, control_steps: int) -> list[Message]:
+def block_batches(block: Block, control_steps: int) -> list[Batch]:
     """seat/imu of every step, truth/wheel_loads and truth/chassis_pose at the control rate."""
     s, truth = block.sensors, block.truth
     seat = s.seat_imu
-    quat, rate, force = (
-        a.tolist()
-        for a in (seat.orientation_xyzw, seat.angular_rate_rad_s, seat.specific_force_m_s2)
-    )
-    loads, position = truth.wheel_load_n.tolist(), truth.chassis_position_m.tolist()
-    seat_topic, loads_topic, pose_topic, wheels = (
-        topics.SEAT_IMU.name,
-        topics.WHEEL_LOADS.name,
-        topics.CHASSIS_POSE.name,
-        topics.WHEEL_JOINTS,
-    )
-    out = []
-    for j, t_s in enumerate(s.t_s.tolist()):
-        sec, nanosec, t_ns = _stamp(t_s)
-        seat_imu = cdr.imu(sec, nanosec, "seat_imu", quat[j], rate[j], force[j])
-        out.append((seat_topic, seat_imu, t_ns))
-        if (block.first_step + j) % control_steps == 0:
-            out.append(
-                (
-                    loads_topic,
-                    cdr.joint_state(sec, nanosec, "base_link", wheels, ZEROS, ZEROS, loads[j]),
-                    t_ns,
-                )
-            )
-            out.append(
-                (pose_topic, cdr.pose_stamped(sec, nanosec, "world", position[j], quat[j]), t_ns)
-            )
-    return out  # fmt: skip
+    sec, nanosec, t_ns = _stamps(s.t_s)
+    control = (block.first_step + np.arange(len(t_ns))) % control_steps == 0
+    loads = truth.wheel_load_n[control]
+    zeros = np.zeros_like(loads)
+    return [
+        (topics.SEAT_IMU.name, cdr.imu_layout("seat_imu").many(
+            sec, nanosec, seat.orientation_xyzw, seat.angular_rate_rad_s,
+            seat.specific_force_m_s2), t_ns),
+        (topics.WHEEL_LOADS.name, cdr.joint_state_layout("base_link", tuple(topics.WHEEL_JOINTS))
+            .many(sec[control], nanosec[control], zeros, zeros, loads), t_ns[control]),
+        (topics.CHASSIS_POSE.name, cdr.pose_stamped_layout("world").many(
+            sec[control], nanosec[control],
+            np.hstack([truth.chassis_position_m[control], seat.orientation_xyzw[control]])),
+         t_ns[control]),
+    ]  # fmt: skip
+
+
+def messages_of(batches: list[Batch]) -> list[Message]:
+    """The batches' messages one by one, in stamp order (a batch's own order, then the
+    batches', where stamps tie): what a node publishes."""
+    out = [(topic, row.tobytes(), int(t)) for topic, rows, times in batches
+           for row, t in zip(rows, times, strict=True)]  # fmt: skip
+    order = np.argsort(np.array([m[2] for m in out], dtype=np.int64), kind="stable")
+    return [out[i] for i in order]
+
+
+def reading_messages(r: SensorReadings) -> list[Message]:
+    """/clock, chassis/imu and arms/joint_states of one control step's readings."""
+    fields = (r.chassis_orientation_xyzw, r.chassis_angular_rate_rad_s,
+              r.chassis_specific_force_m_s2, r.arm_angle_rad, r.arm_rate_rad_s,
+              r.cylinder_force_n)  # fmt: skip
+    return messages_of(reading_batches([r.t_s], *(np.asarray(v)[None, :] for v in fields)))
+
+
+def block_messages(block: Block, control_steps: int) -> list[Message]:
+    """A block's seat, wheel-load and pose messages (`block_batches`), in stamp order."""
+    return messages_of(block_batches(block, control_steps))
 
 
 def bag_custom_data(custom_data: dict[str, object], static_wheel_load_n) -> dict[str, str]:

@@ -9,27 +9,44 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.io.run_messages import (
     bag_custom_data,
-    block_messages,
-    command_message,
-    reading_messages,
+    block_batches,
+    command_batch,
+    reading_batches,
     static_loads_message,
 )
 from xt28_sim.model import topics
-from xt28_sim.model.signals import SensorReadings
+from xt28_sim.model.signals import SensorBlock
 
 if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
     from xt28_sim.run.runner import Block
 
 
+READINGS = ("chassis_imu.orientation_xyzw", "chassis_imu.angular_rate_rad_s",
+            "chassis_imu.specific_force_m_s2", "arm_angle_rad", "arm_rate_rad_s",
+            "cylinder_force_n")  # fmt: skip
+"""What `reading_batches` records of a control step's readings, in its order."""
+
+
+def _field(block: SensorBlock, path: str) -> np.ndarray:
+    for name in path.split("."):
+        block = getattr(block, name)
+    return block
+
+
 class RunBagRecorder:
-    """Records a run in process, as it runs, to a bag folder (`Simulator.run`'s observer)."""
+    """Records a run in process, as it runs, to a bag folder (`Simulator.run`'s observer): each
+    block's messages (what the controller read and answered in it, then the block's own) are
+    encoded and written at once, in stamp order."""
 
     def __init__(self, folder: Path, custom_data: dict[str, object]) -> None:
         self.folder, self.custom_data = Path(folder), custom_data
         self.writer: BagWriter | None = None
+        self._before: SensorBlock | None = None  # the block before
 
     def start(self, session, commanded: bool) -> None:
         self.suspension = session.config.suspension
@@ -38,15 +55,20 @@ class RunBagRecorder:
         self.writer = BagWriter(self.folder, topics.run_topics(self.suspension, commanded), custom)
         self.writer.write(*static_loads_message(session.plant.static.wheel_load_n))
 
-    def on_control(self, readings: SensorReadings, command) -> None:
-        for message in reading_messages(readings):
-            self.writer.write(*message)
-        if command is not None:
-            self.writer.write(*command_message(self.suspension, readings.t_s, command))
-
     def on_block(self, block: Block) -> None:
-        for message in block_messages(block, self.control_steps):
-            self.writer.write(*message)
+        controls, s, before = block.controls, block.sensors, self._before
+        joined = [before] if before is not None else []  # the step a control step may read
+        rows = controls.read_steps - block.first_step + len(joined)
+
+        def read(path: str) -> np.ndarray:
+            return np.concatenate([_field(b, path)[-1:] for b in joined] + [_field(s, path)])[rows]
+
+        t_s = read("t_s")
+        batches = reading_batches(t_s, *(read(p) for p in READINGS))
+        if controls.commands is not None and len(rows):
+            batches.append(command_batch(self.suspension, t_s, controls.commands))
+        self.writer.write_many(batches + block_batches(block, self.control_steps))
+        self._before = s
 
     def close(self, status: str) -> None:
         if self.writer is not None:

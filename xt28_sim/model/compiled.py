@@ -7,7 +7,7 @@ as it starts and ends, not left as a silent pause.
 
 numba checks a cached kernel against its own source file only, not against the kernels and
 constants it takes from other modules; so the cache lives in a folder named by a hash of every
-source the kernels may read (`xt28_sim`, `xt28_control`): any edit there starts a fresh cache.
+source the kernels may read (`KERNEL_SOURCES`): any edit there starts a fresh cache.
 The folder is under $NUMBA_CACHE_DIR if set, else $XDG_CACHE_HOME/xt28 (~/.cache/xt28).
 """
 
@@ -24,15 +24,19 @@ from numba.core import event
 from numba.core.errors import TypingError
 from numba.extending import overload
 
-KERNEL_PACKAGES = ("xt28_sim", "xt28_control")
+KERNEL_SOURCES = ("xt28_sim/model", "xt28_sim/physics", "xt28_sim/terrain", "xt28_sim/io",
+                  "xt28_control")  # fmt: skip
+"""The folders whose modules hold kernels or what kernels read (their `ros` nodes aside)."""
 
 
 def kernel_cache_dir() -> Path:
     """The cache folder of this state of the kernels' sources."""
     root = Path(__file__).resolve().parents[2]
     digest = hashlib.sha256()
-    for package in KERNEL_PACKAGES:
-        for path in sorted((root / package).rglob("*.py")):
+    for folder in KERNEL_SOURCES:
+        for path in sorted((root / folder).rglob("*.py")):
+            if "ros" in path.relative_to(root).parts:
+                continue
             digest.update(path.relative_to(root).as_posix().encode())
             digest.update(path.read_bytes())
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(

@@ -43,7 +43,8 @@ def absolute(name: str) -> str:
 CONTROL_QOS = Qos(depth=10)
 """Sensor readings and commands at the control rate."""
 BLOCK_QOS = Qos(depth=1000)
-"""Deep enough for the seat IMU's block (200 samples) with room to spare."""
+"""Deep enough for the seat IMU's block (500 samples: a second at the 2 ms step) with room to
+spare."""
 LATCHED_QOS = Qos(depth=1, durability="transient_local")
 """Once-only messages: a late subscriber still gets them."""
 

@@ -2,7 +2,7 @@
 
 A thin wrapper around `RunSession` (the same computation as `xt28 simulate`). Topics and their
 encoding are `run_messages`' (docs/interfaces.md): /clock, chassis/imu, arms/joint_states at the
-control rate; seat/imu and truth/* a block (0.2 s) at a time. Commands come in on
+control rate; seat/imu and truth/* a block (1 s) at a time. Commands come in on
 cylinders/damping_command or cylinders/force_command.
 
 Modes: `lockstep` publishes each control step's readings and waits for the command stamped with
@@ -181,6 +181,7 @@ class SimNode(Node):
         self.injector = FaultInjector(settings["faults"])
         controller = settings["controller"]
         self.commanded = controller != "none" and config.suspension in topics.COMMANDS
+        self.session.commanded = self.commanded
         self.checker = (
             CommandCheck(config.suspension, config.params, settings["max_late_fraction"])
             if self.commanded

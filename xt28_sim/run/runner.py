@@ -2,7 +2,7 @@
 
 Physics steps at `numerics.physics_step_s`; every `numerics.control_steps` physics steps the
 controller gets the readings of the latest step and its six commands are held until the next
-control step. Every 0.2 s of simulated time (a whole number of control steps) the block of
+control step. Every second of simulated time (a whole number of control steps) the block of
 states just stepped becomes sensor readings and ground truth: the seat IMU at every physics step
 (its specific force less the static 1 g on z, as a seat-pad accelerometer reports it) streams
 into the ISO 2631-1 metrics and the tyre loads at the control rate (as they are published and
@@ -47,7 +47,7 @@ from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
 from xt28_sim.terrain.surface import Terrain
 
-BLOCK_S = 0.2
+BLOCK_S = 1.0
 START_MARGIN_M = 0.04
 """The rear tyres start this far inside the profile's first point."""
 
@@ -186,6 +186,17 @@ class Block:
     truth: GroundTruthBlock
     commands: np.ndarray
     """(n, 6) the commands held during each step."""
+    controls: ControlSteps
+
+
+@dataclass(frozen=True)
+class ControlSteps:
+    """The control steps whose commands start in a block: the physics step each read (the
+    block's own, or the one before it), and the commands answered (None: no controller; the
+    steps are then those a controller would have read)."""
+
+    read_steps: np.ndarray
+    commands: np.ndarray | None
 
 
 class RunSession:
@@ -245,7 +256,9 @@ class RunSession:
         self._in_block = 0  # physics steps stepped since the last block closed
         self._before = None  # the state before the block being filled
         self._held = np.full(6, np.nan)  # the command a compiled loop holds and updates
-        self._last_readings: SensorReadings | None = None  # the last block's last sample
+        self._controls: list[tuple[int, np.ndarray]] = []  # answered since the last block
+        self.commanded = False
+        """Whether a controller answers this run's readings (set by whoever steps it)."""
 
     @property
     def done(self) -> bool:
@@ -262,9 +275,12 @@ class RunSession:
         """The block's samples that control steps read (what `readings()` gave at each), for
         recording a run that no controller reads live: the same values, without the per-step
         cost."""
-        cs, first = self.control_steps, block.first_step
-        rows = range((cs - 1 - first) % cs, len(block.sensors.t_s), cs)
-        return [block.sensors.row(j) for j in rows if first + j + 1 < self.n_steps]
+        return [block.sensors.row(int(j)) for j in block.controls.read_steps - block.first_step]
+
+    def controlled(self, command: np.ndarray) -> None:
+        """A controller called from outside answered the latest readings (`readings`) with
+        `command`: the next block records it."""
+        self._controls.append((self.step_index - 1, np.array(command, dtype=float)))
 
     def advance(self, command: np.ndarray) -> list[Block]:
         """Hold `command` for one control period (or to the run's end); the blocks completed."""
@@ -296,28 +312,32 @@ class RunSession:
             return False
         return ControlLoop.of(controller.data, self.sensors.data, self.control_steps)
 
-    def run_block(self, loop: ControlLoop | None) -> tuple[Block | None, list]:
+    def run_block(self, loop: ControlLoop | None) -> Block | None:
         """Step to the block's end (or the run's) with the loop's controller, if any, in the
-        compiled loop; the block (None if it failed the end-state checks) and the control
-        steps in it: (readings, command) as `Simulator.run` gives them to an observer."""
+        compiled loop; the block (None if it failed the end-state checks)."""
         n = min(self._block - self._in_block, self.n_steps - self.step_index)
         first = self.step_index
         if loop is None:
             self.plant.advance(self._held, n)
-            records = None
         else:
             records = self.plant.advance_controlled(self._held, n, first, loop)
+            for k in np.flatnonzero(~np.isnan(records[:, 6])):
+                self._controls.append((first + int(k) - 1, records[k, :6].copy()))
         self.step_index += n
         self._in_block += n
-        before = self._last_readings
-        block = self._close_block()
-        if block is None or records is None:
-            return block, []
-        controls = []
-        for k in np.flatnonzero(~np.isnan(records[:, 6])):
-            readings = before if k == 0 else block.sensors.row(int(k) - 1)
-            controls.append((readings, records[k, :6].copy()))
-        return block, controls
+        return self._close_block()
+
+    def _control_steps(self, first: int) -> ControlSteps:
+        """The control steps of the block from `first` to the current step: those a controller
+        answered, or (none did) those it would have read."""
+        if self._controls or self.commanded:
+            steps = np.array([step for step, _ in self._controls], dtype=np.int64)
+            commands = np.array([c for _, c in self._controls]).reshape(len(steps), 6)
+            self._controls = []
+            return ControlSteps(steps, commands)
+        cs = self.control_steps
+        steps = np.arange(first + (cs - 1 - first) % cs, self.step_index, cs)
+        return ControlSteps(steps[steps + 1 < self.n_steps], None)
 
     def _close_block(self) -> Block | None:
         states, self._in_block = self.plant.take_states(), 0
@@ -328,8 +348,7 @@ class RunSession:
         self.steps_checked = first + len(states)
         if self.status != "finished":
             return None
-        block = Block(first, sensor_block, truth, states.command)
-        self._last_readings = sensor_block.latest()
+        block = Block(first, sensor_block, truth, states.command, self._control_steps(first))
         for observer in self._observers:
             observer.on_block(block)
         return block
@@ -373,12 +392,10 @@ class BlockObserver(Protocol):
 
 
 class RunObserver(BlockObserver, Protocol):
-    """Sees a whole run from outside the session (a bag recorder): its start, what the
-    controller read and answered, each block, its end."""
+    """Sees a whole run from outside the session (a bag recorder): its start, each block (with
+    what the controller read and answered, `Block.controls`), its end."""
 
     def start(self, session: RunSession, commanded: bool) -> None: ...
-
-    def on_control(self, readings: SensorReadings, command: np.ndarray | None) -> None: ...
 
     def close(self, status: str) -> None: ...
 
@@ -395,16 +412,14 @@ class Simulator:
             active = not isinstance(controller, NoOpController)
             if observer is not None:
                 observer.start(session, active)
+            session.commanded = active
             loop = session.in_loop(controller)
             if loop is False:
                 self._step_from_python(session, controller, active, observer)
             while not session.done:
-                block, controls = session.run_block(loop)
-                if observer is None or block is None:
-                    continue
-                for readings, command in controls:
-                    observer.on_control(readings, command)
-                self._observe(session, block, active, observer)
+                block = session.run_block(loop)
+                if observer is not None and block is not None:
+                    observer.on_block(block)
             status = session.status
             return session.result()
         except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: what ran, marked interrupted
@@ -424,19 +439,10 @@ class Simulator:
             readings = session.readings() if active else None
             if readings is not None:
                 command = np.asarray(controller.step(readings).values, dtype=float)
-                if observer is not None:
-                    observer.on_control(readings, command)
+                session.controlled(command)
             for block in session.advance(command):
                 if observer is not None:
-                    self._observe(session, block, active, observer)
-
-    @staticmethod
-    def _observe(session: RunSession, block: Block, active: bool, observer: RunObserver) -> None:
-        """A block to the observer, after the samples a controller would have read in it when
-        none did."""
-        for passive in [] if active else session.control_readings(block):
-            observer.on_control(passive, None)
-        observer.on_block(block)
+                    observer.on_block(block)
 
 
 class _EndStates:
