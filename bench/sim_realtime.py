@@ -3,9 +3,10 @@
 For the point and the enveloping tyre (passive suspension) and active L-EGH with its controller
 in the loop (point tyre), at the default physics step on the test track at 0.5 m/s for 30 s, it
 reports the runner's wall time per physics step (plant build included) as a multiple of a bare
-`stepSimulation` of the same multibody at the same step with no forces, measured in the same
-run, and the real-time factor. Goals (issue 13): point <= 3.5 x, enveloping <= 4.5 x, L-EGH
-with the controller <= 4 x bare stepping.
+`stepSimulation` of the same multibody at the same step with no forces, measured just before
+each run (this machine's speed drifts: the ratio is of the two), and the real-time factor.
+Goals (issue 13): point <= 3.5 x, enveloping <= 4.5 x, L-EGH with the controller <= 4 x bare
+stepping.
 Run: `make bench` or `python bench/sim_realtime.py [--repeats 3]`.
 """
 
@@ -14,6 +15,8 @@ from __future__ import annotations
 import argparse
 import os
 import time
+
+import numpy as np
 
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
@@ -49,24 +52,28 @@ def main() -> None:
     params = load_params()
     terrain = load_test_track()
     dt = params.numerics.physics_step_s
-    bare = min(bare_step_seconds(params, terrain) for _ in range(args.repeats))
-    print(f"physics step {dt * 1e3:g} ms; bare stepSimulation {bare * 1e6:.1f} us/step, "
-          f"RTF {dt / bare:.0f}")  # fmt: skip
+    bare_step_seconds(params, terrain, 2000)  # the compiled models loaded
+    print(f"physics step {dt * 1e3:g} ms")
     cases = (
         ("point tyre", "passive", "point", None, 3.5),
         ("enveloping tyre", "passive", "enveloping", None, 4.5),
         ("active L-EGH", "active", "point", "l_egh", 4.0),
     )
     for name, suspension, tire, strategy, goal in cases:
-        walls = []
+        ratios, walls, bares = [], [], []
         for _ in range(args.repeats):
+            bare = bare_step_seconds(params, terrain)
             controller = SuspensionController(strategy) if strategy else None
             config = RunConfig(params, terrain, 0.5, DURATION_S, suspension, tire,
                                controller=controller)  # fmt: skip
-            walls.append(Simulator().run(config).wall_time_s)
-        per_step = min(walls) / (DURATION_S / dt)
-        print(f"runner, {name:16s}: {per_step * 1e6:6.1f} us/step = {per_step / bare:4.1f} x bare "
-              f"(goal <= {goal:g} x), RTF {dt / per_step:5.1f}")  # fmt: skip
+            per_step = Simulator().run(config).wall_time_s / (DURATION_S / dt)
+            ratios.append(per_step / bare)
+            walls.append(per_step)
+            bares.append(bare)
+        best = int(np.argmin(ratios))
+        print(f"runner, {name:16s}: {walls[best] * 1e6:6.1f} us/step = {ratios[best]:4.2f} x bare "
+              f"({bares[best] * 1e6:.1f} us; goal <= {goal:g} x; all runs "
+              f"{min(ratios):.2f}-{max(ratios):.2f} x), RTF {dt / walls[best]:5.1f}")  # fmt: skip
 
 
 if __name__ == "__main__":
