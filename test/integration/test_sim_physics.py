@@ -281,3 +281,22 @@ def test_a_run_reports_the_travel_it_used(params):
     assert result.stroke_used_fraction == pytest.approx(used) and 0.0 < used < 1.0
     fixed = simulate(params, load_test_track(), 0.5, 2.0, "unsuspended")
     assert fixed.peak_arm_travel_rad == fixed.stroke_used_fraction == 0.0
+
+
+def test_without_the_bridge_runs_step_through_the_python_api_and_say_so(params, monkeypatch,
+                                                                      capsys):  # fmt: skip
+    from xt28_sim.physics import bullet_bridge, stepping
+    from xt28_sim.physics.plant import XT28Plant
+
+    monkeypatch.setattr(bullet_bridge, "LIBRARY", bullet_bridge.LIBRARY.with_name("missing.so"))
+    monkeypatch.setattr(bullet_bridge, "_loaded", None)
+    plant = XT28Plant(params, load_test_track(), "passive", "point", 1.0, 4.0)
+    try:
+        assert isinstance(plant.stepping, stepping.PythonApiStepping)
+        plant.advance(np.full(6, np.nan), 3)
+        assert len(plant.take_states()) == 3
+    finally:
+        plant.close()
+    assert "bridge is not built" in capsys.readouterr().err
+    XT28Plant(params, load_test_track(), "passive", "point", 1.0, 4.0).close()
+    assert capsys.readouterr().err == ""  # said once

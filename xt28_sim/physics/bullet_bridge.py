@@ -8,6 +8,7 @@ which links to pybullet's own). `available()` says whether the library was built
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import llvmlite.binding
@@ -31,15 +32,20 @@ write = types.ExternalFunction("xt28_write", _i32(_i32, _i32, _i32, _ints, _real
 step = types.ExternalFunction("xt28_step", _i32(_i32))
 """(slot) -> 0 or -1: one stepSimulation."""
 
-_loaded = False
+_loaded: bool | None = None
 
 
 def available() -> bool:
-    """Whether the bridge is built (and then loaded for compiled code)."""
+    """Whether the bridge is built (and then loaded for compiled code); said once if not."""
     global _loaded
-    if not _loaded and LIBRARY.exists():
-        llvmlite.binding.load_library_permanently(str(LIBRARY))
-        _loaded = True
+    if _loaded is None:
+        _loaded = LIBRARY.exists()
+        if _loaded:
+            llvmlite.binding.load_library_permanently(str(LIBRARY))
+        else:
+            print(f"xt28: the pybullet bridge is not built ({LIBRARY}): runs step through "
+                  "pybullet's Python API, about twice as slowly; build it with make (or "
+                  "python tools/build_bullet_bridge.py)", file=sys.stderr)  # fmt: skip
     return _loaded
 
 
