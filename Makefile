@@ -48,6 +48,7 @@ format: $(STAMP)
 bench: $(STAMP) $(BRIDGE)
 	$(BIN)/python bench/metrics_throughput.py
 	$(BIN)/python bench/sim_realtime.py
+	$(BIN)/python bench/startup.py
 	$(BIN)/python bench/recording.py
 	$(BIN)/python bench/graph.py
 	$(BIN)/python bench/study_workers.py

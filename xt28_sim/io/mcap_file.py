@@ -1,12 +1,13 @@
 """An MCAP file written a chunk at a time, its messages laid out in batches.
 
 The mcap library writes a message at a time, in Python: at about 5 us a message that cost more
-than the whole simulation of a recorded run (`bench/recording.py`). Here the messages of a batch
-of one channel (fixed-size payloads, a numpy row each: `cdr.Layout.many`) become their records
-in one numpy step, as do the chunk's message indexes; the few other records (header, schemas,
-channels, chunks, metadata, the summary and footer) are written with the mcap library's own
-record types. The file is what the MCAP specification (https://mcap.dev/spec) describes, with
-chunk CRCs and a summary CRC, read back by the mcap library, rosbags and ros2 bag.
+than the whole simulation of a recorded run (`bench/recording.py`). Here batches of messages
+(each of one channel, fixed-size payloads, a numpy row each: `cdr.Layout.many`) become their
+records in stamp order in one compiled pass, and the chunk's message indexes in numpy; the
+few other records (header, schemas, channels, chunks, metadata, the summary and footer) are
+written with the mcap library's own record types. The file is what the MCAP specification
+(https://mcap.dev/spec) describes, with chunk CRCs and a summary CRC, read back by the mcap
+library, rosbags and ros2 bag.
 """
 
 from __future__ import annotations
@@ -56,15 +57,31 @@ def _compressor(kind: str):
 
 
 @compiled
-def _interleave(batches, which, out, position):
-    """The batches' records (a row each) copied into out from `position` in the order of
-    `which` ((batch, row) pairs); where each landed."""
+def _put(out, at, value, size):
+    """An unsigned little-endian integer of `size` bytes."""
+    for j in range(size):
+        out[at + j] = (value >> (8 * j)) & 0xFF
+
+
+@compiled
+def _lay_out(payloads, times, channels, sequences, which, out, position):
+    """Message records of the batches' payloads (a message per row; its log time in times, its
+    channel and first sequence number per batch) into out from `position`, in the order of
+    `which` ((batch, row) pairs); where each record starts."""
     at = np.empty(len(which), dtype=np.int64)
     for k in range(len(which)):
-        row = batches[which[k, 0]][which[k, 1]]
+        b, i = which[k, 0], which[k, 1]
+        data = payloads[b][i]
+        n = data.size
         at[k] = position
-        out[position : position + row.size] = row
-        position += row.size
+        out[position] = 0x05  # Opcode.MESSAGE
+        _put(out, position + 1, 22 + n, 8)  # the record's length: what follows it
+        _put(out, position + 9, channels[b], 2)
+        _put(out, position + 11, sequences[b] + i, 4)
+        _put(out, position + 15, times[b][i], 8)  # log time
+        _put(out, position + 23, times[b][i], 8)  # publish time
+        out[position + 31 : position + 31 + n] = data
+        position += 31 + n
     return at
 
 
@@ -122,29 +139,22 @@ class McapFile:
         batches = [(c, np.asarray(t, dtype=np.int64), p) for c, t, p in batches if len(t)]
         if not batches:
             return
-        records_of, times, channels, which = [], [], [], []
-        for b, (channel, log_times, payloads) in enumerate(batches):
-            n, size = payloads.shape
-            records = np.zeros(n, dtype=np.dtype([
-                ("opcode", "u1"), ("length", "<u8"), ("channel", "<u2"), ("sequence", "<u4"),
-                ("log", "<u8"), ("publish", "<u8"), ("data", "u1", (size,))]))  # fmt: skip
-            records["opcode"] = Opcode.MESSAGE
-            records["length"] = _MESSAGE_HEAD.size - 9 + size
-            records["channel"] = channel
-            records["sequence"] = self.counts[channel] + np.arange(n)
-            records["log"] = records["publish"] = log_times
-            records["data"] = payloads
-            self.counts[channel] += n
-            records_of.append(records.view(np.uint8).reshape(n, records.itemsize))
-            times.append(log_times)
-            channels.append(np.full(n, channel))
-            which.append(np.column_stack([np.full(n, b), np.arange(n)]))
-        times, channels = np.concatenate(times), np.concatenate(channels)
+        payloads = tuple(np.ascontiguousarray(p, dtype=np.uint8) for _, _, p in batches)
+        stamps = tuple(t for _, t, _ in batches)
+        ids = np.array([c for c, _, _ in batches], dtype=np.int64)
+        sequences = np.array([self.counts[c] for c in ids], dtype=np.int64)
+        which = np.concatenate([np.column_stack([np.full(len(t), b), np.arange(len(t))])
+                                for b, t in enumerate(stamps)])  # fmt: skip
+        times = np.concatenate(stamps)
         order = np.argsort(times, kind="stable")
-        self._reserve(sum(r.size for r in records_of))
-        at = _interleave(tuple(records_of), np.concatenate(which)[order], self._buffer, self._size)
-        self._size += sum(r.size for r in records_of)
-        times, channels, offsets = times[order], channels[order], at.astype(np.uint64)
+        size = sum(p.size + _MESSAGE_HEAD.size * len(p) for p in payloads)
+        self._reserve(size)
+        at = _lay_out(payloads, stamps, ids, sequences, which[order], self._buffer, self._size)
+        self._size += size
+        for c, p in zip(ids, payloads, strict=True):
+            self.counts[int(c)] += len(p)
+        channels = ids[which[order, 0]]
+        times, offsets = times[order], at.astype(np.uint64)
         for channel in np.unique(channels):
             mine = channels == channel
             self._index.setdefault(int(channel), []).append(

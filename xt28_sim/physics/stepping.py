@@ -67,6 +67,8 @@ def loads(model, command, row):
 
 @compiled
 def model_step(model, base, q, qd, command, row):
+    """One step's model from the state read (base: `kinematics.BASE_STATE`; the joints' q, qd):
+    the step's row and its generalised forces (model.load)."""
     kinematics.wheel_kinematics(base, q, qd, command, row, model.wheels, model.load, model.frame)
     tire_contact(model.tire, model.wheels, model.forces)
     loads(model, command, row)
