@@ -322,7 +322,7 @@ def test_the_controller_in_the_compiled_loop_commands_as_it_does_from_python(
 
     def run(in_loop: bool):
         if not in_loop:
-            monkeypatch.setattr(RunSession, "in_loop", lambda self, controller: False)
+            monkeypatch.setattr(RunSession, "control_loop", lambda self, controller: None)
         config = RunConfig(params, load_test_track(), 0.5, 6.0, suspension, "point",
                            controller=SuspensionController(strategy), record=True)  # fmt: skip
         seen = _Controls()

@@ -116,6 +116,14 @@ def _held(state, command):
             state[1, i] = command[i]
 
 
+@compiled
+def _spring_and_damper(d, i, k, c, length, rate):
+    """Corner i's preloaded spring (stiffness k) and damper (c): its force; the damper's into
+    d.damper."""
+    d.damper[i] = -c * rate[i]
+    return d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i]
+
+
 class PassiveLaw(LawData):
     __slots__ = ()
 
@@ -125,8 +133,7 @@ def passive_law(d, length, rate, command, force):
     """Spring and linear damper; params: stiffness, damping."""
     k, c = d.params[0], d.params[1]
     for i in range(6):
-        d.damper[i] = -c * rate[i]
-        force[i] = d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i]
+        force[i] = _spring_and_damper(d, i, k, c, length, rate)
 
 
 class SemiActiveLaw(LawData):
@@ -144,8 +151,7 @@ def semi_active_law(d, length, rate, command, force):
         c = state[0, i]
         c = c + (min(max(state[1, i], low), high) - c) * blend
         state[0, i] = c
-        d.damper[i] = -c * rate[i]
-        force[i] = d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i]
+        force[i] = _spring_and_damper(d, i, k, c, length, rate)
 
 
 class ActiveLaw(LawData):
@@ -166,8 +172,7 @@ def active_law(d, length, rate, command, force):
         # first-order lag, rate limit, and no wind-up past the capacity
         a = min(max(a + min(max((state[1, i] - a) * blend, -step), step), -pull), push)
         state[0, i] = a
-        d.damper[i] = -c * rate[i]
-        total = min(max(d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i] + a, -pull), push)
+        total = min(max(_spring_and_damper(d, i, k, c, length, rate) + a, -pull), push)
         force[i] = total
         saturated += (total == push) + (total == -pull)
     d.saturated[0] += saturated

@@ -300,16 +300,12 @@ class RunSession:
                 blocks.append(block)
         return blocks
 
-    def in_loop(self, controller: Controller) -> ControlLoop | bool | None:
-        """How `run_block` can run this (reset) controller in the compiled loop: its loop, None
-        when there is nothing to run (no commands), False when it cannot (the plant steps
-        through pybullet's Python API, or the controller has no compiled step)."""
-        if not self.plant.loops_compiled:
-            return False
-        if isinstance(controller, NoOpController):
+    def control_loop(self, controller: Controller) -> ControlLoop | None:
+        """This (reset) controller to run in the compiled loop of `run_block`; None when it
+        cannot be (the plant steps through pybullet's Python API, or the controller has no
+        compiled step: it is then called from Python each control period)."""
+        if not self.plant.loops_compiled or controller.data is None:
             return None
-        if controller.data is None:
-            return False
         return ControlLoop.of(controller.data, self.sensors.data, self.control_steps)
 
     def run_block(self, loop: ControlLoop | None) -> Block | None:
@@ -413,9 +409,9 @@ class Simulator:
             if observer is not None:
                 observer.start(session, active)
             session.commanded = active
-            loop = session.in_loop(controller)
-            if loop is False:
-                self._step_from_python(session, controller, active, observer)
+            loop = session.control_loop(controller) if active else None
+            if active and loop is None:
+                self._step_from_python(session, controller, observer)
             while not session.done:
                 block = session.run_block(loop)
                 if observer is not None and block is not None:
@@ -431,12 +427,12 @@ class Simulator:
                 observer.close(status)
             session.close()
 
-    def _step_from_python(self, session: RunSession, controller: Controller, active: bool,
+    def _step_from_python(self, session: RunSession, controller: Controller,
                           observer: RunObserver | None) -> None:  # fmt: skip
         """The whole run, the controller called from Python each control period."""
         command = np.full(6, np.nan)
         while not session.done:
-            readings = session.readings() if active else None
+            readings = session.readings()
             if readings is not None:
                 command = np.asarray(controller.step(readings).values, dtype=float)
                 session.controlled(command)
