@@ -6,9 +6,20 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-from xt28_sim.io.bag_reader import read_metadata
+import yaml
 
 BIN = Path(sys.executable).parent
+
+
+def _recorded(metadata) -> int:
+    """The message count metadata.yaml gives (its writer rewrites it whole as it records), read
+    as it is: the bag reader would recount a bag still recording from its file, which takes
+    longer than the run has left."""
+    try:
+        info = yaml.safe_load(metadata.read_text())
+    except (OSError, yaml.YAMLError):
+        return 0
+    return int(info["rosbag2_bagfile_information"]["message_count"])
 
 
 @contextmanager
@@ -23,8 +34,7 @@ def long_run(out: Path, messages: int = 1):
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
-            meta = out / "bag" / "metadata.yaml"
-            if meta.is_file() and read_metadata(out / "bag")["message_count"] >= messages:
+            if _recorded(out / "bag" / "metadata.yaml") >= messages:
                 break
             time.sleep(0.1)
         else:
