@@ -67,6 +67,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
             f"{getattr(defaults, option + '_m'):g}; the metrics start once the rear wheels are "
             "past both)",
         )
+    for option, what in (("height", "heights"), ("length", "lengths")):
+        parser.add_argument(
+            f"--obstacle-{option}-scale", dest=f"obstacle_{option}_scale", type=float,
+            metavar="X", help=f"the test track's obstacle {what} times X, track only (default 1; "
+            "the real track's obstacles are not public)",
+        )  # fmt: skip
     parser.add_argument("--grade", type=float, default=0.0, metavar="DEG",
                         help="the terrain climbing at this grade, degrees, built up over its "
                         "first 10 m (default 0)")  # fmt: skip
@@ -133,7 +139,9 @@ def options_of(args: argparse.Namespace) -> RunOptions:
             f"(a {args.suspension} suspension takes no commands)"
         )
     chosen = {"terrain": args.terrain, "road_class": args.road_class, "seed": args.seed,
-              "level_m": args.level_m, "fade_m": args.fade_m}  # fmt: skip
+              "level_m": args.level_m, "fade_m": args.fade_m,
+              "obstacle_height_scale": args.obstacle_height_scale,
+              "obstacle_length_scale": args.obstacle_length_scale}  # fmt: skip
     given = {name for name, value in chosen.items() if value is not None}
     if args.profile:
         given.add("profile")

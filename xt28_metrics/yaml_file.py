@@ -1,7 +1,10 @@
-"""Reading the project's YAML files (machine parameters, design spaces, study configs)."""
+"""Reading the project's YAML files (machine parameters, design spaces, study configs, targets)."""
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
+import math
 from pathlib import Path
 
 import yaml
@@ -23,3 +26,43 @@ def read_mapping(
     if not isinstance(document, dict):
         raise error(f"{path}: expected {expected}")
     return document
+
+
+def mapping_of(where: str, what: str, value, known: set[str]) -> dict:
+    """`value` as a mapping of `known` keys, or an error naming the first unknown one."""
+    if not isinstance(value, dict):
+        raise InputError(f"{where}: {what} must be a mapping, got {value!r}")
+    unknown = sorted(set(value) - known)
+    if unknown:
+        raise InputError(
+            f"{where}: unknown key {unknown[0]!r} in {what} ({', '.join(sorted(known))})"
+        )
+    return value
+
+
+def typed_fields(where: str, what: str, value, kind) -> dict:
+    """A mapping of `kind`'s dataclass fields, each value of its field's type."""
+    types = {f.name: str(f.type) for f in dataclasses.fields(kind)}
+    mapping = mapping_of(where, what, value, set(types))
+    return {k: typed(where, f"{what}: {k}", v, types[k]) for k, v in mapping.items()}
+
+
+def typed(where: str, key: str, value, kind: str):
+    """`value` as `kind` ('int', 'float', 'str', 'list[str]'), or an error naming the key.
+    A number YAML 1.1 left as text ('1e9') counts as the number."""
+    if kind == "float" and isinstance(value, str):
+        with contextlib.suppress(ValueError):
+            value = float(value)
+    ok = {
+        "int": isinstance(value, int) and not isinstance(value, bool),
+        "float": isinstance(value, int | float)
+        and not isinstance(value, bool)
+        and math.isfinite(value),
+        "str": isinstance(value, str),
+        "list[str]": isinstance(value, list) and all(isinstance(v, str) for v in value),
+    }.get(kind, True)
+    if not ok:
+        need = {"int": "a whole number", "float": "a finite number", "str": "text",
+                "list[str]": "a list of texts"}[kind]  # fmt: skip
+        raise InputError(f"{where}: {key} must be {need}, got {value!r}")
+    return float(value) if kind == "float" else value

@@ -20,6 +20,7 @@ def params():
 
 def test_every_parameter_is_marked_sourced_or_assumed(params):
     assert set(params.provenance) == set(params.flat())
+    # the shipped file: nothing calibrated yet
     assert {status for status, _ in params.provenance.values()} <= {"sourced", "assumed"}
     assert params.provenance["payload.mass_kg"][0] == "sourced"
 
@@ -49,7 +50,7 @@ def test_parameter_file_errors(tmp_path):
         load_params(tmp_path / "none.yaml")
     broken = tmp_path / "b.yaml"
     broken.write_text(text.replace("status: sourced", "status: guessed", 1))
-    with pytest.raises(ParameterError, match="status must be sourced or assumed"):
+    with pytest.raises(ParameterError, match="status must be one of sourced, assumed, calibrated"):
         load_params(broken)
     broken.write_text("\n".join(line for line in text.splitlines() if "arm_kg" not in line))
     with pytest.raises(ParameterError, match=r"missing parameter 'mass\.arm_kg'"):

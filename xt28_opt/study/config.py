@@ -6,7 +6,6 @@ Two presets: `quick` (the demo: minutes on two cores, the paper's findings in di
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import json
 import math
@@ -14,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from xt28_metrics.errors import InputError
-from xt28_metrics.yaml_file import read_mapping
+from xt28_metrics.yaml_file import mapping_of, read_mapping, typed, typed_fields
 from xt28_opt.optimizer import NsgaSettings
 from xt28_opt.study.evaluation import OBJECTIVE_COLUMNS, ConstraintLimits
 from xt28_sim.run.options import TIRES, RunOptions
@@ -83,7 +82,7 @@ class StudyConfig:
     def from_dict(cls, data: dict, where: str = "study config") -> StudyConfig:
         """A config from its mapping (a YAML file's), every value of the type its key needs."""
         fields = {f.name: f for f in dataclasses.fields(cls)}
-        data = _mapping(where, "the config", data, set(fields))
+        data = mapping_of(where, "the config", data, set(fields))
         objectives = data.get("objectives", ["a_v", "nt_n"])
         if not (isinstance(objectives, list) and all(isinstance(o, str) for o in objectives)):
             raise InputError(f"{where}: objectives must be a list of names, got {objectives!r}")
@@ -97,23 +96,18 @@ class StudyConfig:
             raise InputError(f"{where}: terrains must map names to runs, got {terrains!r}")
         runs = {}
         for name, value in terrains.items():
-            mapping = _typed_fields(where, f"terrain {name}", value, RunOptions)
-            options = RunOptions(**{"speed_m_s": 0.5, "duration_s": 30.0} | mapping)
-            try:
-                runs[str(name)] = options.check_applicable(options.given() & set(mapping))
-            except InputError as exc:
-                raise InputError(f"{where}: terrain {name}: {exc}") from None
+            runs[str(name)] = RunOptions.from_mapping(value, where, f"terrain {name}")
         config = cls(
-            name=_typed(where, "name", data.get("name", "study"), "str"),
-            nsga=NsgaSettings(**_typed_fields(where, "nsga", data.get("nsga") or {}, NsgaSettings)),
+            name=typed(where, "name", data.get("name", "study"), "str"),
+            nsga=NsgaSettings(**typed_fields(where, "nsga", data.get("nsga") or {}, NsgaSettings)),
             terrains=runs,
             problems=tuple(problems),
             limits=ConstraintLimits(
-                **_typed_fields(where, "limits", data.get("limits") or {}, ConstraintLimits)
+                **typed_fields(where, "limits", data.get("limits") or {}, ConstraintLimits)
             ),
-            bag_budget_gb=_typed(where, "bag_budget_gb", data.get("bag_budget_gb", 2.0), "float"),
-            verify_tire=_typed(where, "verify_tire", data.get("verify_tire", "enveloping"), "str"),
-            design_spaces=_typed(where, "design_spaces", data.get("design_spaces", ""), "str"),
+            bag_budget_gb=typed(where, "bag_budget_gb", data.get("bag_budget_gb", 2.0), "float"),
+            verify_tire=typed(where, "verify_tire", data.get("verify_tire", "enveloping"), "str"),
+            design_spaces=typed(where, "design_spaces", data.get("design_spaces", ""), "str"),
             objectives=tuple(objectives),
         )
         try:
@@ -129,45 +123,6 @@ class StudyConfig:
 
     def fingerprint(self) -> str:
         return json.dumps(self.as_dict(), sort_keys=True)
-
-
-def _mapping(where: str, what: str, value, known: set[str]) -> dict:
-    if not isinstance(value, dict):
-        raise InputError(f"{where}: {what} must be a mapping, got {value!r}")
-    unknown = sorted(set(value) - known)
-    if unknown:
-        raise InputError(
-            f"{where}: unknown key {unknown[0]!r} in {what} ({', '.join(sorted(known))})"
-        )
-    return value
-
-
-def _typed_fields(where: str, what: str, value, kind) -> dict:
-    """A mapping of `kind`'s dataclass fields, each value of its field's type."""
-    types = {f.name: str(f.type) for f in dataclasses.fields(kind)}
-    mapping = _mapping(where, what, value, set(types))
-    return {k: _typed(where, f"{what}: {k}", v, types[k]) for k, v in mapping.items()}
-
-
-def _typed(where: str, key: str, value, kind: str):
-    """`value` as `kind` ('int', 'float', 'str', 'list[str]'), or an error naming the key.
-    A number YAML 1.1 left as text ('1e9') counts as the number."""
-    if kind == "float" and isinstance(value, str):
-        with contextlib.suppress(ValueError):
-            value = float(value)
-    ok = {
-        "int": isinstance(value, int) and not isinstance(value, bool),
-        "float": isinstance(value, int | float)
-        and not isinstance(value, bool)
-        and math.isfinite(value),
-        "str": isinstance(value, str),
-        "list[str]": isinstance(value, list) and all(isinstance(v, str) for v in value),
-    }.get(kind, True)
-    if not ok:
-        need = {"int": "a whole number", "float": "a finite number", "str": "text",
-                "list[str]": "a list of texts"}[kind]  # fmt: skip
-        raise InputError(f"{where}: {key} must be {need}, got {value!r}")
-    return float(value) if kind == "float" else value
 
 
 STUDY_SEAT_SIGNAL = "translational"

@@ -6,6 +6,7 @@ recorder node writes); the bag is `rosbag.BagWriter`'s.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -38,6 +39,26 @@ def _field(block: SensorBlock, path: str) -> np.ndarray:
     return block
 
 
+class ControlReads:
+    """What the control steps of each block read, block after block: a sensor field (a path
+    such as "chassis_imu.angular_rate_rad_s") at the physics step each read, the block's own or
+    the last one before it. What the machine's control-rate topics carry."""
+
+    def __init__(self) -> None:
+        self._before: SensorBlock | None = None
+
+    def of(self, block: Block) -> Callable[[str], np.ndarray]:
+        """The reader of `block`'s control steps (blocks must come in order)."""
+        s, joined = block.sensors, [self._before] if self._before is not None else []
+        rows = block.controls.read_steps - block.first_step + len(joined)
+        self._before = s
+
+        def read(path: str) -> np.ndarray:
+            return np.concatenate([_field(b, path)[-1:] for b in joined] + [_field(s, path)])[rows]
+
+        return read
+
+
 class RunBagRecorder:
     """Records a run in process, as it runs, to a bag folder (`Simulator.run`'s observer): each
     block's messages (what the controller read and answered in it, then the block's own) are
@@ -46,7 +67,7 @@ class RunBagRecorder:
     def __init__(self, folder: Path, custom_data: dict[str, object]) -> None:
         self.folder, self.custom_data = Path(folder), custom_data
         self.writer: BagWriter | None = None
-        self._before: SensorBlock | None = None  # the block before
+        self._reads = ControlReads()
 
     def start(self, session, commanded: bool) -> None:
         self.suspension = session.config.suspension
@@ -56,19 +77,12 @@ class RunBagRecorder:
         self.writer.write(*static_loads_message(session.plant.static.wheel_load_n))
 
     def on_block(self, block: Block) -> None:
-        controls, s, before = block.controls, block.sensors, self._before
-        joined = [before] if before is not None else []  # the step a control step may read
-        rows = controls.read_steps - block.first_step + len(joined)
-
-        def read(path: str) -> np.ndarray:
-            return np.concatenate([_field(b, path)[-1:] for b in joined] + [_field(s, path)])[rows]
-
+        read = self._reads.of(block)
         t_s = read("t_s")
         batches = reading_batches(t_s, *(read(p) for p in READINGS))
-        if controls.commands is not None and len(rows):
-            batches.append(command_batch(self.suspension, t_s, controls.commands))
+        if block.controls.commands is not None and len(t_s):
+            batches.append(command_batch(self.suspension, t_s, block.controls.commands))
         self.writer.write_many(batches + block_batches(block, self.control_steps))
-        self._before = s
 
     def close(self, status: str) -> None:
         if self.writer is not None:

@@ -1,8 +1,9 @@
-"""XT28 machine parameters: one YAML file, every value marked sourced or assumed, validated.
+"""XT28 machine parameters: one YAML file, every value marked sourced, assumed or calibrated.
 
 The file (`data/xt28.yaml` by default) holds groups of entries `name: {value, status, source}`;
-`status` is `sourced` (a public fact, `source` says where) or `assumed` (no public source; `source`
-says what it rests on). The dataclasses below are the schema: names carry units, and each field's
+`status` is `sourced` (a public fact, `source` says where), `assumed` (no public source; `source`
+says what it rests on) or `calibrated` (fitted to measurements by `xt28 calibrate`; `source` says
+to which, and how well). The dataclasses below are the schema: names carry units, and each field's
 metadata gives its physical range. Unknown keys, missing keys, wrong shapes, NaN and values out of
 range are errors naming the key. `overrides` ("group.name=value", as from `--set`) replace values
 after loading and are validated the same way.
@@ -11,6 +12,7 @@ after loading and are validated the same way.
 from __future__ import annotations
 
 import dataclasses
+import math
 import typing
 from dataclasses import dataclass, field
 from importlib import resources
@@ -23,7 +25,7 @@ from xt28_metrics.errors import InputError
 from xt28_metrics.yaml_file import read_mapping
 from xt28_sim.model.ranges import range_of, ranged
 
-STATUSES = ("sourced", "assumed")
+STATUSES = ("sourced", "assumed", "calibrated")
 DEFAULT_FILE = "xt28.yaml"
 
 
@@ -211,9 +213,11 @@ class MachineParams:
 
     def replace(self, **overrides: Any) -> MachineParams:
         """A copy with dotted-key overrides ("tire.radius_m": 0.7), validated."""
-        raw = {
-            k: {"value": v, "status": "assumed", "source": "override"} for k, v in overrides.items()
-        }
+        return self.marked(overrides, "assumed", "override")
+
+    def marked(self, values: dict[str, Any], status: str, source: str) -> MachineParams:
+        """A copy with dotted-key values, each given `status` and `source`, validated."""
+        raw = {k: {"value": v, "status": status, "source": source} for k, v in values.items()}
         merged = {
             k: {"value": v, "status": self.provenance[k][0], "source": self.provenance[k][1]}
             for k, v in self.flat().items()
@@ -222,6 +226,22 @@ class MachineParams:
         if unknown:
             raise ParameterError(f"unknown parameter {unknown[0]!r}")
         return _build(merged | raw, "override")
+
+    def to_yaml(self, header: str = "") -> str:
+        """The parameter file of these values, laid out as the shipped one (`load_params` reads
+        it back to the same values), `header` as its leading comment."""
+        lines = [f"# {line}".rstrip() for line in header.splitlines()]
+        group = None
+        for key, value in self.flat().items():
+            if key.split(".")[0] != group:
+                group = key.split(".")[0]
+                lines.append(f"{group}:")
+            status, source = self.provenance[key]
+            entry = {"value": value, "status": status, "source": source}
+            text = yaml.safe_dump(entry, default_flow_style=True, width=math.inf,
+                                  allow_unicode=True, sort_keys=False).strip()  # fmt: skip
+            lines.append(f"  {key.split('.')[1]}: {text}")
+        return "\n".join(lines) + "\n"
 
 
 GROUPS: dict[str, type] = {
@@ -280,7 +300,8 @@ def _build(flat: dict[str, Any], origin: str) -> MachineParams:
                 raise ParameterError(f"{origin}: {key} must be {{value, status, source}}")
             if entry["status"] not in STATUSES:
                 raise ParameterError(
-                    f"{origin}: {key} status must be sourced or assumed, got {entry['status']!r}"
+                    f"{origin}: {key} status must be one of {', '.join(STATUSES)}, "
+                    f"got {entry['status']!r}"
                 )
             values[f.name] = range_of(f).check(f"{origin}: {key}", entry["value"], ParameterError)
             provenance[key] = (entry["status"], str(entry["source"]))

@@ -68,6 +68,8 @@ OPTION_DOCS = {
     "seed": "ISO 8608 terrain seed",
     "level_m": "ISO 8608: level ground at the start, m",
     "fade_m": "ISO 8608: fade-in of the roughness after the level start, m",
+    "obstacle_height_scale": "the test track: its obstacles' heights times this",
+    "obstacle_length_scale": "the test track: its obstacles' lengths times this",
     "profile": "measured profile CSV x,z_left,z_right ('' for none)",
     "grade_deg": "the terrain climbing at this grade, degrees (built up over 10 m)",
     "cross_slope_deg": "the terrain tilted across, degrees (> 0: left track higher)",

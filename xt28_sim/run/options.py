@@ -14,6 +14,7 @@ from pathlib import Path
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL
+from xt28_metrics.yaml_file import typed_fields
 from xt28_sim.model.params import load_params
 from xt28_sim.physics.drives import DEFAULT_DRIVE, DRIVES
 from xt28_sim.physics.tires import TIRE_MODELS
@@ -23,7 +24,7 @@ from xt28_sim.terrain.inclined import Inclined
 from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
 from xt28_sim.terrain.profile import TerrainProfile
 from xt28_sim.terrain.surface import Terrain
-from xt28_sim.terrain.test_track import load_test_track
+from xt28_sim.terrain.test_track import build_test_track, load_test_track
 
 TIRES = tuple(TIRE_MODELS)
 DRIVE_CHOICES = tuple(DRIVES)
@@ -47,6 +48,10 @@ class RunOptions:
     """ISO 8608: level ground at the start, m."""
     fade_m: float = 10.0
     """ISO 8608: raised-cosine fade-in of the roughness after the level start, m."""
+    obstacle_height_scale: float = 1.0
+    """The test track: every obstacle's height times this (the real track's are not public)."""
+    obstacle_length_scale: float = 1.0
+    """The test track: every obstacle's length times this."""
     profile: str = ""
     """A measured profile (CSV x,z_left,z_right) instead of `terrain`; '' for none."""
     grade_deg: float = 0.0
@@ -64,6 +69,18 @@ class RunOptions:
     overrides: list[str] = field(default_factory=list)
     """KEY=VALUE machine parameter overrides."""
     exposure_hours: float = 8.0
+
+    @classmethod
+    def from_mapping(cls, value, where: str, what: str = "the run") -> RunOptions:
+        """Options from a YAML mapping of their fields (a study's terrain, a target run), each
+        of its field's type; speed and duration default to the test track's 0.5 m/s and 30 s;
+        options its terrain would ignore are refused."""
+        mapping = typed_fields(where, what, value, cls)
+        options = cls(**{"speed_m_s": 0.5, "duration_s": 30.0} | mapping)
+        try:
+            return options.check_applicable(options.given() & set(mapping))
+        except InputError as exc:
+            raise InputError(f"{where}: {what}: {exc}") from None
 
     def terrain_profile(self) -> tuple[Terrain, dict]:
         """The terrain the options name, and how to describe it in the results."""
@@ -154,7 +171,12 @@ class TerrainChoice:
 
 
 def _test_track(options: RunOptions) -> tuple[Terrain, dict]:
-    return load_test_track(), {"terrain": "track"}
+    scales = (options.obstacle_height_scale, options.obstacle_length_scale)
+    if scales == (1.0, 1.0):
+        return load_test_track(), {"terrain": "track"}
+    described = {"terrain": "track", "obstacle_height_scale": scales[0],
+                 "obstacle_length_scale": scales[1]}  # fmt: skip
+    return build_test_track(*scales), described
 
 
 def _iso8608(options: RunOptions) -> tuple[Terrain, dict]:
@@ -174,7 +196,7 @@ def _iso8608(options: RunOptions) -> tuple[Terrain, dict]:
 
 
 TERRAIN_CHOICES: dict[str, TerrainChoice] = {
-    "track": TerrainChoice(_test_track),
+    "track": TerrainChoice(_test_track, ("obstacle_height_scale", "obstacle_length_scale")),
     "iso8608": TerrainChoice(_iso8608, ("road_class", "seed", "level_m", "fade_m")),
 }
 """The terrains by name: the command line, the simulator node and study configs take their

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from xt28_sim.terrain.profile import TerrainProfile
-from xt28_sim.terrain.surface import LEFT, RIGHT
+from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
 
 STEP_M = 0.01
 LENGTH_M = 30.0
@@ -43,16 +43,34 @@ OBSTACLES = (
 )
 
 
-def build_test_track() -> TerrainProfile:
-    """The approximated track from `OBSTACLES`, x from 0 to 30 m on a 0.01 m grid."""
+HEIGHT_SCALES = (0.1, 3.0)
+LENGTH_SCALES = (0.25, 2.5)
+"""The obstacles' scale factors a track may be built with: at 2.5 x the longest obstacle (0.6 m)
+just fits between its neighbours' centres (1.5 m apart)."""
+
+
+def build_test_track(height_scale: float = 1.0, length_scale: float = 1.0) -> TerrainProfile:
+    """The approximated track from `OBSTACLES`, x from 0 to 30 m on a 0.01 m grid, every
+    obstacle's height and length scaled (its centre kept): the two unknowns of the real track
+    that a calibration may fit."""
+    for name, value, (low, high) in (("height", height_scale, HEIGHT_SCALES),
+                                     ("length", length_scale, LENGTH_SCALES)):  # fmt: skip
+        if not (math.isfinite(value) and low <= value <= high):
+            raise TerrainError(
+                f"the test track's obstacle {name} scale must be in [{low:g}, {high:g}], "
+                f"got {value}"
+            )
     x = STEP_M * np.arange(round(LENGTH_M / STEP_M) + 1)
     z = np.zeros((x.size, 2))
     for ob in OBSTACLES:
-        u = (x - ob.centre_m) / ob.length_m
-        bump = np.where(np.abs(u) < 0.5, ob.height_m * np.cos(math.pi * u) ** 2, 0.0)
+        u = (x - ob.centre_m) / (ob.length_m * length_scale)
+        bump = np.where(np.abs(u) < 0.5, ob.height_m * height_scale * np.cos(math.pi * u) ** 2, 0.0)
         for track in ob.tracks:
             z[:, track] += bump
-    return TerrainProfile(0.0, STEP_M, np.round(z, 6), "Skogforsk-style test track")
+    name = "Skogforsk-style test track"
+    if (height_scale, length_scale) != (1.0, 1.0):
+        name += f" (obstacles x{height_scale:.4g} high, x{length_scale:.4g} long)"
+    return TerrainProfile(0.0, STEP_M, np.round(z, 6), name)
 
 
 def shipped_test_track_path() -> Path:
