@@ -26,6 +26,7 @@ setup(
     package_data={
         "xt28_sim": ["data/*.csv", "data/*.md", "data/*.yaml"],
         "xt28_opt.study": ["data/*.yaml"],
+        "xt28_opt": ["targets/*.yaml"],
     },
     install_requires=[
         "numpy>=1.26",

@@ -55,6 +55,15 @@ def test_interface_contract_describes_every_topic_with_its_type_and_qos():
             assert ("transient local" in row) == latched, (topic.name, row)
 
 
+def test_the_sensor_noise_table_gives_what_calibrate_takes():
+    from xt28_opt.calibration.measurement import MACHINE_NOISE
+
+    text = (ROOT / "docs" / "interfaces.md").read_text()
+    for signal, sigma in MACHINE_NOISE.items():
+        (row,) = [line for line in text.splitlines() if f"| `{signal}` |" in line]
+        assert f"| {sigma:g} " in row, (signal, row)
+
+
 CONTROL_ROWS = {  # docs/control.md's row label: golden run
     **{f"track, {label}": f"track_{run}" for label, run in (
         ("passive", "passive"), ("semi-active EGH", "semi_active_egh"),

@@ -231,3 +231,18 @@ def test_an_inclined_terrain_builds_its_slopes_up_and_then_holds_them():
         assert rate[inside] == pytest.approx(t.slopes(x, track)[inside], abs=1e-6)
     with pytest.raises(TerrainError, match="within"):
         Inclined(flat, math.radians(40.0), 0.0, 2.3)
+
+
+def test_the_test_track_scales_its_obstacles_about_their_centres():
+    from xt28_sim.terrain.surface import TerrainError
+
+    base, scaled = build_test_track(), build_test_track(1.5, 1.2)
+    assert scaled.z_m.max() == pytest.approx(1.5 * base.z_m.max())
+    widths = [np.count_nonzero(t.z_m[:, LEFT] > 0) for t in (base, scaled)]
+    assert widths[1] == pytest.approx(1.2 * widths[0], rel=0.02)
+    centre = round(10.8 / base.step_m)  # the 0.20 m log on both tracks
+    assert scaled.z_m[centre, LEFT] == pytest.approx(0.30)
+    assert build_test_track(1.0, 1.0).name == base.name
+    for height, length in ((0.0, 1.0), (1.0, 3.0), (float("nan"), 1.0)):
+        with pytest.raises(TerrainError, match="scale must be in"):
+            build_test_track(height, length)

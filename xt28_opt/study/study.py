@@ -26,7 +26,7 @@ from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import VDV_ACTION_M_S175, VDV_LIMIT_M_S175
 from xt28_metrics.report import a_w_by_direction
-from xt28_metrics.yaml_file import read_mapping
+from xt28_opt.calibration.targets import load_targets, shipped_targets
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
 from xt28_opt.study import bag_budget
@@ -382,17 +382,19 @@ def front_constraints(result: StudyResult) -> dict:
     return out
 
 
-PAPER_TABLE1 = Path(__file__).with_name("data") / "paper_table1.yaml"
 COMPARED = {"nt_kn": "nt_n", "a_v": "a_v", "vdv": "vdv_max_unfactored", "vdv_8h": "vdv_8h"}
-"""The paper's Table 1 columns and ours (Nt: ours in N)."""
+"""The paper's Table 1 columns (`targets.METRICS`) and Table 1's keys (Nt: ours in N)."""
 
 
 def paper_comparison(rows: dict) -> dict:
-    """Table 1 (`table1`) beside the seed paper's on its terrain: per system both values of each
-    column, the reductions against unsuspended, the Directive's verdict on the 8 h VDV (the
-    paper gives no A(8)), and the order of the suspended systems in each column. {} when the
-    study has no such terrain."""
-    paper = read_mapping(PAPER_TABLE1, "the paper's Table 1", "terrain and systems")
+    """Table 1 (`table1`) beside the seed paper's (the shipped targets `baez_table1`) on its
+    terrain: per system both values of each column, the reductions against unsuspended, the
+    Directive's verdict on the 8 h VDV (the paper gives no A(8)), and the order of the suspended
+    systems in each column. {} when the study has no such terrain."""
+    targets = load_targets(shipped_targets("baez_table1"))
+    paper = {"terrain": targets.study_terrain, "systems": {
+        name: {t.metric: t.value for t in run.targets} for name, run in targets.runs.items()
+    }}  # fmt: skip
     ours = rows.get(paper["terrain"])
     if not ours or "unsuspended" not in ours:
         return {}
