@@ -13,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+from xt28_opt.calibration.report import calibrated_options
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.study.config import StudyConfig, preset
@@ -31,6 +32,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resume", action="store_true", help="continue a killed study")
     parser.add_argument("--bag-budget", type=float, metavar="GB", help="disk for the bags")
     parser.add_argument("--seed", type=int, help="NSGA-II seed (default: the config's)")
+    parser.add_argument(
+        "--calibration",
+        type=Path,
+        metavar="DIR",
+        help="study the model an xt28 calibrate run made (its DIR): its params.yaml on every "
+        "terrain, its fitted terrain numbers where a terrain reads them",
+    )
 
 
 def config_of(args: argparse.Namespace) -> StudyConfig:
@@ -43,6 +51,9 @@ def config_of(args: argparse.Namespace) -> StudyConfig:
         config = dataclasses.replace(config, nsga=dataclasses.replace(config.nsga, seed=args.seed))
     if args.bag_budget is not None:
         config = dataclasses.replace(config, bag_budget_gb=args.bag_budget)
+    if args.calibration is not None:
+        terrains = {n: calibrated_options(o, args.calibration) for n, o in config.terrains.items()}
+        config = dataclasses.replace(config, name=f"{config.name}_calibrated", terrains=terrains)
     return config.validated()
 
 

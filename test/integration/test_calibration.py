@@ -8,12 +8,14 @@ import pytest
 
 from xt28_cli.main import main
 from xt28_opt.calibration.measurement import MACHINE_NOISE
+from xt28_opt.calibration.report import calibrated_options
 from xt28_opt.calibration.targets import load_targets, shipped_targets
 from xt28_sim.io.bag_reader import open_bag
 from xt28_sim.io.messages import TYPESTORE
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.model import topics
 from xt28_sim.model.params import load_params
+from xt28_sim.run.options import RunOptions
 
 RUN = ["--speed", "1", "--duration", "14"]
 """The test track at 1 m/s: 14 s takes the middle wheels over every obstacle."""
@@ -145,6 +147,13 @@ def test_targets_are_fitted_from_their_runs(tmp_path):
     again = json.loads((tmp_path / "fit" / "runs" / "bumpy" / "metrics.json").read_text())
     assert again["a_v"] == pytest.approx(report["a_v"], rel=0.01)
     assert again["run"]["obstacle_height_scale"] == height
+    # a study (xt28 study --calibration) on the calibrated model: the scales where read
+    track = calibrated_options(RunOptions(0.5, 30.0), tmp_path / "fit")
+    assert (track.obstacle_height_scale, track.obstacle_length_scale) == (height, length)
+    assert track.params_file == str(tmp_path / "fit" / "params.yaml")
+    rough = calibrated_options(RunOptions(1.0, 10.0, terrain="iso8608"), tmp_path / "fit")
+    assert rough.obstacle_height_scale == 1.0 and rough.params_file == track.params_file
+    assert main(["study", "--calibration", str(made), "--out", str(tmp_path / "s")]) == 2
 
 
 def test_the_papers_table_1_is_shipped_as_targets():
@@ -206,3 +215,5 @@ def test_identifiability_names_the_blind_and_the_confounded():
     assert ["only a combination" in w for w in why[:2]] in ([True, False], [False, True])
     assert why[3] == ""
     assert identifiability(np.stack([a, d], axis=1), ["a", "d"]) == ["", ""]
+    three = identifiability(np.array([[1.0, 0.3, 0.2], [0.1, 1.0, 0.5]]), ["a", "b", "c"])
+    assert sum(bool(w) for w in three) == 1 and "2 residuals" in "".join(three)  # two data

@@ -84,7 +84,9 @@ def features(
     return Features(tuple(layout), found.values[[index[n] for n in layout]])
 
 
-def _bands(name: str, channel: Channel, sigma: float) -> tuple[list[str], list[float]]:
+def spectrum(name: str, channel: Channel, sigma: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Frequencies (Hz) and the one-sided PSD of each column (the seat's weighted), with the
+    spectrum of white noise of `sigma` per sample added (see the module docstring)."""
     fs = channel.rate_hz
     duration = channel.t_s[-1] - channel.t_s[0]
     nperseg = round(min(SEGMENT_MAX_S, duration / 4.0) * fs)
@@ -93,6 +95,12 @@ def _bands(name: str, channel: Channel, sigma: float) -> tuple[list[str], list[f
     if name == "seat":
         gains = [np.abs(digital_weighting(w, fs).response(f)) ** 2 for w in SEAT_WEIGHTINGS]
         psd = psd * np.stack(gains, axis=1)
+    return f, psd
+
+
+def _bands(name: str, channel: Channel, sigma: float) -> tuple[list[str], list[float]]:
+    fs = channel.rate_hz
+    f, psd = spectrum(name, channel, sigma)
     df = f[1] - f[0]
     bands = [(c, c / math.sqrt(2.0), c * math.sqrt(2.0)) for c in BAND_CENTRES_HZ[name]]
     bands = [b for b in bands if b[1] >= 2.0 * df and b[2] <= fs / 2.0]

@@ -166,14 +166,18 @@ def identifiability(jacobian: np.ndarray, names: list[str]) -> list[str]:
                       f"{norm:.2g} tolerances)")  # fmt: skip
     kept = [j for j in range(len(why)) if not why[j]]
     while len(kept) > 1:
-        _, s, vt = np.linalg.svd(jacobian[:, kept], full_matrices=False)
+        _, s, vt = np.linalg.svd(jacobian[:, kept], full_matrices=True)
+        s = np.concatenate([s, np.zeros(len(kept) - s.size)])  # fewer residuals than parameters
         if s[0] <= MAX_CONDITION * s[-1]:
             break
         weakest = vt[-1]
         j = kept[int(np.argmax(np.abs(weakest)))]
         partners = [names[kept[i]] for i in np.argsort(-np.abs(weakest))[1:3] if kept[i] != j]
-        why[j] = (f"only a combination with {', '.join(partners)} is pinned down (condition "
-                  f"number {s[0] / s[-1]:.3g} > {MAX_CONDITION:g})")  # fmt: skip
+        condition = f"{s[0] / s[-1]:.3g}" if s[-1] > 0 else "infinite"
+        why[j] = (
+            f"only a combination with {', '.join(partners)} is pinned down (condition number "
+            f"{condition} > {MAX_CONDITION:g}; {jacobian.shape[0]} residuals)"
+        )
         kept.remove(j)
     return why
 

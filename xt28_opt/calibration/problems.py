@@ -14,6 +14,7 @@ import numpy as np
 
 from xt28_opt.calibration.evaluation import RunTask
 from xt28_opt.calibration.features import Features, residuals
+from xt28_opt.calibration.measurement import Measurement
 from xt28_opt.calibration.targets import TargetRun
 
 FAILED_RESIDUAL = 1e3
@@ -25,9 +26,27 @@ class CalibrationProblem:
     tasks: list[RunTask]
     """The runs of one trial, before its values are applied."""
     residual_names: tuple[str, ...]
+    measured: Measurement | None = None
+    """The data's measurement, where the data are one (for plots)."""
 
     def residuals(self, results: list[dict]) -> np.ndarray:
         """The residuals of one trial's results (one per task, `evaluation.evaluate`'s)."""
+        raise NotImplementedError
+
+    def model_values(self, results: list[dict]) -> list[float | None]:
+        """What the model gave for each residual's datum, in residual order."""
+        raise NotImplementedError
+
+    def data_values(self) -> list[float]:
+        raise NotImplementedError
+
+    @property
+    def run_names(self) -> list[str]:
+        """A name for each task's run (its folder under runs/)."""
+        raise NotImplementedError
+
+    def group_of(self, residual: str) -> str:
+        """The plot panel a residual goes in."""
         raise NotImplementedError
 
     def failed(self, results: list[dict]) -> str:
@@ -70,6 +89,13 @@ class TargetsProblem(CalibrationProblem):
     def data_values(self) -> list[float]:
         return [t.value for run in self.runs for t in run.fitted]
 
+    @property
+    def run_names(self) -> list[str]:
+        return [run.name for run in self.runs]
+
+    def group_of(self, residual: str) -> str:
+        return residual.split(" ")[0]
+
 
 @dataclass
 class BagProblem(CalibrationProblem):
@@ -78,6 +104,8 @@ class BagProblem(CalibrationProblem):
     data: Features
     tasks: list[RunTask]
     tolerance: float
+    measured: Measurement | None = None
+    """The data's measurement (for plots)."""
 
     @property
     def residual_names(self) -> tuple[str, ...]:
@@ -96,3 +124,11 @@ class BagProblem(CalibrationProblem):
 
     def data_values(self) -> list[float]:
         return self.data.values.tolist()
+
+    @property
+    def run_names(self) -> list[str]:
+        return ["bag"]
+
+    def group_of(self, residual: str) -> str:
+        """'seat x 2 Hz' -> 'seat x'; 'wheel_load wheel_fl mean' -> 'wheel_load'."""
+        return residual.rsplit(" ", 2)[0]

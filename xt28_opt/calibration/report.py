@@ -8,7 +8,8 @@ In the output folder:
   and the command that reruns the calibrated model;
 - `residuals.csv` (per residual: data, model at the start and calibrated, both residuals),
   `jacobian.csv` (d residual / d parameter, residuals per tolerance), `correlation.csv`;
-- `fit.png`: data against the model at the start and calibrated;
+- `fit.png`: each fitted datum against the model at the start and calibrated; `spectra.png`
+  (a bag's) and `timeseries.png`: data against the calibrated model;
 - `runs/<name>/`: each calibrated run's bag and metrics.json.
 """
 
@@ -16,19 +17,22 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import math
+import json
 import time
 from pathlib import Path
 
 import numpy as np
 
 from xt28_metrics import json_output
+from xt28_metrics.errors import InputError
 from xt28_opt.calibration.evaluation import RunTask, simulate, with_options
 from xt28_opt.calibration.fit import Calibration
+from xt28_opt.calibration.measurement import SIGNALS, Measurement, measurement_of_bag
 from xt28_opt.calibration.parameters import machine_values, terrain_values
+from xt28_opt.calibration.plots import features_plot, spectra_plot, timeseries_plot
 from xt28_opt.calibration.problems import CalibrationProblem
 from xt28_sim.model.params import MachineParams
-from xt28_sim.run.options import results_json
+from xt28_sim.run.options import TERRAIN_CHOICES, RunOptions, results_json
 
 
 def calibrated_params(
@@ -71,18 +75,28 @@ def write_outputs(
     summary = summary_of(calibration, problem, source, command, terrain)
     (out / "calibration.json").write_text(json_output.dumps(summary, indent=2) + "\n")
     _write_csvs(out, calibration, problem)
-    _plot(out / "fit.png", calibration, problem)
+    features_plot(out / "fit.png", residual_rows(calibration, problem), problem.group_of)
     if record_runs:
-        for task, name in zip(problem.tasks, run_names(problem), strict=True):
+        models = {}
+        for task, name in zip(problem.tasks, problem.run_names, strict=True):
             calibrated = dataclasses.replace(task.options, params_file=str(out / "params.yaml"),
                                              overrides=[], **terrain)  # fmt: skip
-            _record(out / "runs" / name, with_options(task, calibrated))
+            folder = out / "runs" / name
+            _record(folder, with_options(task, calibrated))
+            models[name], _ = measurement_of_bag(folder / "bag", task.options.seat_signal, SIGNALS)
+            models[name] = models[name].window(task.window_from_s)
+        _plot_runs(out, problem, models)
     return summary
 
 
-def run_names(problem: CalibrationProblem) -> list[str]:
-    runs = getattr(problem, "runs", None)
-    return [r.name for r in runs] if runs else ["bag"]
+def _plot_runs(out: Path, problem: CalibrationProblem, models: dict[str, Measurement]) -> None:
+    """spectra.png (a bag: data against the calibrated model) and timeseries.png."""
+    data = problem.measured
+    if data is not None:
+        spectra_plot(out / "spectra.png", data, models["bag"], dict(problem.tasks[0].noise))
+        timeseries_plot(out / "timeseries.png", {"data": data, "calibrated model": models["bag"]})
+    else:
+        timeseries_plot(out / "timeseries.png", {f"{n} (calibrated)": m for n, m in models.items()})
 
 
 def _record(folder: Path, task: RunTask) -> None:
@@ -158,34 +172,20 @@ def _write_csvs(out: Path, c: Calibration, problem: CalibrationProblem) -> None:
             writer.writerow([name, *("" if v is None else f"{v:.4f}" for v in row)])
 
 
-def _plot(path: Path, c: Calibration, problem: CalibrationProblem) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    rows = residual_rows(c, problem)
-    groups: dict[str, list[dict]] = {}
-    for row in rows:
-        groups.setdefault(row["residual"].rsplit(" ", 2)[0] if problem.tasks[0].signals
-                          else "targets", []).append(row)  # fmt: skip
-    n = len(groups)
-    cols = min(3, n)
-    rows_n = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows_n, cols, figsize=(5 * cols, 3.2 * rows_n), squeeze=False)
-    for ax, (name, items) in zip(axes.ravel(), groups.items(), strict=False):
-        x = np.arange(len(items))
-        for key, style, label in (("data", "ko", "data"), ("model_start", "C1x", "start"),
-                                  ("model", "C0+", "calibrated")):  # fmt: skip
-            values = [np.nan if r[key] is None else r[key] for r in items]
-            ax.plot(x, values, style, label=label)
-        ax.set_yscale("log")
-        ax.set_xticks(x, [r["residual"].replace(name, "").strip() for r in items], rotation=90,
-                      fontsize=6)  # fmt: skip
-        ax.set_title(name, fontsize=9)
-    for ax in axes.ravel()[n:]:
-        ax.set_visible(False)
-    axes[0, 0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+def calibrated_options(options: RunOptions, folder: str | Path) -> RunOptions:
+    """A run on the model a calibration made (`folder`: its output): its params.yaml, and its
+    fitted terrain numbers where the run's terrain reads them (the test track's obstacle scales
+    on the track, nothing on an ISO 8608 profile)."""
+    folder = Path(folder)
+    summary_file, params_file = folder / "calibration.json", folder / "params.yaml"
+    if not (summary_file.is_file() and params_file.is_file()):
+        raise InputError(
+            f"{folder}: not an xt28 calibrate output (no calibration.json, params.yaml)"
+        )
+    try:
+        terrain = json.loads(summary_file.read_text())["terrain_options"]
+    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise InputError(f"{summary_file}: cannot read its terrain options ({exc})") from None
+    reads = TERRAIN_CHOICES[options.terrain].options if not options.profile else ()
+    kept = {k: float(v) for k, v in terrain.items() if k in reads}
+    return dataclasses.replace(options, params_file=str(params_file), **kept)

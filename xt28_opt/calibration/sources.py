@@ -98,7 +98,7 @@ def bag_problem(
     noise_of = tuple((k, float(v)) for k, v in (noise or {}).items() if k in kept)
     task = RunTask(run, controller, gains, kept, window, data.names, noise_of)
     run.build()
-    return BagProblem(data, [task], tolerance), [run]
+    return BagProblem(data, [task], tolerance, measured.window(window)), [run]
 
 
 def _record(bag, key: str) -> dict:
