@@ -42,8 +42,8 @@ def truth(tmp_path_factory):
     return out / "run" / "bag"
 
 
-def calibrated(out, *args) -> dict:
-    assert main(["calibrate", *args, "--workers", "1", "--out", str(out)]) == 0
+def calibrated(out, *args, workers: int = 1) -> dict:
+    assert main(["calibrate", *args, "--workers", str(workers), "--out", str(out)]) == 0
     return json.loads((out / "calibration.json").read_text())
 
 
@@ -74,26 +74,43 @@ def test_a_bag_is_calibrated_back_to_the_values_it_was_recorded_with(truth, tmp_
     assert "| tire.vertical_stiffness_n_per_m | 800000 |" in capsys.readouterr().out
 
 
-def noisy_copy(bag, out, seed: int = 0):
+def noisy_copy(bag, out, seed: int = 0, sigma: dict = NOISE, custom_data: dict | None = None):
     """The bag with the machine's sensor noise on its IMUs and arm angles."""
     rng = np.random.default_rng(seed)
     source = open_bag(bag)
-    writer = BagWriter(out, list(topics.RECORDED), source.custom_data)
+    custom = source.custom_data if custom_data is None else custom_data
+    writer = BagWriter(out, list(topics.RECORDED), custom)
     imus = {topics.SEAT_IMU.absolute, topics.CHASSIS_IMU.absolute}
     for message in source.messages():
         data = message.data
         if message.topic in imus or message.topic == topics.ARM_STATES.absolute:
             m = TYPESTORE.deserialize_cdr(data, message.type)
             if message.topic in imus:
-                for v, sigma in ((m.linear_acceleration, NOISE["seat"]),
-                                 (m.angular_velocity, NOISE["chassis_rate"])):  # fmt: skip
-                    v.x, v.y, v.z = np.array([v.x, v.y, v.z]) + sigma * rng.standard_normal(3)
+                for v, size in ((m.linear_acceleration, sigma["seat"]),
+                                (m.angular_velocity, sigma["chassis_rate"])):  # fmt: skip
+                    v.x, v.y, v.z = np.array([v.x, v.y, v.z]) + size * rng.standard_normal(3)
             else:
-                m.position = m.position + NOISE["arm_angle"] * rng.standard_normal(m.position.size)
+                m.position = m.position + sigma["arm_angle"] * rng.standard_normal(m.position.size)
             data = TYPESTORE.serialize_cdr(m, message.type)
         writer.write(message.topic, bytes(data), message.log_time_ns)
-    writer.close(status=source.status)
+    writer.close(**({"status": source.status} if custom_data is None else {}))
     return out
+
+
+def test_a_bag_without_xt28_s_record_takes_its_run_from_the_options(truth, tmp_path, capsys):
+    """As `ros2 bag record` on the machine writes it: no run record, no status."""
+    bare = noisy_copy(truth, tmp_path / "bare", sigma=dict.fromkeys(NOISE, 0.0), custom_data={})
+    fit = fits("suspension.damping_n_s_per_m")
+    assert main(["calibrate", "--bag", str(bare), *fit, "--out", str(tmp_path / "o")]) == 2
+    assert "give --speed" in capsys.readouterr().err
+    known = ["--set", "tire.vertical_stiffness_n_per_m=9.2e5",  # the other two measured
+             "--set", "suspension.spring_stiffness_n_per_m=1.15e6"]  # fmt: skip
+    summary = calibrated(tmp_path / "fit", "--bag", str(bare), "--speed", "1", "--terrain",
+                         "track", "--suspension", "passive", *known, *fit, "--no-runs",
+                         workers=2)  # fmt: skip
+    (damping,) = summary["parameters"]
+    assert damping["value"] == pytest.approx(TRUE["suspension.damping_n_s_per_m"], rel=0.02)
+    assert any("no xt28 run record" in n for n in summary["notes"])
 
 
 def test_with_the_machines_sensor_noise_the_values_are_recovered_within_5_percent(truth, tmp_path):

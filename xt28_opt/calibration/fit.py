@@ -66,7 +66,8 @@ class Start:
     unit_from: list[float]
     unit_to: list[float]
     cost: float
-    trials: int
+    points: int
+    """Trial points evaluated from this start, the Jacobians' included."""
     message: str
 
 
@@ -210,7 +211,7 @@ def calibrate(
     results: list[Start] = []
     best = None
     for k, first in enumerate(starts):
-        trials_before = len(fit.cache)
+        points_before = len(fit.cache)
 
         def fun(x, first=first, k=k):
             point = first.copy()
@@ -236,7 +237,7 @@ def calibrate(
         else:
             to, message = first.copy(), "nothing identifiable to fit"
             cost = 0.5 * float(start_r @ start_r)
-        results.append(Start(first.tolist(), to.tolist(), cost, len(fit.cache) - trials_before,
+        results.append(Start(first.tolist(), to.tolist(), cost, len(fit.cache) - points_before,
                              message))  # fmt: skip
         if best is None or cost < best[0]:
             best = (cost, to)

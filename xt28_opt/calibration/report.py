@@ -135,7 +135,11 @@ def summary_of(
         "singular_values": c.singular_values,
         "condition_number": c.condition,
         "residuals": residual_rows(c, problem),
-        "starts": [dataclasses.asdict(s) for s in c.starts],
+        "starts": [
+            dataclasses.asdict(s)
+            | {"values": [p.value(u) for p, u in zip(c.parameters, s.unit_to, strict=True)]}
+            for s in c.starts
+        ],
         "runs": c.runs,
         "wall_time_s": c.wall_time_s,
         "terrain_options": terrain,
