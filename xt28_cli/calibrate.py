@@ -20,7 +20,7 @@ from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_opt.calibration.fit import FitSettings, calibrate
 from xt28_opt.calibration.measurement import MACHINE_NOISE, SIGNALS
 from xt28_opt.calibration.parameters import fit_parameters, parse_fit
-from xt28_opt.calibration.report import write_outputs
+from xt28_opt.calibration.report import OUTPUTS, write_outputs, write_points
 from xt28_opt.calibration.sources import bag_problem, targets_problem
 from xt28_opt.calibration.targets import shipped_targets
 from xt28_opt.evaluators import make_evaluator
@@ -181,10 +181,18 @@ def run(args: argparse.Namespace) -> int:
     def note(text: str) -> None:
         print(f"xt28 calibrate: {text}", file=sys.stderr, flush=True)
 
-    with output_folder(args.out, overwrite=args.overwrite):
-        with make_evaluator(args.workers, args.dask, note=note) as evaluator:
-            note(f"{len(problem.tasks)} run(s) a trial, on {evaluator.where}")
-            calibration = calibrate(problem, parameters, params, evaluator, settings, note)
+    with output_folder(args.out, OUTPUTS, overwrite=args.overwrite):
+        points: list[dict] = []
+        try:
+            with make_evaluator(args.workers, args.dask, note=note) as evaluator:
+                note(f"{len(problem.tasks)} run(s) a trial, on {evaluator.where}")
+                calibration = calibrate(problem, parameters, params, evaluator, settings, note,
+                                        points)  # fmt: skip
+        except KeyboardInterrupt:  # what was evaluated is kept
+            write_points(args.out, parameters, points)
+            note(f"interrupted: the {len(points)} points evaluated are in "
+                 f"{args.out / 'points.csv'}")  # fmt: skip
+            raise
         calibration.notes += notes
         summary = write_outputs(args.out, calibration, problem, params, source, command,
                                 record_runs=not args.no_runs)  # fmt: skip

@@ -234,3 +234,30 @@ def test_identifiability_names_the_blind_and_the_confounded():
     assert identifiability(np.stack([a, d], axis=1), ["a", "d"]) == ["", ""]
     three = identifiability(np.array([[1.0, 0.3, 0.2], [0.1, 1.0, 0.5]]), ["a", "b", "c"])
     assert sum(bool(w) for w in three) == 1 and "2 residuals" in "".join(three)  # two data
+
+
+def test_an_interrupted_calibration_keeps_the_points_it_evaluated(truth, tmp_path):
+    import signal
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    out = tmp_path / "fit"
+    process = subprocess.Popen(
+        [str(Path(sys.executable).parent / "xt28"), "calibrate", "--bag", str(truth), "--workers",
+         "1", *fits("suspension.damping_n_s_per_m"), "--out", str(out)],
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        for line in process.stderr:  # the fit under way: its first trial reported
+            if "start 1/1, run" in line:
+                break
+        process.send_signal(signal.SIGINT)
+        rest = process.stderr.read()
+        assert process.wait(timeout=60) == 128 + signal.SIGINT
+    finally:
+        process.kill()
+    assert "points evaluated are in" in rest
+    rows = (out / "points.csv").read_text().splitlines()
+    assert rows[0] == "suspension.damping_n_s_per_m,cost,failed" and len(rows) >= 3
+    assert not (out / "calibration.json").exists()

@@ -95,6 +95,8 @@ class Calibration:
     start_results: list[dict]
     results: list[dict]
     """The runs' results at the start and at the solution."""
+    points: list[dict]
+    """Every point evaluated: values, cost, why its runs failed ('' if they did not)."""
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -112,10 +114,10 @@ class Fit:
         parameters: list[FitParameter],
         params: MachineParams,
         evaluator: Evaluator,
-        note: Callable[[str], None],
+        log: list[dict],
     ) -> None:
         self.problem, self.parameters, self.params = problem, parameters, params
-        self.evaluator, self.note = evaluator, note
+        self.evaluator, self.log = evaluator, log
         self.cache: dict[bytes, tuple[np.ndarray, list[dict]]] = {}
         self.runs = 0
 
@@ -135,7 +137,11 @@ class Fit:
             self.runs += len(tasks)
             for k, key in enumerate(todo):
                 mine = results[k * per : (k + 1) * per]
-                self.cache[key] = (self.problem.residuals(mine), mine)
+                r = self.problem.residuals(mine)
+                self.cache[key] = (r, mine)
+                values = [p.value(u) for p, u in zip(self.parameters, points[k], strict=True)]
+                self.log.append({"values": values, "cost": 0.5 * float(r @ r),
+                                 "failed": self.problem.failed(mine)})  # fmt: skip
         return [self.cache[u.tobytes()] for u in units]
 
     def residuals(self, unit: np.ndarray) -> np.ndarray:
@@ -190,11 +196,14 @@ def calibrate(
     evaluator: Evaluator,
     settings: FitSettings = FitSettings(),
     note: Callable[[str], None] = lambda text: None,
+    log: list[dict] | None = None,
 ) -> Calibration:
-    """Fit `parameters` to `problem` (see the module docstring)."""
+    """Fit `parameters` to `problem` (see the module docstring). `log` gets every point
+    evaluated as it is (its values, cost, and why its runs failed if they did): what an
+    interrupted fit leaves."""
     settings.validated()
     started = time.monotonic()
-    fit = Fit(problem, parameters, params, evaluator, note)
+    fit = Fit(problem, parameters, params, evaluator, [] if log is None else log)
     u0 = np.array([p.unit(p.start) for p in parameters])
     start_r, start_results = fit.trials([u0])[0]
     if problem.failed(start_results):
@@ -265,6 +274,7 @@ def calibrate(
         wall_time_s=time.monotonic() - started,
         start_results=start_results,
         results=final_results,
+        points=fit.log,
     )
 
 

@@ -7,7 +7,8 @@ In the output folder:
   errors, correlations, identifiability, the singular values and condition number, the starts
   and the command that reruns the calibrated model;
 - `residuals.csv` (per residual: data, model at the start and calibrated, both residuals),
-  `jacobian.csv` (d residual / d parameter, residuals per tolerance), `correlation.csv`;
+  `jacobian.csv` (d residual / d parameter, residuals per tolerance), `correlation.csv`,
+  `points.csv` (every point evaluated: values, cost; what an interrupted fit leaves);
 - `fit.png`: each fitted datum against the model at the start and calibrated; `spectra.png`
   (a bag's) and `timeseries.png`: data against the calibrated model;
 - `runs/<name>/`: each calibrated run's bag and metrics.json.
@@ -33,6 +34,10 @@ from xt28_opt.calibration.plots import features_plot, spectra_plot, timeseries_p
 from xt28_opt.calibration.problems import CalibrationProblem
 from xt28_sim.model.params import MachineParams
 from xt28_sim.run.options import TERRAIN_CHOICES, RunOptions, results_json
+
+OUTPUTS = ("params.yaml", "calibration.json", "residuals.csv", "jacobian.csv", "correlation.csv",
+           "points.csv", "fit.png", "spectra.png", "timeseries.png", "runs")  # fmt: skip
+"""What a calibration writes into its folder (what --overwrite removes)."""
 
 
 def calibrated_params(
@@ -157,7 +162,18 @@ def residual_rows(c: Calibration, problem: CalibrationProblem) -> list[dict]:
     ]  # fmt: skip
 
 
+def write_points(out: Path, parameters: list, points: list[dict]) -> None:
+    """points.csv: every point evaluated, in order (values, cost, why its runs failed)."""
+    with (out / "points.csv").open("w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow([*(p.path for p in parameters), "cost", "failed"])
+        for point in points:
+            writer.writerow([*(repr(v) for v in point["values"]), repr(point["cost"]),
+                             point["failed"]])  # fmt: skip
+
+
 def _write_csvs(out: Path, c: Calibration, problem: CalibrationProblem) -> None:
+    write_points(out, c.parameters, c.points)
     rows = residual_rows(c, problem)
     with (out / "residuals.csv").open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))

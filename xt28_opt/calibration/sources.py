@@ -21,16 +21,7 @@ from xt28_opt.calibration.measurement import SIGNALS, measurement_of_bag
 from xt28_opt.calibration.problems import BagProblem, TargetsProblem
 from xt28_opt.calibration.targets import load_targets
 from xt28_sim.io.bag_reader import open_bag
-from xt28_sim.run.options import RunOptions
-
-RECORD_FIELDS = {  # a bag's run record -> RunOptions
-    "terrain": "terrain", "class": "road_class", "seed": "seed", "level_m": "level_m",
-    "fade_m": "fade_m", "profile": "profile", "grade_deg": "grade_deg",
-    "cross_slope_deg": "cross_slope_deg", "obstacle_height_scale": "obstacle_height_scale",
-    "obstacle_length_scale": "obstacle_length_scale", "speed_m_s": "speed_m_s",
-    "duration_s": "duration_s", "suspension": "suspension", "tire": "tire", "drive": "drive",
-    "seat_signal": "seat_signal",
-}  # fmt: skip
+from xt28_sim.run.options import RunOptions, options_of_description
 
 
 def targets_problem(
@@ -65,7 +56,7 @@ def bag_problem(
         raise InputError(f"--tolerance must be in (0, 10], got {tolerance}")
     bag = open_bag(folder)
     record = _record(bag, "run")
-    options = {RECORD_FIELDS[k]: v for k, v in record.items() if k in RECORD_FIELDS}
+    options = options_of_description(record)
     controller = record.get("controller", "none")
     window = float(record.get("metrics_from_s", 0.0))
     for name, value in given.items():

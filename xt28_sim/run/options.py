@@ -225,6 +225,14 @@ def run_description(config: RunConfig, described: dict, controller: str) -> dict
     }
 
 
+def options_of_description(run: dict) -> dict:
+    """The RunOptions fields a run's description (`run_description`, a bag's `run` record)
+    gives back: its terrain's and run's settings (the ISO 8608 class is described as `class`)."""
+    fields = {f.name for f in dataclasses.fields(RunOptions)}
+    named = {("road_class" if key == "class" else key): value for key, value in run.items()}
+    return {key: value for key, value in named.items() if key in fields}
+
+
 def recorded_params(config: RunConfig) -> dict:
     """Every machine parameter with its value and whether it is sourced or assumed."""
     return {
