@@ -4,7 +4,8 @@ From targets (`--targets FILE.yaml`: named runs with measured or published metri
 seed paper's Table 1, `--targets baez_table1`) or from a bag (`--bag BAG`: a recorded run, the
 simulator's or the real machine's; its spectra and wheel loads). Writes into DIR the calibrated
 parameter file (params.yaml, for `--params`), calibration.json, residuals.csv, jacobian.csv,
-correlation.csv, fit.png and runs/ (the calibrated runs' bags). See docs/calibration.md.
+correlation.csv, points.csv, plots and runs/ (the calibrated runs' bags). See
+docs/calibration.md.
 """
 
 from __future__ import annotations
@@ -81,8 +82,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "a bag's run conditions", "where the bag has no xt28 run record (a given one overrides it)"
     )
     conditions.add_argument("--terrain", choices=TERRAINS)
-    conditions.add_argument("--profile", type=Path, metavar="FILE.csv")
-    conditions.add_argument("--speed", type=float, metavar="M_S")
+    conditions.add_argument("--profile", type=Path, metavar="FILE.csv",
+                            help="the measured profile driven (x,z_left,z_right)")  # fmt: skip
+    conditions.add_argument("--speed", type=float, metavar="M_S", help="the speed held, m/s")
     conditions.add_argument("--suspension", choices=KINDS)
     conditions.add_argument("--tire", choices=TIRES)
     conditions.add_argument("--drive", choices=DRIVE_CHOICES)
