@@ -261,3 +261,19 @@ def test_an_interrupted_calibration_keeps_the_points_it_evaluated(truth, tmp_pat
     rows = (out / "points.csv").read_text().splitlines()
     assert rows[0] == "suspension.damping_n_s_per_m,cost,failed" and len(rows) >= 3
     assert not (out / "calibration.json").exists()
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_gives_the_same_calibration_as_this_process(truth, tmp_path):
+    from distributed import LocalCluster
+
+    known = ["--set", "tire.vertical_stiffness_n_per_m=9.2e5",
+             "--set", "suspension.spring_stiffness_n_per_m=1.15e6"]  # fmt: skip
+    args = ["--bag", str(truth), *known, *fits("suspension.damping_n_s_per_m"), "--no-runs"]
+    here = calibrated(tmp_path / "here", *args)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:  # fmt: skip
+        there = calibrated(tmp_path / "dask", *args, "--dask", cluster.scheduler_address)
+    assert there["parameters"] == here["parameters"]  # bit for bit
+    assert there["residuals"] == here["residuals"]
+    assert here["parameters"][0]["value"] == pytest.approx(9.5e4, rel=0.02)
