@@ -52,6 +52,7 @@ bench: $(STAMP) $(BRIDGE)
 	$(BIN)/python bench/recording.py
 	$(BIN)/python bench/graph.py
 	$(BIN)/python bench/study_workers.py
+	$(BIN)/python bench/calibration.py
 
 # Re-pin every dependency from a fresh resolve of setup.py (run after changing dependencies).
 constraints:

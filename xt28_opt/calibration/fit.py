@@ -4,7 +4,11 @@
 coordinates (0 at a parameter's lower bound, 1 at its upper). Its Jacobian is ours: forward
 differences of `STEP` in unit coordinates (backward at the upper bound), every perturbed run of
 one Jacobian evaluated at once on the evaluator's workers (local processes or Dask). The runs
-are deterministic, so a difference is the model's, not noise.
+are deterministic, so a difference is the model's, not noise. With more than one worker a
+trial's Jacobian runs go with the trial itself: least_squares asks for the Jacobian at every
+point it accepts, and the workers would otherwise wait on the trial's one run (a rejected
+trial wastes them; the result is the same to the bit either way). The step is 2 % of a range:
+wheels leaving the ground and bump stops make the residuals ripple at smaller scales.
 
 Identifiability is decided from the Jacobian at the start, before anything is fitted: a
 parameter whose column is below `MIN_SENSITIVITY` (moving it across its whole range moves no
@@ -144,23 +148,33 @@ class Fit:
                                  "failed": self.problem.failed(mine)})  # fmt: skip
         return [self.cache[u.tobytes()] for u in units]
 
-    def residuals(self, unit: np.ndarray) -> np.ndarray:
-        return self.trials([np.asarray(unit, dtype=float)])[0][0]
+    def residuals(self, unit: np.ndarray, ahead: list[int] | None = None) -> np.ndarray:
+        """The residuals at `unit`; with `ahead` (the fitted parameters) the Jacobian's runs
+        there go with it, on workers that would otherwise wait (see the module docstring)."""
+        unit = np.asarray(unit, dtype=float)
+        points = [unit, *(self._steps(unit, ahead)[1] if ahead else [])]
+        return self.trials(points)[0][0]
 
     def jacobian(self, unit: np.ndarray, active: list[int]) -> np.ndarray:
         """d residual / d unit value of the `active` parameters, forward differences."""
         unit = np.asarray(unit, dtype=float)
-        steps, points = [], [unit]
+        steps, points = self._steps(unit, active)
+        found = self.trials([unit, *points])
+        base = found[0][0]
+        columns = [(r - base) / h for (r, _), h in zip(found[1:], steps, strict=True)]
+        return np.stack(columns, axis=1) if columns else np.zeros((base.size, 0))
+
+    @staticmethod
+    def _steps(unit: np.ndarray, active: list[int]) -> tuple[list[float], list[np.ndarray]]:
+        """The forward-difference steps and points of the `active` parameters at `unit`."""
+        steps, points = [], []
         for j in active:
             h = STEP if unit[j] + STEP <= 1.0 else -STEP
             point = unit.copy()
             point[j] += h
             steps.append(h)
             points.append(point)
-        found = self.trials(points)
-        base = found[0][0]
-        columns = [(r - base) / h for (r, _), h in zip(found[1:], steps, strict=True)]
-        return np.stack(columns, axis=1) if columns else np.zeros((base.size, 0))
+        return steps, points
 
 
 def identifiability(jacobian: np.ndarray, names: list[str]) -> list[str]:
@@ -225,7 +239,7 @@ def calibrate(
         def fun(x, first=first, k=k):
             point = first.copy()
             point[active] = x
-            r = fit.residuals(point)
+            r = fit.residuals(point, active if evaluator.workers > 1 else None)
             note(f"start {k + 1}/{len(starts)}, run {fit.runs}: cost {0.5 * float(r @ r):.6g} "
                  f"at " + ", ".join(f"{names[j]}={parameters[j].value(point[j]):.6g}"
                                     for j in active))  # fmt: skip
