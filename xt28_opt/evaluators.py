@@ -100,6 +100,7 @@ class DaskCluster(Evaluator):
             self._client = Client(address, timeout=30)
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"cannot reach the Dask scheduler {address}: {exc}") from None
+        self.workers = max(1, sum(self._client.nthreads().values()))
 
     def map(self, f, tasks, on_result):
         return DaskParallelization(_StreamingClient(self._client, on_result))(f, list(tasks))

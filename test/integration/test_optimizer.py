@@ -133,7 +133,7 @@ def test_the_dask_path_gives_the_serial_result(tmp_path):
         ) as cluster,
         make_evaluator(dask_address=cluster.scheduler_address) as dask,
     ):
-        assert dask.where.startswith("Dask cluster tcp://")
+        assert dask.where.startswith("Dask cluster tcp://") and dask.workers == 2
         remote = zdt1_optimization(tmp_path / "dask", settings).run(dask)
     assert [r["run_id"] for r in remote.front] == [r["run_id"] for r in serial.front]
     with pytest.raises(InputError, match="Dask scheduler"):
