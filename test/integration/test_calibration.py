@@ -29,6 +29,9 @@ BOUNDS = {
     "suspension.damping_n_s_per_m": "5e4:1.5e5",
     "suspension.spring_stiffness_n_per_m": "7e5:1.5e6",
 }
+KNOWN = ["--set", "tire.vertical_stiffness_n_per_m=9.2e5",
+         "--set", "suspension.spring_stiffness_n_per_m=1.15e6"]  # fmt: skip
+"""Two of the TRUE values given as measured, where a test fits the damper alone."""
 NOISE = MACHINE_NOISE
 """docs/interfaces.md, "Sensor noise"."""
 
@@ -103,10 +106,8 @@ def test_a_bag_without_xt28_s_record_takes_its_run_from_the_options(truth, tmp_p
     fit = fits("suspension.damping_n_s_per_m")
     assert main(["calibrate", "--bag", str(bare), *fit, "--out", str(tmp_path / "o")]) == 2
     assert "give --speed" in capsys.readouterr().err
-    known = ["--set", "tire.vertical_stiffness_n_per_m=9.2e5",  # the other two measured
-             "--set", "suspension.spring_stiffness_n_per_m=1.15e6"]  # fmt: skip
     summary = calibrated(tmp_path / "fit", "--bag", str(bare), "--speed", "1", "--terrain",
-                         "track", "--suspension", "passive", *known, *fit, "--no-runs",
+                         "track", "--suspension", "passive", *KNOWN, *fit, "--no-runs",
                          workers=2)  # fmt: skip
     (damping,) = summary["parameters"]
     assert damping["value"] == pytest.approx(TRUE["suspension.damping_n_s_per_m"], rel=0.02)
@@ -127,7 +128,7 @@ def test_a_parameter_the_data_do_not_see_is_reported_not_fitted(truth, tmp_path)
     """The chassis IMU's height changes only chassis/imu, which the fit is not given."""
     summary = calibrated(
         tmp_path / "fit", "--bag", str(truth), "--signals", "seat,wheel_load", "--no-runs",
-        "--fit", "sensors.chassis_imu_position_m[2]=1.0:2.5",
+        "--fit", "sensors.chassis_imu_position_m[2]=1.0:2.5", *KNOWN,
         *fits("suspension.damping_n_s_per_m"),
     )  # fmt: skip
     blind, seen = summary["parameters"]
@@ -267,9 +268,7 @@ def test_an_interrupted_calibration_keeps_the_points_it_evaluated(truth, tmp_pat
 def test_a_dask_cluster_gives_the_same_calibration_as_this_process(truth, tmp_path):
     from distributed import LocalCluster
 
-    known = ["--set", "tire.vertical_stiffness_n_per_m=9.2e5",
-             "--set", "suspension.spring_stiffness_n_per_m=1.15e6"]  # fmt: skip
-    args = ["--bag", str(truth), *known, *fits("suspension.damping_n_s_per_m"), "--no-runs"]
+    args = ["--bag", str(truth), *KNOWN, *fits("suspension.damping_n_s_per_m"), "--no-runs"]
     here = calibrated(tmp_path / "here", *args)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster:  # fmt: skip
