@@ -271,7 +271,7 @@ def test_a_dask_cluster_gives_the_same_calibration_as_this_process(truth, tmp_pa
     args = ["--bag", str(truth), *KNOWN, *fits("suspension.damping_n_s_per_m"), "--no-runs"]
     here = calibrated(tmp_path / "here", *args)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster:  # fmt: skip
+                      dashboard_address=":0") as cluster:  # fmt: skip
         there = calibrated(tmp_path / "dask", *args, "--dask", cluster.scheduler_address)
     assert there["parameters"] == here["parameters"]  # bit for bit
     assert there["residuals"] == here["residuals"]

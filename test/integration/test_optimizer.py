@@ -129,7 +129,7 @@ def test_the_dask_path_gives_the_serial_result(tmp_path):
     serial = zdt1_optimization(tmp_path / "one", settings).run(InProcess())
     with (
         LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         ) as cluster,
         make_evaluator(dask_address=cluster.scheduler_address) as dask,
     ):
