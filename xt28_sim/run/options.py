@@ -234,7 +234,7 @@ def options_of_description(run: dict) -> dict:
 
 
 def recorded_params(config: RunConfig) -> dict:
-    """Every machine parameter with its value and whether it is sourced or assumed."""
+    """Every machine parameter with its value and its status (sourced, assumed or calibrated)."""
     return {
         key: {"value": value, "status": config.params.provenance[key][0]}
         for key, value in config.params.flat().items()
