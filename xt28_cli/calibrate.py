@@ -48,12 +48,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="NAME",
         help="targets: the runs to fit (default: every run with fitted metrics)",
     )
-    parser.add_argument("--signals", default=",".join(SIGNALS),
+    parser.add_argument("--signals",
                         help=f"bag: the signals to fit, of {', '.join(SIGNALS)} (default: all "
                         "the bag holds)")  # fmt: skip
     parser.add_argument(
         "--sensor-noise",
-        default="none",
         metavar="SIGNAL=SIGMA,...|machine|none",
         help="bag: the sensors' white noise per sample (seat m/s², chassis_rate rad/s, "
         "arm_angle rad, wheel_load N), added to the model's spectra as the data have it; "
@@ -157,7 +156,7 @@ def run(args: argparse.Namespace) -> int:
     machine = {"params_file": str(args.params) if args.params else "", "overrides": args.set}
     if args.targets:
         given = given_conditions(args)
-        if given or args.signals != ",".join(SIGNALS) or args.sensor_noise != "none":
+        if given or args.signals is not None or args.sensor_noise is not None:
             raise InputError(
                 "run conditions, --signals and --sensor-noise are a bag's; targets name their runs"
             )
@@ -169,8 +168,9 @@ def run(args: argparse.Namespace) -> int:
     else:
         if args.runs:
             raise InputError("--runs names target runs; a bag is one run")
-        signals = tuple(s.strip() for s in args.signals.split(",") if s.strip())
-        noise = sensor_noise(args.sensor_noise)
+        signals = tuple(s.strip() for s in (args.signals or ",".join(SIGNALS)).split(",")
+                        if s.strip())  # fmt: skip
+        noise = sensor_noise(args.sensor_noise or "none")
         problem, options = bag_problem(args.bag, given_conditions(args), machine, signals,
                                        args.tolerance, notes, noise)  # fmt: skip
         source = f"the bag {args.bag}"

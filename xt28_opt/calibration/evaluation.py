@@ -8,7 +8,6 @@ result says so, and the fit treats it as a failed point.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,28 +40,28 @@ class RunTask:
     """The data's sensor noise per signal (`features`), added to the model's features."""
 
 
-def build(task: RunTask, record: bool = False) -> tuple[RunConfig, dict]:
+def build(task: RunTask) -> tuple[RunConfig, dict]:
+    """The task's run (and its description), its controller with the task's gains."""
     controller = None
     if task.controller != "none":
         gains = ControlGains(**task.gains) if task.gains else ControlGains()
         controller = SuspensionController(task.controller, gains)
-    return task.options.build(controller=controller, record=record)
+    return task.options.build(controller=controller)
 
 
-def simulate(task: RunTask, bag: Path | None = None) -> tuple[RunResult, MeasurementObserver]:
-    """The run, observed for its measurement, or recorded to `bag` (then measured from it)."""
+def record(task: RunTask, bag: Path) -> tuple[RunResult, RunConfig, dict]:
+    """The run recorded to `bag`, with its config and description."""
     config, described = build(task)
-    observer = MeasurementObserver(task.options.seat_signal, task.signals)
-    if bag is not None:
-        recorder = RunBagRecorder(bag, bag_set_up(config, described, task.controller, task.gains))
-        return Simulator().run(config, recorder), observer
-    return Simulator().run(config, observer), observer
+    recorder = RunBagRecorder(bag, bag_set_up(config, described, task.controller, task.gains))
+    return Simulator().run(config, recorder), config, described
 
 
 def evaluate(task: RunTask) -> dict:
     """{status, error, metrics {name: value or None}, features [...] or None}."""
+    observer = MeasurementObserver(task.options.seat_signal, task.signals)
     try:
-        result, observer = simulate(task)
+        config, _ = build(task)
+        result = Simulator().run(config, observer)
     except InputError as exc:
         return {"status": "rejected", "error": str(exc), "metrics": {}, "features": None}
     out = {
@@ -79,7 +78,3 @@ def evaluate(task: RunTask) -> dict:
         except InputError as exc:
             out |= {"status": "failed", "error": str(exc)}
     return out
-
-
-def with_options(task: RunTask, options: RunOptions) -> RunTask:
-    return dataclasses.replace(task, options=options)

@@ -106,7 +106,7 @@ def _bands(name: str, channel: Channel, sigma: float) -> tuple[list[str], list[f
     bands = [b for b in bands if b[1] >= 2.0 * df and b[2] <= fs / 2.0]
     powers = np.array([psd[(f >= lo) & (f < hi)].sum(axis=0) * df for _, lo, hi in bands])
     powers = np.maximum(powers, FLOOR * powers.max()) if powers.size else powers
-    columns = SIGNALS[name][2]
+    columns = SIGNALS[name].columns
     out_names = [f"{name} {col} {c:g} Hz" for c, _, _ in bands for col in columns]
     return out_names, [float(p) for p in powers.ravel()]
 
@@ -116,7 +116,7 @@ def _loads(name: str, channel: Channel, sigma: float) -> tuple[list[str], list[f
     std = np.sqrt(channel.values.var(axis=0) + sigma**2)
     std = np.maximum(std, FLOOR * np.abs(mean).max())
     mean = np.maximum(mean, FLOOR * np.abs(mean).max())  # a wheel in the air
-    columns = SIGNALS[name][2]
+    columns = SIGNALS[name].columns
     out_names = [f"{name} {c} mean" for c in columns] + [f"{name} {c} std" for c in columns]
     return out_names, [float(x) for x in (*mean, *std)]
 

@@ -24,6 +24,7 @@ fitted parameters, else 1 (the tolerances taken as one standard deviation).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -34,7 +35,7 @@ from scipy.optimize import least_squares
 from scipy.stats import qmc
 
 from xt28_metrics.errors import InputError
-from xt28_opt.calibration.evaluation import RunTask, evaluate, with_options
+from xt28_opt.calibration.evaluation import RunTask, evaluate
 from xt28_opt.calibration.parameters import FitParameter, applied
 from xt28_opt.calibration.problems import CalibrationProblem
 from xt28_opt.evaluators import Evaluator
@@ -127,7 +128,8 @@ class Fit:
 
     def tasks(self, unit: np.ndarray) -> list[RunTask]:
         values = [p.value(u) for p, u in zip(self.parameters, unit, strict=True)]
-        return [with_options(t, applied(self.parameters, values, self.params, t.options))
+        return [dataclasses.replace(t, options=applied(self.parameters, values, self.params,
+                                                      t.options))
                 for t in self.problem.tasks]  # fmt: skip
 
     def trials(self, units: list[np.ndarray]) -> list[tuple[np.ndarray, list[dict]]]:
@@ -193,7 +195,7 @@ def identifiability(jacobian: np.ndarray, names: list[str]) -> list[str]:
             break
         weakest = vt[-1]
         j = kept[int(np.argmax(np.abs(weakest)))]
-        partners = [names[kept[i]] for i in np.argsort(-np.abs(weakest))[1:3] if kept[i] != j]
+        partners = [names[kept[i]] for i in np.argsort(-np.abs(weakest))[1:3]]
         condition = f"{s[0] / s[-1]:.3g}" if s[-1] > 0 else "infinite"
         why[j] = (
             f"only a combination with {', '.join(partners)} is pinned down (condition number "

@@ -13,16 +13,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from xt28_metrics.errors import InputError
 from xt28_metrics.streaming import RATE_SAMPLES, SEAT_SIGNALS, rate_from_stamps, stamp_ns
-from xt28_sim.io.bag_reader import open_bag
+from xt28_sim.io.bag_reader import Bag
 from xt28_sim.io.messages import read_imu, read_joint_state
 from xt28_sim.io.run_recorder import ControlReads
 from xt28_sim.model import topics
+from xt28_sim.model.topics import Topic
 
 if TYPE_CHECKING:
     from xt28_sim.run.runner import Block, RunSession
@@ -45,18 +46,20 @@ class Channel:
         return Channel(self.t_s[keep], self.values[keep])
 
 
-SIGNALS = {  # name: (topic, what, the columns it has)
-    "seat": (topics.SEAT_IMU, "seat acceleration, m/s² (x, y, z)", ("x", "y", "z")),
-    "chassis_rate": (
-        topics.CHASSIS_IMU,
-        "chassis angular rate, rad/s (roll, pitch, yaw)",
-        ("roll", "pitch", "yaw"),
-    ),
-    "arm_angle": (topics.ARM_STATES, "arm angle, rad", tuple(topics.ARM_JOINTS)),
-    "wheel_load": (topics.WHEEL_LOADS, "wheel load, N", tuple(topics.WHEEL_JOINTS)),
+class Signal(NamedTuple):
+    """A signal a calibration may fit: the topic it comes from, and its columns (a joint
+    state's by joint name, in any order in the message)."""
+
+    topic: Topic
+    columns: tuple[str, ...]
+
+
+SIGNALS = {
+    "seat": Signal(topics.SEAT_IMU, ("x", "y", "z")),  # m/s², the seat signal the metrics weight
+    "chassis_rate": Signal(topics.CHASSIS_IMU, ("roll", "pitch", "yaw")),  # rad/s
+    "arm_angle": Signal(topics.ARM_STATES, tuple(topics.ARM_JOINTS)),  # rad
+    "wheel_load": Signal(topics.WHEEL_LOADS, tuple(topics.WHEEL_JOINTS)),  # N
 }
-"""The signals a calibration may fit, the topic each comes from, and their columns (a joint
-state's by joint name, in any order in the message)."""
 
 
 MACHINE_NOISE = {"seat": 0.016, "chassis_rate": 0.003, "arm_angle": 0.0005}
@@ -75,22 +78,21 @@ class Measurement:
 
 
 def measurement_of_bag(
-    folder: str | Path, seat_signal: str, signals: tuple[str, ...]
+    bag: Bag, seat_signal: str, signals: tuple[str, ...]
 ) -> tuple[Measurement, list[str]]:
     """The channels of `signals` a bag holds (any rosbag2 bag: its topics found by name, as
     `xt28 metrics` finds them), and notes on what it lacks. Times are the stamps', from the
-    first sample of any channel."""
-    bag = open_bag(folder)
+    first sample of any channel. `bag`: opened (`bag_reader.open_bag`)."""
     notes = list(bag.notes)
-    wanted = {name: bag.resolve(SIGNALS[name][0].name) for name in signals}
+    wanted = {name: bag.resolve(SIGNALS[name].topic.name) for name in signals}
     missing = [name for name, topic in wanted.items() if topic is None]
     for name in missing:
-        notes.append(f"{bag.path}: no {SIGNALS[name][0].name} topic: {name} is not fitted")
+        notes.append(f"{bag.path}: no {SIGNALS[name].topic.name} topic: {name} is not fitted")
     by_topic = {topic: name for name, topic in wanted.items() if topic is not None}
     if not by_topic:
         raise InputError(
             f"{bag.path}: none of the topics a calibration fits "
-            f"({', '.join(SIGNALS[n][0].name for n in signals)}); its topics: "
+            f"({', '.join(SIGNALS[n].topic.name for n in signals)}); its topics: "
             f"{', '.join(bag.topics) or 'none'}"
         )
     samples: dict[str, list] = {name: [] for name in by_topic.values()}
@@ -107,7 +109,7 @@ def measurement_of_bag(
         else:
             joints = read_joint_state(message.data)
             value = joints.position if name == "arm_angle" else joints.effort
-            order = _joint_order(bag.path, message.topic, joints.names, SIGNALS[name][2])
+            order = _joint_order(bag.path, message.topic, joints.names, SIGNALS[name].columns)
             samples[name].append((joints.sec * 1_000_000_000 + joints.nanosec,
                                   [value[i] for i in order]))  # fmt: skip
     if bag.damage:
@@ -119,7 +121,7 @@ def measurement_of_bag(
     channels = {}
     for name, rows in samples.items():
         if len(rows) < 2:
-            raise InputError(f"{bag.path}: fewer than two {SIGNALS[name][0].name} messages")
+            raise InputError(f"{bag.path}: fewer than two {SIGNALS[name].topic.name} messages")
         rows.sort(key=lambda r: r[0])
         t_s = (np.array([r[0] for r in rows]) - origin) * 1e-9
         if name == "seat":
@@ -128,11 +130,11 @@ def measurement_of_bag(
             values = SEAT_SIGNALS[seat_signal](force, orientation)
         else:
             values = np.array([r[1] for r in rows], dtype=float)
-        width = len(SIGNALS[name][2])
+        width = len(SIGNALS[name].columns)
         if values.ndim != 2 or values.shape[1] != width:
             raise InputError(
-                f"{bag.path}: {SIGNALS[name][0].name} has {values.shape[-1]} values a sample, "
-                f"a calibration needs {width} ({', '.join(SIGNALS[name][2])})"
+                f"{bag.path}: {SIGNALS[name].topic.name} has {values.shape[-1]} values a sample, "
+                f"a calibration needs {width} ({', '.join(SIGNALS[name].columns)})"
             )
         channels[name] = Channel(t_s, values)
     return Measurement(channels), notes

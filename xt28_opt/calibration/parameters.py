@@ -3,8 +3,8 @@
 A path names either a machine parameter of the parameter file (`tire.vertical_stiffness_n_per_m`,
 one element of a vector: `sensors.seat_position_m[2]`; the tyre's and the drive's parameters are
 in the same file, groups `tire`, `drive`, `hub_motor`) or a number of the terrain a run is on
-(`terrain.obstacle_height_scale`: a run option its terrain reads, `TERRAIN_CHOICES`). A fit works
-in unit coordinates, 0 at the lower bound and 1 at the upper.
+(`terrain.obstacle_height_scale`: a run option its terrain reads, `RunOptions.terrain_reads`).
+A fit works in unit coordinates, 0 at the lower bound and 1 at the upper.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from xt28_metrics.errors import InputError
 from xt28_sim.model.params import GROUPS, MachineParams
 from xt28_sim.model.ranges import Range, range_of
-from xt28_sim.run.options import TERRAIN_CHOICES, RunOptions
+from xt28_sim.run.options import RunOptions
 
 TERRAIN = "terrain."
 _ELEMENT = re.compile(r"^(?P<key>[a-z_]+\.[a-z0-9_]+)(\[(?P<index>\d+)\])?$")
@@ -89,7 +89,7 @@ def start_value(path: str, params: MachineParams, options: list[RunOptions]) -> 
         name = path[len(TERRAIN) :]
         numeric = {f.name for f in dataclasses.fields(RunOptions) if f.type == "float"}
         for run in options:
-            reads = TERRAIN_CHOICES[run.terrain].options if not run.profile else ()
+            reads = run.terrain_reads
             if name not in reads or name not in numeric:
                 where = "a measured profile" if run.profile else f"the {run.terrain} terrain"
                 known = ", ".join(TERRAIN + n for n in reads if n in numeric) or "none"

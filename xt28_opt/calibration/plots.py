@@ -57,7 +57,7 @@ def spectra_plot(path: Path, data: Measurement, model: Measurement, noise: dict)
     spectrum with the data's sensor noise added, as fitted)."""
     plt = _pyplot()
     panels = [(name, k) for name in data.channels if name != "wheel_load" and name in
-              model.channels for k in range(len(SIGNALS[name][2]))]  # fmt: skip
+              model.channels for k in range(len(SIGNALS[name].columns))]  # fmt: skip
     fig, axes = _grid(plt, len(panels), 4.2, 2.8)
     for ax, (name, k) in zip(axes, panels, strict=True):
         sides = ((data, "k-", "data", 0.0), (model, "C0--", "model", noise.get(name, 0.0)))
@@ -68,7 +68,7 @@ def spectra_plot(path: Path, data: Measurement, model: Measurement, noise: dict)
             top = max(top, float(psd[1:, k].max()))
         ax.set_xlim(0.3, 80.0 if name == "seat" else 25.0)
         ax.set_ylim(top * 1e-9, top * 3.0)  # nine decades: what a band fit can see
-        ax.set_title(f"{name} {SIGNALS[name][2][k]}", fontsize=9)
+        ax.set_title(f"{name} {SIGNALS[name].columns[k]}", fontsize=9)
         ax.set_xlabel("Hz", fontsize=7)
     axes[0].legend(fontsize=7)
     fig.tight_layout()

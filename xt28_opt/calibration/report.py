@@ -26,14 +26,15 @@ import numpy as np
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
-from xt28_opt.calibration.evaluation import RunTask, simulate, with_options
+from xt28_opt.calibration.evaluation import RunTask, record
 from xt28_opt.calibration.fit import Calibration
 from xt28_opt.calibration.measurement import SIGNALS, Measurement, measurement_of_bag
 from xt28_opt.calibration.parameters import machine_values, terrain_values
 from xt28_opt.calibration.plots import features_plot, spectra_plot, timeseries_plot
 from xt28_opt.calibration.problems import CalibrationProblem
+from xt28_sim.io.bag_reader import open_bag
 from xt28_sim.model.params import MachineParams
-from xt28_sim.run.options import TERRAIN_CHOICES, RunOptions, results_json
+from xt28_sim.run.options import RunOptions, results_json
 
 OUTPUTS = ("params.yaml", "calibration.json", "residuals.csv", "jacobian.csv", "correlation.csv",
            "points.csv", "fit.png", "spectra.png", "timeseries.png", "runs")  # fmt: skip
@@ -87,8 +88,9 @@ def write_outputs(
             calibrated = dataclasses.replace(task.options, params_file=str(out / "params.yaml"),
                                              overrides=[], **terrain)  # fmt: skip
             folder = out / "runs" / name
-            _record(folder, with_options(task, calibrated))
-            models[name], _ = measurement_of_bag(folder / "bag", task.options.seat_signal, SIGNALS)
+            _record(folder, dataclasses.replace(task, options=calibrated))
+            bag = open_bag(folder / "bag")
+            models[name], _ = measurement_of_bag(bag, task.options.seat_signal, tuple(SIGNALS))
             models[name] = models[name].window(task.window_from_s)
         _plot_runs(out, problem, models)
     return summary
@@ -106,8 +108,7 @@ def _plot_runs(out: Path, problem: CalibrationProblem, models: dict[str, Measure
 
 def _record(folder: Path, task: RunTask) -> None:
     folder.mkdir(parents=True, exist_ok=True)
-    result, _ = simulate(task, bag=folder / "bag")
-    config, described = task.options.build()
+    result, config, described = record(task, folder / "bag")
     results = results_json(result, config, described, task.controller)
     (folder / "metrics.json").write_text(json_output.dumps(results, indent=2) + "\n")
 
@@ -206,6 +207,5 @@ def calibrated_options(options: RunOptions, folder: str | Path) -> RunOptions:
         terrain = json.loads(summary_file.read_text())["terrain_options"]
     except (json.JSONDecodeError, KeyError, TypeError) as exc:
         raise InputError(f"{summary_file}: cannot read its terrain options ({exc})") from None
-    reads = TERRAIN_CHOICES[options.terrain].options if not options.profile else ()
-    kept = {k: float(v) for k, v in terrain.items() if k in reads}
+    kept = {k: float(v) for k, v in terrain.items() if k in options.terrain_reads}
     return dataclasses.replace(options, params_file=str(params_file), **kept)

@@ -68,7 +68,7 @@ def bag_problem(
     if not record:
         notes.append(f"{bag.path}: no xt28 run record; the run's conditions are the options'")
     seat_signal = options.get("seat_signal", RunOptions(0.0, 1.0).seat_signal)
-    measured, found = measurement_of_bag(folder, seat_signal, signals)
+    measured, found = measurement_of_bag(bag, seat_signal, signals)
     notes += found
     if "speed_m_s" not in options:
         raise InputError(f"{bag.path}: no run record saying the speed: give --speed")
@@ -78,18 +78,18 @@ def bag_problem(
         options["duration_s"] = round(span + 1e-3, 3)
         if recorded is not None:
             notes.append(f"{bag.path}: the run is incomplete ({bag.status}): {span:.3f} s fitted")
-    data = features(measured.window(window))
+    measured = measured.window(window)
+    data = features(measured)
     gains = _record(bag, "controller_gains") if controller != "none" else {}
     try:
         run = RunOptions(**options, **machine)
-        run.checked()
     except TypeError as exc:
         raise InputError(f"{bag.path}: its run record cannot be used ({exc})") from None
     kept = tuple(measured.channels)
     noise_of = tuple((k, float(v)) for k, v in (noise or {}).items() if k in kept)
     task = RunTask(run, controller, gains, kept, window, data.names, noise_of)
     run.build()
-    return BagProblem(data, [task], tolerance, measured.window(window)), [run]
+    return BagProblem(data, [task], tolerance, measured), [run]
 
 
 def _record(bag, key: str) -> dict:

@@ -135,6 +135,14 @@ class RunOptions:
             raise InputError(f"{names} only apply to the {terrain} terrain, not {self.terrain!r}")
         return self
 
+    @property
+    def terrain_reads(self) -> tuple[str, ...]:
+        """The options this run's terrain reads (`TerrainChoice.options`; none on a measured
+        profile)."""
+        if self.profile or self.terrain not in TERRAIN_CHOICES:
+            return ()
+        return TERRAIN_CHOICES[self.terrain].options
+
     def given(self) -> set[str]:
         """The fields that differ from their defaults (what a user must have set)."""
         return {
