@@ -314,3 +314,39 @@ def test_start_waits_until_the_simulator_and_the_recorder_see_each_other(tmp_pat
         rig.harness.destroy_subscription(extra)
     finally:
         rig.close()
+
+
+def test_a_repeatable_call_unanswered_is_sent_again(monkeypatch):
+    """The server's first answer comes after RESEND_S (as when its response is lost to the
+    discovery race): a repeatable call is sent again and answered; any other waits."""
+    from std_srvs.srv import Trigger
+
+    from xt28_sim.ros import graph_launcher
+
+    monkeypatch.setattr(graph_launcher, "RESEND_S", 0.3)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        node = rclpy.create_node("resend", context=context)
+        requests = []
+
+        def answer(request, response):
+            requests.append(time.monotonic())
+            if len(requests) in (1, 3):
+                time.sleep(0.6)  # the answer arrives after RESEND_S
+            response.success, response.message = True, f"answer {len(requests)}"
+            return response
+
+        node.create_service(Trigger, "/ns/svc", answer)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        launcher = graph_launcher.Launcher(node, executor, {}, "/ns")
+        assert launcher.call(Trigger, "svc", Trigger.Request(), 10.0, idempotent=True).message \
+            == "answer 2"  # fmt: skip
+        assert len(requests) == 2
+        assert launcher.call(Trigger, "svc", Trigger.Request(), 10.0).message == "answer 3"
+        assert len(requests) == 3  # not repeatable: one request, however long it takes
+        executor.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)

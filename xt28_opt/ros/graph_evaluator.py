@@ -98,7 +98,7 @@ class GraphEvaluator(Evaluator):
                 "bag": task.bag,
             },
         )
-        launcher.trigger("xt28_sim/reset")
+        launcher.trigger("xt28_sim/reset", idempotent=True)  # before a start, a rebuild
         launcher.start_run(commanded, metrics=False)
         limit = 60.0 + 20.0 * options.duration_s
         launcher.spin_until(lambda: len(launcher.latest) == 2, limit, "the run and its bag")

@@ -44,6 +44,11 @@ from xt28_sim.ros.contract import qos_profile
 NODE_GROUP = "xt28.nodes"
 """The entry-point group of the nodes a graph may hold (node name = module:class)."""
 DISCOVERY_TIMEOUT_S = 30.0
+RESEND_S = 5.0
+"""A call that may be repeated is sent again when unanswered this long: a server's first
+response is lost when its response writer has not yet discovered the client's reader (the
+request path can match first; Fast DDS waits 100 ms, then drops the response: "failed to send
+response (timeout)", ros2/ros2#1253)."""
 """Longest wait for the nodes to discover each other before a run starts."""
 
 
@@ -205,15 +210,28 @@ class Launcher:
             with deferred():  # a stop signal lands between callbacks, never inside one
                 self.executor.spin_once(timeout_sec=0.05)
 
-    def call(self, service_type, relative: str, request, timeout_s: float = 30.0):
+    def call(self, service_type, relative: str, request, timeout_s: float = 30.0,
+             idempotent: bool = False):  # fmt: skip
+        """The service's answer; an `idempotent` request (one that may be repeated) is sent
+        again every `RESEND_S` while unanswered."""
         name = self.name(relative)
         client = self._clients.get(name)
         if client is None:
             client = self._clients[name] = self.node.create_client(service_type, name)
         self.spin_until(client.service_is_ready, timeout_s, f"the service {name}")
-        future = client.call_async(request)
-        self.spin_until(future.done, timeout_s, f"an answer from {name}")
-        return future.result()
+        end = time.monotonic() + timeout_s
+        while True:
+            future = client.call_async(request)
+            resend = min(end, time.monotonic() + RESEND_S) if idempotent else end
+            left = end - time.monotonic()
+            self.spin_until(lambda f=future, r=resend: f.done() or time.monotonic() > r, left,
+                            f"an answer from {name}")  # fmt: skip
+            if future.done():
+                return future.result()
+            client.remove_pending_request(future)
+            if time.monotonic() > end:
+                raise GraphError(f"timed out after {timeout_s:g} s waiting for an answer "
+                                 f"from {name}")  # fmt: skip
 
     def set_parameters(self, node: str, values: dict) -> None:
         """Set a node's parameters at once (its validation refuses them all, with the reason)."""
@@ -221,7 +239,7 @@ class Launcher:
             parameters=[Parameter(k, value=v).to_parameter_msg() for k, v in values.items()]
         )
         name = f"{node}/set_parameters_atomically"
-        result = self.call(SetParametersAtomically, name, request).result
+        result = self.call(SetParametersAtomically, name, request, idempotent=True).result
         if not result.successful:
             raise GraphError(f"{node} refused the parameters: {result.reason}")
 
@@ -232,10 +250,11 @@ class Launcher:
                 raise GraphError(f"{node} refused lifecycle transition {transition}")
 
     def lifecycle_state(self, node: str) -> str:
-        return self.call(GetState, f"{node}/get_state", GetState.Request()).current_state.label
+        answer = self.call(GetState, f"{node}/get_state", GetState.Request(), idempotent=True)
+        return answer.current_state.label
 
-    def trigger(self, name: str, timeout_s: float = 60.0) -> str:
-        response = self.call(Trigger, name, Trigger.Request(), timeout_s)
+    def trigger(self, name: str, timeout_s: float = 60.0, idempotent: bool = False) -> str:
+        response = self.call(Trigger, name, Trigger.Request(), timeout_s, idempotent)
         if not response.success:
             raise GraphError(f"{name}: {response.message}")
         return response.message
@@ -257,7 +276,9 @@ class Launcher:
         )
         end = time.monotonic() + DISCOVERY_TIMEOUT_S
         for service in ("xt28_recorder/ready", "xt28_sim/start"):
-            while not (response := self.call(Trigger, service, Trigger.Request())).success:
+            ready = service == "xt28_recorder/ready"  # asking again changes nothing
+            while not (response := self.call(Trigger, service, Trigger.Request(),
+                                             idempotent=ready)).success:  # fmt: skip
                 if not response.message.startswith(topics.NOT_CONNECTED) or time.monotonic() > end:
                     raise GraphError(f"{service}: {response.message}")
                 pause = time.monotonic() + 0.05
@@ -267,14 +288,14 @@ class Launcher:
         if "xt28_controller" in self.parameters:
             self.transition("xt28_controller", Transition.TRANSITION_CONFIGURE,
                             Transition.TRANSITION_ACTIVATE)  # fmt: skip
-        self.trigger("xt28_sim/reset")
+        self.trigger("xt28_sim/reset", idempotent=True)  # before a start, a rebuild
         sim = self.parameters["xt28_sim"]
         commanded = "xt28_controller" in self.parameters
         self.start_run(commanded, metrics=True)
         limit = 60.0 + sim["duration_s"] * (2.0 if not lockstep else 20.0)
         self.spin_until(lambda: len(self.latest) == 2, limit, "the run and its bag")
         results = self.latest[topics.SIM_RESULT.name]
-        summary = self.call(Trigger, "xt28_metrics/summary", Trigger.Request())
+        summary = self.call(Trigger, "xt28_metrics/summary", Trigger.Request(), idempotent=True)
         results["metrics_node"] = json.loads(summary.message) if summary.success else None
         results.pop("custom_data", None)
         results.pop("published", None)
