@@ -84,17 +84,14 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
         },
     }
     if commanded:
+        from xt28_sim.ros.graph_launcher import controller_clock  # rclpy only
+
         parameters["xt28_controller"] = {
             "strategy": args.controller,
             "suspension": options.suspension,
-            "rate_hz": 1.0 / period,
-            "lockstep": args.mode == "lockstep",
-            "use_sim_time": True,
             "machine_params": options.params_file,
             "overrides": options.overrides or [""],
-        }
-        if args.mode == "lockstep":  # sim time advances by whole steps: 1.5 periods is slack
-            parameters["xt28_controller"]["watchdog_s"] = 1.5 * period  # (else the default)
+        } | controller_clock(period, args.mode == "lockstep")
     return parameters
 
 

@@ -8,6 +8,8 @@ import pytest
 import rclpy
 from builtin_interfaces.msg import Time as TimeMsg
 from diagnostic_msgs.msg import DiagnosticArray
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
@@ -57,12 +59,16 @@ class Rig:
         self.arrivals: list[tuple[float, float, float]] = []  # arms/joint_states as received:
         # (monotonic s, wall s, its stamp s)
         self.diagnostics: list[str] = []
+        self.stamps_ahead = 0  # as /diagnostics counted them
 
         def on_command(message):
             self.commands.append((time.monotonic(), message))
 
         def on_diagnostics(message):
             self.diagnostics.extend(s.message for s in message.status)
+            for status in message.status:
+                values = {v.key: v.value for v in status.values}
+                self.stamps_ahead += int(values.get("stamps_ahead", 0))
 
         for topic in ("cylinders/damping_command", "cylinders/force_command"):
             h.create_subscription(JointState, topic, on_command, SENSOR_QOS)
@@ -73,6 +79,8 @@ class Rig:
 
         h.create_subscription(JointState, "arms/joint_states", on_arms, SENSOR_QOS)
         self.reset_client = h.create_client(Trigger, "/xt28_controller/reset")
+        self.change_state = h.create_client(ChangeState, "/xt28_controller/change_state")
+        self.get_state = h.create_client(GetState, "/xt28_controller/get_state")
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
         self.executor.add_node(self.harness)
@@ -95,6 +103,29 @@ class Rig:
         arms = JointState(name=ARM_JOINTS, position=angle or STATIC_Q, velocity=[0.0] * 6)
         arms.header.stamp = stamp
         self.arms_pub.publish(arms)
+
+    def publish_clock(self, t_s):
+        self.clock_pub.publish(Clock(clock=TimeMsg(sec=int(t_s), nanosec=round((t_s % 1) * 1e9))))
+
+    def sim_steps(self, t_s, steps, period_s=0.02):
+        """`steps` steps of sim time, as the simulator gives them (/clock, then the sensors),
+        each taking `period_s` of the wall clock; the time of the next."""
+        for _ in range(steps):
+            self.publish_clock(t_s)
+            self.spin(period_s / 2)
+            self.publish_sensors(t_s)
+            self.spin(period_s / 2)
+            t_s += period_s
+        return t_s
+
+    def call(self, client, request):
+        assert client.wait_for_service(timeout_sec=5.0)
+        future = client.call_async(request)
+        assert self.spin(5.0, until=future.done), "no answer"
+        return future.result()
+
+    def state(self) -> str:
+        return self.call(self.get_state, GetState.Request()).current_state.label
 
     def wall_now(self):
         return self.node.get_clock().now().nanoseconds * 1e-9
@@ -194,20 +225,14 @@ def test_watchdog_and_lockstep_on_sim_time(context):
     rig = Rig(context, rate_hz=50.0, watchdog_s=0.02, use_sim_time=True, lockstep=True)
     try:
         start(rig)
-        t = 100.0
-        for _ in range(10):
-            rig.clock_pub.publish(Clock(clock=TimeMsg(sec=int(t), nanosec=round((t % 1) * 1e9))))
-            rig.spin(0.01)
-            rig.publish_sensors(t)
-            rig.spin(0.01)
-            t += 0.02
+        t = rig.sim_steps(100.0, 10)
         answered = [m for _, m in rig.commands if not _safe(m)]
         assert answered, "no lockstep answers"
         stamp = answered[-1].header.stamp
         assert stamp.sec + stamp.nanosec * 1e-9 == pytest.approx(t - 0.02)  # answers that step
         stop_sim = t
         for _ in range(10):  # the clock runs on, the sensors are silent
-            rig.clock_pub.publish(Clock(clock=TimeMsg(sec=int(t), nanosec=round((t % 1) * 1e9))))
+            rig.publish_clock(t)
             rig.spin(0.01)
             t += 0.01
         assert any(d.startswith("watchdog") for d in rig.diagnostics)
@@ -272,11 +297,12 @@ def test_parameters_from_a_params_file(tmp_path):
 
 
 def test_lockstep_pairs_the_arms_with_the_imu_sample_of_their_stamp(context):
-    rig = Rig(context, rate_hz=50.0, watchdog_s=1.0, use_sim_time=True, lockstep=True)
+    rig = Rig(context, rate_hz=50.0, watchdog_s=1.0, arrival_timeout_s=1.0, use_sim_time=True,
+              lockstep=True)  # fmt: skip
     try:
         start(rig)
         t = 7.0
-        rig.clock_pub.publish(Clock(clock=TimeMsg(sec=7, nanosec=0)))
+        rig.publish_clock(7.0)
         rig.publish_sensors(t)
         assert rig.spin(1.0, until=lambda: rig.commands)
         answered = len(rig.commands)
@@ -465,3 +491,225 @@ def test_what_cannot_change_while_active_is_refused_and_what_is_accepted_applies
     assert node.supervisor.controller.strategy == "skyhook"
     assert node.timer.timer_period_ns == 10_000_000  # the new rate, applied
     assert node.supervisor.controller.period == pytest.approx(0.01)
+
+
+def _stream(rig, seconds, lead_s=0.0, period=1.0 / 250.0):
+    """Sensors every `period` of the wall clock, stamped `lead_s` ahead of it."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        rig.publish_sensors(time.time() + lead_s)
+        rig.spin(period)
+
+
+@pytest.mark.parametrize("lead_s", [10.0, 3600.0])
+def test_stamps_ahead_of_the_node_clock_end_in_the_safe_command(context, lead_s):
+    """The reported case: streamed at 250 Hz with stamps 10 s or 1 h ahead, then stopped. Every
+    sample is refused and counted, the answer is the safe command from the first tick, and it
+    stays so once the sensors stop."""
+    rig = Rig(context)  # the node's defaults: 250 Hz, five periods for the watchdog settings
+    try:
+        start(rig)
+        _stream(rig, 0.5, lead_s)
+        stopped = time.monotonic()
+        rig.spin(1.0)
+        assert rig.commands and all(_safe(m) for _, m in rig.commands)
+        assert any(t > stopped + 0.5 for t, _ in rig.commands)  # still commanding safe
+        assert "commanding" not in rig.diagnostics
+        assert any(d.startswith("stamp: sensor data") and "ahead of the node's clock" in d
+                   for d in rig.diagnostics), rig.diagnostics  # fmt: skip
+        assert rig.stamps_ahead >= 50
+    finally:
+        rig.close()
+
+
+def test_a_stamp_lead_within_the_tolerance_commands(context):
+    rig = Rig(context)
+    tolerance = rig.node.get_parameter("stamp_lead_tolerance_s").value
+    try:
+        start(rig)
+        _stream(rig, 0.5, 0.25 * tolerance)
+        assert "commanding" in rig.diagnostics and rig.stamps_ahead == 0
+    finally:
+        rig.close()
+
+
+def test_true_stamps_then_stamps_ahead_trip_within_the_watchdog(context):
+    """The last good data serves until it is older than the watchdog, then the safe command."""
+    rig = Rig(context)
+    watchdog, period = rig.node.get_parameter("watchdog_s").value, 1.0 / 250.0
+    try:
+        start(rig)
+        _stream(rig, 0.3)
+        assert rig.commands and not _safe(rig.commands[-1][1])
+        switched = time.monotonic()
+        _stream(rig, 0.5, 10.0)
+        safe = [t for t, m in rig.commands if t > switched and _safe(m)]
+        assert safe and min(safe) - switched <= watchdog + period + 0.01
+        assert any(d.startswith("stamp:") for d in rig.diagnostics)
+    finally:
+        rig.close()
+
+
+def test_a_stopped_clock_does_not_switch_the_watchdog_off(context):
+    """On sim time, /clock and the sensors stop together (the simulator died): the node's
+    clock stands, so no stamp ages; the arrival watchdog, on the node's monotonic clock, trips."""
+    rig = Rig(context, rate_hz=50.0, use_sim_time=True)
+    timeout = rig.node.get_parameter("arrival_timeout_s").value
+    try:
+        start(rig)
+        rig.sim_steps(100.0, 25)
+        assert rig.commands and not _safe(rig.commands[-1][1])
+        stopped = time.monotonic()
+
+        def safe_times():
+            return [at for at, m in rig.commands if at > stopped and _safe(m)]
+
+        assert rig.spin(1.0, until=safe_times), "no safe command after /clock and sensors stopped"
+        assert min(safe_times()) - stopped <= timeout + 0.02 + 0.01
+        assert rig.spin(0.5, until=lambda: "watchdog: no sensor data for" in
+                        " ".join(rig.diagnostics))  # fmt: skip
+    finally:
+        rig.close()
+
+
+def test_a_wrong_use_sim_time_ends_in_the_safe_command(context):
+    """use_sim_time on the machine, with no /clock: the node's clock reads 0 and the sensors'
+    wall-clock stamps are decades ahead of it."""
+    rig = Rig(context, use_sim_time=True)
+    try:
+        start(rig)
+        _stream(rig, 0.5)
+        assert rig.commands and all(_safe(m) for _, m in rig.commands)
+        assert any(d.startswith("stamp:") for d in rig.diagnostics)
+    finally:
+        rig.close()
+
+
+PRIMARY_PATHS = {  # a primary state and the transitions that reach it from unconfigured
+    "unconfigured": [],
+    "inactive": ["configure"],
+    "active": ["configure", "activate"],
+    "finalized": ["shutdown"],
+}
+VALID = {  # the ROS 2 managed-node design's transitions of each primary state -> the state after
+    "unconfigured": {"configure": "inactive", "shutdown": "finalized"},
+    "inactive": {"cleanup": "unconfigured", "activate": "active", "shutdown": "finalized"},
+    "active": {"deactivate": "inactive", "shutdown": "finalized"},
+    "finalized": {},
+}
+IDS = {  # lifecycle_msgs/Transition ids, the shutdown of each state with its own
+    "configure": [Transition.TRANSITION_CONFIGURE],
+    "cleanup": [Transition.TRANSITION_CLEANUP],
+    "activate": [Transition.TRANSITION_ACTIVATE],
+    "deactivate": [Transition.TRANSITION_DEACTIVATE],
+    "shutdown": [Transition.TRANSITION_UNCONFIGURED_SHUTDOWN,
+                 Transition.TRANSITION_INACTIVE_SHUTDOWN, Transition.TRANSITION_ACTIVE_SHUTDOWN],
+}  # fmt: skip
+SHUTDOWN_ID = {
+    "unconfigured": Transition.TRANSITION_UNCONFIGURED_SHUTDOWN,
+    "inactive": Transition.TRANSITION_INACTIVE_SHUTDOWN,
+    "active": Transition.TRANSITION_ACTIVE_SHUTDOWN,
+}
+
+
+def _request(label: str = "", transition_id: int = 0) -> ChangeState.Request:
+    return ChangeState.Request(transition=Transition(id=transition_id, label=label))
+
+
+def _reach(rig, state: str) -> None:
+    for label in PRIMARY_PATHS[state]:
+        assert rig.call(rig.change_state, _request(label)).success, (state, label)
+    assert rig.state() == state
+
+
+@pytest.mark.parametrize("state", list(PRIMARY_PATHS))
+def test_every_invalid_lifecycle_request_is_refused_and_the_node_stays_up(context, state, capfd):
+    """From every primary state, every transition it does not have, by label and by id: the
+    answer is failure, the reason is logged (the console log), the state does not change, the
+    node answers on."""
+    rig = Rig(context)
+    try:
+        _reach(rig, state)
+        valid_ids = {SHUTDOWN_ID[state] if label == "shutdown" else IDS[label][0]
+                     for label in VALID[state]}  # fmt: skip
+        requests = [_request(label) for label in IDS if label not in VALID[state]]
+        requests += [_request(transition_id=i) for ids in IDS.values() for i in ids
+                     if i not in valid_ids]  # fmt: skip
+        capfd.readouterr()
+        for request in requests:
+            assert not rig.call(rig.change_state, request).success, request
+            assert rig.state() == state, request
+        log = capfd.readouterr().err.splitlines()
+        refusals = [line for line in log if "lifecycle request refused" in line]
+        assert len(refusals) == len(requests), log
+        assert all(f"not a transition of state '{state}'" in line for line in refusals)
+    finally:
+        rig.close()
+
+
+@pytest.mark.parametrize(
+    ("state", "label"), [(s, t) for s, valid in VALID.items() for t in valid]
+)  # fmt: skip
+def test_every_valid_lifecycle_request_goes_through(context, state, label):
+    rig = Rig(context)
+    try:
+        _reach(rig, state)
+        if state == "active":
+            _stream(rig, 0.2)
+        count = len(rig.commands)
+        assert rig.call(rig.change_state, _request(label)).success
+        assert rig.state() == VALID[state][label]
+        if state == "active":  # leaving active ends in the safe command, then silence
+            assert rig.spin(1.0, until=lambda: len(rig.commands) > count)
+            assert _safe(rig.commands[-1][1])
+    finally:
+        rig.close()
+
+
+LIFECYCLE_PROCESS = """
+import sys, rclpy
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState
+rclpy.init()
+node = rclpy.create_node("operator")
+client = node.create_client(ChangeState, "/xt28_controller/change_state")
+if not client.wait_for_service(timeout_sec=60.0):
+    sys.exit("no change_state service in 60 s")
+for k, transition in enumerate(map(int, sys.argv[1:])):
+    for attempt in range(12 if k == 0 else 1):  # the first, refused whatever happens, is sent
+        # again while unanswered: a service's response path can match after its request path
+        future = client.call_async(ChangeState.Request(transition=Transition(id=transition)))
+        rclpy.spin_until_future_complete(node, future, timeout_sec=5.0)
+        if future.done():
+            break
+    print(transition, future.result().success if future.done() else "no-answer", flush=True)
+"""
+
+
+def test_the_reported_out_of_order_requests_leave_controller_node_running():
+    """The reported case, as a process: activate and deactivate while unconfigured, configure
+    after shutdown. Each is answered 'failed' and the node runs on, to end cleanly on SIGTERM."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    node = subprocess.Popen([sys.executable, "-m", "xt28_control.ros.controller_node"],
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        ids = [Transition.TRANSITION_ACTIVATE, Transition.TRANSITION_DEACTIVATE,
+               Transition.TRANSITION_UNCONFIGURED_SHUTDOWN,
+               Transition.TRANSITION_CONFIGURE]  # fmt: skip
+        operator = subprocess.run([sys.executable, "-c", LIFECYCLE_PROCESS, *map(str, ids)],
+                                  capture_output=True, text=True, timeout=120,
+                                  env=os.environ)  # fmt: skip
+        assert operator.returncode == 0, operator.stderr
+        answers = operator.stdout.split()
+        assert answers == ["3", "False", "4", "False", "5", "True", "1", "False"], answers
+        assert node.poll() is None, node.communicate()[1]
+        node.send_signal(signal.SIGTERM)
+        assert node.wait(timeout=20) == 0, node.communicate()[1]
+        assert "not a transition of state 'finalized'" in node.communicate()[1]
+    finally:
+        if node.poll() is None:
+            node.kill()

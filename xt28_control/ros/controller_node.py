@@ -6,17 +6,22 @@ docs/interfaces.md. Lifecycle: `configure` reads the parameters and creates the 
 `activate` starts commanding, `deactivate` sends the safe command and stops, an error latches
 the safe state (cleared by `~/reset`).
 
-Time: by default the node commands from its own timer at `rate_hz`, as on the machine (on the
-wall clock, or on /clock with `use_sim_time`). With `lockstep` it answers each sensor step at
-once (co-simulation with the simulator node) and its timer only sends the safe command when the
-watchdog or a latch calls for it. The watchdog's default, five control periods, rides out the
-jitter of sensors from another process; the safe command follows within `watchdog_s` plus one
-period of the sensors stopping.
+Time: by default the node commands from its own timer at `rate_hz` on its monotonic clock, as
+on the machine. With `lockstep` it answers each sensor step at once (co-simulation with the
+simulator node) and its timer only sends the safe command when the watchdog or a latch calls
+for it. Stamps are read against the node's clock (the wall clock, or /clock with
+`use_sim_time`): data older than `watchdog_s` by its stamp, or arrived longer than
+`arrival_timeout_s` ago by the monotonic clock, gets the safe command; a sample stamped ahead of
+the node's clock by more than `stamp_lead_tolerance_s` is refused and counted, and the safe
+command follows when such stamps persist. The defaults, five control periods, ride out the
+jitter of sensors from another process; the safe command follows within the watchdog plus one
+period of the sensors stopping, whatever the clocks do.
 
-Parameters: the gains and `watchdog_s` may change at any time and apply at the next step; the
-others shape the controller and are refused while it is active (deactivate first). /diagnostics
-goes out every `diagnostics_period_s` with the worst state of the period and its counts, and at
-once when the e-stop or a fault latches.
+Parameters: the gains and the three watchdog settings may change at any time and apply at the
+next step; the others shape the controller and are refused while it is active (deactivate
+first). /diagnostics goes out every `diagnostics_period_s` with the worst state of the period
+and its counts, and at once when the e-stop or a fault latches. A lifecycle transition that is
+not one of the current state's is refused (logged with the reason) and the node stays up.
 
 Topics (created at configure): subscribes chassis/imu, arms/joint_states, estop (latched);
 publishes cylinders/damping_command (semi_active) or cylinders/force_command (active),
@@ -32,7 +37,7 @@ import sys
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.lifecycle import Node as LifecycleNode
+from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import State, TransitionCallbackReturn
 from rclpy.time import Time
 from sensor_msgs.msg import Imu, JointState
@@ -52,19 +57,29 @@ from xt28_sim.model.params import load_params
 from xt28_sim.model.ranges import Range, range_of
 from xt28_sim.model.signals import SensorReadings, machine_readings
 from xt28_sim.ros.contract import lifecycle_publisher, publisher, subscription
+from xt28_sim.ros.lifecycle import GuardedLifecycleNode
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
 GAIN_NAMES = [f.name for f in dataclasses.fields(ControlGains)]
-LIVE = {"watchdog_s", *(f"gains.{n}" for n in GAIN_NAMES if n != "highpass_hz")}
-"""What may change while active (the estimator's high-pass is built at configure)."""
 RATE_HZ = Range(1.0, 2000.0, "control rate, Hz")
-WATCHDOG_S = Range(
-    1e-4, 10.0, "largest sensor age before the safe command, s (default five control periods)"
-)
+WATCHDOG = {
+    "watchdog_s": Range(1e-4, 10.0, "largest sensor age by its stamp on the node's clock before "
+                        "the safe command, s (default five control periods)"),
+    "arrival_timeout_s": Range(1e-4, 60.0, "largest time since a sensor sample arrived, on the "
+                               "node's monotonic clock, before the safe command, s (default five "
+                               "control periods)"),
+    "stamp_lead_tolerance_s": Range(0.0, 10.0, "largest lead of a sensor stamp over the node's "
+                                    "clock; a sample further ahead is refused, s (default five "
+                                    "control periods)"),
+}  # fmt: skip
+"""The watchdog's settings (parameter name -> range); `Supervisor` takes them by these names."""
+LIVE = {*WATCHDOG, *(f"gains.{n}" for n in GAIN_NAMES if n != "highpass_hz")}
+"""What may change while active (the estimator's high-pass is built at configure)."""
 DIAGNOSTICS_PERIOD_S = Range(0.01, 60.0, "/diagnostics period, s")
 WATCHDOG_PERIODS = 5.0
-"""The watchdog's default in control periods: sensor jitter between processes stays far below."""
+"""The watchdog settings' default in control periods: sensor jitter between processes stays far
+below."""
 
 
 def _seconds(stamp) -> float:
@@ -90,7 +105,7 @@ def readings_from(imu: Imu, arms: JointState) -> SensorReadings:
                             pick(arms.effort))  # fmt: skip
 
 
-class ControllerNode(LifecycleNode):
+class ControllerNode(GuardedLifecycleNode):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_controller", **kwargs)
         declare(self, "strategy", "l_egh", f"one of {STRATEGIES}")
@@ -101,7 +116,8 @@ class ControllerNode(LifecycleNode):
             self, "suspension", "semi_active", f"the suspension it commands, one of {COMMANDED}"
         )
         rate = declare(self, "rate_hz", 250.0, RATE_HZ)
-        declare(self, "watchdog_s", WATCHDOG_PERIODS / rate, WATCHDOG_S)
+        for name, span in WATCHDOG.items():
+            declare(self, name, WATCHDOG_PERIODS / rate, span)
         declare(self, "machine_params", "", "machine YAML ('' = shipped)")
         declare(self, "overrides", [""], "machine parameter overrides KEY=VALUE")
         lockstep_doc = "answer each sensor step at once (co-simulation) instead of on the timer"
@@ -119,11 +135,13 @@ class ControllerNode(LifecycleNode):
         self._period_worst: Decision | None = None
         self._counts = {"commands": 0, "safe_commands": 0}
         self._handles: list = []
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        """The node's own monotonic clock: the timer's and the arrival watchdog's."""
 
     # -- parameters ----------------------------------------------------------------------------
 
     def _settings(self, overrides: dict | None = None) -> dict:
-        names = ["strategy", "suspension", "rate_hz", "watchdog_s", "machine_params", "lockstep"]
+        names = ["strategy", "suspension", "rate_hz", *WATCHDOG, "machine_params", "lockstep"]
         names += ["overrides"]
         names += [f"gains.{n}" for n in GAIN_NAMES]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
@@ -133,7 +151,8 @@ class ControllerNode(LifecycleNode):
         if values["suspension"] not in COMMANDED:
             raise InputError(f"suspension must be one of {COMMANDED}, got {values['suspension']!r}")
         RATE_HZ.check("rate_hz", values["rate_hz"])
-        WATCHDOG_S.check("watchdog_s", values["watchdog_s"])
+        for name, span in WATCHDOG.items():
+            span.check(name, values[name])
         return values | {"gains": gains}
 
     def _check_parameters(self, parameters) -> SetParametersResult:
@@ -143,7 +162,7 @@ class ControllerNode(LifecycleNode):
             return SetParametersResult(
                 successful=False,
                 reason=f"{', '.join(fixed)} cannot change while the controller is active "
-                "(deactivate it first; gains and watchdog_s may change live)",
+                f"(deactivate it first; gains, {', '.join(WATCHDOG)} may change live)",
             )
         try:
             settings = self._settings({p.name: p.value for p in parameters})
@@ -162,6 +181,8 @@ class ControllerNode(LifecycleNode):
         settings = self._settings()
         if self.active:
             self.supervisor.watchdog_s = float(settings["watchdog_s"])
+            self.supervisor.arrival_timeout_s = float(settings["arrival_timeout_s"])
+            self.supervisor.lead_tolerance_s = float(settings["stamp_lead_tolerance_s"])
             self.supervisor.controller.gains = settings["gains"]
         else:
             self._build(settings)
@@ -175,7 +196,9 @@ class ControllerNode(LifecycleNode):
         controller.reset(ControllerContext(settings["suspension"], period, params, geometry,
                                            geometry.static_state()))  # fmt: skip
         latched = self.supervisor.latched if self.supervisor else None
-        self.supervisor = Supervisor(controller, float(settings["watchdog_s"]))
+        self.supervisor = Supervisor(controller, float(settings["watchdog_s"]),
+                                     float(settings["arrival_timeout_s"]),
+                                     float(settings["stamp_lead_tolerance_s"]))  # fmt: skip
         self.supervisor.latched = latched
         self.suspension = settings["suspension"]
 
@@ -199,27 +222,34 @@ class ControllerNode(LifecycleNode):
         ]
         self.timer = None  # made at activate, at the rate_hz of then
         period = float(self.get_parameter("diagnostics_period_s").value)
-        self.diagnostics_timer = self.create_timer(period, self._diagnose)
+        self.diagnostics_timer = self.create_timer(period, self._diagnose, clock=self._steady)
         return super().on_configure(state)
 
     def on_activate(self, state: State) -> TransitionCallbackReturn:
         result = super().on_activate(state)
         self.active = True
-        self.timer = self.create_timer(1.0 / float(self.get_parameter("rate_hz").value), self._tick)
+        period = 1.0 / float(self.get_parameter("rate_hz").value)
+        self.timer = self.create_timer(period, self._tick, clock=self._steady)
         return result
 
     def on_deactivate(self, state: State) -> TransitionCallbackReturn:
+        self._stop_commanding()
+        return super().on_deactivate(state)
+
+    def _stop_commanding(self) -> None:
+        """The safe command, then silence (deactivation, or shutdown while active)."""
         self.destroy_timer(self.timer)
         self.timer = None
         self._publish(Decision(self.supervisor.controller.safe_command(), 0, "deactivated", None))
         self.active = False
-        return super().on_deactivate(state)
 
     def on_cleanup(self, state: State) -> TransitionCallbackReturn:
         self._teardown()
         return super().on_cleanup(state)
 
     def on_shutdown(self, state: State) -> TransitionCallbackReturn:
+        if self.active:
+            self._stop_commanding()
         self._teardown()
         return super().on_shutdown(state)
 
@@ -243,6 +273,10 @@ class ControllerNode(LifecycleNode):
 
     # -- data and commands --------------------------------------------------------------------
 
+    def _decide(self) -> Decision:
+        """The supervisor's command now, by the node's clock and its monotonic clock."""
+        return self.supervisor.command(self._now_s(), self._steady.now().nanoseconds * 1e-9)
+
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
@@ -264,22 +298,27 @@ class ControllerNode(LifecycleNode):
             self._use(message)
 
     def _use(self, arms: JointState) -> None:
-        self.supervisor.sensors(readings_from(self.imu, arms))
+        arrived_s = self._steady.now().nanoseconds * 1e-9
+        self.supervisor.sensors(readings_from(self.imu, arms), self._now_s(), arrived_s)
         if self.active and self.get_parameter("lockstep").value:
-            self._publish(self.supervisor.command(self._now_s()))  # answer this step
+            self._publish(self._decide())  # answer this step
 
     def _on_estop(self, message: Bool) -> None:
         self.supervisor.estop(bool(message.data))
         if message.data and self.active:
-            self._publish(self.supervisor.command(self._now_s()))
+            self._publish(self._decide())
 
     def _on_reset(self, request, response):
         response.success, response.message = self.supervisor.reset()
         return response
 
     def _tick(self) -> None:
-        decision = self.supervisor.command(self._now_s())
-        if decision.level != 0 or not self.get_parameter("lockstep").value:
+        """On the machine, every tick commands. In lockstep the answers go out with the
+        sensors (`_use`): a tick sends only the safe command a watchdog or a latch calls for,
+        once the co-simulation has begun (before its first sample there is nothing to guard)."""
+        decision = self._decide()
+        begun = self.supervisor.heard or self.supervisor.latched
+        if not self.get_parameter("lockstep").value or (decision.level != 0 and begun):
             self._publish(decision)
 
     def _publish(self, decision: Decision) -> None:
@@ -310,8 +349,16 @@ class ControllerNode(LifecycleNode):
         decision = self._period_worst or Decision(np.zeros(6), 0, "idle", None)
         if not self.active and self._period_worst is None:
             decision = Decision(np.zeros(6), 0, "inactive", None)
-        values = {"suspension": self.suspension, "strategy": self.supervisor.controller.strategy,
-                  **{k: str(v) for k, v in self._counts.items()}}  # fmt: skip
+        ahead, self.supervisor.ahead = self.supervisor.ahead, 0
+        if ahead and decision.level == 0:  # refused, while the last good data still served
+            decision = Decision(decision.command, 1, f"stamp: {ahead} sensor samples refused, "
+                                "stamped ahead of the node's clock", None)  # fmt: skip
+        values = {
+            "suspension": self.suspension,
+            "strategy": self.supervisor.controller.strategy,
+            **{k: str(v) for k, v in self._counts.items()},
+            "stamps_ahead": str(ahead),
+        }
         report = DiagnosticArray()
         report.header.stamp = self.get_clock().now().to_msg()
         report.status = [

@@ -19,7 +19,7 @@ from xt28_control.gains import DEFAULT_GAINS
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.study.evaluation import Task, scored_row
 from xt28_sim.model import topics
-from xt28_sim.ros.graph_launcher import GraphError, Launcher
+from xt28_sim.ros.graph_launcher import GraphError, Launcher, controller_clock
 
 GRAPH_NODES = ("xt28_sim", "xt28_controller", "xt28_recorder")
 
@@ -28,12 +28,7 @@ def initial_parameters(control_period_s: float) -> dict[str, dict]:
     """The graph's nodes at rest: a lockstep simulator, a controller on sim time, a recorder."""
     return {
         "xt28_sim": {"mode": "lockstep", "controller": "none"},
-        "xt28_controller": {
-            "lockstep": True,
-            "use_sim_time": True,
-            "rate_hz": 1.0 / control_period_s,
-            "watchdog_s": 1.5 * control_period_s,
-        },
+        "xt28_controller": controller_clock(control_period_s, lockstep=True),
         "xt28_recorder": {},
     }
 

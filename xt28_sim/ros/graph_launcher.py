@@ -44,12 +44,15 @@ from xt28_sim.ros.contract import qos_profile
 NODE_GROUP = "xt28.nodes"
 """The entry-point group of the nodes a graph may hold (node name = module:class)."""
 DISCOVERY_TIMEOUT_S = 30.0
+"""Longest wait for the nodes to discover each other before a run starts."""
 RESEND_S = 5.0
 """A call that may be repeated is sent again when unanswered this long: a server's first
 response is lost when its response writer has not yet discovered the client's reader (the
 request path can match first; Fast DDS waits 100 ms, then drops the response: "failed to send
 response (timeout)", ros2/ros2#1253)."""
-"""Longest wait for the nodes to discover each other before a run starts."""
+LOCKSTEP_ARRIVAL_TIMEOUT_S = 10.0
+"""The controller's arrival watchdog in lockstep co-simulation: the simulator pauses between
+steps as long as its work takes (a block's messages, a slow machine), which is no fault."""
 
 
 class GraphError(InputError):
@@ -103,6 +106,18 @@ def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_
             node.destroy_node()
         stop_processes(children)
         rclpy.try_shutdown(context=context)
+
+
+def controller_clock(control_period_s: float, lockstep: bool) -> dict:
+    """The controller node's clock settings in a graph: sim time, the simulator's control rate
+    and, in lockstep, a watchdog of 1.5 periods of sim time (which advances by whole steps) and
+    one that lets the simulator pause (`LOCKSTEP_ARRIVAL_TIMEOUT_S`); in real time its
+    defaults, as on the machine."""
+    settings = {"use_sim_time": True, "lockstep": lockstep, "rate_hz": 1.0 / control_period_s}
+    if lockstep:
+        settings |= {"watchdog_s": 1.5 * control_period_s,
+                     "arrival_timeout_s": LOCKSTEP_ARRIVAL_TIMEOUT_S}  # fmt: skip
+    return settings
 
 
 def graph_node(name: str) -> EntryPoint:
