@@ -276,3 +276,21 @@ def test_a_dask_cluster_gives_the_same_calibration_as_this_process(truth, tmp_pa
     assert there["parameters"] == here["parameters"]  # bit for bit
     assert there["residuals"] == here["residuals"]
     assert here["parameters"][0]["value"] == pytest.approx(9.5e4, rel=0.02)
+
+
+@pytest.mark.parametrize("duration_s", [12.0, 17.3, 30.0, 41.7])
+def test_the_models_own_bag_calibrates_from_cost_zero_at_any_duration(tmp_path, duration_s):
+    """A run's bag and the same run measured in process give the same features to the bit,
+    whatever the duration: stamps read back from a bag differ from the run's float times in
+    the last bit (29.994000000000003 against 29.994 in the README's example, which started at
+    cost 387 and fitted 794 499 for the 800 000 that made the bag)."""
+    from xt28_opt.calibration.evaluation import evaluate
+    from xt28_opt.calibration.sources import bag_problem
+
+    run = ["--terrain", "track", "--speed", "0.5", "--duration", f"{duration_s:g}",
+           "--suspension", "active", "--controller", "l_egh"]  # fmt: skip
+    assert main(["simulate", *run, "--no-timeseries", "--out", str(tmp_path / "run")]) == 0
+    signals = ("seat", "chassis_rate", "arm_angle", "wheel_load")
+    problem, _ = bag_problem(tmp_path / "run" / "bag", {}, {}, signals, 0.1, [])
+    residuals = problem.residuals([evaluate(problem.tasks[0])])
+    assert len(residuals) > 50 and np.all(residuals == 0.0), np.abs(residuals).max()

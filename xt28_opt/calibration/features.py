@@ -11,10 +11,11 @@ model off by that share, whatever the feature's size. The features (docs/calibra
 - `wheel_load`: each wheel's mean load and the standard deviation about it, N.
 
 Spectra are Welch's (Hann window, half-overlapping segments of a quarter of the window, at most
-8 s); a band is kept where a segment resolves it (its lower edge at least two frequency steps)
-and it lies below the channel's Nyquist frequency. Powers below `FLOOR` of their signal's
-largest band power (a wheel that never moves its arm, a locked arm) are raised to it, so that a
-residual compares what is there to measure.
+8 s, their lengths counted in samples: times read back from a bag may differ from a run's in the
+last bit, which must not change a segment); a band is kept where a segment resolves it (its
+lower edge at least two frequency steps) and it lies below the channel's Nyquist frequency.
+Powers below `FLOOR` of their signal's largest band power (a wheel that never moves its arm, a
+locked arm) are raised to it, so that a residual compares what is there to measure.
 """
 
 from __future__ import annotations
@@ -88,8 +89,7 @@ def spectrum(name: str, channel: Channel, sigma: float = 0.0) -> tuple[np.ndarra
     """Frequencies (Hz) and the one-sided PSD of each column (the seat's weighted), with the
     spectrum of white noise of `sigma` per sample added (see the module docstring)."""
     fs = channel.rate_hz
-    duration = channel.t_s[-1] - channel.t_s[0]
-    nperseg = round(min(SEGMENT_MAX_S, duration / 4.0) * fs)
+    nperseg = min(round(SEGMENT_MAX_S * fs), (len(channel.t_s) - 1) // 4)  # counts, not times
     f, psd = signal.welch(channel.values, fs=fs, nperseg=nperseg, axis=0, detrend="constant")
     psd = psd + 2.0 * sigma**2 / fs
     if name == "seat":

@@ -21,6 +21,7 @@ from xt28_metrics.errors import InputError
 from xt28_metrics.streaming import RATE_SAMPLES, SEAT_SIGNALS, rate_from_stamps, stamp_ns
 from xt28_sim.io.bag_reader import Bag
 from xt28_sim.io.messages import read_imu, read_joint_state
+from xt28_sim.io.run_messages import control_rate_steps
 from xt28_sim.io.run_recorder import ControlReads
 from xt28_sim.model import topics
 from xt28_sim.model.topics import Topic
@@ -151,26 +152,28 @@ def _joint_order(path: Path, topic: str, names: tuple[str, ...], wanted: tuple[s
 
 class MeasurementObserver:
     """A simulated run's measurement, taken as it runs (`Simulator.run`'s observer): the seat
-    and the wheel loads every physics step, the chassis rates and arm angles at the physics step
-    each control step read (as `RunBagRecorder` writes them)."""
+    every physics step, the wheel loads at the control rate, the chassis rates and arm angles at
+    the physics step each control step read (as `RunBagRecorder` writes them)."""
 
     def __init__(self, seat_signal: str, signals: tuple[str, ...]) -> None:
         self.seat_signal, self.signals = seat_signal, signals
         self._parts: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {n: [] for n in signals}
         self._reads = ControlReads()
+        self._control_steps = 1
 
     def start(self, session: RunSession, commanded: bool) -> None:
-        pass
+        self._control_steps = session.control_steps
 
     def on_block(self, block: Block) -> None:
         s = block.sensors
         read = self._reads.of(block)
+        loads = control_rate_steps(block, self._control_steps)
         columns = {
             "seat": lambda: (s.t_s, SEAT_SIGNALS[self.seat_signal](
                 s.seat_imu.specific_force_m_s2, s.seat_imu.orientation_xyzw)),
             "chassis_rate": lambda: (read("t_s"), read("chassis_imu.angular_rate_rad_s")),
             "arm_angle": lambda: (read("t_s"), read("arm_angle_rad")),
-            "wheel_load": lambda: (s.t_s, block.truth.wheel_load_n),
+            "wheel_load": lambda: (s.t_s[loads], block.truth.wheel_load_n[loads]),
         }  # fmt: skip
         for name in self.signals:
             self._parts[name].append(columns[name]())

@@ -74,12 +74,18 @@ def static_loads_message(static_wheel_load_n) -> Message:
     )
 
 
+def control_rate_steps(block: Block, control_steps: int) -> np.ndarray:
+    """Which of a block's physics steps the control-rate truth topics carry (a mask): every
+    `control_steps`-th step of the run, its first included."""
+    return (block.first_step + np.arange(len(block.sensors.t_s))) % control_steps == 0
+
+
 def block_batches(block: Block, control_steps: int) -> list[Batch]:
     """seat/imu of every step, truth/wheel_loads and truth/chassis_pose at the control rate."""
     s, truth = block.sensors, block.truth
     seat = s.seat_imu
     sec, nanosec, t_ns = _stamps(s.t_s)
-    control = (block.first_step + np.arange(len(t_ns))) % control_steps == 0
+    control = control_rate_steps(block, control_steps)
     loads = truth.wheel_load_n[control]
     zeros = np.zeros_like(loads)
     return [
