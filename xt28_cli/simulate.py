@@ -74,8 +74,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
             "the real track's obstacles are not public)",
         )  # fmt: skip
     parser.add_argument("--grade", type=float, default=0.0, metavar="DEG",
-                        help="the terrain climbing at this grade, degrees, built up over its "
-                        "first 10 m (default 0)")  # fmt: skip
+                        help="the terrain climbing at this grade, degrees, built up over 10 m "
+                        "from just ahead of the front tyres (default 0)")  # fmt: skip
     parser.add_argument("--cross-slope", type=float, default=0.0, metavar="DEG",
                         help="the terrain tilted across, degrees (> 0: left track higher), "
                         "built up likewise (default 0)")  # fmt: skip

@@ -300,3 +300,79 @@ def test_without_the_bridge_runs_step_through_the_python_api_and_say_so(params, 
     assert "bridge is not built" in capsys.readouterr().err
     XT28Plant(params, load_test_track(), "passive", "point", 1.0, 4.0).close()
     assert capsys.readouterr().err == ""  # said once
+
+
+class _Loads:
+    """The tyre loads of a run, step by step, and the static ones (a run observer)."""
+
+    def __init__(self):
+        self.t, self.loads = [], []
+
+    def start(self, session, commanded):
+        self.static = session.plant.static.wheel_load_n
+
+    def on_block(self, block):
+        self.t.append(block.sensors.t_s)
+        self.loads.append(block.truth.wheel_load_n)
+
+    def close(self, status):
+        pass
+
+
+START_CASES = {  # every terrain option, the slopes both ways, and a measured profile
+    "track": {},
+    "track, obstacles scaled": {"obstacle_height_scale": 2.0, "obstacle_length_scale": 0.5},
+    "track, 10° grade": {"grade_deg": 10.0},
+    "track, -10° grade": {"grade_deg": -10.0},
+    "track, 17° grade": {"grade_deg": 17.0},
+    "track, 10° cross slope": {"cross_slope_deg": 10.0},
+    "track, -10° cross slope": {"cross_slope_deg": -10.0},
+    "track, 8° grade and 5° cross slope": {"grade_deg": 8.0, "cross_slope_deg": 5.0},
+    "iso8608 F": {"terrain": "iso8608", "duration_s": 45.0},
+    "iso8608 D, 10° grade": {"terrain": "iso8608", "road_class": "D", "grade_deg": 10.0,
+                             "duration_s": 45.0},
+    "iso8608 F, level 6 m, fade 0": {"terrain": "iso8608", "level_m": 6.0, "fade_m": 0.0,
+                                     "duration_s": 30.0},
+    "a measured profile 0.3 m up": {"profile": "raised.csv"},
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", list(START_CASES))
+def test_every_terrain_option_starts_level_and_at_rest(case, tmp_path):
+    """The tyre loads of the first half second stay at the static ones (a slope used to build
+    up under the machine's own wheels: 232 kN on the front ones at 10°, 34 kN static; a profile
+    above z = 0 put the machine into the ground)."""
+    from xt28_sim.run.options import RunOptions
+
+    x = np.arange(0.0, 40.0, 0.05)
+    np.savetxt(tmp_path / "raised.csv", np.column_stack([x, 0.3 + 0 * x, 0.3 + 0 * x]),
+               delimiter=",", header="x,z_left,z_right", comments="")  # fmt: skip
+    given = START_CASES[case]
+    if "profile" in given:
+        given = given | {"profile": str(tmp_path / given["profile"])}
+    config, _ = RunOptions(**({"speed_m_s": 0.5, "duration_s": 2.0} | given)).build()
+    observer = _Loads()
+    assert Simulator().run(config, observer).status == "finished"
+    t, loads = np.concatenate(observer.t), np.concatenate(observer.loads)
+    change = np.abs(loads[t <= 0.5] - observer.static) / observer.static
+    assert change.max() < 0.005, (case, loads[0], observer.static)
+
+
+@pytest.mark.parametrize(
+    ("given", "message"),
+    [({"terrain": "iso8608", "level_m": 2.0},
+      "at least 6.0 m (ISO 8608: --level, the level_m option)"),
+     ({"profile": "rough_start.csv"}, "rough_start.csv is not level under the machine")],
+)  # fmt: skip
+def test_a_terrain_that_is_not_level_under_the_machine_is_refused(given, message, tmp_path):
+    from xt28_metrics.errors import InputError
+    from xt28_sim.run.options import RunOptions
+
+    x = np.arange(0.0, 40.0, 0.05)
+    z = 0.02 * np.sin(3.0 * x)
+    np.savetxt(tmp_path / "rough_start.csv", np.column_stack([x, z, -z]), delimiter=",",
+               header="x,z_left,z_right", comments="")  # fmt: skip
+    if "profile" in given:
+        given = given | {"profile": str(tmp_path / given["profile"])}
+    with pytest.raises(InputError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        RunOptions(**({"speed_m_s": 0.5, "duration_s": 45.0} | given)).build()

@@ -123,8 +123,9 @@ class XT28Plant:
     # -- construction ---------------------------------------------------------------------
 
     def _build(self, x_start_m: float, start_offset: tuple[float, float], gui: bool) -> None:
-        """Create the multibody in its static pose, raised by start_offset = (heave m, pitch
-        rad, nose down) about the sprung centre of mass, moving at the commanded speed."""
+        """Create the multibody in its static pose on the ground under it (its height at the
+        start, level there: `RunConfig` checks), raised by start_offset = (heave m, pitch rad,
+        nose down) about the sprung centre of mass, moving at the commanded speed."""
         p, c, g = self.params, self.client, self.geometry
         pybullet.resetSimulation(physicsClientId=c)
         pybullet.setGravity(0.0, 0.0, -G_M_S2, physicsClientId=c)
@@ -171,7 +172,8 @@ class XT28Plant:
         tilt = np.array(
             pybullet.getMatrixFromQuaternion([0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)])
         ).reshape(3, 3)
-        origin = np.array([x_start_m, 0.0, heave]) + com - tilt @ com
+        ground = 0.5 * sum(self.terrain.height_slope(x_start_m, k)[0] for k in (LEFT, RIGHT))
+        origin = np.array([x_start_m, 0.0, ground + heave]) + com - tilt @ com
         self.body = pybullet.createMultiBody(
             baseMass=g.sprung.mass_kg,
             baseCollisionShapeIndex=-1,

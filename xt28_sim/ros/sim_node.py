@@ -71,7 +71,8 @@ OPTION_DOCS = {
     "obstacle_height_scale": "the test track: its obstacles' heights times this",
     "obstacle_length_scale": "the test track: its obstacles' lengths times this",
     "profile": "measured profile CSV x,z_left,z_right ('' for none)",
-    "grade_deg": "the terrain climbing at this grade, degrees (built up over 10 m)",
+    "grade_deg": "the terrain climbing at this grade, degrees (built up over 10 m from just "
+    "ahead of the machine)",
     "cross_slope_deg": "the terrain tilted across, degrees (> 0: left track higher)",
     "suspension": f"one of {', '.join(KINDS)}",
     "tire": f"one of {', '.join(TIRES)}",

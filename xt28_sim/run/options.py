@@ -18,7 +18,7 @@ from xt28_metrics.yaml_file import typed_fields
 from xt28_sim.model.params import load_params
 from xt28_sim.physics.drives import DEFAULT_DRIVE, DRIVES
 from xt28_sim.physics.tires import TIRE_MODELS
-from xt28_sim.run.runner import RunConfig, RunResult, check_speed_and_duration
+from xt28_sim.run.runner import START_MARGIN_M, RunConfig, RunResult, check_speed_and_duration
 from xt28_sim.size_budget import check_memory, run_bytes
 from xt28_sim.terrain.inclined import Inclined
 from xt28_sim.terrain.iso8608 import CLASS_GD_N0_M3, Iso8608Spec, generate
@@ -55,7 +55,8 @@ class RunOptions:
     profile: str = ""
     """A measured profile (CSV x,z_left,z_right) instead of `terrain`; '' for none."""
     grade_deg: float = 0.0
-    """The terrain tilted to climb at this grade (degrees), built up over its first 10 m."""
+    """The terrain tilted to climb at this grade (degrees), built up over 10 m from just
+    ahead of the front tyres (the run starts level)."""
     cross_slope_deg: float = 0.0
     """The terrain tilted across (degrees; > 0: left track higher), built up likewise."""
     suspension: str = "passive"
@@ -102,11 +103,6 @@ class RunOptions:
         check_memory(run_bytes(self.duration_s, step, bool(config.get("record"))),
                      f"recording the time series of {self.duration_s:g} s")  # fmt: skip
         terrain, described = self.terrain_profile()
-        if self.grade_deg or self.cross_slope_deg:
-            terrain = Inclined(terrain, math.radians(self.grade_deg),
-                               math.radians(self.cross_slope_deg),
-                               params.geometry.track_width_m)  # fmt: skip
-            described |= {"grade_deg": self.grade_deg, "cross_slope_deg": self.cross_slope_deg}
         run = RunConfig(
             params=params,
             terrain=terrain,
@@ -119,6 +115,12 @@ class RunOptions:
             exposure_hours=self.exposure_hours,
             **config,
         )
+        if self.grade_deg or self.cross_slope_deg:  # ahead of the machine: it starts level
+            run.terrain = Inclined(terrain, math.radians(self.grade_deg),
+                                   math.radians(self.cross_slope_deg),
+                                   params.geometry.track_width_m,
+                                   ramp_from_m=run.front_m() + START_MARGIN_M)  # fmt: skip
+            described |= {"grade_deg": self.grade_deg, "cross_slope_deg": self.cross_slope_deg}
         run.validate()
         return run, described
 

@@ -45,11 +45,14 @@ from xt28_sim.physics.drives import DEFAULT_DRIVE
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
-from xt28_sim.terrain.surface import Terrain
+from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
 
 BLOCK_S = 1.0
 START_MARGIN_M = 0.04
 """The rear tyres start this far inside the profile's first point."""
+LEVEL_START_M = 0.005
+"""The most the ground's height may vary under the machine at its start (5 mm, a tenth of a
+tyre's static deflection): a run starts at rest, in its statics on level ground."""
 
 
 @dataclass
@@ -82,6 +85,7 @@ class RunConfig:
         check_exposure_hours(self.exposure_hours)
         check_seat_signal(self.seat_signal)
         self.terrain.require_covers(*self.x_span_m())
+        self._require_level_start()
         start = self.metrics_from_s()
         if self.duration_s - start < MIN_DURATION_S:
             raise InputError(
@@ -106,6 +110,27 @@ class RunConfig:
         reach = max(self.params.geometry.wheel_x_m) + self.params.tire.radius_m
         travel = self.speed_m_s * self.duration_s * 1.05 + 0.5
         return x_start - reach, x_start + travel + reach
+
+    def _require_level_start(self) -> None:
+        """The ground under the machine at its start, tyre edge to tyre edge, is level."""
+        rear = self.start_m() + min(self.params.geometry.wheel_x_m) - self.params.tire.radius_m
+        x = np.linspace(rear, self.front_m(), 601)
+        heights = np.concatenate([self.terrain.track_heights(x, k) for k in (LEFT, RIGHT)])
+        spread = float(heights.max() - heights.min())
+        if spread > LEVEL_START_M:
+            raise InputError(
+                f"{self.terrain.name} is not level under the machine at its start: from x = "
+                f"{rear:.2f} to {self.front_m():.2f} m its heights differ by {spread * 1e3:.0f} "
+                f"mm (at most {LEVEL_START_M * 1e3:g} mm); a run starts at rest on level ground: "
+                f"give the terrain a level start of at least "
+                f"{math.ceil((self.front_m() - self.terrain.x0_m) * 10) / 10:.1f} m "
+                f"(ISO 8608: --level, the level_m option)"
+            )
+
+    def front_m(self) -> float:
+        """Where the front tyres reach at the start (their leading edge, m): the terrain from
+        here on may rise (`Inclined`) without lifting the machine from its level statics."""
+        return self.start_m() + max(self.params.geometry.wheel_x_m) + self.params.tire.radius_m
 
     def start_m(self) -> float:
         """The middle axle's start: given, or the rear tyres just inside the profile's start."""

@@ -1,9 +1,12 @@
 """A terrain on a slope: another terrain tilted by a grade along x and a cross slope.
 
-Both slopes build up linearly from the terrain's start over `ramp_m` (the run starts level, in
-its static equilibrium, and drives onto the slope); past it the grade and the cross slope are
-full. The slopes are added at the base's grid points (`grid`). A positive grade climbs; a
-positive cross slope raises the left track (REP 103: y left), so the machine leans right.
+Both slopes build up from `ramp_from_m` (the terrain's start unless given) over `ramp_m`: the
+grade's height as a parabola, so the ground's slope grows linearly, the cross slope linearly.
+A run starts the build-up just ahead of its front tyres (`RunOptions.build`), so the machine
+starts level, in its static equilibrium, and drives onto the slope; past the ramp the grade and
+the cross slope are full. The slopes are added at the base's grid points (`grid`). A positive
+grade climbs; a positive cross slope raises the left track (REP 103: y left), so the machine
+leans right.
 """
 
 from __future__ import annotations
@@ -25,6 +28,8 @@ class Inclined:
     cross_slope_rad: float
     track_width_m: float
     ramp_m: float = 10.0
+    ramp_from_m: float | None = None
+    """Where the build-up starts (m); None: at the terrain's start."""
 
     def __post_init__(self) -> None:
         for name in ("grade_rad", "cross_slope_rad"):
@@ -53,8 +58,9 @@ class Inclined:
 
     def _rise(self, x_m: np.ndarray, track: int) -> np.ndarray:
         """Height the slopes add at x on one track."""
-        u = np.clip((x_m - self.x0_m) / self.ramp_m, 0.0, 1.0)
-        along = np.where(u < 1.0, 0.5 * self.ramp_m * u * u, x_m - self.x0_m - 0.5 * self.ramp_m)
+        start = self.x0_m if self.ramp_from_m is None else self.ramp_from_m
+        u = np.clip((x_m - start) / self.ramp_m, 0.0, 1.0)
+        along = np.where(u < 1.0, 0.5 * self.ramp_m * u * u, x_m - start - 0.5 * self.ramp_m)
         half = 0.5 * self.track_width_m * math.tan(self.cross_slope_rad)
         return math.tan(self.grade_rad) * along + (half if track == LEFT else -half) * u
 
