@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.xt28-installed
 RUNS   := bags/demo
 BRIDGE := xt28_sim/physics/xt28-bullet-bridge.so
 
-.PHONY: demo test test-fast lint format bench constraints clean
+.PHONY: demo test test-fast kernels lint format bench constraints clean
 
 $(STAMP): setup.py setup.cfg constraints.txt
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "xt28 needs Python 3.11 or newer, found " + sys.version.split()[0])'
@@ -20,7 +20,12 @@ $(STAMP): setup.py setup.cfg constraints.txt
 $(BRIDGE): xt28_sim/physics/bullet_bridge.cpp tools/build_bullet_bridge.py $(STAMP)
 	$(BIN)/python tools/build_bullet_bridge.py
 
-demo: $(STAMP) $(BRIDGE)
+# The kernels the first runs and the quick study need, compiled once per machine into numba's
+# cache (about a minute on 2 cores; a second call returns at once): see `xt28 compile --help`.
+kernels: $(STAMP) $(BRIDGE)
+	$(BIN)/xt28 compile --workers 2
+
+demo: kernels
 	rm -rf $(RUNS)/study_quick
 	$(BIN)/xt28 study --quick --workers 2 --out $(RUNS)/study_quick
 	@echo "report: $(RUNS)/study_quick/report/report.html"
@@ -28,12 +33,12 @@ demo: $(STAMP) $(BRIDGE)
 # Two passes: what computes runs on every logical CPU (pytest-xdist, a test file per worker, so a
 # module's fixtures are built once), then the tests of live ROS traffic on the wall clock run
 # alone, where no other load skews their timing.
-test: $(STAMP) $(BRIDGE) lint
+test: kernels lint
 	$(BIN)/python -m pytest -n logical --dist loadfile -m "not live"
 	$(BIN)/python -m pytest -m live
 
 # The suite without the tests marked slow (about a minute): for the edit-test loop, not a gate.
-test-fast: $(STAMP) $(BRIDGE) lint
+test-fast: kernels lint
 	$(BIN)/python -m pytest -m "not slow"
 
 lint: $(STAMP)
@@ -45,7 +50,7 @@ format: $(STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
-bench: $(STAMP) $(BRIDGE)
+bench: kernels
 	$(BIN)/python bench/metrics_throughput.py
 	$(BIN)/python bench/sim_realtime.py
 	$(BIN)/python bench/startup.py

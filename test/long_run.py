@@ -24,12 +24,11 @@ def _recorded(metadata) -> int:
 
 @contextmanager
 def long_run(out: Path, messages: int = 1):
-    """`xt28 simulate` of 300 s of class F (rough from 1 m: its metrics start at once) into
+    """`xt28 simulate` of 200 s of the test track at 0.1 m/s (its metrics start at once) into
     `out`, once its bag holds `messages`; on the way out it is given 30 s to end (the test
     stopped it), then killed."""
-    process = subprocess.Popen([str(BIN / "xt28"), "simulate", "--terrain", "iso8608", "--level",
-                                "0", "--fade", "1", "--speed", "0.5", "--duration", "300",
-                                "--out", str(out)],
+    process = subprocess.Popen([str(BIN / "xt28"), "simulate", "--terrain", "track", "--speed",
+                                "0.1", "--duration", "200", "--out", str(out)],
                                stderr=subprocess.PIPE, text=True)  # fmt: skip
     try:
         deadline = time.monotonic() + 60

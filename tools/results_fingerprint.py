@@ -40,7 +40,7 @@ SCENARIOS = {
     "graph_active_l_egh_track": ["run", "--speed", "0.5", "--duration", "6",
                                  "--suspension", "active", "--controller", "l_egh"],
 }  # fmt: skip
-VOLATILE = ("wall_time_s",)
+VOLATILE = ("wall_time_s", "compile_time_s")
 """Fields of metrics.json that differ between two runs of the same thing."""
 
 

@@ -22,6 +22,7 @@ SUBCOMMANDS = {  # name: (module with add_arguments and run, summary)
     "study": ("xt28_cli.study", "the paper's study: NSGA-II fronts, verification, Table 1"),
     "rerun": ("xt28_cli.rerun", "run one evaluation of a study again from its table row"),
     "calibrate": ("xt28_cli.calibrate", "fit the model's parameters to targets or to a bag"),
+    "compile": ("xt28_cli.compile", "compile the kernels of the first runs and the quick study"),
 }
 """A subcommand's module is imported only when it is the one asked for: `xt28 --help` loads
 none of them (nor scipy, pybullet or rclpy)."""

@@ -182,6 +182,8 @@ def write_outputs(out: Path, results: dict, timeseries: dict | None) -> None:
 def summary_line(results: dict, out: Path) -> str:
     head = f"{results['status']}: {results['sim_time_s']:g} s simulated in "
     head += f"{results['wall_time_s']:.1f} s"
+    if results.get("compile_time_s"):
+        head += f" (after {results['compile_time_s']:.1f} s compiling, once on this machine)"
     if results.get("a_v") is None:
         return f"{head}, {results.get('error', 'no metrics')} -> {out}/metrics.json"
     return (

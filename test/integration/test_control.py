@@ -338,7 +338,8 @@ def test_the_controller_in_the_compiled_loop_commands_as_it_does_from_python(
     np.testing.assert_array_equal(np.concatenate(in_loop.commands),
                                   np.concatenate(from_python.commands))  # fmt: skip
     record_a, record_b = compiled.record(), python.record()
-    record_a.pop("wall_time_s"), record_b.pop("wall_time_s")
+    for volatile in ("wall_time_s", "compile_time_s"):
+        record_a.pop(volatile), record_b.pop(volatile)
     assert record_a == record_b
     for name, series in compiled.timeseries.items():
         np.testing.assert_array_equal(series, python.timeseries[name], name)

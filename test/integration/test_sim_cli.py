@@ -19,23 +19,24 @@ STEP_S = load_params().numerics.physics_step_s
 
 def test_simulate_writes_metrics_and_timeseries(tmp_path, capsys):
     out = tmp_path / "run"
-    args = ["simulate", "--terrain", "iso8608", "--class", "E", "--seed", "3", "--level", "0",
-            "--fade", "2", "--speed", "1.5", "--duration", "4", "--suspension", "active",
+    args = ["simulate", "--terrain", "iso8608", "--class", "E", "--seed", "3", "--level", "6",
+            "--fade", "2", "--speed", "1.5", "--duration", "6", "--suspension", "active",
             "--set", "payload.mass_kg=8000", "--out", str(out)]  # fmt: skip
     assert main(args) == 0
     report = json.loads((out / "metrics.json").read_text())
     assert report["status"] == "finished"
-    assert report["sim_time_s"] == pytest.approx(4.0)
-    # the metrics start once the rear wheels (0.70 m in) are past the 2 m fade, at 1.5 m/s
-    assert report["window_from_s"] == pytest.approx((2.0 - 0.70) / 1.5, abs=STEP_S)
-    assert report["duration_s"] == pytest.approx(4.0 - report["window_from_s"], abs=STEP_S)
+    assert report["sim_time_s"] == pytest.approx(6.0)
+    # the metrics start once the rear wheels (0.70 m in) are past the level 6 m and the 2 m
+    # fade, at 1.5 m/s
+    assert report["window_from_s"] == pytest.approx((8.0 - 0.70) / 1.5, abs=STEP_S)
+    assert report["duration_s"] == pytest.approx(6.0 - report["window_from_s"], abs=STEP_S)
     assert set(report["axes"]) == {"seat_x", "seat_y", "seat_z"}
     assert len(report["wheels"]) == 6 and report["nt_n"] > 0
     assert report["params"]["payload.mass_kg"] == {"value": 8000.0, "status": "assumed"}
     assert report["run"]["suspension"] == "active" and report["run"]["class"] == "E"
     series = np.load(out / "timeseries.npz")
     n = series["t_s"].size
-    assert n == round(4.0 / STEP_S) and series["truth_wheel_load_n"].shape == (n, 6)
+    assert n == round(6.0 / STEP_S) and series["truth_wheel_load_n"].shape == (n, 6)
     assert series["seat_specific_force_m_s2"][:, 2].mean() == pytest.approx(9.81, rel=0.02)
     assert "finished" in capsys.readouterr().err
     assert main(["summary", str(out)]) == 0

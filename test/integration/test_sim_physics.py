@@ -361,7 +361,7 @@ def test_every_terrain_option_starts_level_and_at_rest(case, tmp_path):
 @pytest.mark.parametrize(
     ("given", "message"),
     [({"terrain": "iso8608", "level_m": 2.0},
-      "at least 6.0 m (ISO 8608: --level, the level_m option)"),
+      "one of 6.0 m clears every tyre; ISO 8608: --level, the level_m option"),
      ({"profile": "rough_start.csv"}, "rough_start.csv is not level under the machine")],
 )  # fmt: skip
 def test_a_terrain_that_is_not_level_under_the_machine_is_refused(given, message, tmp_path):

@@ -26,6 +26,7 @@ from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import VDV_ACTION_M_S175, VDV_LIMIT_M_S175
 from xt28_metrics.report import a_w_by_direction
+from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_opt.calibration.targets import load_targets, shipped_targets
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
@@ -162,6 +163,27 @@ class Study:
                 f"{terrain}: the unsuspended machine gave no metrics ({result.status})"
             )
         return result.report | {"status": result.status}
+
+    def kernel_jobs(self, folder: Path) -> list[VerifyJob]:
+        """One short recorded run (bag and time series, into `folder`) of each kind of run the
+        study makes: its baselines and problems on the point tyre and on its verification
+        tyre, on the terrain whose metrics start first. Run once, they compile every kernel the
+        study uses (`xt28 compile`); the design is each space's middle one."""
+        terrain = min(self.config.terrains, key=lambda t: self._shortest_run_s(t))
+        duration = self._shortest_run_s(terrain)
+        spaces = [UNSUSPENDED, *(self.spaces[name] for name in self.config.problems)]
+        jobs = []
+        for tire in dict.fromkeys(("point", self.config.verify_tire)):
+            for space in spaces:
+                x = [sum(v.bounds) / 2.0 for v in space.variables]
+                task = self.task(terrain, space, x, bag=False, tire=tire, duration_s=duration)
+                jobs.append(VerifyJob(task, str(Path(folder) / tire / space.name)))
+        return jobs
+
+    def _shortest_run_s(self, terrain: str) -> float:
+        """The shortest run of `terrain` with metrics: its window's start and their minimum."""
+        config, _ = self.config.terrains[terrain].build()
+        return config.metrics_from_s() + MIN_DURATION_S
 
     def check_checkpoints(self, table: StudyTable) -> None:
         """Every checkpoint there is must be one this study can resume from: a damaged,

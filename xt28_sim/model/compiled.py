@@ -76,11 +76,13 @@ def seam(verb, what: str) -> dict:
 
 
 class _CompileReport(event.Listener):
-    """Reports each top-level cold compile (a cache miss): what, and how long it took."""
+    """Reports each top-level cold compile (a cache miss): what, and how long it took; keeps
+    this process's total (`compile_seconds`), so a run can count it apart from its run time."""
 
     def __init__(self) -> None:
         self._depth = 0
         self._started = 0.0
+        self.total_s = 0.0
 
     def on_start(self, ev: event.Event) -> None:
         self._depth += 1
@@ -94,10 +96,17 @@ class _CompileReport(event.Listener):
         self._depth -= 1
         if self._depth == 0:
             took = time.perf_counter() - self._started
+            self.total_s += took
             print(f"xt28: compiled in {took:.1f} s", file=sys.stderr, flush=True)
 
 
-event.register("numba:compile", _CompileReport())
+_REPORT = _CompileReport()
+event.register("numba:compile", _REPORT)
+
+
+def compile_seconds() -> float:
+    """The time this process has spent compiling kernels so far (cache misses only), s."""
+    return _REPORT.total_s
 
 
 @compiled

@@ -36,7 +36,7 @@ from xt28_sim.physics.plant_states import PlantStates, StateLog
 from xt28_sim.physics.stepping import CApiStepping, ControlLoop, Model, PythonApiStepping
 from xt28_sim.physics.suspension import SuspensionElement, make_element
 from xt28_sim.physics.tires import make_tire
-from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
+from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
 
 ARMS = list(range(0, 12, 2))
 WHEELS = list(range(1, 12, 2))
@@ -172,7 +172,7 @@ class XT28Plant:
         tilt = np.array(
             pybullet.getMatrixFromQuaternion([0.0, math.sin(pitch / 2), 0.0, math.cos(pitch / 2)])
         ).reshape(3, 3)
-        ground = 0.5 * sum(self.terrain.height_slope(x_start_m, k)[0] for k in (LEFT, RIGHT))
+        ground = ground_height_m(self.terrain, x_start_m)
         origin = np.array([x_start_m, 0.0, ground + heave]) + com - tilt @ com
         self.body = pybullet.createMultiBody(
             baseMass=g.sprung.mass_kg,

@@ -37,6 +37,7 @@ from xt28_metrics.streaming import (
 )
 from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_sim.model.commands import KINDS
+from xt28_sim.model.compiled import compile_seconds
 from xt28_sim.model.controller_interface import Controller, ControllerContext, NoOpController
 from xt28_sim.model.geometry import CORNERS, Geometry, StaticState
 from xt28_sim.model.params import MachineParams
@@ -45,14 +46,16 @@ from xt28_sim.physics.drives import DEFAULT_DRIVE
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
-from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
+from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
 
 BLOCK_S = 1.0
 START_MARGIN_M = 0.04
 """The rear tyres start this far inside the profile's first point."""
-LEVEL_START_M = 0.005
-"""The most the ground's height may vary under the machine at its start (5 mm, a tenth of a
-tyre's static deflection): a run starts at rest, in its statics on level ground."""
+LEVEL_START_M = 0.002
+"""The most a tyre may meet the ground at the start deeper or shallower than on level ground (2
+mm: a front tyre's load 5 % off its static): a run starts at rest, in its statics on level
+ground. Checked over each tyre's undeformed circle, so ground rising ahead of a tyre counts only
+where it reaches into it."""
 
 
 @dataclass
@@ -112,19 +115,29 @@ class RunConfig:
         return x_start - reach, x_start + travel + reach
 
     def _require_level_start(self) -> None:
-        """The ground under the machine at its start, tyre edge to tyre edge, is level."""
-        rear = self.start_m() + min(self.params.geometry.wheel_x_m) - self.params.tire.radius_m
-        x = np.linspace(rear, self.front_m(), 601)
-        heights = np.concatenate([self.terrain.track_heights(x, k) for k in (LEFT, RIGHT)])
-        spread = float(heights.max() - heights.min())
-        if spread > LEVEL_START_M:
+        """The tyres meet the ground at the start as on level ground (`LEVEL_START_M`)."""
+        p, x_start = self.params, self.start_m()
+        ground, radius = ground_height_m(self.terrain, x_start), p.tire.radius_m
+        static = Geometry(p).static_state()
+        sink = static.wheel_load_n / p.tire.vertical_stiffness_n_per_m
+        worst, at = 0.0, ("", 0.0)
+        for i, corner in enumerate(CORNERS):
+            centre = x_start + static.wheel_x_m[i]
+            x = centre + np.linspace(-radius, radius, 265)
+            lift = np.sqrt(np.maximum(radius**2 - (x - centre) ** 2, 0.0))
+            rim = ground + radius - sink[i] - lift  # the undeformed tyre's underside
+            z = self.terrain.track_heights(x, LEFT if corner.endswith("l") else RIGHT)
+            change = np.abs(np.maximum(z - rim, 0.0) - np.maximum(ground - rim, 0.0))
+            if change.max() > worst:
+                worst, at = float(change.max()), (corner, float(x[np.argmax(change)]))
+        if worst > LEVEL_START_M:
             raise InputError(
-                f"{self.terrain.name} is not level under the machine at its start: from x = "
-                f"{rear:.2f} to {self.front_m():.2f} m its heights differ by {spread * 1e3:.0f} "
-                f"mm (at most {LEVEL_START_M * 1e3:g} mm); a run starts at rest on level ground: "
-                f"give the terrain a level start of at least "
-                f"{math.ceil((self.front_m() - self.terrain.x0_m) * 10) / 10:.1f} m "
-                f"(ISO 8608: --level, the level_m option)"
+                f"{self.terrain.name} is not level under the machine at its start: the "
+                f"{at[0]} tyre meets it {worst * 1e3:.0f} mm off level ground at x = "
+                f"{at[1]:.2f} m (at most {LEVEL_START_M * 1e3:g} mm); a run starts at rest on "
+                f"level ground: give the terrain a level start (one of "
+                f"{math.ceil((self.front_m() - self.terrain.x0_m) * 10) / 10:.1f} m clears "
+                f"every tyre; ISO 8608: --level, the level_m option)"
             )
 
     def front_m(self) -> float:
@@ -156,6 +169,7 @@ class RunResult:
     status: str
     sim_time_s: float
     wall_time_s: float
+    """The run's own time on the wall clock, without `compile_time_s`."""
     report: dict[str, Any]
     """The xt28_metrics report (null metrics if the run ended too early for them)."""
     bump_stop_contacts: int
@@ -180,6 +194,8 @@ class RunResult:
     """Largest share of the cylinder stroke left at rest on either side (towards fully closed
     or fully extended) that any corner used: 1 at a bump stop."""
     timeseries: dict[str, np.ndarray] | None = None
+    compile_time_s: float = 0.0
+    """Wall time the run spent compiling kernels (their first use on this machine: once)."""
 
     def record(self) -> dict[str, Any]:
         """The run's metrics and end state: what metrics.json, the simulator node's result and
@@ -188,6 +204,7 @@ class RunResult:
             "status": self.status,
             "sim_time_s": self.sim_time_s,
             "wall_time_s": self.wall_time_s,
+            "compile_time_s": self.compile_time_s,
             "bump_stop_contacts": self.bump_stop_contacts,
             "wheel_lift_offs": self.wheel_lift_offs,
             "peak_roll_rad": self.peak_roll_rad,
@@ -235,6 +252,7 @@ class RunSession:
         config.validate()
         self.config = config
         self.started = time.perf_counter()
+        self.compiled_before = compile_seconds()
         params = config.params
         x_start = config.start_m()
         self.plant = XT28Plant(
@@ -378,10 +396,12 @@ class RunSession:
         """The run's outcome and metrics (over the steps that passed the end-state checks)."""
         sim_time = self.steps_checked * self.dt
         report = self._metrics.report(self.config.exposure_hours, sim_time, self.status)
+        compiling = compile_seconds() - self.compiled_before
         return RunResult(
             status=self.status,
             sim_time_s=sim_time,
-            wall_time_s=time.perf_counter() - self.started,
+            wall_time_s=time.perf_counter() - self.started - compiling,
+            compile_time_s=compiling,
             report=report,
             bump_stop_contacts=self.plant.bump_stop_contacts,
             wheel_lift_offs=self._checks.lift_offs,

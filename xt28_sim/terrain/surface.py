@@ -61,3 +61,8 @@ class Terrain(Protocol):
         """The terrain on a uniform grid, linear between its points: what the compiled tyres
         read (every look-up above agrees with it)."""
         ...
+
+
+def ground_height_m(terrain: Terrain, x_m: float) -> float:
+    """The ground's height at x, between the two tracks: where a machine standing there is."""
+    return 0.5 * sum(terrain.height_slope(x_m, track)[0] for track in (LEFT, RIGHT))
