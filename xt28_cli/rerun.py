@@ -15,6 +15,7 @@ from pathlib import Path
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
+from xt28_metrics.json_output import read_json
 from xt28_opt.study.config import StudyConfig
 from xt28_opt.study.evaluation import CONSTRAINTS, OBJECTIVES, evaluate
 from xt28_opt.study.study import Study
@@ -30,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     saved = args.study / "study.json"
     if not saved.is_file():
         raise InputError(f"{args.study}: not a study folder (no study.json)")
-    config = StudyConfig.from_dict(json.loads(saved.read_text()), str(saved))
+    config = StudyConfig.from_dict(read_json(saved, "study.json"), str(saved))
     row = StudyTable(args.study / "study.csv").find(args.run_id)
     terrain, _, name = str(row["problem"]).partition("/")
     study = Study(config, args.study)

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from xt28_metrics.errors import InputError
+from xt28_metrics.json_output import read_json
 
 COLUMNS = (
     ("run", 28, "{}"),
@@ -25,12 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def row(directory: Path) -> list[str]:
     path = directory / "metrics.json"
-    try:
-        report = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file (not an xt28 simulate output?)") from None
-    except (OSError, json.JSONDecodeError) as exc:
-        raise InputError(f"{path}: cannot read: {exc}") from None
+    if not path.exists():
+        raise InputError(f"{path}: no such file (not an xt28 simulate output?)")
+    report = read_json(path, "metrics.json")
     peak = max((w["max_n"] for w in (report.get("wheels") or {}).values()), default=None)
     kilo = [None if v is None else v / 1e3 for v in (report.get("nt_n"), peak)]
     values = (directory.name, report.get("status", "?"), report.get("a_v"),

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from xt28_metrics.errors import CsvError
+from xt28_metrics.text_file import ENCODING, encoding_problem
 
 DELIMITERS = (",", ";", "\t")
 """Accepted separators, found from the header row; with ';' (spreadsheets in locales that write
@@ -36,7 +37,7 @@ def _csv_rows(path: Path) -> Iterator[tuple[_Layout, Iterator[list[str]]]]:
     ',', ';', tab found in the header row.
     """
     try:
-        with path.open(newline="", encoding="utf-8-sig") as handle:
+        with path.open(newline="", encoding=ENCODING) as handle:
             first = handle.readline()
             delimiter = next((d for d in DELIMITERS if d in first), ",")
             header = [h.strip() for h in next(csv.reader([first], delimiter=delimiter), [])]
@@ -46,7 +47,9 @@ def _csv_rows(path: Path) -> Iterator[tuple[_Layout, Iterator[list[str]]]]:
         raise CsvError(f"{path}: no such file") from None
     except IsADirectoryError:
         raise CsvError(f"{path}: is a folder, not a CSV file") from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+    except UnicodeDecodeError as exc:
+        raise CsvError(encoding_problem(path, exc)) from None
+    except (OSError, csv.Error) as exc:
         raise CsvError(f"{path}: cannot read: {exc}") from None
 
 

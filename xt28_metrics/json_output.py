@@ -1,4 +1,5 @@
-"""JSON as xt28 writes it: strict JSON, where a number that is not finite becomes null.
+"""JSON as xt28 writes it: strict JSON, where a number that is not finite becomes null; and
+JSON as xt28 reads it back (`read_json`), with one-line errors.
 
 Python's json module writes NaN and Infinity, which JSON does not have and many readers refuse;
 every report, result and table xt28 writes goes through `dumps` instead.
@@ -12,6 +13,9 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+
+from xt28_metrics.errors import InputError
+from xt28_metrics.text_file import read_text
 
 
 def finite_or_none(value: float) -> float | None:
@@ -47,3 +51,14 @@ def non_finite(value: Any, where: str = "") -> list[str]:
 def dumps(value: Any, **kwargs: Any) -> str:
     """json.dumps of `plain(value)`; never writes NaN or Infinity."""
     return json.dumps(plain(value), allow_nan=False, **kwargs)
+
+
+def read_json(path, what: str = "file", error: type[InputError] = InputError) -> Any:
+    """The document a JSON file holds; `error`, one line naming the file, if it is missing,
+    unreadable, not UTF-8 (`text_file`) or not JSON (where the parser stopped)."""
+    text = read_text(path, error)
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise error(f"{path}: not a valid {what} (line {exc.lineno}, column {exc.colno}: "
+                    f"{exc.msg})") from None  # fmt: skip

@@ -10,19 +10,32 @@ from pathlib import Path
 import yaml
 
 from xt28_metrics.errors import InputError
+from xt28_metrics.text_file import read_text
+
+
+def read_yaml(path: str | Path, what: str = "file", error: type[InputError] = InputError):
+    """The document a YAML file holds; `error`, one line naming the file, if it is missing,
+    unreadable, not UTF-8 (`text_file`) or not YAML (where the parser stopped, and why)."""
+    path = Path(path)
+    if not path.exists():
+        raise error(f"{path}: no such {what}")
+    text = read_text(path, error)
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise error(f"{path}: not valid YAML{where}: {problem}") from None
 
 
 def read_mapping(
     path: Path, what: str, expected: str, error: type[InputError] = InputError
 ) -> dict:
-    """The mapping a YAML file holds; a missing, unreadable or non-mapping file raises `error`
-    naming the file (`what`: the kind of file, `expected`: what its top level should be)."""
-    try:
-        document = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise error(f"{path}: no such {what}") from None
-    except (OSError, yaml.YAMLError) as exc:
-        raise error(f"{path}: cannot read: {exc}") from None
+    """The mapping a YAML file holds (`read_yaml`); a file whose top level is not one raises
+    `error` naming the file (`what`: the kind of file, `expected`: what its top level should
+    be)."""
+    document = read_yaml(path, what, error)
     if not isinstance(document, dict):
         raise error(f"{path}: expected {expected}")
     return document

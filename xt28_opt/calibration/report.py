@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import json
 import time
 from pathlib import Path
 
@@ -26,6 +25,7 @@ import numpy as np
 
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
+from xt28_metrics.json_output import read_json
 from xt28_opt.calibration.evaluation import RunTask, record
 from xt28_opt.calibration.fit import Calibration
 from xt28_opt.calibration.measurement import SIGNALS, Measurement, measurement_of_bag
@@ -204,8 +204,8 @@ def calibrated_options(options: RunOptions, folder: str | Path) -> RunOptions:
             f"{folder}: not an xt28 calibrate output (no calibration.json, params.yaml)"
         )
     try:
-        terrain = json.loads(summary_file.read_text())["terrain_options"]
-    except (json.JSONDecodeError, KeyError, TypeError) as exc:
+        terrain = read_json(summary_file, "calibration.json")["terrain_options"]
+    except (KeyError, TypeError) as exc:
         raise InputError(f"{summary_file}: cannot read its terrain options ({exc})") from None
     kept = {k: float(v) for k, v in terrain.items() if k in options.terrain_reads}
     return dataclasses.replace(options, params_file=str(params_file), **kept)

@@ -25,6 +25,7 @@ import numpy as np
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import VDV_ACTION_M_S175, VDV_LIMIT_M_S175
+from xt28_metrics.json_output import read_json
 from xt28_metrics.report import a_w_by_direction
 from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_opt.calibration.targets import load_targets, shipped_targets
@@ -101,7 +102,7 @@ class Study:
                 raise InputError(
                     f"{self.folder} holds a study: --resume it or choose another --out"
                 )
-            if json.loads(saved.read_text()) != json.loads(self.config.fingerprint()):
+            if read_json(saved, "study.json") != json.loads(self.config.fingerprint()):
                 raise InputError(f"{saved}: the study there has other settings; not resumed")
         elif resume:
             raise InputError(f"{self.folder}: no study to resume")

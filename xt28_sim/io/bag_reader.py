@@ -31,6 +31,8 @@ from mcap.records import Channel, Chunk, Footer, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 from zstandard import ZstdError
 
+from xt28_metrics.errors import InputError
+from xt28_metrics.yaml_file import read_yaml
 from xt28_sim.io.errors import BagError
 from xt28_sim.io.rosbag import RECORDING, parse_offered
 from xt28_sim.model.topics import Qos, absolute
@@ -216,13 +218,15 @@ def _metadata_yaml(path: Path, notes: list[str]) -> tuple[dict | None, str | Non
         notes.append("no metadata.yaml: the topics come from the storage file")
         return None, None
     try:
-        document = yaml.safe_load(path.read_text())
+        document = read_yaml(path, "metadata.yaml")
         info = document["rosbag2_bagfile_information"]
         if not isinstance(info, dict) or not isinstance(
             info.get("topics_with_message_count", []), list
         ):
             raise TypeError("not a rosbag2 metadata mapping")
-    except (OSError, UnicodeDecodeError, yaml.YAMLError, TypeError, KeyError) as exc:
+    except InputError as exc:
+        return None, str(exc).removeprefix(f"{path}: ")
+    except (TypeError, KeyError) as exc:
         reason = type(exc).__name__ if not str(exc) else str(exc).splitlines()[0]
         return None, reason or "empty"
     return info, None
