@@ -12,6 +12,7 @@ that are not finite (hours to a threshold under zero vibration) are null.
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import asdict
 from typing import Any
@@ -46,6 +47,13 @@ def a_w_by_direction(report: dict[str, Any]) -> dict[str, float | None]:
 
 
 REPORT_METRICS = ("a_v", "vdv_max_unfactored", "vdv_max_factored", "a8", "vdv_exposure")
+METRIC_RANGES = {  # key: (lowest, highest) value its definition allows, SI units
+    **dict.fromkeys(REPORT_METRICS, (0.0, math.inf)),  # roots of means of squares and 4th powers
+    "nt_n": (0.0, math.inf),  # a sum of r.m.s. dynamic wheel loads
+}
+"""What each scalar metric of a report can be, by its definition: a_v (m/s²), the VDVs
+(m/s^1.75), A(8) (m/s²) and Nt (N) are sums and roots of squares, never negative. A target or
+a limit outside its range cannot be met by any run."""
 
 
 def no_metrics_report(

@@ -294,3 +294,23 @@ def test_the_models_own_bag_calibrates_from_cost_zero_at_any_duration(tmp_path, 
     problem, _ = bag_problem(tmp_path / "run" / "bag", {}, {}, signals, 0.1, [])
     residuals = problem.residuals([evaluate(problem.tasks[0])])
     assert len(residuals) > 50 and np.all(residuals == 0.0), np.abs(residuals).max()
+
+
+@pytest.mark.parametrize("metric", ["a_v", "vdv", "vdv_8h", "nt_kn"])
+def test_a_target_no_run_can_give_is_refused(tmp_path, metric):
+    """a_v: {value: -0.5, tolerance: 0.1} was taken and fitted (the stiffness driven to its
+    bound, reported identifiable); every metric's range is its definition's
+    (`xt28_metrics.report.METRIC_RANGES`), for fitted and compared targets alike."""
+    from xt28_metrics.errors import InputError
+
+    def targets(value, tolerance="0.1"):
+        path = tmp_path / f"t{value}.yaml"
+        path.write_text(f"source: x\nruns:\n  r:\n    run: {{terrain: track}}\n    metrics: "
+                        f"{{{metric}: {{value: {value}, tolerance: {tolerance}}}}}\n")  # fmt: skip
+        return path
+
+    with pytest.raises(InputError, match=rf"r: {metric}: value -0.5 .* is impossible: {metric} "
+                       r"is at least 0 "):  # fmt: skip
+        load_targets(targets(-0.5))
+    assert load_targets(targets(0.0)).runs["r"].targets[0].value == 0.0  # standing still
+    assert load_targets(targets(2.5)).runs["r"].targets[0].value == 2.5

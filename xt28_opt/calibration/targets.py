@@ -18,10 +18,12 @@ from pathlib import Path
 
 from xt28_control.laws import STRATEGIES
 from xt28_metrics.errors import InputError
+from xt28_metrics.report import METRIC_RANGES
 from xt28_metrics.yaml_file import mapping_of, read_mapping, typed
 from xt28_sim.run.options import RunOptions
 
-METRICS = {  # name: (key of a run's metrics report, factor to the name's unit, unit)
+METRICS = {  # name: (key of a run's metrics report, factor to the name's unit, unit); the
+    # values a target may give are the key's METRIC_RANGES in that unit
     "nt_kn": ("nt_n", 1e-3, "kN"),
     "a_v": ("a_v", 1.0, "m/s²"),
     "vdv": ("vdv_max_unfactored", 1.0, "m/s^1.75"),
@@ -121,6 +123,12 @@ def _run(where: str, name: str, value) -> TargetRun:
     for metric, entry in metrics.items():
         entry = mapping_of(where, f"{what}: {metric}", entry, {"value", "tolerance"})
         target = typed(where, f"{what}: {metric}: value", entry.get("value"), "float")
+        key, factor, unit = METRICS[metric]
+        low, high = (bound * factor for bound in METRIC_RANGES[key])
+        if not low <= target <= high:
+            span = f"at least {low:g}" if math.isinf(high) else f"in [{low:g}, {high:g}]"
+            raise InputError(f"{where}: {what}: {metric}: value {target:g} {unit} is impossible: "
+                             f"{metric} is {span} {unit} by its definition")  # fmt: skip
         tolerance = entry.get("tolerance")
         if tolerance is not None:
             tolerance = typed(where, f"{what}: {metric}: tolerance", tolerance, "float")
