@@ -25,6 +25,7 @@ from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.controller_interface import NoOpController
+from xt28_sim.physics.tires import tire_summaries
 from xt28_sim.run.options import (
     DRIVE_CHOICES,
     TERRAINS,
@@ -99,8 +100,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     parser.add_argument(
         "--tire", choices=TIRES, default=defaults.tire,
-        help="point: one radial spring-damper (the optimiser's); enveloping: radial springs "
-        "over the lower rim (verification); default %(default)s",
+        help=f"{tire_summaries()}; default %(default)s",
     )  # fmt: skip
     parser.add_argument(
         "--drive", choices=DRIVE_CHOICES, default=defaults.drive,

@@ -50,6 +50,6 @@ def run(args: argparse.Namespace) -> int:
     profile.to_csv(args.out)
     print(f"wrote {args.out}: x = {profile.x0_m:g} to {profile.x_end_m:g} m", file=sys.stderr)
     if args.plot:
-        plot_terrain(profile, args.plot, skip_m)
+        plot_terrain(profile, args.plot, skip_m, f"{args.out.name}: {profile.name}")
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0

@@ -56,7 +56,7 @@ def test_parameter_file_errors(tmp_path):
     with pytest.raises(ParameterError, match=r"missing parameter 'mass\.arm_kg'"):
         load_params(broken)
     broken.write_text("tire: [1, 2")
-    with pytest.raises(ParameterError, match="cannot read"):
+    with pytest.raises(ParameterError, match=r"b.yaml: not valid YAML at line 1, column \d+: "):
         load_params(broken)
 
 

@@ -48,19 +48,23 @@ class Channel:
 
 
 class Signal(NamedTuple):
-    """A signal a calibration may fit: the topic it comes from, and its columns (a joint
-    state's by joint name, in any order in the message)."""
+    """A signal a calibration may fit: the topic it comes from, its columns (a joint state's by
+    joint name, in any order in the message), what it is and its unit (plots, reports)."""
 
     topic: Topic
     columns: tuple[str, ...]
+    quantity: str
+    unit: str
 
 
 SIGNALS = {
-    "seat": Signal(topics.SEAT_IMU, ("x", "y", "z")),  # m/s², the seat signal the metrics weight
-    "chassis_rate": Signal(topics.CHASSIS_IMU, ("roll", "pitch", "yaw")),  # rad/s
-    "arm_angle": Signal(topics.ARM_STATES, tuple(topics.ARM_JOINTS)),  # rad
-    "wheel_load": Signal(topics.WHEEL_LOADS, tuple(topics.WHEEL_JOINTS)),  # N
-}
+    "seat": Signal(topics.SEAT_IMU, ("x", "y", "z"),
+                   "seat acceleration, ISO 2631-1 weighted", "m/s²"),  # the metrics' signal
+    "chassis_rate": Signal(topics.CHASSIS_IMU, ("roll", "pitch", "yaw"),
+                           "chassis angular rate", "rad/s"),
+    "arm_angle": Signal(topics.ARM_STATES, tuple(topics.ARM_JOINTS), "arm angle", "rad"),
+    "wheel_load": Signal(topics.WHEEL_LOADS, tuple(topics.WHEEL_JOINTS), "wheel load", "N"),
+}  # fmt: skip
 
 
 MACHINE_NOISE = {"seat": 0.016, "chassis_rate": 0.003, "arm_angle": 0.0005}

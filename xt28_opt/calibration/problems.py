@@ -14,8 +14,8 @@ import numpy as np
 
 from xt28_opt.calibration.evaluation import RunTask
 from xt28_opt.calibration.features import Features, residuals
-from xt28_opt.calibration.measurement import Measurement
-from xt28_opt.calibration.targets import TargetRun
+from xt28_opt.calibration.measurement import SIGNALS, Measurement
+from xt28_opt.calibration.targets import METRICS, TargetRun
 
 FAILED_RESIDUAL = 1e3
 """Every residual of a trial whose run did not finish (it tipped over, went unstable, or its
@@ -48,6 +48,14 @@ class CalibrationProblem:
     def group_of(self, residual: str) -> str:
         """The plot panel a residual goes in."""
         raise NotImplementedError
+
+    def axis_label(self, group: str) -> str:
+        """What a plot panel's values are, with their unit."""
+        raise NotImplementedError
+
+    def tick_label(self, residual: str) -> str:
+        """A residual's name within its panel."""
+        return residual.removeprefix(self.group_of(residual)).strip()
 
     def failed(self, results: list[dict]) -> str:
         """Why a trial's runs gave no residuals ('' if they did)."""
@@ -96,6 +104,13 @@ class TargetsProblem(CalibrationProblem):
     def group_of(self, residual: str) -> str:
         return residual.split(" ")[0]
 
+    def axis_label(self, group: str) -> str:
+        return "metric, in its unit (on each tick)"
+
+    def tick_label(self, residual: str) -> str:
+        metric = residual.split(" ")[-1]
+        return f"{metric}, {METRICS[metric][2]}"
+
 
 @dataclass
 class BagProblem(CalibrationProblem):
@@ -132,3 +147,9 @@ class BagProblem(CalibrationProblem):
     def group_of(self, residual: str) -> str:
         """'seat x 2 Hz' -> 'seat x'; 'wheel_load wheel_fl mean' -> 'wheel_load'."""
         return residual.rsplit(" ", 2)[0]
+
+    def axis_label(self, group: str) -> str:
+        signal = SIGNALS[group.split(" ")[0]]
+        if group == "wheel_load":
+            return f"{signal.quantity}: mean, std. deviation, {signal.unit}"
+        return f"{signal.quantity}:\noctave-band power, ({signal.unit})²"

@@ -26,11 +26,11 @@ import numpy as np
 from xt28_metrics import json_output
 from xt28_metrics.errors import InputError
 from xt28_metrics.json_output import read_json
+from xt28_opt.calibration import plots
 from xt28_opt.calibration.evaluation import RunTask, record
 from xt28_opt.calibration.fit import Calibration
 from xt28_opt.calibration.measurement import SIGNALS, Measurement, measurement_of_bag
 from xt28_opt.calibration.parameters import machine_values, terrain_values
-from xt28_opt.calibration.plots import features_plot, spectra_plot, timeseries_plot
 from xt28_opt.calibration.problems import CalibrationProblem
 from xt28_sim.io.bag_reader import open_bag
 from xt28_sim.model.params import MachineParams
@@ -81,7 +81,7 @@ def write_outputs(
     summary = summary_of(calibration, problem, source, command, terrain)
     (out / "calibration.json").write_text(json_output.dumps(summary, indent=2) + "\n")
     _write_csvs(out, calibration, problem)
-    features_plot(out / "fit.png", residual_rows(calibration, problem), problem.group_of)
+    plots.save(plots.features_figure(residual_rows(calibration, problem), problem), out / "fit.png")
     if record_runs:
         models = {}
         for task, name in zip(problem.tasks, problem.run_names, strict=True):
@@ -100,10 +100,12 @@ def _plot_runs(out: Path, problem: CalibrationProblem, models: dict[str, Measure
     """spectra.png (a bag: data against the calibrated model) and timeseries.png."""
     data = problem.measured
     if data is not None:
-        spectra_plot(out / "spectra.png", data, models["bag"], dict(problem.tasks[0].noise))
-        timeseries_plot(out / "timeseries.png", {"data": data, "calibrated model": models["bag"]})
+        noise = dict(problem.tasks[0].noise)
+        plots.save(plots.spectra_figure(data, models["bag"], noise), out / "spectra.png")
+        series = {"data": data, "calibrated model": models["bag"]}
     else:
-        timeseries_plot(out / "timeseries.png", {f"{n} (calibrated)": m for n, m in models.items()})
+        series = {f"{n} (calibrated)": m for n, m in models.items()}
+    plots.save(plots.timeseries_figure(series), out / "timeseries.png")
 
 
 def _record(folder: Path, task: RunTask) -> None:

@@ -172,9 +172,14 @@ class _Tire:
 
 
 class PointTire(_Tire):
-    """Radial spring-damper at the point under the wheel centre."""
+    """One radial spring-damper at the point under the wheel centre (the study optimises on it).
 
-    def __init__(self, params: TireParams, terrain: Terrain, dt_s: float) -> None:
+    Its spring needs no calibration against a load: `nominal_load_n` is not used.
+    """
+
+    def __init__(
+        self, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float = 0.0
+    ) -> None:
         self.p = params
         self.grid = terrain.grid()
         self.slip = slip = SlipForces(params, dt_s)
@@ -261,7 +266,8 @@ class LevelContact:
 
 
 class RadialSpringTire(_Tire):
-    """Radial springs over the lower rim; each force is normal to the local surface it touches.
+    """Independent radial springs over the lower rim, each force normal to the surface it
+    touches (for comparison; numpy: it steps through pybullet's Python API).
 
     Each spring's free length is the tyre radius; its distance to the ground along its ray is
     found by fixed-point iteration on the profile, which gives its contact point. Each spring
@@ -375,7 +381,8 @@ class RadialSpringTire(_Tire):
 
 
 class TandemCamTire(_Tire):
-    """A radial spring-damper on the effective road of Schmeitz's tandem elliptical cams.
+    """The point tyre's spring-damper on the effective road of Schmeitz's tandem elliptical
+    cams (the study verifies on it).
 
     Two cams of the shape (x / a_e)^c + (z / b_e)^c = 1 (a_e, b_e: the tyre radius scaled by
     `cam_length_per_radius`, `cam_height_per_radius`; c: `cam_order`) ride on the profile of
@@ -495,15 +502,26 @@ def _along(a: np.ndarray) -> np.ndarray:
 
 TireFactory = Callable[[TireParams, Terrain, float, float], TireModel]
 """Builds a tyre model from its parameters, the terrain, the physics step (s) and the nominal
-static load of one wheel (N)."""
+static load of one wheel (N): each model class is one."""
 
 TIRE_MODELS: dict[str, TireFactory] = {
-    "point": lambda params, terrain, dt_s, _load_n: PointTire(params, terrain, dt_s),
+    "point": PointTire,
     "enveloping": TandemCamTire,
     "radial_springs": RadialSpringTire,
 }
 """The tyre models by name: every choice of a tyre (command line, nodes, study configs) is one of
-these; a new model is a class with `forces` registered here."""
+these; a new model is a class with `forces` registered here. What each is: the first line of its
+class's docstring (`tire_summaries`)."""
+
+
+def tire_summaries() -> str:
+    """The tyre choices with what each is, for help texts ("point: ...; enveloping: ...")."""
+
+    def summary(model) -> str:
+        text = " ".join(model.__doc__.strip().split("\n\n")[0].split()).rstrip(".")
+        return text[0].lower() + text[1:]
+
+    return "; ".join(f"{name}: {summary(model)}" for name, model in TIRE_MODELS.items())
 
 
 def make_tire(

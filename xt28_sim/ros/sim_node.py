@@ -42,6 +42,7 @@ from xt28_sim.io.run_messages import block_messages, reading_messages, static_lo
 from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.ranges import range_of
+from xt28_sim.physics.tires import tire_summaries
 from xt28_sim.ros.contract import publisher, subscription
 from xt28_sim.ros.node_main import run_node
 from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
@@ -51,7 +52,6 @@ from xt28_sim.run.options import (
     DRIVE_CHOICES,
     PACINGS,
     TERRAINS,
-    TIRES,
     RunOptions,
     bag_set_up,
     results_json,
@@ -75,7 +75,7 @@ OPTION_DOCS = {
     "ahead of the machine)",
     "cross_slope_deg": "the terrain tilted across, degrees (> 0: left track higher)",
     "suspension": f"one of {', '.join(KINDS)}",
-    "tire": f"one of {', '.join(TIRES)}",
+    "tire": tire_summaries(),
     "drive": f"one of {', '.join(DRIVE_CHOICES)}",
     "seat_signal": f"what the run's seat metrics weight, one of {', '.join(SEAT_SIGNALS)}",
     "params_file": "machine parameter YAML ('' for the shipped one)",

@@ -29,19 +29,23 @@ def title_of(profile: TerrainProfile) -> str:
     return Path(profile.name).name if "/" in profile.name else profile.name
 
 
-def plot_terrain(profile: TerrainProfile, path: Path, skip_m: float = 0.0) -> None:
-    """Write a PNG: profile on top, PSD of both tracks with the ISO 8608 class bands below."""
+def plot_terrain(
+    profile: TerrainProfile, path: Path, skip_m: float = 0.0, title: str | None = None
+) -> None:
+    """Write a PNG: profile on top, PSD of both tracks with the ISO 8608 class bands below;
+    `title` (default: the profile's name) heads both."""
     import matplotlib.pyplot as plt
 
-    fig = terrain_figure(profile, skip_m)
+    fig = terrain_figure(profile, skip_m, title)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def terrain_figure(profile: TerrainProfile, skip_m: float = 0.0):
+def terrain_figure(profile: TerrainProfile, skip_m: float = 0.0, title: str | None = None):
     """The figure of `plot_terrain` (matplotlib, Agg)."""
+    title = title or title_of(profile)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -51,7 +55,7 @@ def terrain_figure(profile: TerrainProfile, skip_m: float = 0.0):
     x = profile.x_m
     for track, label in ((LEFT, "left track"), (RIGHT, "right track")):
         ax_z.plot(x, profile.z_m[:, track], lw=0.7, color=TRACK_COLOURS[track], label=label)
-    ax_z.set(xlabel="x (m)", ylabel="z (m)", title=title_of(profile))
+    ax_z.set(xlabel="x (m)", ylabel="z (m)", title=title)
     ax_z.legend(loc="upper right")
     n, psd = welch_psd(profile, skip_m)
     band = np.geomspace(max(n[0], 1e-3), n[-1], 200)
@@ -64,8 +68,7 @@ def terrain_figure(profile: TerrainProfile, skip_m: float = 0.0):
     ax_psd.set(
         xlabel="spatial frequency n (cycles/m)",
         ylabel="Gd(n) (m³)",
-        title=f"{title_of(profile)}: displacement PSD against the ISO 8608 classes A-H "
-        "(bands: half to double)",
+        title=f"{title}: displacement PSD against the ISO 8608 classes A-H (bands: half to double)",
     )
     ax_psd.set_ylim(max(psd[psd > 0].min(), 1e-12), None)
     ax_psd.legend(loc="lower left")

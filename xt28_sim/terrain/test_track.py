@@ -7,6 +7,7 @@ assumptions are in `data/test_track.md`. A measured profile in the same CSV form
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from importlib import resources
@@ -49,6 +50,9 @@ LENGTH_SCALES = (0.25, 2.5)
 just fits between its neighbours' centres (1.5 m apart)."""
 
 
+TRACK_NAME = "Skogforsk-style test track"
+
+
 def build_test_track(height_scale: float = 1.0, length_scale: float = 1.0) -> TerrainProfile:
     """The approximated track from `OBSTACLES`, x from 0 to 30 m on a 0.01 m grid, every
     obstacle's height and length scaled (its centre kept): the two unknowns of the real track
@@ -67,7 +71,7 @@ def build_test_track(height_scale: float = 1.0, length_scale: float = 1.0) -> Te
         bump = np.where(np.abs(u) < 0.5, ob.height_m * height_scale * np.cos(math.pi * u) ** 2, 0.0)
         for track in ob.tracks:
             z[:, track] += bump
-    name = "Skogforsk-style test track"
+    name = TRACK_NAME
     if (height_scale, length_scale) != (1.0, 1.0):
         name += f" (obstacles x{height_scale:.4g} high, x{length_scale:.4g} long)"
     return TerrainProfile(0.0, STEP_M, np.round(z, 6), name)
@@ -78,5 +82,5 @@ def shipped_test_track_path() -> Path:
 
 
 def load_test_track() -> TerrainProfile:
-    """The shipped test-track profile."""
-    return TerrainProfile.from_csv(shipped_test_track_path())
+    """The shipped test-track profile, named as the terrain it is (not by its file)."""
+    return dataclasses.replace(TerrainProfile.from_csv(shipped_test_track_path()), name=TRACK_NAME)
