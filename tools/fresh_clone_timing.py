@@ -1,0 +1,84 @@
+"""How long the README's two commands take on a fresh clone with an empty kernel cache.
+
+Clones this checkout's HEAD twice into a temporary folder and, in the first, times the phases
+of `make demo` (the set-up: venv, pinned dependencies and the pybullet bridge; `make kernels`,
+the one-time compile; the quick study) and, in the second, `make test` whole. Each clone gets
+an empty kernel cache of its own (NUMBA_CACHE_DIR); pip's download cache is the machine's, as
+on any machine that has installed Python packages before. Writes the figures, the commit and
+the date to bench/results/fresh_clone.json, which the README and docs/performance.md quote
+(test/unit/test_docs.py holds them to it).
+
+Run: `python tools/fresh_clone_timing.py [--no-test]` (about 12 minutes on 2 cores).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "bench" / "results" / "fresh_clone.json"
+
+
+def timed(command: list[str], cwd: Path, env: dict) -> tuple[float, str]:
+    """Wall time of a command (it must succeed) and its output."""
+    started = time.monotonic()
+    done = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True)
+    took = time.monotonic() - started
+    if done.returncode != 0:
+        sys.exit(
+            f"{' '.join(command)} failed in {cwd}:\n{done.stdout[-2000:]}{done.stderr[-4000:]}"
+        )
+    return took, done.stdout + done.stderr
+
+
+def clone(into: Path) -> dict:
+    """A fresh clone of HEAD at `into` and its environment (an empty kernel cache)."""
+    subprocess.run(["git", "clone", "--quiet", str(ROOT), str(into)], check=True)
+    return os.environ | {"NUMBA_CACHE_DIR": str(into.parent / f"{into.name}-kernels")}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-test", action="store_true", help="time make demo only")
+    args = parser.parse_args()
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, check=True,
+                            capture_output=True, text=True).stdout.strip()  # fmt: skip
+    result: dict = {"commit": commit, "date": time.strftime("%Y-%m-%d"), "cores": os.cpu_count(),
+                    "command": "python tools/fresh_clone_timing.py"}  # fmt: skip
+    with tempfile.TemporaryDirectory(prefix="xt28-fresh-") as tmp:
+        demo = Path(tmp) / "demo"
+        env = clone(demo)
+        set_up = [".venv/.xt28-installed", "xt28_sim/physics/xt28-bullet-bridge.so"]
+        setup, _ = timed(["make", *set_up], demo, env)
+        kernels, _ = timed(["make", "kernels"], demo, env)
+        study, output = timed(["make", "demo"], demo, env)
+        minutes = re.search(r"study quick: ([\d.]+) min", output)
+        result["make_demo"] = {
+            "setup_s": round(setup, 1),
+            "kernels_s": round(kernels, 1),
+            "study_s": round(study, 1),
+            "total_s": round(setup + kernels + study, 1),
+            "study_reported_min": float(minutes[1]) if minutes else None,
+        }
+        print(f"make demo: {result['make_demo']}", file=sys.stderr)
+        if not args.no_test:
+            test = Path(tmp) / "test"
+            total, output = timed(["make", "test"], test, clone(test))
+            counts = re.findall(r"(\d+) passed", output)
+            result["make_test"] = {"total_s": round(total, 1), "passed": [int(c) for c in counts]}
+            print(f"make test: {result['make_test']}", file=sys.stderr)
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(json.dumps(result, indent=2) + "\n")
+    print(f"wrote {OUT}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
