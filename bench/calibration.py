@@ -9,6 +9,7 @@ trial's Jacobian with it; the result is the same to the bit). Run: `python bench
 
 from __future__ import annotations
 
+import argparse
 import os
 import tempfile
 import time
@@ -16,6 +17,8 @@ from pathlib import Path
 
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
+
+from measured import add_record_option, record  # noqa: E402
 
 from xt28_cli.main import main  # noqa: E402
 from xt28_opt.calibration.fit import calibrate  # noqa: E402
@@ -33,6 +36,10 @@ TRUE = {
 
 
 def main_bench() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_record_option(parser)
+    args = parser.parse_args()
+    results = {}
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "truth"
         sets = [w for key, (value, _, _) in TRUE.items() for w in ("--set", f"{key}={value}")]
@@ -57,7 +64,16 @@ def main_bench() -> None:
             rate = result.runs / wall
             print(f"{workers} worker(s): {result.runs} runs in {wall:.1f} s, {rate:.2f} runs/s; "
                   f"largest error {100 * error:.3f} %")  # fmt: skip
+            results[f"{workers}_workers"] = {"runs": result.runs, "wall_s": wall,
+                                             "largest_error": error,
+                                             "cost_start": 0.5 * sum(r * r for r in
+                                                                     result.start_residuals),
+                                             "cost": result.cost}  # fmt: skip
         print(f"same result with 1 and 2 workers: {found[1] == found[2]}")
+    results["identical"] = found[1] == found[2]
+    results["speed_up"] = results["1_workers"]["wall_s"] / results["2_workers"]["wall_s"]
+    if args.record:
+        record("calibration", results)
 
 
 if __name__ == "__main__":

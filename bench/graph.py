@@ -10,6 +10,7 @@ Run: `python bench/graph.py` (the ROS domain is private to the benchmark).
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import tempfile
@@ -20,6 +21,8 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
+
+from measured import add_record_option, record  # noqa: E402
 
 from xt28_cli.main import main as xt28  # noqa: E402
 
@@ -40,8 +43,12 @@ def timed(command: str, options: list[str], out: Path) -> tuple[float, float]:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_record_option(parser)
+    args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    results = {"duration_s": DURATION_S}
     with tempfile.TemporaryDirectory() as tmp:
         for i, (name, options) in enumerate(CASES.items()):
             simulate, _ = timed("simulate", options, Path(tmp) / f"simulate_{i}")
@@ -49,6 +56,10 @@ def main() -> None:
             print(f"{name}: simulate RTF {DURATION_S / simulate:.1f}, graph RTF "
                   f"{DURATION_S / graph:.1f} (ratio {simulate / graph:.2f}; set-up "
                   f"{total - graph:.1f} s)")  # fmt: skip
+            results[name] = {"simulate_rtf": DURATION_S / simulate, "graph_rtf": DURATION_S / graph,
+                             "ratio": simulate / graph, "set_up_s": total - graph}  # fmt: skip
+    if args.record:
+        record("graph", results)
 
 
 if __name__ == "__main__":

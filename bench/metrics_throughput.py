@@ -16,6 +16,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
 import numpy as np  # noqa: E402
+from measured import add_record_option, record  # noqa: E402
 
 from xt28_metrics import WeightingFilter, WholeBodyVibration, seat_axes  # noqa: E402
 
@@ -34,6 +35,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=600.0, help="signal length (s)")
     parser.add_argument("--fs", type=float, default=1000.0, help="sampling rate (Hz)")
     parser.add_argument("--repeats", type=int, default=3)
+    add_record_option(parser)
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
@@ -48,6 +50,8 @@ def main() -> None:
     floor = best_of(args.repeats, bare_filters)
     print(f"{n} 3-axis samples at {args.fs:g} Hz ({args.seconds:g} s of signal), one core")
     print(f"bare weighting filters: {n / floor / 1e6:6.2f} M samples/s")
+    results = {"seconds": args.seconds, "fs_hz": args.fs, "samples": n,
+               "bare_m_samples_per_s": n / floor / 1e6, "chunks": {}}  # fmt: skip
     for chunk in (100, 1000, 10_000, n):
 
         def stream(chunk=chunk):
@@ -62,6 +66,10 @@ def main() -> None:
             f"({elapsed / floor:4.2f} x the bare filters, "
             f"{args.seconds / elapsed:8.0f} x real time)"
         )
+        results["chunks"]["whole" if chunk == n else str(chunk)] = {
+            "m_samples_per_s": n / elapsed / 1e6, "vs_bare": elapsed / floor}  # fmt: skip
+    if args.record:
+        record("metrics_throughput", results)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,8 @@ from pathlib import Path
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
+from measured import add_record_option, record  # noqa: E402
+
 from xt28_sim.io.bag_reader import read_metadata  # noqa: E402
 from xt28_sim.io.run_recorder import RunBagRecorder  # noqa: E402
 from xt28_sim.model.params import load_params  # noqa: E402
@@ -37,6 +39,7 @@ def timed_run(recorder: RunBagRecorder | None, series: bool = False) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    add_record_option(parser)
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
@@ -58,6 +61,12 @@ def main() -> None:
     )
     print(f"run with time series:  {kept:.3f} s, +{100 * (kept / base - 1):.0f} % "
           "(goal <= 25 %)")  # fmt: skip
+    if args.record:
+        record("recording", {
+            "duration_s": DURATION_S, "run_s": base, "run_with_bag_s": bag,
+            "bag_added": bag / base - 1.0, "series_added": kept / base - 1.0,
+            "messages": count, "bag_mb": size / 1e6, "us_per_message": (bag - base) / count * 1e6,
+        })  # fmt: skip
 
 
 if __name__ == "__main__":

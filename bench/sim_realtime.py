@@ -21,6 +21,8 @@ import numpy as np
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
+from measured import add_record_option, record  # noqa: E402
+
 from xt28_control.controller import SuspensionController  # noqa: E402
 from xt28_sim.model.params import load_params  # noqa: E402
 from xt28_sim.physics.bullet import pybullet  # noqa: E402
@@ -46,6 +48,7 @@ def bare_step_seconds(params, terrain, steps: int = 20_000) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    add_record_option(parser)
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
@@ -59,6 +62,7 @@ def main() -> None:
         ("enveloping tyre", "passive", "enveloping", None, 4.5),
         ("active L-EGH", "active", "point", "l_egh", 4.0),
     )
+    results = {"physics_step_ms": dt * 1e3, "duration_s": DURATION_S, "repeats": args.repeats}
     for name, suspension, tire, strategy, goal in cases:
         ratios, walls, bares = [], [], []
         for _ in range(args.repeats):
@@ -74,6 +78,12 @@ def main() -> None:
         print(f"runner, {name:16s}: {walls[best] * 1e6:6.1f} us/step = {ratios[best]:4.2f} x bare "
               f"({bares[best] * 1e6:.1f} us; goal <= {goal:g} x; all runs "
               f"{min(ratios):.2f}-{max(ratios):.2f} x), RTF {dt / walls[best]:5.1f}")  # fmt: skip
+        results[name] = {"us_per_step": walls[best] * 1e6,
+                         "bare_us_per_step": bares[best] * 1e6, "ratio": ratios[best],
+                         "ratio_min": min(ratios), "ratio_max": max(ratios),
+                         "rtf": dt / walls[best], "goal": goal}  # fmt: skip
+    if args.record:
+        record("sim_realtime", results)
 
 
 if __name__ == "__main__":

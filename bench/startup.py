@@ -13,6 +13,8 @@ import json
 import subprocess
 import sys
 
+from measured import add_record_option, record
+
 CHILD = """
 import json, time
 t0 = time.perf_counter()
@@ -34,7 +36,9 @@ print(json.dumps({"imports": t1 - t0, "build": t2 - t1, "first step": t3 - t2}))
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
+    add_record_option(parser)
     args = parser.parse_args()
+    runs = []
     for _ in range(args.repeats):
         out = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True,
                              check=True).stdout  # fmt: skip
@@ -42,6 +46,10 @@ def main() -> None:
         print(f"imports {t['imports']:.2f} s, plant build {t['build']:.2f} s, first step (the "
               f"compiled loop loaded) {t['first step']:.2f} s: {sum(t.values()):.2f} s "
               "(goal < 2 s warm)")  # fmt: skip
+        runs.append(t | {"total": sum(t.values())})
+    if args.record:
+        record("startup", {key: {"min": min(r[key] for r in runs), "max": max(r[key] for r in runs)}
+                           for key in runs[0]})  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ least 1.7 x faster than one. Run: `python bench/study_workers.py`.
 
 from __future__ import annotations
 
+import argparse
 import os
 import tempfile
 import time
@@ -17,6 +18,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
 import numpy as np  # noqa: E402
+from measured import add_record_option, record  # noqa: E402
 
 from xt28_opt.evaluators import make_evaluator  # noqa: E402
 from xt28_opt.study.design_space import load_design_spaces  # noqa: E402
@@ -47,6 +49,9 @@ def timed(workers: int, folder: Path) -> tuple[float, list[dict]]:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_record_option(parser)
+    args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         one, rows_one = timed(1, Path(tmp) / "one")
         two, rows_two = timed(2, Path(tmp) / "two")
@@ -55,6 +60,9 @@ def main() -> None:
         f"{DESIGNS} recorded 30 s runs: 1 worker {one:.1f} s, 2 workers {two:.1f} s, "
         f"speed-up {one / two:.2f} (goal >= 1.7); results identical: {same}"
     )
+    if args.record:
+        record("study_workers", {"designs": DESIGNS, "one_worker_s": one, "two_workers_s": two,
+                                 "speed_up": one / two, "identical": same})  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -2,10 +2,12 @@
 
 Clones this checkout's HEAD twice into a temporary folder and, in the first, times the phases
 of `make demo` (the set-up: venv, pinned dependencies and the pybullet bridge; `make kernels`,
-the one-time compile; the quick study) and, in the second, `make test` whole. Each clone gets
+the one-time compile; the quick study) and, in the second, `make test` whole; and, after the
+set-up, the README's first `xt28 simulate` on a cache of its own (what a first run compiles,
+and how the run counts it apart). Each clone gets
 an empty kernel cache of its own (NUMBA_CACHE_DIR); pip's download cache is the machine's, as
 on any machine that has installed Python packages before. Writes the figures, the commit and
-the date to bench/results/fresh_clone.json, which the README and docs/performance.md quote
+the date to docs/measured/fresh_clone.json, which the README and docs/performance.md quote
 (test/unit/test_docs.py holds them to it).
 
 Run: `python tools/fresh_clone_timing.py [--no-test]` (about 12 minutes on 2 cores).
@@ -24,7 +26,10 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "bench" / "results" / "fresh_clone.json"
+OUT = ROOT / "docs" / "measured" / "fresh_clone.json"
+FIRST_RUN = ["simulate", "--terrain", "track", "--speed", "0.5", "--duration", "30",
+             "--suspension", "active", "--controller", "l_egh"]  # fmt: skip
+"""The README's first `xt28 simulate`."""
 
 
 def timed(command: list[str], cwd: Path, env: dict) -> tuple[float, str]:
@@ -58,6 +63,15 @@ def main() -> None:
         env = clone(demo)
         set_up = [".venv/.xt28-installed", "xt28_sim/physics/xt28-bullet-bridge.so"]
         setup, _ = timed(["make", *set_up], demo, env)
+        first = Path(tmp) / "first-run"  # the README's first run on a cache of its own, cold
+        cold = env | {"NUMBA_CACHE_DIR": str(Path(tmp) / "first-run-kernels")}
+        xt28 = str(demo / ".venv" / "bin" / "xt28")
+        wall, _ = timed([xt28, *FIRST_RUN, "--out", str(first)], demo, cold)
+        metrics = json.loads((first / "metrics.json").read_text())
+        result["first_run"] = {"command": " ".join(["xt28", *FIRST_RUN]),
+                               "total_s": round(wall, 1),
+                               "compile_time_s": round(metrics["compile_time_s"], 1),
+                               "wall_time_s": round(metrics["wall_time_s"], 2)}  # fmt: skip
         kernels, _ = timed(["make", "kernels"], demo, env)
         study, output = timed(["make", "demo"], demo, env)
         minutes = re.search(r"study quick: ([\d.]+) min", output)

@@ -81,7 +81,8 @@ def test_the_side_slope_lean_is_what_the_simulator_gives(suspension, stiffness):
     params = with_spring(stiffness)
     flat = TerrainProfile(0.0, 0.05, np.zeros((1200, 2)), "flat")
     slope = math.radians(10.0)
-    terrain = Inclined(flat, 0.0, slope, params.geometry.track_width_m, 10.0)
+    ahead = RunConfig(params, flat, 0.5, 40.0, suspension).front_m()  # it starts level
+    terrain = Inclined(flat, 0.0, slope, params.geometry.track_width_m, 10.0, ahead)
     result = Simulator().run(RunConfig(params, terrain, 0.5, 40.0, suspension, record=True))
     roll = float(np.mean(result.timeseries["truth_chassis_rpy_rad"][-2500:, 0]))
     seen = math.atan(math.tan(slope) / math.cos(roll))  # the slope the leaning wheels span

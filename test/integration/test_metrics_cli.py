@@ -204,7 +204,7 @@ ERROR_CASES = {
                                                                   *x[1:]])],
                         "names column 'ax' more than once"),
     "directory": (lambda p: [p], "no such bag"),  # a folder is read as a bag
-    "not text": (lambda p: [binary_file(p / "v.csv")], "cannot read"),
+    "not text": (lambda p: [binary_file(p / "v.csv")], "not UTF-8 text"),
     "usage": (lambda p: [bad_csv(p, "u.csv", lambda x: x), "--fs", "fast"],
               "argument --fs: invalid rate 'fast'"),
 }  # fmt: skip

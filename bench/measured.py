@@ -1,0 +1,39 @@
+"""Where a benchmark records what it measured, for the docs to quote: docs/measured/NAME.json.
+
+`python bench/NAME.py --record` writes its figures with the command that measured them, the
+date, the commit and the machine's cores. The README and docs quote these files, and
+test/unit/test_docs.py holds every quoted figure to its file: a figure measured anew is changed
+in the docs too (the test names the sentence that no longer holds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MEASURED = ROOT / "docs" / "measured"
+
+
+def add_record_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--record", action="store_true",
+                        help=f"write the figures to {MEASURED.relative_to(ROOT)}/")  # fmt: skip
+
+
+def record(name: str, results: dict) -> None:
+    """Write `results` as docs/measured/`name`.json, with how and when they were measured."""
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
+                            capture_output=True, text=True).stdout.strip()  # fmt: skip
+    script = Path(sys.argv[0]).resolve()
+    command = " ".join(["python", str(script.relative_to(ROOT)), *sys.argv[1:]])
+    document = {"command": command.replace(" --record", ""), "date": time.strftime("%Y-%m-%d"),
+                "commit": commit, "cores": os.cpu_count(), "results": results}  # fmt: skip
+    MEASURED.mkdir(parents=True, exist_ok=True)
+    path = MEASURED / f"{name}.json"
+    path.write_text(json.dumps(document, indent=2) + "\n")
+    print(f"wrote {path.relative_to(ROOT)}", file=sys.stderr)

@@ -1,0 +1,65 @@
+"""Run the paper's study and record what the docs quote of it: docs/measured/study_NAME.json.
+
+Runs `xt28 study --quick` (or `--full`) on the given workers into a temporary folder, timed, and
+writes its Table 1 (table1.json), the comparison with the paper and the fronts' constraint
+table (the report's paper_comparison.json and fronts.json) with the minutes it took, the
+command, the date and the commit. docs/validation.md's study tables are these, rendered by the
+report's own functions (test/unit/test_docs.py holds them to it).
+
+Run: `python tools/record_study.py [--full] [--workers 2]` (quick: about a minute on 2 cores;
+full: about 50 minutes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MEASURED = ROOT / "docs" / "measured"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--full", action="store_true", help="the paper's budget, not the quick")
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    name = "full" if args.full else "quick"
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, check=True,
+                            capture_output=True, text=True).stdout.strip()  # fmt: skip
+    command = ["xt28", "study", f"--{name}", "--workers", str(args.workers)]
+    with tempfile.TemporaryDirectory(prefix="xt28-study-") as tmp:
+        out = Path(tmp) / f"study_{name}"
+        started = time.monotonic()
+        done = subprocess.run([str(Path(sys.executable).parent / "xt28"), *command[1:], "--out",
+                               str(out)], stderr=subprocess.PIPE, text=True)  # fmt: skip
+        minutes = (time.monotonic() - started) / 60.0
+        if done.returncode != 0:
+            sys.exit(f"{' '.join(command)} failed:\n{done.stderr[-4000:]}")
+        report = out / "report"
+        document = {
+            "command": " ".join(command),
+            "date": time.strftime("%Y-%m-%d"),
+            "commit": commit,
+            "cores": os.cpu_count(),
+            "minutes": round(minutes, 2),
+            "evaluations": sum(1 for _ in (out / "study.csv").open()) - 1,
+            "table1": json.loads((out / "table1.json").read_text()),
+            "paper": json.loads((report / "paper_comparison.json").read_text()),
+            "fronts": json.loads((report / "fronts.json").read_text()),
+        }
+    MEASURED.mkdir(parents=True, exist_ok=True)
+    path = MEASURED / f"study_{name}.json"
+    path.write_text(json.dumps(document, indent=2) + "\n")
+    print(f"{' '.join(command)}: {minutes:.1f} min; wrote {path.relative_to(ROOT)}",
+          file=sys.stderr)  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
