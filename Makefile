@@ -50,14 +50,17 @@ format: $(STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
+# `make bench RECORD=--record` also writes each benchmark's figures to docs/measured/, which the
+# docs quote (test/unit/test_docs.py then says which sentences to bring up to date).
+RECORD ?=
 bench: kernels
-	$(BIN)/python bench/metrics_throughput.py
-	$(BIN)/python bench/sim_realtime.py
-	$(BIN)/python bench/startup.py
-	$(BIN)/python bench/recording.py
-	$(BIN)/python bench/graph.py
-	$(BIN)/python bench/study_workers.py
-	$(BIN)/python bench/calibration.py
+	$(BIN)/python bench/metrics_throughput.py $(RECORD)
+	$(BIN)/python bench/sim_realtime.py $(RECORD)
+	$(BIN)/python bench/startup.py $(RECORD)
+	$(BIN)/python bench/recording.py $(RECORD)
+	$(BIN)/python bench/graph.py $(RECORD)
+	$(BIN)/python bench/study_workers.py $(RECORD)
+	$(BIN)/python bench/calibration.py $(RECORD)
 
 # Re-pin every dependency from a fresh resolve of setup.py (run after changing dependencies).
 constraints:
