@@ -6,15 +6,15 @@ it cached loads it in milliseconds. This command makes one short recorded run of
 run the quick study makes (`Study.kernel_jobs`: the baselines and the five problems, on the
 point and the enveloping tyre; the README's first runs are among them) and of each commanded
 suspension without a controller in the loop (what the node graph's simulator steps), each kind
-once on one of N worker processes, then marks the cache: a second call returns at once. `make`
-runs it after building the pybullet bridge, so `make demo` and `make test` start compiled.
+once on one of N worker processes, and marks them in the cache (`xt28_opt.study.kernels`): a
+second call returns at once, and so does a study's own compile step. `make` runs it after
+building the pybullet bridge, so `make demo` and `make test` start compiled.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import sys
 import tempfile
 import time
@@ -23,17 +23,14 @@ from pathlib import Path
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.study.config import preset
 from xt28_opt.study.design_space import DesignSpace
-from xt28_opt.study.study import Study, VerifyJob, verify_design
+from xt28_opt.study.kernels import compile_kernels, compiled_kinds, kind_of
+from xt28_opt.study.study import Study, VerifyJob
 from xt28_sim.model.commands import COMMANDED
 from xt28_sim.model.compiled import kernel_cache_dir
-
-MARK = "compiled.json"
-"""In the cache folder: what `xt28 compile` compiled there."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=2, metavar="N", help="local processes")
-    parser.add_argument("--force", action="store_true", help="compile even if marked done")
 
 
 def jobs(folder: Path) -> list[VerifyJob]:
@@ -49,26 +46,17 @@ def jobs(folder: Path) -> list[VerifyJob]:
 
 
 def run(args: argparse.Namespace) -> int:
-    cache = kernel_cache_dir()
-    mark = cache / MARK
-    if mark.is_file() and not args.force:
-        print(f"xt28 compile: the kernels are compiled already ({cache})", file=sys.stderr)
-        return 0
     started = time.monotonic()
+
+    def note(text: str) -> None:
+        print(f"xt28 compile: {text}", file=sys.stderr)
+
     with tempfile.TemporaryDirectory(prefix="xt28-compile-") as tmp:
         todo = jobs(Path(tmp))
-        print(f"xt28 compile: {len(todo)} short runs on {args.workers} workers, compiling what "
-              f"the first runs and the quick study need (once per machine)",
-              file=sys.stderr)  # fmt: skip
+        if not {kind_of(j) for j in todo} - compiled_kinds():
+            note(f"the kernels are compiled already ({kernel_cache_dir()})")
+            return 0
         with make_evaluator(args.workers, None) as evaluator:
-            done = evaluator.map(verify_design, todo, lambda i, r: None)
-    kinds = [f"{j.task.space.name} on the {j.task.options.tire} tyre" for j in todo]
-    failed = [f"{k}: {status}" for k, (_, status) in zip(kinds, done, strict=True)
-              if status != "finished" and not status.startswith("violates")]  # fmt: skip
-    if failed:  # the kernels compiled all the same: a run that ends early has stepped
-        print(f"xt28 compile: note: {'; '.join(failed)}", file=sys.stderr)
-    cache.mkdir(parents=True, exist_ok=True)
-    mark.write_text(json.dumps({"runs": kinds}, indent=2) + "\n")
-    took = time.monotonic() - started
-    print(f"xt28 compile: done in {took:.0f} s; cached in {cache}", file=sys.stderr)
+            compile_kernels(todo, evaluator, note)
+    note(f"done in {time.monotonic() - started:.0f} s; cached in {kernel_cache_dir()}")
     return 0

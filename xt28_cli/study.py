@@ -17,6 +17,7 @@ from xt28_opt.calibration.report import calibrated_options
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.study.config import StudyConfig, preset
+from xt28_opt.study.kernels import compile_study
 from xt28_opt.study.report import table1_markdown, write_report
 from xt28_opt.study.study import Study, table1
 
@@ -64,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
     started = time.monotonic()
     study = Study(config, out, progress=bar, note=bar.note)
     with make_evaluator(args.workers, args.dask, note=bar.note) as evaluator:
+        if not args.dask:  # a cluster's workers keep caches of their own
+            compile_study(study, evaluator)
         result = study.run(evaluator, resume=args.resume)
     report = write_report(result)
     minutes = (time.monotonic() - started) / 60.0

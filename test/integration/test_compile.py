@@ -81,3 +81,40 @@ def test_after_xt28_compile_the_readme_first_runs_compile_nothing(tmp_path):
     assert first.returncode == 0, first.stderr
     assert "compiling" not in first.stderr, first.stderr
     assert json.loads((out / "metrics.json").read_text())["compile_time_s"] == 0.0
+
+
+def test_a_study_compiles_each_kind_of_run_once_and_only_what_its_cache_lacks(
+    tmp_path, monkeypatch
+):
+    """Left to the evaluations every worker compiled the same kernels at once (the cold quick
+    study printed its compile message 12 times); here each kind runs once, spread over the
+    workers, and a kind the cache folder has compiled is not run again."""
+    from xt28_opt.study import kernels
+    from xt28_opt.study.config import preset
+    from xt28_opt.study.study import Study
+
+    monkeypatch.setattr(kernels, "kernel_cache_dir", lambda: tmp_path / "cache")
+
+    class Recording:  # an evaluator that runs nothing and says which jobs it was given
+        where = "a recording evaluator"
+
+        def __init__(self):
+            self.jobs = []
+
+        def map(self, f, tasks, on_result):
+            self.jobs += tasks
+            return [({}, "finished") for _ in tasks]
+
+    study = Study(preset("quick"), tmp_path / "study")
+    first, notes = Recording(), []
+    study.note = notes.append
+    compiled = kernels.compile_study(study, first)
+    assert len(compiled) == len(first.jobs) == len({kernels.kind_of(j) for j in first.jobs}) >= 12
+    assert "once on this machine" in notes[0]
+    again = Recording()
+    assert kernels.compile_study(study, again) == [] and again.jobs == []
+    found = compile_command.jobs(tmp_path / "jobs")  # xt28 compile: the graph's kinds besides
+    rest = Recording()
+    kernels.compile_kernels(found, rest, notes.append)
+    held = {f"{s}_held on the point tyre, constant_speed" for s in COMMANDED}
+    assert {kernels.kind_of(j) for j in rest.jobs} == held

@@ -31,6 +31,7 @@ from xt28_opt.evaluators import make_evaluator
 from xt28_opt.optimizer import Progress
 from xt28_opt.progress_bar import ProgressBar
 from xt28_opt.study.config import StudyConfig, preset
+from xt28_opt.study.kernels import compile_study
 from xt28_opt.study.report import write_report
 from xt28_opt.study.study import Study
 from xt28_sim.model import topics
@@ -90,6 +91,8 @@ class OptimizerNode(Node):
         dask = self.get_parameter("dask").value or None
         # `with`: an interrupted study stops its workers instead of waiting for their tasks
         with make_evaluator(self.get_parameter("workers").value, dask, self.bar.note) as workers:
+            if not dask:  # a cluster's workers keep caches of their own
+                compile_study(study, workers)
             graph = _Graph(self) if self.get_parameter("graph").value else None
             try:  # in graph mode the verification runs (detailed tyre, time series) stay on
                 evaluator = graph.evaluator if graph is not None else workers  # the workers
