@@ -8,7 +8,7 @@ clock (the wall clock, or /clock in simulation: what stamps are read against) an
   data that arrived longer than `arrival_timeout_s` ago on the monotonic clock, the answer is
   the safe command (status WARN, "watchdog"); the two guards together cover a stamp from
   another clock, a stopped /clock and a clock that steps;
-- a sample stamped ahead of the node's clock by more than `lead_tolerance_s` is refused on
+- a sample stamped ahead of the node's clock by more than `stamp_lead_tolerance_s` is refused on
   arrival (counted in `ahead`): the controller holds the last good data, and when such stamps
   persist that data ages out and the answer is the safe command (status WARN, "stamp"), as it
   is for held data the node's clock has since stepped back behind;
@@ -46,11 +46,11 @@ class Decision:
 
 class Supervisor:
     def __init__(self, controller: SuspensionController, watchdog_s: float,
-                 arrival_timeout_s: float, lead_tolerance_s: float) -> None:  # fmt: skip
+                 arrival_timeout_s: float, stamp_lead_tolerance_s: float) -> None:  # fmt: skip
         self.controller = controller
         self.watchdog_s = watchdog_s
         self.arrival_timeout_s = arrival_timeout_s
-        self.lead_tolerance_s = lead_tolerance_s
+        self.stamp_lead_tolerance_s = stamp_lead_tolerance_s
         self.readings: SensorReadings | None = None
         self._arrived_s = -math.inf  # when `readings` came, on the monotonic clock
         self._held: np.ndarray | None = None  # the command for `readings`, once computed
@@ -67,7 +67,7 @@ class Supervisor:
         `now_s`; False if refused for a stamp ahead of that clock."""
         self.heard = True
         lead = readings.t_s - now_s
-        if lead > self.lead_tolerance_s:
+        if lead > self.stamp_lead_tolerance_s:
             self.ahead += 1
             self._lead_s = lead
             return False
@@ -92,7 +92,7 @@ class Supervisor:
 
     def _ahead(self, lead_s: float, why: str) -> str:
         return (f"stamp: sensor data {lead_s:.3f} s ahead of the node's clock ({why}tolerance "
-                f"{self.lead_tolerance_s:g} s)")  # fmt: skip
+                f"{self.stamp_lead_tolerance_s:g} s)")  # fmt: skip
 
     def command(self, now_s: float, steady_s: float) -> Decision:
         """The command for this tick at `now_s` on the node's clock, `steady_s` on its
@@ -107,7 +107,7 @@ class Supervisor:
             return Decision(safe, WARN, self._ahead(self._lead_s, ""), stamp)
         if self.readings is None:
             return Decision(safe, WARN, "watchdog: no sensor data yet", None)
-        if -age > self.lead_tolerance_s:
+        if -age > self.stamp_lead_tolerance_s:
             return Decision(safe, WARN, self._ahead(-age, "it stepped back; "), stamp)
         if age > self.watchdog_s:
             return Decision(safe, WARN, f"watchdog: sensor data {age:.3f} s old", stamp)

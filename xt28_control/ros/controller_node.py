@@ -180,9 +180,8 @@ class ControllerNode(GuardedLifecycleNode):
             return  # read at configure
         settings = self._settings()
         if self.active:
-            self.supervisor.watchdog_s = float(settings["watchdog_s"])
-            self.supervisor.arrival_timeout_s = float(settings["arrival_timeout_s"])
-            self.supervisor.lead_tolerance_s = float(settings["stamp_lead_tolerance_s"])
+            for name in WATCHDOG:
+                setattr(self.supervisor, name, float(settings[name]))
             self.supervisor.controller.gains = settings["gains"]
         else:
             self._build(settings)
@@ -196,9 +195,7 @@ class ControllerNode(GuardedLifecycleNode):
         controller.reset(ControllerContext(settings["suspension"], period, params, geometry,
                                            geometry.static_state()))  # fmt: skip
         latched = self.supervisor.latched if self.supervisor else None
-        self.supervisor = Supervisor(controller, float(settings["watchdog_s"]),
-                                     float(settings["arrival_timeout_s"]),
-                                     float(settings["stamp_lead_tolerance_s"]))  # fmt: skip
+        self.supervisor = Supervisor(controller, **{n: float(settings[n]) for n in WATCHDOG})
         self.supervisor.latched = latched
         self.suspension = settings["suspension"]
 
