@@ -51,6 +51,7 @@ def main_bench() -> None:
         params = load_params()
         specs = [(key, low, high) for key, (_, low, high) in TRUE.items()]
         parameters = fit_parameters(specs, params, options)
+        paths = [p.path for p in parameters]
         found = {}
         for workers in (1, 2):
             with make_evaluator(workers) as evaluator:
@@ -68,7 +69,9 @@ def main_bench() -> None:
                                              "largest_error": error,
                                              "cost_start": 0.5 * sum(r * r for r in
                                                                      result.start_residuals),
-                                             "cost": result.cost}  # fmt: skip
+                                             "cost": result.cost,
+                                             "values": dict(zip(paths, result.values,
+                                                                strict=True))}  # fmt: skip
         print(f"same result with 1 and 2 workers: {found[1] == found[2]}")
     results["identical"] = found[1] == found[2]
     results["speed_up"] = results["1_workers"]["wall_s"] / results["2_workers"]["wall_s"]

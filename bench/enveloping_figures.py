@@ -10,6 +10,7 @@ Run: `python bench/enveloping_figures.py`.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -21,6 +22,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "test"))
+from measured import add_record_option, record  # noqa: E402
 from tandem_cam import OBSTACLES, obstacle, tandem_cam_road  # noqa: E402
 
 from xt28_sim.model.geometry import G_M_S2, Geometry  # noqa: E402
@@ -34,6 +36,10 @@ STYLES = {"enveloping": "-", "radial_springs": "--", "point": ":"}
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_record_option(parser)
+    args = parser.parse_args()
+    results: dict = {"road": {}, "cleat": {}}
     params = load_params()
     p = params.tire
     load = Geometry(params).total_mass_kg * G_M_S2 / 6.0
@@ -58,6 +64,10 @@ def main() -> None:
             dh = np.max(np.abs(height - ref[0])) / h
             ds = np.max(np.abs(slope - ref[1])) / np.max(np.abs(ref[1]))
             deviations.append(f"{kind} {100 * dh:.1f} % / {100 * ds:.1f} %")
+            results["road"].setdefault(name, {})[kind] = {
+                "height_deviation": float(dh), "slope_deviation": float(ds),
+                "peak_height_m": float(np.max(height)), "reference_peak_height_m": float(
+                    np.max(ref[0]))}  # fmt: skip
         print(f"{name}: largest deviation in height (of h) / slope (of the largest): "
               + "; ".join(deviations))  # fmt: skip
         top.set_title(name, fontsize=9)
@@ -76,6 +86,7 @@ def main() -> None:
         height = p.radius_m - float(tire.static_deflection_m(np.array([load]))[0])
         fx, fz = fixed_height_forces(tire, x, height)
         vertical.plot(x, fz / 1e3, STYLES[kind], label=label)
+        results["cleat"][kind] = {"peak_vertical_per_static": float(np.max(fz) / load)}
         longitudinal.plot(x, fx / 1e3, STYLES[kind], label=label)
     vertical.set(xlabel="wheel centre x (m)", ylabel="vertical force (kN)",
                  title="0.15 x 0.50 m log, fixed axle height")  # fmt: skip
@@ -83,6 +94,8 @@ def main() -> None:
     vertical.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(ROOT / "docs" / "img" / "enveloping_cleat.png", dpi=90)
+    if args.record:
+        record("enveloping_figures", results)
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ Run: `python bench/passive_sweep.py [--terrain track|iso8608_F] [--n 5]`.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 
@@ -17,6 +18,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
 import numpy as np  # noqa: E402
+from measured import add_record_option, record  # noqa: E402
 
 from xt28_opt.study.config import preset  # noqa: E402
 from xt28_opt.study.design_space import load_design_spaces  # noqa: E402
@@ -27,6 +29,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--terrain", default="track", choices=("track", "iso8608_F"))
     parser.add_argument("--n", type=int, default=5, help="grid points per variable")
+    add_record_option(parser)
     args = parser.parse_args()
     config = preset("quick")
     options, space = config.terrains[args.terrain], load_design_spaces()["passive"]
@@ -53,6 +56,12 @@ def main() -> None:
         f"(grid: spring {math.log10(space.variables[0].low):.2f}..."
         f"{math.log10(space.variables[0].high):.2f} log10 N/m, damper log10 N s/m)"
     )
+    if args.record:
+        keep = ("a_v_m_s2", "nt_kn", "stroke_used", *(f"g_{c}" for c in CONSTRAINTS))
+        record(f"passive_sweep_{args.terrain}", {
+            "limits": dataclasses.asdict(config.limits),
+            "grid": [{"spring_n_per_m": k, "damping_n_s_per_m": c, "violated": v,
+                      **{key: r[key] for key in keep}} for k, c, r, v in rows]})  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
 import numpy as np  # noqa: E402
+from measured import add_record_option, record  # noqa: E402
 
 from xt28_control.controller import SuspensionController  # noqa: E402
 from xt28_metrics.report import a_w_by_direction  # noqa: E402
@@ -45,8 +46,9 @@ def at_step(params, step_s):
                              "numerics.control_steps": round(0.004 / step_s)})  # fmt: skip
 
 
-def statics(params) -> None:
+def statics(params) -> dict:
     total = Geometry(params).total_mass_kg * G_M_S2
+    out: dict = {}
     for suspension in ("passive", "unsuspended"):
         ts = run(params, FLAT, 0.0, 3.0, suspension, record=True).timeseries
         last = ts["t_s"] > 2.0
@@ -54,19 +56,24 @@ def statics(params) -> None:
         height = ts["truth_chassis_position_m"][last, 2]
         print(f"standing, {suspension}: loads/mg - 1 = {np.max(np.abs(loads / total - 1)):.1e}, "
               f"ride height {np.max(np.abs(height)) * 1e3:.4f} mm")  # fmt: skip
+        out[suspension] = {"load_error": float(np.max(np.abs(loads / total - 1))),
+                           "ride_height_mm": float(np.max(np.abs(height)) * 1e3)}  # fmt: skip
     for mode in (0, 1):
         measured, analytic = drop_test(mode)
         print(f"mode {mode}: measured {measured:.3f} Hz, analytic {analytic:.3f} Hz "
               f"({100 * (measured / analytic - 1):+.1f} %)")  # fmt: skip
+        out[f"mode {mode}"] = {"measured_hz": measured, "analytic_hz": analytic}
+    return out
 
 
-def convergence(params, class_f) -> None:
+def convergence(params, class_f) -> dict:
     step = params.numerics.physics_step_s
     cases = [("track, point", load_test_track(), 0.5, 30.0, "passive", "point", None),
              ("class F 6 km/h, point", class_f, CLASS_F_SPEED, 40.0, "passive", "point", None),
              ("track, enveloping", load_test_track(), 0.5, 30.0, "passive", "enveloping", None),
              ("class F, active L-EGH", class_f, CLASS_F_SPEED, 40.0, "active", "point",
               "l_egh")]  # fmt: skip
+    out = {}
     for name, terrain, speed, duration, suspension, tire, strategy in cases:
         values = []
         for s in (step, REFERENCE_STEP_S):
@@ -77,9 +84,12 @@ def convergence(params, class_f) -> None:
         change = 100 * (values[0] / values[1] - 1)
         print(f"{step * 1e3:g} ms against {REFERENCE_STEP_S * 1e3:g} ms, {name}: a_v, VDV, Nt "
               + ", ".join(f"{c:+.2f} %" for c in change))  # fmt: skip
+        out[name] = dict(zip(("a_v_pct", "vdv_pct", "nt_pct"), map(float, change), strict=True))
+    return out
 
 
-def runs(params, class_f) -> None:
+def runs(params, class_f) -> dict:
+    out = {}
     for name, terrain, speed, duration in (("track", load_test_track(), 0.5, 30.0),
                                            ("class F", class_f, CLASS_F_SPEED, 40.0)):  # fmt: skip
         for suspension in ("unsuspended", "passive"):
@@ -87,15 +97,22 @@ def runs(params, class_f) -> None:
             print(f"{name}, point, {suspension}: a_v {r['a_v']:.3f}, VDV "
                   f"{r['vdv_max_unfactored']:.3f} (k·VDV {r['vdv_max_factored']:.3f}), "
                   f"Nt {r['nt_n'] / 1e3:.1f} kN")  # fmt: skip
-    for tire in ("point", "enveloping"):
-        r = run(params, load_test_track(), 0.5, 30.0, tire=tire).report
-        print(f"track, passive, {tire}: peak wheel load "
-              f"{max(w['max_n'] for w in r['wheels'].values()) / 1e3:.1f} kN")  # fmt: skip
+            out[f"{name}, {suspension}"] = {"a_v": r["a_v"], "vdv": r["vdv_max_unfactored"],
+                                            "k_vdv": r["vdv_max_factored"],
+                                            "nt_kn": r["nt_n"] / 1e3}  # fmt: skip
+    for drive in ("constant_speed", "hub_pi"):
+        for tire in ("point", "enveloping"):
+            r = run(params, load_test_track(), 0.5, 30.0, tire=tire, drive=drive).report
+            peak = max(w["max_n"] for w in r["wheels"].values()) / 1e3
+            print(f"track, passive, {tire}, {drive}: peak wheel load {peak:.1f} kN")
+            out[f"track, passive, {tire}, {drive}"] = {"peak_wheel_load_kn": peak}
+    return out
 
 
-def conditions(params, class_f) -> None:
+def conditions(params, class_f) -> dict:
     """What the drive and the seat signal do to each metric (docs/validation.md, "Run
     conditions"): a_v with the a_w of each axis, VDV, Nt and the forward-speed ripple."""
+    out = {}
     for name, terrain, speed, duration in (("track", load_test_track(), 0.5, 30.0),
                                            ("class F", class_f, CLASS_F_SPEED, 40.0)):  # fmt: skip
         for suspension in ("unsuspended", "passive"):
@@ -109,11 +126,18 @@ def conditions(params, class_f) -> None:
                           f"VDV {r['vdv_max_unfactored']:.2f}, Nt {r['nt_n'] / 1e3:.1f} kN, "
                           f"speed ripple r.m.s. {result.speed_ripple_rms_m_s:.4f} m/s, peak "
                           f"{result.speed_ripple_peak_m_s:.3f} m/s")  # fmt: skip
+                    out[f"{name}, {suspension}, {drive}, {signal}"] = {
+                        "a_v": r["a_v"], "a_wx": a_w["x"], "a_wy": a_w["y"], "a_wz": a_w["z"],
+                        "vdv": r["vdv_max_unfactored"], "nt_kn": r["nt_n"] / 1e3,
+                        "ripple_rms_m_s": result.speed_ripple_rms_m_s,
+                        "ripple_peak_m_s": result.speed_ripple_peak_m_s}  # fmt: skip
+    return out
 
 
-def controllers(params, class_f) -> None:
+def controllers(params, class_f) -> dict:
     cases = [("passive", "none")] + [(s, c) for s in ("semi_active", "active")
                                      for c in ("egh", "l_egh")]  # fmt: skip
+    out = {}
     for name, terrain, speed, duration in (("track", load_test_track(), 0.5, 30.0),
                                            ("class F", class_f, CLASS_F_SPEED, 40.0)):  # fmt: skip
         for suspension, strategy in cases:
@@ -126,6 +150,10 @@ def controllers(params, class_f) -> None:
             print(f"{name}, {suspension} {strategy}: a_v {r['a_v']:.3f}, Nt "
                   f"{r['nt_n'] / 1e3:.1f} kN, roll rms {roll:.4f}, "
                   f"pitch rms {pitch:.4f}")  # fmt: skip
+            out[f"{name}, {suspension} {strategy}"] = {"a_v": r["a_v"], "nt_kn": r["nt_n"] / 1e3,
+                                                        "roll_rms_rad": roll,
+                                                        "pitch_rms_rad": pitch}  # fmt: skip
+    return out
 
 
 def main() -> None:
@@ -133,16 +161,20 @@ def main() -> None:
     parser.add_argument(
         "--only", choices=("statics", "convergence", "runs", "conditions", "controllers")
     )
+    add_record_option(parser)
     args = parser.parse_args()
     params = load_params()
     class_f = generate(Iso8608Spec(length_m=120.0, seed=7))
+    results = {}
     for name, part in (("statics", lambda: statics(params)),
                        ("convergence", lambda: convergence(params, class_f)),
                        ("runs", lambda: runs(params, class_f)),
                        ("conditions", lambda: conditions(params, class_f)),
                        ("controllers", lambda: controllers(params, class_f))):  # fmt: skip
         if args.only in (None, name):
-            part()
+            results[name] = part()
+    if args.record:
+        record("verification" if args.only is None else f"verification_{args.only}", results)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """Run the paper's study and record what the docs quote of it: docs/measured/study_NAME.json.
 
-Runs `xt28 study --quick` (or `--full`) on the given workers into a temporary folder, timed, and
+Runs `xt28 study --quick` (or `--full`, either on a calibrated model with `--calibration DIR`:
+docs/measured/study_NAME_calibrated.json) on the given workers into a temporary folder, timed, and
 writes its Table 1 (table1.json), the comparison with the paper and the fronts' constraint
 table (the report's paper_comparison.json and fronts.json) with the minutes it took, the
 command, the date and the commit. docs/validation.md's study tables are these, rendered by the
@@ -29,11 +30,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--full", action="store_true", help="the paper's budget, not the quick")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--calibration", type=Path, metavar="DIR",
+                        help="the model an xt28 calibrate run made")  # fmt: skip
     args = parser.parse_args()
-    name = "full" if args.full else "quick"
+    preset = "full" if args.full else "quick"
+    name = preset + ("_calibrated" if args.calibration else "")
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, check=True,
                             capture_output=True, text=True).stdout.strip()  # fmt: skip
-    command = ["xt28", "study", f"--{name}", "--workers", str(args.workers)]
+    command = ["xt28", "study", f"--{preset}", "--workers", str(args.workers)]
+    if args.calibration:
+        command += ["--calibration", str(args.calibration)]
     with tempfile.TemporaryDirectory(prefix="xt28-study-") as tmp:
         out = Path(tmp) / f"study_{name}"
         started = time.monotonic()

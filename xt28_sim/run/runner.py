@@ -51,11 +51,12 @@ from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
 BLOCK_S = 1.0
 START_MARGIN_M = 0.04
 """The rear tyres start this far inside the profile's first point."""
-LEVEL_START_M = 0.002
-"""The most a tyre may meet the ground at the start deeper or shallower than on level ground (2
-mm: a front tyre's load 5 % off its static): a run starts at rest, in its statics on level
-ground. Checked over each tyre's undeformed circle, so ground rising ahead of a tyre counts only
-where it reaches into it."""
+LEVEL_START_SHARE = 0.05
+"""The most a tyre may meet the ground at the start deeper or shallower than on level ground, as
+a share of its static deflection (so its load starts at most that share off the static one: 2
+mm for the default front tyres): a run starts at rest, in its statics on level ground. Checked
+over each tyre's undeformed circle, so ground rising ahead of a tyre counts only where it
+reaches into it."""
 
 
 @dataclass
@@ -115,12 +116,12 @@ class RunConfig:
         return x_start - reach, x_start + travel + reach
 
     def _require_level_start(self) -> None:
-        """The tyres meet the ground at the start as on level ground (`LEVEL_START_M`)."""
+        """The tyres meet the ground at the start as on level ground (`LEVEL_START_SHARE`)."""
         p, x_start = self.params, self.start_m()
         ground, radius = ground_height_m(self.terrain, x_start), p.tire.radius_m
         static = Geometry(p).static_state()
         sink = static.wheel_load_n / p.tire.vertical_stiffness_n_per_m
-        worst, at = 0.0, ("", 0.0)
+        worst, at = 0.0, ("", 0.0, 0.0)
         for i, corner in enumerate(CORNERS):
             centre = x_start + static.wheel_x_m[i]
             x = centre + np.linspace(-radius, radius, 265)
@@ -128,14 +129,16 @@ class RunConfig:
             rim = ground + radius - sink[i] - lift  # the undeformed tyre's underside
             z = self.terrain.track_heights(x, LEFT if corner.endswith("l") else RIGHT)
             change = np.abs(np.maximum(z - rim, 0.0) - np.maximum(ground - rim, 0.0))
-            if change.max() > worst:
-                worst, at = float(change.max()), (corner, float(x[np.argmax(change)]))
-        if worst > LEVEL_START_M:
+            if change.max() / sink[i] > worst:
+                k = int(np.argmax(change))
+                worst, at = float(change.max() / sink[i]), (corner, float(x[k]), change[k])
+        if worst > LEVEL_START_SHARE:
             raise InputError(
                 f"{self.terrain.name} is not level under the machine at its start: the "
-                f"{at[0]} tyre meets it {worst * 1e3:.0f} mm off level ground at x = "
-                f"{at[1]:.2f} m (at most {LEVEL_START_M * 1e3:g} mm); a run starts at rest on "
-                f"level ground: give the terrain a level start (one of "
+                f"{at[0]} tyre meets it {at[2] * 1e3:.1f} mm off level ground at x = "
+                f"{at[1]:.2f} m, {100 * worst:.0f} % of its static deflection (at most "
+                f"{100 * LEVEL_START_SHARE:g} %); a run starts at rest on level ground: give "
+                f"the terrain a level start (one of "
                 f"{math.ceil((self.front_m() - self.terrain.x0_m) * 10) / 10:.1f} m clears "
                 f"every tyre; ISO 8608: --level, the level_m option)"
             )

@@ -1,0 +1,491 @@
+"""Every figure the docs quote for a command a reader can run is the figure that command gave:
+each sentence and table row below is rendered from a measured file (docs/measured/, each written
+by the command it names, with its date and commit) or from the golden runs, and must stand in
+its document as rendered (line breaks aside). A figure measured anew changes the file; this test
+then names each sentence to bring up to date.
+
+The measured files and the commands that write them: `make bench RECORD=--record` (the
+benchmarks), `python tools/fresh_clone_timing.py` (the README's two commands on a fresh clone),
+`python tools/record_study.py [--full] [--calibration DIR]` (the study's tables and time),
+`python tools/record_calibration.py` (the calibration to the paper), `python
+bench/verification_table.py --record`, `python bench/passive_sweep.py --terrain T --record`,
+`python bench/enveloping_figures.py --record`.
+"""
+
+import json
+import math
+import re
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+MEASURED = ROOT / "docs" / "measured"
+
+
+@cache
+def measured(name: str) -> dict:
+    return json.loads((MEASURED / f"{name}.json").read_text())
+
+
+def results(name: str) -> dict:
+    return measured(name)["results"]
+
+
+def duration(seconds: float) -> str:
+    """'2 min 43 s', '58 s'."""
+    whole = round(seconds)
+    return f"{whole // 60} min {whole % 60} s" if whole >= 60 else f"{whole} s"
+
+
+def thousands(value: float) -> str:
+    """'8 096': a whole number, its thousands apart."""
+    return f"{value:,.0f}".replace(",", " ")
+
+
+def pct(share: float) -> str:
+    return f"{100 * share:.0f} %"
+
+
+def span(low: float, high: float, fmt: str) -> str:
+    """'1.95-2.00' (one figure where the two round alike)."""
+    a, b = format(low, fmt), format(high, fmt)
+    return a if a == b else f"{a}-{b}"
+
+
+def readme() -> list[tuple[str, str]]:
+    fresh, sim, rec = measured("fresh_clone"), results("sim_realtime"), results("recording")
+    demo, test = fresh["make_demo"], fresh["make_test"]
+    rtf = [sim[case]["rtf"] for case in ("point tyre", "enveloping tyre", "active L-EGH")]
+    return [
+        ("README.md", f"From a fresh clone with an empty kernel cache `make demo` takes "
+         f"{duration(demo['total_s'])} on the 2-core machine: {duration(demo['setup_s'])} of "
+         f"set-up (the venv, the pinned dependencies, the pybullet bridge), "
+         f"{duration(demo['kernels_s'])} compiling the kernels once (`make kernels`) and "
+         f"{duration(demo['study_s'])} for the study; `make test` takes "
+         f"{duration(test['total_s'])} ({fresh['date']}, `python tools/fresh_clone_timing.py`)."),
+        ("README.md", f"a run costs {sim['point tyre']['ratio']:.1f} × bare stepping with the "
+         f"point tyre, {sim['enveloping tyre']['ratio']:.1f} × with the enveloping tyre and "
+         f"{sim['active L-EGH']['ratio']:.1f} × with the active L-EGH controller in the loop, "
+         f"{min(rtf):.0f}-{max(rtf):.0f} times real time; its bag adds {pct(rec['bag_added'])} "
+         f"(`python bench/recording.py`)"),
+    ]  # fmt: skip
+
+
+def usage() -> list[tuple[str, str]]:
+    import sys
+
+    sys.path.insert(0, str(ROOT / "test"))
+    from golden import golden
+
+    runs, quick = golden()["runs"], measured("study_quick")
+    legh, egh, passive = runs["track_active_l_egh"], runs["track_active_egh"], runs["track_passive"]
+    return [
+        ("docs/usage.md", f"On the test track at 0.5 m/s, active L-EGH gives a_v {legh['a_v']:.3f} "
+         f"m/s² against passive {passive['a_v']:.3f}, and cuts roll and pitch r.m.s. to "
+         f"{legh['roll_rms_rad']:.4f} and {legh['pitch_rms_rad']:.4f} rad from active EGH's "
+         f"{egh['roll_rms_rad']:.4f} and {egh['pitch_rms_rad']:.4f} (the golden runs)."),
+        ("docs/usage.md", f"# make demo's job: {quick['evaluations']} runs, "
+         f"{duration(60 * quick['minutes'])}"),
+    ]  # fmt: skip
+
+
+def performance() -> list[tuple[str, str]]:
+    doc = "docs/performance.md"
+    throughput, sim, start = (
+        results("metrics_throughput"),
+        results("sim_realtime"),
+        results("startup"),
+    )
+    rec, graph, workers = results("recording"), results("graph"), results("study_workers")
+    calibration, fresh = results("calibration"), measured("fresh_clone")
+    quick, full = measured("study_quick"), measured("study_full")
+    out = [(doc, f"| bare weighting filters | {throughput['bare_m_samples_per_s']:.3g} M | 1 × |")]
+    for chunk, label in (
+        ("100", "100"),
+        ("1000", "1 000"),
+        ("10000", "10 000"),
+        ("whole", f"one chunk of {throughput['samples']:,}".replace(",", " ")),
+    ):
+        c = throughput["chunks"][chunk]
+        out.append((doc, f"| {label} | {c['m_samples_per_s']:.3g} M | {c['vs_bare']:.1f} × |"))
+    bare = sim["point tyre"]["bare_us_per_step"]
+    out.append((doc, f"| bare `stepSimulation` | {bare:.1f} | 1 × |"))
+    for case, label in (
+        ("point tyre", "runner, point tyre"),
+        ("enveloping tyre", "runner, enveloping (tandem-cam) tyre"),
+        ("active L-EGH", "runner, point tyre, active L-EGH controller at 250 Hz"),
+    ):
+        c = sim[case]
+        out.append(
+            (
+                doc,
+                f"| {label} | {c['us_per_step']:.1f} | {c['ratio']:.2f} × "
+                f"({span(c['ratio_min'], c['ratio_max'], '.2f')}) | {c['rtf']:.0f} |",
+            )
+        )
+    out.append((doc, f"({measured('sim_realtime')['date']}, `python bench/sim_realtime.py`)"))
+    t = {k: span(v["min"], v["max"], ".2f") for k, v in start.items()}
+    out.append(
+        (
+            doc,
+            f"imports {t['imports']} s (scipy.signal, for the metrics' filters, is most "
+            f"of it), plant build {t['build']} s, the compiled loop loaded from the cache "
+            f"{t['first step']} s: {t['total']} s in all ({measured('startup')['date']})",
+        )
+    )
+    first = fresh["first_run"]
+    out.append(
+        (
+            doc,
+            f"README's first run (`{first['command']}`) on a fresh machine took "
+            f"{duration(first['total_s'])}, {first['compile_time_s']:.1f} s of it compiling "
+            f"its kernels: its metrics.json says `compile_time_s` {first['compile_time_s']:.1f} "
+            f"and `wall_time_s` {first['wall_time_s']:.2f}",
+        )
+    )
+    out.append(
+        (
+            doc,
+            f"`make kernels` (`xt28 compile`) compiles what the first runs and the quick "
+            f"study need in {duration(fresh['make_demo']['kernels_s'])} on the two cores, once",
+        )
+    )
+    out.append(
+        (
+            doc,
+            f"the bag adds {pct(rec['bag_added'])} to the run's time "
+            f"({rec['run_s']:.2f} s -> {rec['run_with_bag_s']:.2f} s; "
+            f"{rec['messages']:,} messages, {rec['bag_mb']:.1f} MB with zstd, "
+            f"{rec['us_per_message']:.1f} µs a message), the time series "
+            f"{pct(rec['series_added'])} ({measured('recording')['date']})".replace(",", " "),
+        )
+    )
+    for case in ("passive, no controller", "active, L-EGH controller"):
+        g = graph[case]
+        label = case if case.startswith("passive") else "active, L-EGH controller node in the loop"
+        out.append(
+            (
+                doc,
+                f"| {label} | {g['simulate_rtf']:.1f} | {g['graph_rtf']:.1f} | {g['ratio']:.2f} |",
+            )
+        )
+    out.append(
+        (
+            doc,
+            f"The study (`make demo`, the quick budget: {quick['evaluations']} recorded "
+            f"runs) takes {duration(60 * quick['minutes'])} on the two cores "
+            f"({quick['date']}, `python tools/record_study.py`); the paper's budget (`xt28 "
+            f"study --full`: {full['evaluations']:,} recorded runs and the verification) "
+            f"{full['minutes']:.1f} min ({full['date']}, `python tools/record_study.py "
+            f"--full`)".replace("0,0", "0 0"),
+        )
+    )
+    out.append(
+        (
+            doc,
+            f"eight recorded 30 s active L-EGH runs take {workers['one_worker_s']:.1f} s "
+            f"on one worker and {workers['two_workers_s']:.1f} s on two "
+            f"({workers['speed_up']:.2f} ×, identical results; "
+            f"{measured('study_workers')['date']})",
+        )
+    )
+    one, two = calibration["1_workers"], calibration["2_workers"]
+    out.append(
+        (
+            doc,
+            f"takes {one['wall_s']:.1f} s on one worker ({one['runs']} runs) and "
+            f"{two['wall_s']:.1f} s on two ({two['runs']} runs; {calibration['speed_up']:.2f} "
+            f"×, the same result to the bit; {measured('calibration')['date']})",
+        )
+    )
+    return out
+
+
+def compact(text: str) -> str:
+    """'9.2e+05' -> '9.2e5': an exponent without its sign and leading zeros."""
+    return re.sub(r"e([+-])0*(\d)", lambda m: f"e{'-' if m[1] == '-' else ''}{m[2]}", text)
+
+
+def sci(value: float, digits: int) -> str:
+    """'9.1975e5': `digits` after the point (`compact`)."""
+    return compact(f"{value:.{digits}e}")
+
+
+TRUE = {  # bench/calibration.py's (and test_calibration's) true values, shipped -> perturbed
+    "tire.vertical_stiffness_n_per_m": (8.0e5, 9.2e5),
+    "suspension.damping_n_s_per_m": (8.0e4, 9.5e4),
+    "suspension.spring_stiffness_n_per_m": (1.0e6, 1.15e6),
+}
+
+
+def calibration_docs() -> list[tuple[str, str]]:
+    doc, bench = "docs/calibration.md", results("calibration")
+    one, two = bench["1_workers"], bench["2_workers"]
+    out = [(doc, f"The cost fell from {two['cost_start']:.0f} to {two['cost']:.3f}: in "
+            f"{two['runs']} runs and {two['wall_s']:.1f} s on two workers, {one['runs']} runs and "
+            f"{one['wall_s']:.1f} s on one ({bench['speed_up']:.2f} x; `python "
+            f"bench/calibration.py`, {measured('calibration')['date']}, the same result to the "
+            f"bit)")]  # fmt: skip
+    for path, (shipped, true) in TRUE.items():
+        value = two["values"][path]
+        out.append(
+            (
+                doc,
+                f"| `{path}` | {sci(shipped, 1)} | {compact(f'{true:.3g}')} "
+                f"({100 * (true / shipped - 1):+.0f} %) | {sci(value, 4)} | "
+                f"{100 * (value / true - 1):+.2f} % |",
+            )
+        )
+    return out
+
+
+def study_rows(name: str) -> list[str]:
+    """The table rows the study report renders from a measured study (data rows only)."""
+    from xt28_opt.study.report import fronts_markdown, paper_markdown, table1_markdown
+
+    study = measured(name)
+    text = "\n".join([table1_markdown(study["table1"]), paper_markdown(study["paper"]),
+                      fronts_markdown(study["fronts"])])  # fmt: skip
+    return [line for line in text.splitlines() if line.startswith("| ")
+            and not line.startswith(("| system |", "| problem |"))]  # fmt: skip
+
+
+def validation() -> list[tuple[str, str]]:
+    doc = "docs/validation.md"
+    quick, full = measured("study_quick"), measured("study_full")
+    out = [(doc, row) for name in ("study_quick", "study_full") for row in study_rows(name)]
+    out.append(
+        (
+            doc,
+            f"**{full['minutes']:.1f} min on the two cores** ({full['date']}, `python "
+            f"tools/record_study.py --full`, which runs",
+        )
+    )
+    out.append(
+        (
+            doc,
+            f"({quick['date']}, `python tools/record_study.py`: {duration(60 * quick['minutes'])})",
+        )
+    )
+    return out
+
+
+def signed(values) -> str:
+    return ", ".join(f"{v:+.2f} %" for v in values)
+
+
+def verification() -> list[tuple[str, str]]:
+    doc, v = "docs/validation.md", results("verification")
+    statics, steps, runs = v["statics"], v["convergence"], v["runs"]
+    modes = [statics[f"mode {k}"] for k in (0, 1)]
+    out = [
+        (doc, f"| standing on level ground: six loads against m·g | error "
+         f"{statics['passive']['load_error']:.1e} (passive), "
+         f"{statics['unsuspended']['load_error']:.1e} (unsuspended) |"),
+        (doc, f"| ride height at rest | within "
+         f"{max(statics[s]['ride_height_mm'] for s in ('passive', 'unsuspended')):.1g} mm of "
+         f"the design |"),
+        (doc, f"| heave-pitch and bounce modes (drop test) against the analytic 9-DOF estimate | "
+         f"{modes[0]['measured_hz']:.3f} / {modes[1]['measured_hz']:.3f} Hz measured, "
+         f"{modes[0]['analytic_hz']:.3f} / {modes[1]['analytic_hz']:.3f} Hz analytic ("
+         + ", ".join(f"{100 * (m['measured_hz'] / m['analytic_hz'] - 1):+.1f} %" for m in modes)
+         + ") |"),
+    ]  # fmt: skip
+    for case, label in (("track, point", "2 ms (the default) against 0.5 ms step, test track: "
+                         "a_v, VDV, Nt"),
+                        ("class F 6 km/h, point", "2 ms against 0.5 ms step, class F at 6 km/h"),
+                        ("track, enveloping", "2 ms against 0.5 ms step, test track, enveloping "
+                         "tyre"),
+                        ("class F, active L-EGH", "2 ms against 0.5 ms step, class F, active "
+                         "L-EGH")):  # fmt: skip
+        c = steps[case]
+        out.append((doc, f"| {label} | {signed((c['a_v_pct'], c['vdv_pct'], c['nt_pct']))}"))
+    peak = {k.removeprefix("track, passive, "): r["peak_wheel_load_kn"] for k, r in runs.items()
+            if k.startswith("track, passive, ")}  # fmt: skip
+    out.append(
+        (
+            doc,
+            f"| peak wheel load on the test track, passive | point tyre "
+            f"{peak['point, constant_speed']:.1f} kN, enveloping "
+            f"{peak['enveloping, constant_speed']:.1f} kN (under the hub PI loops "
+            f"{peak['point, hub_pi']:.1f} and {peak['enveloping, hub_pi']:.1f}; see the "
+            f"enveloping checks) |",
+        )
+    )
+    out.append(
+        (
+            doc,
+            f"with the factors (k·VDV, 1.4 on x and y) the track's unsuspended value is "
+            f"{runs['track, unsuspended']['k_vdv']:.2f} and passive "
+            f"{runs['track, passive']['k_vdv']:.2f}",
+        )
+    )
+    out.append(
+        (
+            doc,
+            f"({peak['enveloping, constant_speed']:.1f} kN against the point tyre's "
+            f"{peak['point, constant_speed']:.1f} at constant speed)",
+        )
+    )
+    for key, c in v["conditions"].items():
+        terrain, suspension, drive, signal = key.split(", ")
+        out.append(
+            (
+                doc,
+                f"| {terrain}, {suspension} | {drive} | {signal} | {c['a_v']:.3f} | "
+                f"{c['a_wx']:.3f} | {c['a_wy']:.3f} | {c['a_wz']:.3f} | {c['vdv']:.2f} | "
+                f"{c['nt_kn']:.1f} | {c['ripple_rms_m_s']:.4f} / "
+                f"{c['ripple_peak_m_s']:.3f} |",
+            )
+        )
+    return out
+
+
+def passive_sweep() -> list[tuple[str, str]]:
+    """docs/validation.md's sweep of the passive design space, per spring: its statics (the
+    same for every damper) and the best a_v and Nt over the dampers."""
+    sweeps = {t: results(f"passive_sweep_{t}") for t in ("track", "iso8608_F")}
+    limits = sweeps["track"]["limits"]
+    by_spring: dict[str, dict[float, list[dict]]] = {}
+    for terrain, sweep in sweeps.items():
+        for row in sweep["grid"]:
+            by_spring.setdefault(terrain, {}).setdefault(row["spring_n_per_m"], []).append(row)
+    springs = sorted(by_spring["track"])
+    first = [by_spring["track"][k][0] for k in springs]
+
+    def best(terrain: str, k: float, unit: str) -> str:
+        rows = by_spring[terrain][k]
+        a_v, nt = min(r["a_v_m_s2"] for r in rows), min(r["nt_kn"] for r in rows)
+        return f"{a_v:.3f} / {nt:.1f}{unit}"
+
+    cells = {
+        "spring (N/m)": [sci(k, 1) for k in springs],
+        "payload: stroke used standing empty or full": [
+            f"{r['g_payload'] + limits['payload_fraction']:.2f}" for r in first],
+        "static roll on a 10° cross slope": [
+            f"{(r['g_side_slope'] + 1.0) * limits['side_slope_roll_deg']:.1f}°" for r in first],
+        "track: best a_v / Nt over the damper values": [
+            best("track", k, " kN" if i == 0 else "") for i, k in enumerate(springs)],
+        "class F: best a_v / Nt": [best("iso8608_F", k, "") for k in springs],
+    }  # fmt: skip
+    return [("docs/validation.md", f"| {label} | {' | '.join(row)} |") for label, row in
+            cells.items()]  # fmt: skip
+
+
+def enveloping() -> list[tuple[str, str]]:
+    doc, e = "docs/validation.md", results("enveloping_figures")
+    road = e["road"]
+    cams = [road[o]["enveloping"] for o in road]
+    springs = [road[o]["radial_springs"] for o in road]
+    log = "cleat 0.15 x 0.50 m"
+
+    def share(rows, key, low=False):
+        values = [100 * r[key] for r in rows]
+        return f"{min(values):.0f}-{max(values):.0f}" if low else f"{max(values):.1f}"
+
+    return [
+        (doc, f"height within {share(cams, 'height_deviation')} % of the obstacle height, slope "
+         f"within {share(cams, 'slope_deviation')} % of the largest slope"),
+        (doc, f"height off by {share(springs, 'height_deviation', True)} %, slope by "
+         f"{share(springs, 'slope_deviation', True)} %"),
+        (doc, f"(0.15 x 0.50 m: {road[log]['radial_springs']['peak_height_m']:.3f} m effective "
+         f"height, the cams {road[log]['radial_springs']['reference_peak_height_m']:.3f})"),
+        (doc, f"vertical force symmetric, "
+         f"{e['cleat']['enveloping']['peak_vertical_per_static']:.2f} times the static load at "
+         f"its peak"),
+    ]  # fmt: skip
+
+
+def paper_calibrations() -> list[tuple[str, str]]:
+    """docs/validation.md's calibrations to the paper's unsuspended row: the seven assumptions at
+    once, and the three chosen parameters."""
+    doc = "docs/validation.md"
+    every, chosen = (measured(n)["calibration"] for n in ("calibration_paper_all",
+                                                           "calibration_paper"))  # fmt: skip
+
+    def g(value: float, digits: int) -> str:
+        return compact(f"{value:.{digits}g}")
+
+    model = {r["residual"].split(" ")[1]: r for r in every["residuals"]}
+    fitted = {p["path"]: p for p in every["parameters"]}
+    out = [
+        (doc, f"starts (`python tools/record_calibration.py --all`: {every['runs']} runs, "
+         f"{every['wall_time_s']:.0f} s on two workers)"),
+        (doc, f"cost {every['cost']['calibrated']:.0f} (from "
+         f"{thousands(every['cost']['start'])}): obstacles at half height (the bound), cams at "
+         f"{fitted['tire.cam_length_per_radius']['value']:.1f} radii (the bound), tyre damping "
+         f"{thousands(fitted['tire.vertical_damping_n_s_per_m']['value'])} N s/m; Nt "
+         f"{model['nt_kn']['model']:.1f} kN, a_v {model['a_v']['model']:.2f}, VDV "
+         f"{model['vdv']['model']:.2f}."),
+        (doc, f"# {chosen['runs']} runs, {chosen['wall_time_s']:.0f} s on the two cores"),
+    ]  # fmt: skip
+    for p in chosen["parameters"]:
+        out.append(
+            (
+                doc,
+                f"| `{p['path']}` | {g(p['start'], 3)} | {g(p['value'], 3)} | "
+                f"{g(p['std_error'], 2)} |",
+            )
+        )
+    labels = {"nt_kn": "Nt (kN)", "a_v": "a_v (m/s²)", "vdv": "VDV (m/s^1.75, eq. 4)"}
+    for r in chosen["residuals"]:
+        metric = r["residual"].split(" ")[1]
+        out.append(
+            (
+                doc,
+                f"| {labels[metric]} | {r['data']:.3f} | {r['model_start']:.3f} | "
+                f"{r['model']:.3f} |",
+            )
+        )
+    costs = sorted(start["cost"] for start in chosen["starts"])
+    listed = ", ".join(thousands(c) for c in costs[:-1])
+    out.append(
+        (
+            doc,
+            f"Cost {thousands(chosen['cost']['start'])} -> "
+            f"{chosen['cost']['calibrated']:.0f}; the four starts end at costs {listed} and "
+            f"{thousands(costs[-1])}",
+        )
+    )
+    c = chosen["correlation"]
+    out.append((doc, f"the correlations {c[0][1]:.3f}, {c[0][2]:.3f} and {c[1][2]:.3f}"))
+    out.append((doc, f"(condition number {chosen['condition_number']:.0f})"))
+    return out
+
+
+QUOTES = [*readme(), *usage(), *performance(), *calibration_docs(), *validation(),
+          *verification(), *passive_sweep(), *enveloping(), *paper_calibrations()]  # fmt: skip
+
+
+@pytest.mark.parametrize(("doc", "quote"), QUOTES, ids=[f"{d}: {q[:60]}" for d, q in QUOTES])
+def test_the_docs_quote_what_was_measured(doc, quote):
+    text = " ".join((ROOT / doc).read_text().split())
+    assert " ".join(quote.split()) in text, f"{doc} does not say, as measured: {quote}"
+
+
+def test_every_measured_file_says_how_and_when_it_was_measured():
+    files = sorted(MEASURED.glob("*.json"))
+    assert len(files) >= 10
+    for path in files:
+        document = json.loads(path.read_text())
+        assert re.fullmatch(r"\d{4}-\d{2}-\d{2}", document["date"]), path
+        assert document["commit"] and document["cores"] >= 1, path
+        words = document["command"].split()
+        script = next((w for w in words if w.endswith(".py")), None)
+        assert script is None or (ROOT / script).is_file(), (path, script)
+        assert script or words[0] == "xt28", (path, document["command"])
+        assert not any(isinstance(v, float) and not math.isfinite(v)
+                       for v in _numbers(document)), path  # fmt: skip
+
+
+def _numbers(value):
+    if isinstance(value, dict):
+        for v in value.values():
+            yield from _numbers(v)
+    elif isinstance(value, list):
+        for v in value:
+            yield from _numbers(v)
+    elif isinstance(value, float):
+        yield value
