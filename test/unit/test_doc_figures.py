@@ -125,7 +125,7 @@ def performance() -> list[tuple[str, str]]:
                 f"({span(c['ratio_min'], c['ratio_max'], '.2f')}) | {c['rtf']:.0f} |",
             )
         )
-    out.append((doc, f"({measured('sim_realtime')['date']}, `python bench/sim_realtime.py`)"))
+    out.append((doc, f"{measured('sim_realtime')['date']}, `python bench/sim_realtime.py`)"))
     t = {k: span(v["min"], v["max"], ".2f") for k, v in start.items()}
     out.append(
         (
@@ -157,9 +157,9 @@ def performance() -> list[tuple[str, str]]:
             doc,
             f"the bag adds {pct(rec['bag_added'])} to the run's time "
             f"({rec['run_s']:.2f} s -> {rec['run_with_bag_s']:.2f} s; "
-            f"{rec['messages']:,} messages, {rec['bag_mb']:.1f} MB with zstd, "
+            f"{thousands(rec['messages'])} messages, {rec['bag_mb']:.1f} MB with zstd, "
             f"{rec['us_per_message']:.1f} µs a message), the time series "
-            f"{pct(rec['series_added'])} ({measured('recording')['date']})".replace(",", " "),
+            f"{pct(rec['series_added'])} ({measured('recording')['date']})",
         )
     )
     for case in ("passive, no controller", "active, L-EGH controller"):
@@ -177,9 +177,9 @@ def performance() -> list[tuple[str, str]]:
             f"The study (`make demo`, the quick budget: {quick['evaluations']} recorded "
             f"runs) takes {duration(60 * quick['minutes'])} on the two cores "
             f"({quick['date']}, `python tools/record_study.py`); the paper's budget (`xt28 "
-            f"study --full`: {full['evaluations']:,} recorded runs and the verification) "
-            f"{full['minutes']:.1f} min ({full['date']}, `python tools/record_study.py "
-            f"--full`)".replace("0,0", "0 0"),
+            f"study --full`: {thousands(full['evaluations'])} recorded runs and the "
+            f"verification) {full['minutes']:.1f} min ({full['date']}, `python "
+            f"tools/record_study.py --full`)",
         )
     )
     out.append(
@@ -455,8 +455,78 @@ def paper_calibrations() -> list[tuple[str, str]]:
     return out
 
 
+SYSTEMS = ("unsuspended", "passive", "semi_active", "active")
+LABELS = {"unsuspended": "Unsuspended", "passive": "Passive", "semi_active": "Semi-active",
+          "active": "Active"}  # fmt: skip
+METRICS = ("nt_kn", "a_v", "vdv")
+
+
+def calibrated_study() -> list[tuple[str, str]]:
+    """docs/validation.md's full study on the calibrated model: its tables, its time, and Table
+    1 point by point against the paper's and the default model's (the full study)."""
+    doc = "docs/validation.md"
+    calibrated, default = measured("study_full_calibrated"), measured("study_full")
+    out = [(doc, row) for row in study_rows("study_full_calibrated")
+           if row.startswith(("| Unsuspended", "| Passive", "| Semi-active", "| Active"))
+           and " / " not in row]  # fmt: skip
+    out.append(
+        (
+            doc,
+            f"**{calibrated['minutes']:.1f} min on the two cores** "
+            f"({calibrated['date']}, `python tools/record_study.py --full --calibration "
+            f"bags/calibration_paper`)",
+        )
+    )
+    ours = {"default": default["paper"]["systems"], "calibrated": calibrated["paper"]["systems"]}
+
+    def value(which: str, system: str, metric: str) -> float:
+        entry = ours["default" if which == "paper" else which][system][metric]
+        return entry["paper" if which == "paper" else "ours"]
+
+    def cell(system: str, metric: str) -> str:
+        parts = []
+        for which in ("paper", "default", "calibrated"):
+            v = value(which, system, metric)
+            change = (
+                ""
+                if system == "unsuspended"
+                else (f" ({100 * (v / value(which, 'unsuspended', metric) - 1):+.0f} %)")
+            )
+            parts.append(f"{v:.3f}{change}")
+        paper, plain, fitted = (
+            value(w, system, metric) for w in ("paper", "default", "calibrated")
+        )
+        nearer = abs(math.log(fitted / paper)) < abs(math.log(plain / paper))
+        return " / ".join(parts) + (" (closer)" if nearer else " (farther)")
+
+    for system in SYSTEMS:
+        out.append((doc, f"| {LABELS[system]} | {' | '.join(cell(system, m) for m in METRICS)} |"))
+    for metric, label in (
+        ("nt_kn", "Calibrated / paper: "),
+        ("a_v", "Calibrated / paper for a_v: "),
+    ):
+        ratios = {w: ", ".join(f"{value(w, s, metric) / value('paper', s, metric):.2f}"
+                               for s in SYSTEMS) for w in ("calibrated", "default")}  # fmt: skip
+        out.append(
+            (
+                doc,
+                f"{label}{ratios['calibrated']} (default"
+                f"{':' if metric == 'nt_kn' else ''} {ratios['default']})",
+            )
+        )
+    ratios = {w: ", ".join(f"{value(w, s, 'vdv') / value('paper', s, 'vdv'):.2f}"
+                           for s in SYSTEMS) for w in ("calibrated", "default")}  # fmt: skip
+    out.append((doc, f"for VDV {ratios['calibrated']} (default {ratios['default']})"))
+    fronts = calibrated["fronts"]
+    for terrain, label in (("track", "track"), ("iso8608_F", "class F")):
+        sizes = ", ".join(str(f["front"]) for p, f in fronts.items() if p.startswith(terrain))
+        out.append((doc, f"{label} {sizes}"))
+    return out
+
+
 QUOTES = [*readme(), *usage(), *performance(), *calibration_docs(), *validation(),
-          *verification(), *passive_sweep(), *enveloping(), *paper_calibrations()]  # fmt: skip
+          *verification(), *passive_sweep(), *enveloping(), *paper_calibrations(),
+          *calibrated_study()]  # fmt: skip
 
 
 @pytest.mark.parametrize(("doc", "quote"), QUOTES, ids=[f"{d}: {q[:60]}" for d, q in QUOTES])
