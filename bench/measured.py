@@ -25,15 +25,22 @@ def add_record_option(parser: argparse.ArgumentParser) -> None:
                         help=f"write the figures to {MEASURED.relative_to(ROOT)}/")  # fmt: skip
 
 
-def record(name: str, results: dict) -> None:
-    """Write `results` as docs/measured/`name`.json, with how and when they were measured."""
+def write(name: str, command: str, figures: dict) -> Path:
+    """docs/measured/`name`.json: `figures` with the command that measured them, the date, the
+    commit and the machine's cores (what every measured file says)."""
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT,
                             capture_output=True, text=True).stdout.strip()  # fmt: skip
-    script = Path(sys.argv[0]).resolve()
-    command = " ".join(["python", str(script.relative_to(ROOT)), *sys.argv[1:]])
-    document = {"command": command.replace(" --record", ""), "date": time.strftime("%Y-%m-%d"),
-                "commit": commit, "cores": os.cpu_count(), "results": results}  # fmt: skip
+    document = {"command": command, "date": time.strftime("%Y-%m-%d"), "commit": commit,
+                "cores": os.cpu_count(), **figures}  # fmt: skip
     MEASURED.mkdir(parents=True, exist_ok=True)
     path = MEASURED / f"{name}.json"
     path.write_text(json.dumps(document, indent=2) + "\n")
     print(f"wrote {path.relative_to(ROOT)}", file=sys.stderr)
+    return path
+
+
+def record(name: str, results: dict) -> None:
+    """A benchmark's `results` as docs/measured/`name`.json (`write`), its command this one's."""
+    script = Path(sys.argv[0]).resolve()
+    command = " ".join(["python", str(script.relative_to(ROOT)), *sys.argv[1:]])
+    write(name, command.replace(" --record", ""), {"results": results})

@@ -26,7 +26,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "docs" / "measured" / "fresh_clone.json"
+sys.path.insert(0, str(ROOT / "bench"))  # the one writer of measured files, the benchmarks'
+from measured import write  # noqa: E402
+
 FIRST_RUN = ["simulate", "--terrain", "track", "--speed", "0.5", "--duration", "30",
              "--suspension", "active", "--controller", "l_egh"]  # fmt: skip
 """The README's first `xt28 simulate`."""
@@ -54,10 +56,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-test", action="store_true", help="time make demo only")
     args = parser.parse_args()
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, check=True,
-                            capture_output=True, text=True).stdout.strip()  # fmt: skip
-    result: dict = {"commit": commit, "date": time.strftime("%Y-%m-%d"), "cores": os.cpu_count(),
-                    "command": "python tools/fresh_clone_timing.py"}  # fmt: skip
+    result: dict = {}
     with tempfile.TemporaryDirectory(prefix="xt28-fresh-") as tmp:
         demo = Path(tmp) / "demo"
         env = clone(demo)
@@ -89,9 +88,7 @@ def main() -> None:
             counts = re.findall(r"(\d+) passed", output)
             result["make_test"] = {"total_s": round(total, 1), "passed": [int(c) for c in counts]}
             print(f"make test: {result['make_test']}", file=sys.stderr)
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(result, indent=2) + "\n")
-    print(f"wrote {OUT}", file=sys.stderr)
+    write("fresh_clone", "python tools/fresh_clone_timing.py", result)
 
 
 if __name__ == "__main__":

@@ -15,14 +15,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-MEASURED = ROOT / "docs" / "measured"
+sys.path.insert(0, str(ROOT / "bench"))  # the one writer of measured files, the benchmarks'
+from measured import write  # noqa: E402
+
 PAPER_FIT = ["--targets", "baez_table1", "--fit", "terrain.obstacle_height_scale=0.5:2.5",
              "--fit", "tire.vertical_stiffness_n_per_m=3e5:1.6e6",
              "--fit", "sensors.seat_position_m[2]=2.2:3.2", "--starts", "4"]  # fmt: skip
@@ -49,8 +50,6 @@ def main() -> None:
     name = "calibration_paper_all" if args.all else "calibration_paper"
     fit = ALL_ASSUMED if args.all else PAPER_FIT
     out = args.out or ROOT / "bags" / name
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, check=True,
-                            capture_output=True, text=True).stdout.strip()  # fmt: skip
     command = ["xt28", "calibrate", *fit, "--out", str(out), "--overwrite"]
     started = time.monotonic()
     done = subprocess.run([str(Path(sys.executable).parent / "xt28"), *command[1:]],
@@ -58,14 +57,10 @@ def main() -> None:
     minutes = (time.monotonic() - started) / 60.0
     if done.returncode != 0:
         sys.exit(f"{' '.join(command)} failed:\n{done.stderr[-4000:]}")
-    document = {"command": " ".join(command[:-3]) + " --out DIR", "date": time.strftime("%Y-%m-%d"),
-                "commit": commit, "cores": os.cpu_count(), "minutes": round(minutes, 2),
-                "calibration": json.loads((out / "calibration.json").read_text())}  # fmt: skip
-    MEASURED.mkdir(parents=True, exist_ok=True)
-    path = MEASURED / f"{name}.json"
-    path.write_text(json.dumps(document, indent=2) + "\n")
-    print(f"{minutes:.1f} min; wrote {path.relative_to(ROOT)} (the calibration in {out})",
-          file=sys.stderr)  # fmt: skip
+    calibration = json.loads((out / "calibration.json").read_text())
+    write(name, " ".join(command[:-3]) + " --out DIR",
+          {"minutes": round(minutes, 2), "calibration": calibration})  # fmt: skip
+    print(f"{minutes:.1f} min; the calibration in {out}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import tempfile
@@ -23,7 +22,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-MEASURED = ROOT / "docs" / "measured"
+sys.path.insert(0, str(ROOT / "bench"))  # the one writer of measured files, the benchmarks'
+from measured import write  # noqa: E402
 
 
 def main() -> None:
@@ -35,8 +35,6 @@ def main() -> None:
     args = parser.parse_args()
     preset = "full" if args.full else "quick"
     name = preset + ("_calibrated" if args.calibration else "")
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, check=True,
-                            capture_output=True, text=True).stdout.strip()  # fmt: skip
     command = ["xt28", "study", f"--{preset}", "--workers", str(args.workers)]
     if args.calibration:
         command += ["--calibration", str(args.calibration)]
@@ -49,22 +47,15 @@ def main() -> None:
         if done.returncode != 0:
             sys.exit(f"{' '.join(command)} failed:\n{done.stderr[-4000:]}")
         report = out / "report"
-        document = {
-            "command": " ".join(command),
-            "date": time.strftime("%Y-%m-%d"),
-            "commit": commit,
-            "cores": os.cpu_count(),
+        figures = {
             "minutes": round(minutes, 2),
             "evaluations": sum(1 for _ in (out / "study.csv").open()) - 1,
             "table1": json.loads((out / "table1.json").read_text()),
             "paper": json.loads((report / "paper_comparison.json").read_text()),
             "fronts": json.loads((report / "fronts.json").read_text()),
         }
-    MEASURED.mkdir(parents=True, exist_ok=True)
-    path = MEASURED / f"study_{name}.json"
-    path.write_text(json.dumps(document, indent=2) + "\n")
-    print(f"{' '.join(command)}: {minutes:.1f} min; wrote {path.relative_to(ROOT)}",
-          file=sys.stderr)  # fmt: skip
+    write(f"study_{name}", " ".join(command), figures)
+    print(f"{' '.join(command)}: {minutes:.1f} min", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from xt28_metrics.errors import CsvError
-from xt28_metrics.text_file import ENCODING, encoding_problem
+from xt28_metrics.text_file import ENCODING, reading
 
 DELIMITERS = (",", ";", "\t")
 """Accepted separators, found from the header row; with ';' (spreadsheets in locales that write
@@ -36,21 +36,16 @@ def _csv_rows(path: Path) -> Iterator[tuple[_Layout, Iterator[list[str]]]]:
     A UTF-8 byte-order mark (as spreadsheets save) is dropped; the separator is the first of
     ',', ';', tab found in the header row.
     """
-    try:
-        with path.open(newline="", encoding=ENCODING) as handle:
-            first = handle.readline()
-            delimiter = next((d for d in DELIMITERS if d in first), ",")
-            header = [h.strip() for h in next(csv.reader([first], delimiter=delimiter), [])]
-            _check_header(path, header, delimiter)
-            yield _Layout(header, delimiter), csv.reader(handle, delimiter=delimiter)
-    except FileNotFoundError:
-        raise CsvError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise CsvError(f"{path}: is a folder, not a CSV file") from None
-    except UnicodeDecodeError as exc:
-        raise CsvError(encoding_problem(path, exc)) from None
-    except (OSError, csv.Error) as exc:
-        raise CsvError(f"{path}: cannot read: {exc}") from None
+    with reading(path, CsvError, "CSV file"):
+        try:
+            with path.open(newline="", encoding=ENCODING) as handle:
+                first = handle.readline()
+                delimiter = next((d for d in DELIMITERS if d in first), ",")
+                header = [h.strip() for h in next(csv.reader([first], delimiter=delimiter), [])]
+                _check_header(path, header, delimiter)
+                yield _Layout(header, delimiter), csv.reader(handle, delimiter=delimiter)
+        except csv.Error as exc:
+            raise CsvError(f"{path}: cannot read: {exc}") from None
 
 
 def _check_header(path: Path, header: list[str], delimiter: str) -> None:

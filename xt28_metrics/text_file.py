@@ -3,6 +3,7 @@ which encoding it found and what to do. The one place the CSV and the YAML reade
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from pathlib import Path
 
 from xt28_metrics.errors import InputError
@@ -31,16 +32,24 @@ def encoding_problem(path: Path, exc: UnicodeDecodeError) -> str:
     return f"{path}: {what}; save it as UTF-8"
 
 
-def read_text(path: str | Path, error: type[InputError] = InputError) -> str:
-    """The file's text; `error` naming the file if it is missing, unreadable or not UTF-8."""
-    path = Path(path)
+@contextmanager
+def reading(path: Path, error: type[InputError] = InputError, what: str = "file"):
+    """Read errors inside the block as `error`, one line naming the file: missing, a folder,
+    not UTF-8 (`encoding_problem`), unreadable."""
     try:
-        return path.read_text(encoding=ENCODING)
+        yield
     except FileNotFoundError:
         raise error(f"{path}: no such file") from None
     except IsADirectoryError:
-        raise error(f"{path}: is a folder, not a file") from None
+        raise error(f"{path}: is a folder, not a {what}") from None
     except UnicodeDecodeError as exc:
         raise error(encoding_problem(path, exc)) from None
     except OSError as exc:
         raise error(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+def read_text(path: str | Path, error: type[InputError] = InputError) -> str:
+    """The file's text; `error` naming the file if it is missing, unreadable or not UTF-8."""
+    path = Path(path)
+    with reading(path, error):
+        return path.read_text(encoding=ENCODING)
