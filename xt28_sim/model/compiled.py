@@ -6,14 +6,14 @@ process loads them in milliseconds. A cold compile takes some seconds: it is rep
 as it starts and ends, not left as a silent pause.
 
 numba checks a cached kernel against its own source file only, not against the kernels and
-constants it takes from other modules; so the cache lives in a folder named by a hash of every
-source the kernels may read (`KERNEL_SOURCES`): any edit there starts a fresh cache.
-The folder is under $NUMBA_CACHE_DIR if set, else $XDG_CACHE_HOME/xt28 (~/.cache/xt28).
+constants it takes from other modules; so the cache lives in a folder named by the digest of
+the code the kernels read (`kernel_sources`): an edit of that code starts a fresh cache, an edit
+of a docstring or of a module no kernel reads does not. The folder is under $NUMBA_CACHE_DIR if
+set, else $XDG_CACHE_HOME/xt28 (~/.cache/xt28).
 """
 
 from __future__ import annotations
 
-import hashlib
 import os
 import sys
 import time
@@ -24,25 +24,16 @@ from numba.core import event
 from numba.core.errors import TypingError
 from numba.extending import overload
 
-KERNEL_SOURCES = ("xt28_sim/model", "xt28_sim/physics", "xt28_sim/terrain", "xt28_sim/io",
-                  "xt28_control")  # fmt: skip
-"""The folders whose modules hold kernels or what kernels read (their `ros` nodes aside)."""
+from xt28_sim.model.kernel_sources import kernel_digest
 
 
 def kernel_cache_dir() -> Path:
-    """The cache folder of this state of the kernels' sources."""
-    root = Path(__file__).resolve().parents[2]
-    digest = hashlib.sha256()
-    for folder in KERNEL_SOURCES:
-        for path in sorted((root / folder).rglob("*.py")):
-            if "ros" in path.relative_to(root).parts:
-                continue
-            digest.update(path.relative_to(root).as_posix().encode())
-            digest.update(path.read_bytes())
-    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+    """The cache folder of this state of the code the kernels read."""
+    base = Path(os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "xt28"
-    )
-    return Path(base) / f"kernels-{digest.hexdigest()[:16]}"
+    ))  # fmt: skip
+    digest = kernel_digest(Path(__file__).resolve().parents[2], base / "sources.json")
+    return base / f"kernels-{digest[:16]}"
 
 
 numba.config.CACHE_DIR = str(kernel_cache_dir())
