@@ -15,8 +15,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from xt28_common.errors import InputError
 from xt28_control.laws import STRATEGIES
-from xt28_metrics.errors import InputError
 from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_opt.calibration.fit import FitSettings, calibrate
 from xt28_opt.calibration.measurement import MACHINE_NOISE, SIGNALS

@@ -9,8 +9,8 @@ from collections.abc import Sequence
 from importlib import metadata
 from typing import NoReturn
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.interrupts import exit_status, raise_on_stop_signals
+from xt28_common.errors import InputError
+from xt28_common.interrupts import exit_status, raise_on_stop_signals
 
 SUBCOMMANDS = {  # name: (module with add_arguments and run, summary)
     "metrics": ("xt28_cli.metrics", "ISO 2631-1 / Directive 2002/44/EC report of a CSV signal"),

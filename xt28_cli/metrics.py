@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_metrics import json_output
-from xt28_metrics.csv_table import read_columns, read_header, sampling_rate_from_time
-from xt28_metrics.errors import InputError
+from xt28_common import json_file
+from xt28_common.csv_table import read_columns, read_header, sampling_rate_from_time
+from xt28_common.errors import InputError
 from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.report import metrics_report
 from xt28_metrics.streaming import SEAT_SIGNALS
@@ -173,11 +173,11 @@ def run(args: argparse.Namespace) -> int:
             if given:
                 raise InputError(f"{option} applies to a bag, not to a CSV file")
         report = report_from_csv(args)
-    overflowed = json_output.non_finite(report)
+    overflowed = json_file.non_finite(report)
     if overflowed:
         print(f"xt28 metrics: warning: not finite (written as null): {', '.join(overflowed)}",
               file=sys.stderr)  # fmt: skip
-    sys.stdout.write(json_output.dumps(report, indent=2) + "\n")
+    sys.stdout.write(json_file.dumps(report, indent=2) + "\n")
     if damage:
         raise InputError(f"{source}: {damage}")
     return 0

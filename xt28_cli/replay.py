@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from xt28_metrics import json_output
+from xt28_common import json_file
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
                  "overrides": list(args.set)}  # fmt: skip
         result = check_controller(args.bag, run={k: v for k, v in given.items() if v},
                                   warn=_warn)  # fmt: skip
-        sys.stdout.write(json_output.dumps(result, indent=2) + "\n")
+        sys.stdout.write(json_file.dumps(result, indent=2) + "\n")
         return 0 if result["reproduced"] else 1
     from xt28_sim.ros.bag_player import check_rate, replay_bag  # ROS: imported only to publish
 

@@ -13,9 +13,9 @@ import json
 import sys
 from pathlib import Path
 
-from xt28_metrics import json_output
-from xt28_metrics.errors import InputError
-from xt28_metrics.json_output import read_json
+from xt28_common import json_file
+from xt28_common.errors import InputError
+from xt28_common.json_file import read_json
 from xt28_opt.study.config import StudyConfig
 from xt28_opt.study.evaluation import CONSTRAINTS, OBJECTIVES, evaluate
 from xt28_opt.study.study import Study
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     keys = [*OBJECTIVES, *(f"g_{c}" for c in CONSTRAINTS), "status"]
     same = {k: again[k] == row[k] for k in keys}
     print(
-        json_output.dumps(
+        json_file.dumps(
             {
                 "run_id": args.run_id,
                 "bag": str(bag),

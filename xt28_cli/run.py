@@ -18,9 +18,9 @@ import json
 import sys
 
 from xt28_cli import simulate
+from xt28_common import json_file
+from xt28_common.errors import InputError
 from xt28_control.gains import DEFAULT_GAINS
-from xt28_metrics import json_output
-from xt28_metrics.errors import InputError
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.run.faults import SensorFaults
 from xt28_sim.run.options import PACINGS
@@ -127,9 +127,7 @@ def run(args: argparse.Namespace) -> int:
         results = run_graph(parameters, args.out, args.processes, args.executor,
                             args.mode == "lockstep", namespace)  # fmt: skip
         metrics_node = results.pop("metrics_node", None)
-        (args.out / "metrics_node.json").write_text(
-            json_output.dumps(metrics_node, indent=2) + "\n"
-        )
+        (args.out / "metrics_node.json").write_text(json_file.dumps(metrics_node, indent=2) + "\n")
         if results.get("failure") is None:
             results.pop("failure", None)
         simulate.write_outputs(args.out, results, None)

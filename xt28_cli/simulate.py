@@ -15,14 +15,13 @@ from pathlib import Path
 
 import numpy as np
 
+from xt28_common import json_file, topics
+from xt28_common.errors import InputError
 from xt28_control.controller import SuspensionController
 from xt28_control.laws import STRATEGIES
-from xt28_metrics import json_output
-from xt28_metrics.errors import InputError
 from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.io.run_recorder import RunBagRecorder
-from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
 from xt28_sim.model.controller_interface import NoOpController
 from xt28_sim.physics.tires import tire_summaries
@@ -174,7 +173,7 @@ def out_dir(args: argparse.Namespace, options: RunOptions) -> Path:
 
 def write_outputs(out: Path, results: dict, timeseries: dict | None) -> None:
     """metrics.json and, if recorded, timeseries.npz."""
-    (out / "metrics.json").write_text(json_output.dumps(results, indent=2) + "\n")
+    (out / "metrics.json").write_text(json_file.dumps(results, indent=2) + "\n")
     if timeseries is not None:
         np.savez_compressed(out / "timeseries.npz", **timeseries)
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.json_output import read_json
+from xt28_common.errors import InputError
+from xt28_common.json_file import read_json
 
 COLUMNS = (
     ("run", 28, "{}"),

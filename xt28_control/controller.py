@@ -21,6 +21,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from xt28_common.errors import InputError
 from xt28_control.estimator import (
     LEVER,
     OFFSET_X,
@@ -31,7 +32,6 @@ from xt28_control.estimator import (
 )
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_control.laws import STRATEGIES, allocation_matrix, gain_vector, law, term_flags
-from xt28_metrics.errors import InputError
 from xt28_sim.model.commands import COMMANDED, cylinder_capacity_n, safe_command
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.controller_interface import CONTROLLERS, Command, ControllerContext

@@ -27,7 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.model import signals
 from xt28_sim.model.compiled import compiled, uniform_lookup
 from xt28_sim.model.geometry import G_M_S2, Geometry

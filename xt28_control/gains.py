@@ -12,8 +12,8 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from xt28_metrics.errors import InputError
-from xt28_sim.model.ranges import check_fields, ranged
+from xt28_common.errors import InputError
+from xt28_common.ranges import check_fields, ranged
 
 
 def _gain(low: float, high: float, doc: str) -> Any:

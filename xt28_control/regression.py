@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
+from xt28_common import topics
+from xt28_common.errors import BagError
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_sim.io.bag_reader import open_bag
-from xt28_sim.io.errors import BagError
 from xt28_sim.io.messages import read_imu, read_joint_state
-from xt28_sim.model import topics
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params

@@ -11,8 +11,6 @@ import importlib
 from typing import Any
 
 _WHERE = {
-    "CsvError": "errors",
-    "InputError": "errors",
     "SignalError": "errors",
     "WeightingError": "errors",
     "DailyExposure": "exposure",

@@ -1,16 +1,6 @@
-"""Errors for input that xt28 cannot use; each message names the problem.
+"""The errors of the metrics: signals and weightings they cannot be computed from."""
 
-`InputError` is the one base class: the `xt28` command turns it into a one-line message and exit
-status 2. Errors of any other type are bugs and keep their traceback.
-"""
-
-
-class InputError(ValueError):
-    """Bad input to xt28: a file, a signal, an option or a parameter."""
-
-
-class CsvError(InputError):
-    """A CSV file that cannot be used: missing, unreadable, malformed or non-numeric."""
+from xt28_common.errors import InputError
 
 
 class SignalError(InputError):

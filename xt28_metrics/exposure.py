@@ -10,7 +10,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 DIRECTIVE_FACTORS = {"x": 1.4, "y": 1.4, "z": 1.0}
 A8_ACTION_M_S2 = 0.5

@@ -17,8 +17,8 @@ from collections import Counter
 from dataclasses import asdict
 from typing import Any
 
+from xt28_common.json_file import finite_or_none
 from xt28_metrics.exposure import DailyExposure, daily_exposure
-from xt28_metrics.json_output import finite_or_none
 from xt28_metrics.terrain_friendliness import TerrainFriendliness
 from xt28_metrics.whole_body import WholeBodyResult
 

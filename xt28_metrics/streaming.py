@@ -19,8 +19,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from xt28_common.gravity import G_M_S2
 from xt28_metrics.errors import SignalError
-from xt28_metrics.gravity import G_M_S2
 from xt28_metrics.report import metrics_report
 from xt28_metrics.terrain_friendliness import WheelLoads
 from xt28_metrics.whole_body import WholeBodyVibration, seat_axes
@@ -79,7 +79,7 @@ def rate_from_stamps(stamps_ns: Sequence[int]) -> float:
 class StreamingMetrics:
     def __init__(
         self,
-        wheel_names: Sequence[str],
+        wheel_names: Sequence[str] = (),
         seat_rate_hz: float | None = None,
         static_wheel_load_n: Sequence[float] | None = None,
         exposure_hours: float = 8.0,
@@ -95,13 +95,15 @@ class StreamingMetrics:
         self.window_from_s = float(window_from_s)
         self._from_ns = stamp_ns(window_from_s)
         self.static_wheel_load_n: np.ndarray | None = None
-        self.wheel_names = tuple(wheel_names)
-        self.wheels = WheelLoads(self.wheel_names)
+        self.wheel_names: tuple[str, ...] = ()
+        self.wheels: WheelLoads | None = None
         self.wheel_samples = 0
         """Received, counting those before the window."""
         self._loads_streamed = 0
         if static_wheel_load_n is not None:
             self.set_static_wheel_loads(static_wheel_load_n)
+        if wheel_names:
+            self.name_wheels(wheel_names)
         self.seat: WholeBodyVibration | None = None
         self.fs_hz = None if seat_rate_hz is None else float(seat_rate_hz)
         if self.fs_hz is not None:
@@ -116,13 +118,25 @@ class StreamingMetrics:
     def nt_reference(self) -> str:
         return "static wheel loads" if self.static_wheel_load_n is not None else "wheel means"
 
+    def name_wheels(self, names: Sequence[str]) -> None:
+        """The wheels' names, in the order of their loads: given, or from the first message that
+        carries them (a machine's wheels are its own; the metrics take what they are sent)."""
+        names = tuple(names)
+        if names == self.wheel_names:
+            return
+        if self.wheel_names:
+            raise SignalError(f"the wheels are {list(self.wheel_names)}, not {list(names)}")
+        self.wheels = WheelLoads(names, static_n=self.static_wheel_load_n)
+        self.wheel_names = names
+
     def set_static_wheel_loads(self, loads_n: Sequence[float]) -> None:
         """The loads Nt is taken about (the machine at rest), whenever they become known."""
         loads = np.asarray(loads_n, dtype=float)
-        if loads.shape != (len(self.wheel_names),) or not np.all(np.isfinite(loads)):
-            raise SignalError(f"static wheel loads must be {len(self.wheel_names)} finite values")
+        count = len(self.wheel_names) or loads.size
+        if loads.shape != (count,) or count == 0 or not np.all(np.isfinite(loads)):
+            raise SignalError(f"static wheel loads must be {count or 'some'} finite values")
         self.static_wheel_load_n = loads
-        if self._loads_streamed == 0:  # sums about the static loads: exact
+        if self.wheel_names and self._loads_streamed == 0:  # sums about the static loads: exact
             self.wheels = WheelLoads(self.wheel_names, static_n=loads)
 
     def add_seat(
@@ -159,7 +173,10 @@ class StreamingMetrics:
         self.seat = WholeBodyVibration(seat_axes(SEAT_AXES), self.fs_hz)
 
     def add_wheel_loads(self, loads_n: Sequence[float], stamp_ns: int | None = None) -> None:
-        """The six tyre loads of one instant (N); the stamp is needed with a window."""
+        """The tyre loads of one instant (N), in the wheels' order; the stamp is needed with a
+        window."""
+        if not self.wheel_names:
+            raise SignalError("wheel loads before the wheels are named")
         if len(loads_n) != len(self.wheel_names):
             raise SignalError(f"expected {len(self.wheel_names)} wheel loads, got {len(loads_n)}")
         self.wheel_samples += 1

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_metrics.errors import InputError, SignalError
+from xt28_common.errors import InputError
+from xt28_metrics.errors import SignalError
 
 
 @dataclass(frozen=True)

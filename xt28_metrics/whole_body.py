@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_metrics.vibration import AxisMetrics, VibrationStream
 from xt28_metrics.weighting import weighting_spec
 

@@ -25,7 +25,7 @@ import numpy as np
 from pymoo.core.individual import Individual
 from pymoo.core.population import Population
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 FORMAT = "xt28 NSGA-II checkpoint"
 VERSION = 1

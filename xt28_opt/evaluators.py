@@ -18,7 +18,7 @@ from typing import Any
 
 from pymoo.parallelization import DaskParallelization, StarmapParallelization
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 OnResult = Callable[[int, Any], None]
 """Called with (index of the task, its result) as each result arrives."""

@@ -23,11 +23,11 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
 from pymoo.indicators.hv import HV
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
+from xt28_common.ranges import check_fields, ranged
 from xt28_opt import checkpoint as checkpoints
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.study_table import StudyTable
-from xt28_sim.model.ranges import check_fields, ranged
 
 
 @dataclass(frozen=True)

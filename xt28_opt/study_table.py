@@ -11,7 +11,7 @@ import contextlib
 import csv
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 COLUMNS = (
     "run_id",

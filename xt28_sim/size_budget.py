@@ -12,7 +12,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 TERRAIN_BYTES_PER_SAMPLE = 160
 RECORDED_BYTES_PER_STEP = 1100

@@ -21,10 +21,10 @@ from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import Imu
 
 from xt28_cli.main import main
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
+from xt28_common.topics import Qos, Topic
 from xt28_sim.io.bag_reader import open_bag, read_metadata
 from xt28_sim.io.rosbag import BagWriter
-from xt28_sim.model.topics import Qos, Topic
 
 pytestmark = pytest.mark.ros
 

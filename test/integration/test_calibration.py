@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 
 from xt28_cli.main import main
+from xt28_common import topics
 from xt28_opt.calibration.measurement import MACHINE_NOISE
 from xt28_opt.calibration.report import calibrated_options
 from xt28_opt.calibration.targets import load_targets, shipped_targets
 from xt28_sim.io.bag_reader import open_bag
 from xt28_sim.io.messages import TYPESTORE
 from xt28_sim.io.rosbag import BagWriter
-from xt28_sim.model import topics
 from xt28_sim.model.params import load_params
 from xt28_sim.run.options import RunOptions
 
@@ -301,7 +301,7 @@ def test_a_target_no_run_can_give_is_refused(tmp_path, metric):
     """a_v: {value: -0.5, tolerance: 0.1} was taken and fitted (the stiffness driven to its
     bound, reported identifiable); every metric's range is its definition's
     (`xt28_metrics.report.METRIC_RANGES`), for fitted and compared targets alike."""
-    from xt28_metrics.errors import InputError
+    from xt28_common.errors import InputError
 
     def targets(value, tolerance="0.1"):
         path = tmp_path / f"t{value}.yaml"

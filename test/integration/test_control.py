@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from xt28_common.errors import InputError
 from xt28_control.controller import SuspensionController
 from xt28_control.estimator import CornerEstimator, CornerStates
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_control.laws import allocate, allocation_matrix, corner_forces
-from xt28_metrics.errors import InputError
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
@@ -266,8 +266,8 @@ def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
     from sensor_msgs.msg import Imu, JointState
 
     from xt28_control.ros.controller_node import readings_from
+    from xt28_sim.model.geometry import ARM_JOINTS
     from xt28_sim.model.signals import machine_readings
-    from xt28_sim.model.topics import ARM_JOINTS
 
     q, rate, force = (
         [0.01 * k for k in range(6)],

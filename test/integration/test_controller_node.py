@@ -18,12 +18,11 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
+from xt28_common import topics
+from xt28_common.ros.contract import qos_profile
 from xt28_control.ros.controller_node import ControllerNode
-from xt28_sim.model import topics
-from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.geometry import ARM_JOINTS, Geometry
 from xt28_sim.model.params import load_params
-from xt28_sim.model.topics import ARM_JOINTS
-from xt28_sim.ros.contract import qos_profile
 
 pytestmark = [pytest.mark.ros, pytest.mark.live]
 
@@ -326,8 +325,9 @@ SENSOR_PROCESS = """
 import sys, time, rclpy
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import Imu, JointState
-from xt28_sim.model.topics import ARM_JOINTS, CONTROL_QOS
-from xt28_sim.ros.contract import qos_profile
+from xt28_common.topics import CONTROL_QOS
+from xt28_sim.model.geometry import ARM_JOINTS
+from xt28_common.ros.contract import qos_profile
 
 SENSOR_QOS = qos_profile(CONTROL_QOS)
 rate, seconds, q = float(sys.argv[1]), float(sys.argv[2]), [float(v) for v in sys.argv[3:9]]

@@ -16,12 +16,12 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from xt28_cli.main import main
+from xt28_common.ros.contract import qos_profile
+from xt28_common.topics import LATCHED_QOS
 from xt28_control.regression import check_controller
 from xt28_sim.io.bag_reader import bag_file, read_metadata
 from xt28_sim.io.recorded_run import decode_run_bag, metrics_from_bag
 from xt28_sim.model.params import load_params
-from xt28_sim.model.topics import LATCHED_QOS
-from xt28_sim.ros.contract import qos_profile
 
 pytestmark = [pytest.mark.ros, pytest.mark.live]
 
@@ -276,7 +276,7 @@ def test_start_waits_until_the_simulator_and_the_recorder_see_each_other(tmp_pat
     sees a publisher on each of the run's topics; both go once the graph is connected."""
     from std_srvs.srv import Trigger
 
-    from xt28_sim.model import topics
+    from xt28_common import topics
 
     rig = SimRig(tmp_path, controller="none", suspension="passive")
     try:

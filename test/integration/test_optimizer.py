@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_opt.benchmarks import ZDT1_COLUMNS, ZDT1_HYPERVOLUME, PointTask, zdt1_front, zdt1_row
 from xt28_opt.evaluators import InProcess, make_evaluator
 from xt28_opt.optimizer import NsgaSettings, Optimization

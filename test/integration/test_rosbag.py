@@ -11,10 +11,10 @@ from rosbags.typesys import Stores, get_typestore
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
+from xt28_common.topics import Qos, Topic
 from xt28_sim.io.bag_reader import read_messages, read_metadata
 from xt28_sim.io.rosbag import BagError, BagWriter, message_definition
 from xt28_sim.model.params import load_params
-from xt28_sim.model.topics import Qos, Topic
 
 pytestmark = pytest.mark.ros
 

@@ -7,7 +7,7 @@ import pytest
 
 from xt28_cli.main import main
 from xt28_cli.simulate import summary_line
-from xt28_metrics import json_output
+from xt28_common import json_file
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import GroundTruthBlock, ImuBlock, SensorBlock
 from xt28_sim.run.options import results_json
@@ -87,7 +87,7 @@ def test_a_run_that_ends_before_the_metrics_window_reports_null_metrics(tmp_path
     config = RunConfig(params, flat, 0.0, 3.0, start_offset=(0.0, 0.2))
     result = Simulator().run(config)
     report = json.loads(
-        json_output.dumps(results_json(result, config, {"terrain": "flat"}, "none")),
+        json_file.dumps(results_json(result, config, {"terrain": "flat"}, "none")),
         parse_constant=_refuse,
     )
     assert report["status"] == "tipped_over" and report["sim_time_s"] <= BLOCK_S

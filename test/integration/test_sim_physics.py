@@ -365,7 +365,7 @@ def test_every_terrain_option_starts_level_and_at_rest(case, tmp_path):
      ({"profile": "rough_start.csv"}, "rough_start.csv is not level under the machine")],
 )  # fmt: skip
 def test_a_terrain_that_is_not_level_under_the_machine_is_refused(given, message, tmp_path):
-    from xt28_metrics.errors import InputError
+    from xt28_common.errors import InputError
     from xt28_sim.run.options import RunOptions
 
     x = np.arange(0.0, 40.0, 0.05)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from xt28_cli.main import main
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.optimizer import NsgaSettings, Optimization
 from xt28_opt.study import bag_budget

@@ -5,9 +5,9 @@ targets, study configs, design spaces), CSV (signals, profiles) and xt28's own J
 import pytest
 
 from xt28_cli.main import main
-from xt28_metrics.errors import InputError
-from xt28_metrics.text_file import read_text
-from xt28_metrics.yaml_file import read_yaml
+from xt28_common.errors import InputError
+from xt28_common.text_file import read_text
+from xt28_common.yaml_file import read_yaml
 from xt28_sim.model.params import default_params_path
 
 ENCODINGS = {  # how an editor may have saved the file -> what the error says it found

@@ -9,9 +9,9 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
+from xt28_common.errors import BagError
 from xt28_sim.io import cdr, messages
-from xt28_sim.io.errors import BagError
-from xt28_sim.model import topics
+from xt28_sim.model.geometry import ARM_JOINTS, WHEEL_JOINTS
 
 pytestmark = pytest.mark.ros
 
@@ -81,7 +81,7 @@ def test_stamp_of_any_stamped_message():
 ENCODED = {
     "sensor_msgs/msg/Imu": cdr.imu(12, 3, "seat_imu", (0.1, -0.2, 0.3, 0.9), (1.5, -2.5, 3.5),
                                    (0.01, 0.02, 9.81)),
-    "sensor_msgs/msg/JointState": cdr.joint_state(7, 8, "base_link", topics.ARM_JOINTS,
+    "sensor_msgs/msg/JointState": cdr.joint_state(7, 8, "base_link", ARM_JOINTS,
                                                   [0.1] * 6, [-1.0] * 6, [math.nan] * 6),
     "rosgraph_msgs/msg/Clock": cdr.clock(5, 6),
     "geometry_msgs/msg/PoseStamped": cdr.pose_stamped(3, 4, "world", (1.0, -2.0, 0.5),
@@ -127,7 +127,7 @@ def test_a_block_of_messages_has_each_message_s_bytes():
     n = 7
     sec, nanosec = rng.integers(0, 2**31 - 1, n), rng.integers(0, 10**9, n)
     layouts = ((cdr.imu_layout("seat_imu"), (4, 3, 3)), (cdr.pose_stamped_layout("world"), (7,)),
-               (cdr.joint_state_layout("base_link", tuple(topics.WHEEL_JOINTS)), (6, 6, 6)),
+               (cdr.joint_state_layout("base_link", tuple(WHEEL_JOINTS)), (6, 6, 6)),
                (cdr.clock_layout(), ()))  # fmt: skip
     for layout, sizes in layouts:
         values = [rng.normal(size=(n, k)) for k in sizes]

@@ -1,5 +1,5 @@
 """The README and docs say what the code does: examples in an order that works, the topic
-contract as `xt28_sim.model.topics` declares it."""
+contract as `xt28_common.topics` declares it."""
 
 import re
 import shlex
@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from xt28_sim.model.topics import CONTRACT
+from xt28_common.topics import CONTRACT
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -38,7 +38,7 @@ def test_readme_examples_read_bags_made_above_them(guide):
 
 
 def test_interface_contract_describes_every_topic_with_its_type_and_qos():
-    """docs/interfaces.md against `xt28_sim.model.topics`: every topic named, and each table row
+    """docs/interfaces.md against `xt28_common.topics`: every topic named, and each table row
     that names one gives its type (unless "as above"), its depth and its durability."""
     text = (ROOT / "docs" / "interfaces.md").read_text()
     for topic in CONTRACT:

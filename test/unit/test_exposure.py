@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from xt28_metrics import InputError, daily_exposure
+from xt28_common.errors import InputError
+from xt28_metrics import daily_exposure
 
 
 def test_a8_takes_the_worst_factored_axis():

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.model.signals import SensorReadings
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 

@@ -58,7 +58,7 @@ def test_an_edit_no_kernel_sees_keeps_the_cache(tree, module, old, new):
 @pytest.mark.parametrize(
     ("module", "old", "new"),
     [
-        ("xt28_metrics/gravity.py", "G_M_S2 = 9.81", "G_M_S2 = 9.80665"),  # a constant read
+        ("xt28_common/gravity.py", "G_M_S2 = 9.81", "G_M_S2 = 9.80665"),  # a constant read
         (
             "xt28_sim/physics/tires.py",
             "\nimport ",

@@ -62,7 +62,7 @@ def test_seat_signals_of_a_tilted_seat_at_rest():
     signal is zero, the specific-force one keeps g sin(tilt) on the tilted axis (analytic)."""
     from scipy.spatial.transform import Rotation
 
-    from xt28_metrics.gravity import G_M_S2
+    from xt28_common.gravity import G_M_S2
     from xt28_metrics.streaming import SEAT_SIGNALS
 
     roll, pitch = 0.1, -0.05

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from xt28_metrics import InputError, SignalError, WheelLoads
+from xt28_common.errors import InputError
+from xt28_metrics import SignalError, WheelLoads
 
 FS_HZ = 1000.0
 

@@ -44,22 +44,22 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
+from xt28_common import topics
+from xt28_common.errors import InputError
+from xt28_common.ranges import Range, range_of
+from xt28_common.ros.contract import lifecycle_publisher, publisher, subscription
+from xt28_common.ros.lifecycle import GuardedLifecycleNode
+from xt28_common.ros.node_main import run_node
+from xt28_common.ros.parameters import accept_integers_for_doubles, declare
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_control.laws import STRATEGIES
 from xt28_control.supervisor import Decision, Supervisor
-from xt28_metrics.errors import InputError
-from xt28_sim.model import topics
 from xt28_sim.model.commands import COMMANDED
 from xt28_sim.model.controller_interface import ControllerContext
-from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.geometry import ARM_JOINTS, CYLINDER_JOINTS, Geometry
 from xt28_sim.model.params import load_params
-from xt28_sim.model.ranges import Range, range_of
 from xt28_sim.model.signals import SensorReadings, machine_readings
-from xt28_sim.ros.contract import lifecycle_publisher, publisher, subscription
-from xt28_sim.ros.lifecycle import GuardedLifecycleNode
-from xt28_sim.ros.node_main import run_node
-from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
 GAIN_NAMES = [f.name for f in dataclasses.fields(ControlGains)]
 RATE_HZ = Range(1.0, 2000.0, "control rate, Hz")
@@ -92,7 +92,7 @@ def _stamp(header) -> tuple[int, int]:
 
 def readings_from(imu: Imu, arms: JointState) -> SensorReadings:
     """SensorReadings from the chassis IMU and the arm joint states (what the law uses)."""
-    order = [arms.name.index(n) if n in arms.name else -1 for n in topics.ARM_JOINTS]
+    order = [arms.name.index(n) if n in arms.name else -1 for n in ARM_JOINTS]
 
     def pick(values) -> np.ndarray:
         if -1 in order or len(values) != len(arms.name):
@@ -321,11 +321,9 @@ class ControllerNode(GuardedLifecycleNode):
     def _publish(self, decision: Decision) -> None:
         if self.supervisor.controller.strategy == "passive" and decision.level == 0:
             return
-        zeros = [0.0] * len(
-            topics.CYLINDER_JOINTS
-        )  # unused, filled: some bag decoders need full arrays
+        zeros = [0.0] * len(CYLINDER_JOINTS)  # unused, filled: some bag decoders need full arrays
         command = JointState(
-            name=topics.CYLINDER_JOINTS, position=zeros, velocity=zeros,
+            name=CYLINDER_JOINTS, position=zeros, velocity=zeros,
             effort=[float(v) for v in decision.command],
         )  # fmt: skip
         if decision.stamp_s is not None:

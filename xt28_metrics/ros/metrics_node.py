@@ -4,10 +4,12 @@ Subscribes to `seat/imu` (sensor_msgs/Imu: specific force and orientation, weigh
 `seat_signal` parameter says, from the stamp `window_from_s` on),
 `truth/wheel_loads` (sensor_msgs/JointState, effort = tyre loads) and `truth/static_wheel_loads`
 (latched: the loads Nt is taken about, as `xt28 metrics` takes them from a bag); streams them
-into `StreamingMetrics`; publishes live values on /diagnostics every `diagnostics_period_s`
-and, on the `~/summary` service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics`
-JSON, in the response's message and on `metrics/summary` (std_msgs/String, latched). `~/reset`
-(Trigger) starts over for the next run.
+into `StreamingMetrics`, the wheels named as the messages name them (`wheel_<corner>`), and
+leaves out, with an error in its log, a message it cannot use (other wheels, another count).
+Publishes live values on /diagnostics every `diagnostics_period_s` and, on the `~/summary`
+service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics` JSON, in the response's
+message and on `metrics/summary` (std_msgs/String, latched). `~/reset` (Trigger) starts over
+for the next run.
 
 Topics: subscribes seat/imu, truth/wheel_loads, truth/static_wheel_loads; publishes /diagnostics,
 metrics/summary. Services: ~/summary, ~/reset. Contract: docs/interfaces.md.
@@ -24,8 +26,11 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from xt28_metrics import json_output
-from xt28_metrics.errors import InputError
+from xt28_common import json_file, topics
+from xt28_common.errors import InputError
+from xt28_common.ros.contract import publisher, subscription
+from xt28_common.ros.node_main import run_node
+from xt28_common.ros.parameters import accept_integers_for_doubles, declare
 from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.streaming import (
     DEFAULT_SEAT_SIGNAL,
@@ -33,11 +38,6 @@ from xt28_metrics.streaming import (
     StreamingMetrics,
     check_seat_signal,
 )
-from xt28_sim.model import topics
-from xt28_sim.model.geometry import CORNERS
-from xt28_sim.ros.contract import publisher, subscription
-from xt28_sim.ros.node_main import run_node
-from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
 
 class MetricsNode(Node):
@@ -46,8 +46,8 @@ class MetricsNode(Node):
         rate_doc = "seat IMU rate, Hz (0: from the stamps of its first samples)"
         declare(self, "seat_rate_hz", 0.0, rate_doc)
         static_doc = (
-            "six static loads Nt is taken about ([0.0]: from truth/static_wheel_loads, else "
-            "each wheel's mean)"
+            "the static loads Nt is taken about, one per wheel in the order of "
+            "truth/wheel_loads ([0.0]: from truth/static_wheel_loads, else each wheel's mean)"
         )
         declare(self, "static_wheel_load_n", [0.0], static_doc)
         declare(self, "exposure_hours", 8.0, "daily exposure, h")
@@ -77,8 +77,8 @@ class MetricsNode(Node):
             if values.get("seat_rate_hz", 0.0) < 0.0:
                 raise InputError("seat_rate_hz must be 0 (from the stamps) or a rate in Hz")
             static = list(values.get("static_wheel_load_n", [0.0]))
-            if static != [0.0] and (len(static) != 6 or min(static) <= 0.0):
-                raise InputError("static_wheel_load_n must be six positive loads, or [0.0]")
+            if static != [0.0] and min(static) <= 0.0:
+                raise InputError("static_wheel_load_n must be positive loads, or [0.0]")
             if values.get("diagnostics_period_s", 1.0) <= 0.0:
                 raise InputError("diagnostics_period_s must be positive")
             if "seat_signal" in values:
@@ -91,10 +91,11 @@ class MetricsNode(Node):
 
     def _reset(self) -> None:
         static = list(self.get_parameter("static_wheel_load_n").value)
-        self._static_given = len(static) == 6
+        self._static_given = static != [0.0]
+        self._wheel_joints: tuple[str, ...] = ()
         rate = float(self.get_parameter("seat_rate_hz").value)
         self.live = StreamingMetrics(
-            CORNERS,
+            (),
             rate if rate > 0.0 else None,
             static if self._static_given else None,
             self.get_parameter("exposure_hours").value,
@@ -114,11 +115,25 @@ class MetricsNode(Node):
         self.live.add_seat((a.x, a.y, a.z), _ns(stamp), orientation)
 
     def _on_static(self, m: JointState) -> None:
-        if not self._static_given:  # a parameter given by hand wins
-            self.live.set_static_wheel_loads(list(m.effort))
+        try:
+            self.live.name_wheels(topics.corners_of("wheel", m.name))
+            if not self._static_given:  # a parameter given by hand wins
+                self.live.set_static_wheel_loads(list(m.effort))
+        except InputError as exc:
+            self._refuse(topics.STATIC_WHEEL_LOADS.name, exc)
 
     def _on_loads(self, m: JointState) -> None:
-        self.live.add_wheel_loads(list(m.effort), _ns(m.header.stamp))
+        try:
+            if tuple(m.name) != self._wheel_joints:
+                self.live.name_wheels(topics.corners_of("wheel", m.name))
+                self._wheel_joints = tuple(m.name)
+            self.live.add_wheel_loads(list(m.effort), _ns(m.header.stamp))
+        except InputError as exc:
+            self._refuse(topics.WHEEL_LOADS.name, exc)
+
+    def _refuse(self, topic: str, exc: InputError) -> None:
+        """A message the metrics cannot use: said, once a second at most, and left out."""
+        self.get_logger().error(f"{topic}: message left out: {exc}", throttle_duration_sec=1.0)
 
     def _report(self) -> dict | None:
         try:
@@ -129,7 +144,7 @@ class MetricsNode(Node):
     def _on_summary(self, request, response):
         report = self._report()
         response.success = report is not None
-        response.message = json_output.dumps(report) if report else "less than 1 s of seat data"
+        response.message = json_file.dumps(report) if report else "less than 1 s of seat data"
         if report is not None:
             self.summary_pub.publish(String(data=response.message))
         return response

@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from xt28_common.errors import InputError
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import ControlGains
-from xt28_metrics.errors import InputError
 from xt28_opt.calibration.features import features
 from xt28_opt.calibration.measurement import MeasurementObserver
 from xt28_opt.calibration.targets import METRICS, metric_of

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_metrics.weighting import digital_weighting
 from xt28_opt.calibration.measurement import SIGNALS, Channel, Measurement
 

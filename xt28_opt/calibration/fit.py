@@ -34,7 +34,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.stats import qmc
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_opt.calibration.evaluation import RunTask, evaluate
 from xt28_opt.calibration.parameters import FitParameter, applied
 from xt28_opt.calibration.problems import CalibrationProblem

@@ -17,14 +17,15 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from xt28_metrics.errors import InputError
+from xt28_common import topics
+from xt28_common.errors import InputError
+from xt28_common.topics import Topic
 from xt28_metrics.streaming import RATE_SAMPLES, SEAT_SIGNALS, rate_from_stamps, stamp_ns
 from xt28_sim.io.bag_reader import Bag
 from xt28_sim.io.messages import read_imu, read_joint_state
 from xt28_sim.io.run_messages import control_rate_steps
 from xt28_sim.io.run_recorder import ControlReads
-from xt28_sim.model import topics
-from xt28_sim.model.topics import Topic
+from xt28_sim.model.geometry import ARM_JOINTS, WHEEL_JOINTS
 
 if TYPE_CHECKING:
     from xt28_sim.run.runner import Block, RunSession
@@ -62,8 +63,8 @@ SIGNALS = {
                    "seat acceleration, ISO 2631-1 weighted", "m/s²"),  # the metrics' signal
     "chassis_rate": Signal(topics.CHASSIS_IMU, ("roll", "pitch", "yaw"),
                            "chassis angular rate", "rad/s"),
-    "arm_angle": Signal(topics.ARM_STATES, tuple(topics.ARM_JOINTS), "arm angle", "rad"),
-    "wheel_load": Signal(topics.WHEEL_LOADS, tuple(topics.WHEEL_JOINTS), "wheel load", "N"),
+    "arm_angle": Signal(topics.ARM_STATES, tuple(ARM_JOINTS), "arm angle", "rad"),
+    "wheel_load": Signal(topics.WHEEL_LOADS, tuple(WHEEL_JOINTS), "wheel load", "N"),
 }  # fmt: skip
 
 

@@ -14,9 +14,9 @@ import math
 import re
 from dataclasses import dataclass
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
+from xt28_common.ranges import Range, range_of
 from xt28_sim.model.params import GROUPS, MachineParams
-from xt28_sim.model.ranges import Range, range_of
 from xt28_sim.run.options import RunOptions
 
 TERRAIN = "terrain."

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_metrics import json_output
-from xt28_metrics.errors import InputError
-from xt28_metrics.json_output import read_json
+from xt28_common import json_file
+from xt28_common.errors import InputError
+from xt28_common.json_file import read_json
 from xt28_opt.calibration import plots
 from xt28_opt.calibration.evaluation import RunTask, record
 from xt28_opt.calibration.fit import Calibration
@@ -79,7 +79,7 @@ def write_outputs(
     terrain = terrain_values([calibration.parameters[k] for k in kept],
                              [calibration.values[k] for k in kept])  # fmt: skip
     summary = summary_of(calibration, problem, source, command, terrain)
-    (out / "calibration.json").write_text(json_output.dumps(summary, indent=2) + "\n")
+    (out / "calibration.json").write_text(json_file.dumps(summary, indent=2) + "\n")
     _write_csvs(out, calibration, problem)
     plots.save(plots.features_figure(residual_rows(calibration, problem), problem), out / "fit.png")
     if record_runs:
@@ -112,7 +112,7 @@ def _record(folder: Path, task: RunTask) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     result, config, described = record(task, folder / "bag")
     results = results_json(result, config, described, task.controller)
-    (folder / "metrics.json").write_text(json_output.dumps(results, indent=2) + "\n")
+    (folder / "metrics.json").write_text(json_file.dumps(results, indent=2) + "\n")
 
 
 def summary_of(

@@ -14,7 +14,7 @@ import dataclasses
 import json
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_opt.calibration.evaluation import RunTask
 from xt28_opt.calibration.features import features
 from xt28_opt.calibration.measurement import SIGNALS, measurement_of_bag

@@ -16,10 +16,10 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from xt28_common.errors import InputError
+from xt28_common.yaml_file import mapping_of, read_mapping, typed
 from xt28_control.laws import STRATEGIES
-from xt28_metrics.errors import InputError
 from xt28_metrics.report import METRIC_RANGES
-from xt28_metrics.yaml_file import mapping_of, read_mapping, typed
 from xt28_sim.run.options import RunOptions
 
 METRICS = {  # name: (key of a run's metrics report, factor to the name's unit, unit); the

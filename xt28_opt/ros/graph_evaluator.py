@@ -15,10 +15,10 @@ from collections.abc import Callable, Sequence
 
 from lifecycle_msgs.msg import Transition
 
+from xt28_common import topics
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.study.evaluation import Task, scored_row
-from xt28_sim.model import topics
 from xt28_sim.ros.graph_launcher import GraphError, Launcher, controller_clock
 
 GRAPH_NODES = ("xt28_sim", "xt28_controller", "xt28_recorder")

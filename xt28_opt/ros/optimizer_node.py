@@ -25,8 +25,12 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.interrupts import exit_status, raise_on_stop_signals
+from xt28_common import topics
+from xt28_common.errors import InputError
+from xt28_common.interrupts import exit_status, raise_on_stop_signals
+from xt28_common.ros.contract import publisher
+from xt28_common.ros.node_main import node_help, wants_help
+from xt28_common.ros.parameters import declare
 from xt28_opt.evaluators import make_evaluator
 from xt28_opt.optimizer import Progress
 from xt28_opt.progress_bar import ProgressBar
@@ -34,10 +38,6 @@ from xt28_opt.study.config import StudyConfig, preset
 from xt28_opt.study.kernels import compile_study
 from xt28_opt.study.report import write_report
 from xt28_opt.study.study import Study
-from xt28_sim.model import topics
-from xt28_sim.ros.contract import publisher
-from xt28_sim.ros.node_main import node_help, wants_help
-from xt28_sim.ros.parameters import declare
 
 
 class OptimizerNode(Node):

@@ -12,8 +12,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.yaml_file import mapping_of, read_mapping, typed, typed_fields
+from xt28_common.errors import InputError
+from xt28_common.yaml_file import mapping_of, read_mapping, typed, typed_fields
 from xt28_opt.optimizer import NsgaSettings
 from xt28_opt.study.evaluation import OBJECTIVE_COLUMNS, ConstraintLimits
 from xt28_sim.run.options import TIRES, RunOptions

@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
+from xt28_common.errors import InputError
+from xt28_common.ranges import range_of
+from xt28_common.yaml_file import read_mapping
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
-from xt28_metrics.errors import InputError
-from xt28_metrics.yaml_file import read_mapping
 from xt28_sim.model.params import MachineParams, load_params
-from xt28_sim.model.ranges import range_of
 
 SHIPPED = Path(__file__).with_name("data") / "design_spaces.yaml"
 GAIN_FIELDS = {f.name: f for f in dataclasses.fields(ControlGains)}

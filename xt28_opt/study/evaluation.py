@@ -30,14 +30,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from xt28_common.errors import InputError
+from xt28_common.ranges import check_fields, ranged
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import ControlGains
 from xt28_control.laws import LAWS
-from xt28_metrics.errors import InputError
 from xt28_opt.study.design_space import DesignSpace
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model.params import LimitParams, MachineParams, load_params
-from xt28_sim.model.ranges import check_fields, ranged
 from xt28_sim.physics.load_cases import payload_margin, side_slope_roll_rad
 from xt28_sim.run.options import RunOptions, bag_set_up
 from xt28_sim.run.runner import RunConfig, RunResult, Simulator

@@ -22,10 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_metrics import json_output
-from xt28_metrics.errors import InputError
+from xt28_common import json_file
+from xt28_common.errors import InputError
+from xt28_common.json_file import read_json
 from xt28_metrics.exposure import VDV_ACTION_M_S175, VDV_LIMIT_M_S175
-from xt28_metrics.json_output import read_json
 from xt28_metrics.report import a_w_by_direction
 from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_opt.calibration.targets import load_targets, shipped_targets
@@ -153,7 +153,7 @@ class Study:
         verifier = verifier or evaluator
         verified = {t: self.verify(t, optimizations[t], verifier) for t in self.config.terrains}
         result = StudyResult(self.config, self.folder, baselines, optimizations, verified)
-        (self.folder / "table1.json").write_text(json_output.dumps(table1(result), indent=2) + "\n")
+        (self.folder / "table1.json").write_text(json_file.dumps(table1(result), indent=2) + "\n")
         return result
 
     def baseline(self, terrain: str, tire: str = "point") -> dict:

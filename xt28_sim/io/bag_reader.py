@@ -31,11 +31,10 @@ from mcap.records import Channel, Chunk, Footer, Message, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 from zstandard import ZstdError
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.yaml_file import read_yaml
-from xt28_sim.io.errors import BagError
+from xt28_common.errors import BagError, InputError
+from xt28_common.topics import Qos, absolute
+from xt28_common.yaml_file import read_yaml
 from xt28_sim.io.rosbag import RECORDING, parse_offered
-from xt28_sim.model.topics import Qos, absolute
 
 STORAGE = {".mcap": "mcap", ".db3": "sqlite3"}
 DAMAGE = (McapError, EOFError, ValueError, KeyError, OSError, MemoryError, OverflowError,

@@ -21,8 +21,8 @@ from typing import Any
 
 from rosbags.typesys import Stores, get_typestore
 
-from xt28_sim.io.errors import BagError
-from xt28_sim.model.topics import CHASSIS_POSE, CLOCK, IMU, JOINT_STATE
+from xt28_common.errors import BagError
+from xt28_common.topics import CHASSIS_POSE, CLOCK, IMU, JOINT_STATE
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 PRIMITIVES = {

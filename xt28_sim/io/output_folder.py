@@ -16,7 +16,7 @@ import shutil
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 LOCK = ".xt28.lock"
 RUN_OUTPUTS = ("metrics.json", "timeseries.npz", "bag", "metrics_node.json", "graph_params.yaml")

@@ -10,11 +10,11 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from xt28_common import topics
+from xt28_common.errors import BagError
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL, StreamingMetrics
 from xt28_sim.io.bag_reader import open_bag, read_messages
-from xt28_sim.io.errors import BagError
 from xt28_sim.io.messages import READERS, read_imu, read_joint_state
-from xt28_sim.model import topics
 from xt28_sim.model.geometry import CORNERS
 
 

@@ -33,11 +33,11 @@ from typing import Any
 import numpy as np
 import yaml
 
-from xt28_metrics.interrupts import deferred
-from xt28_sim.io.errors import BagError
+from xt28_common.errors import BagError
+from xt28_common.interrupts import deferred
+from xt28_common.topics import Qos, Topic, absolute
 from xt28_sim.io.mcap_file import COMPRESSIONS, McapFile
 from xt28_sim.io.messages import message_definition, type_hash
-from xt28_sim.model.topics import Qos, Topic, absolute
 
 DISTRO = "jazzy"
 METADATA_VERSION = 9

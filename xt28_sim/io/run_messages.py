@@ -1,7 +1,7 @@
 """A run as ROS 2 messages: the one encoding the simulator node publishes and the bags record.
 
 Messages are encoded with `cdr` (no rclpy; the bytes rclpy writes, padding aside) on the topics
-of the contract (`xt28_sim.model.topics`, described in docs/interfaces.md); the ground truth goes
+of the contract (`xt28_common.topics`, described in docs/interfaces.md); the ground truth goes
 on topics of its own (`truth/...`) that controllers do not use. The controller's inputs
 (/clock, chassis/imu, arms/joint_states) are the last physics step before each control step,
 published as the step comes; a command is stamped with the sample it answers. Seat and truth
@@ -18,8 +18,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from xt28_common import topics
 from xt28_sim.io import cdr
-from xt28_sim.model import topics
+from xt28_sim.model.geometry import ARM_JOINTS, CYLINDER_JOINTS, WHEEL_JOINTS
 from xt28_sim.model.signals import SensorReadings
 
 if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
@@ -46,7 +47,7 @@ def reading_batches(t_s, orientation_xyzw, angular_rate, specific_force, arm_ang
     sec, nanosec, t_ns = _stamps(t_s)
     imu = cdr.imu_layout("chassis_imu").many(sec, nanosec, orientation_xyzw, angular_rate,
                                              specific_force)  # fmt: skip
-    arms = cdr.joint_state_layout("base_link", tuple(topics.ARM_JOINTS)).many(
+    arms = cdr.joint_state_layout("base_link", tuple(ARM_JOINTS)).many(
         sec, nanosec, arm_angle, arm_rate, cylinder_force)  # fmt: skip
     return [(topics.CLOCK.name, cdr.clock_layout().many(sec, nanosec), t_ns),
             (topics.CHASSIS_IMU.name, imu, t_ns), (topics.ARM_STATES.name, arms, t_ns)]  # fmt: skip
@@ -58,7 +59,7 @@ def command_batch(suspension: str, t_s, commands: np.ndarray) -> Batch:
     sec, nanosec, t_ns = _stamps(t_s)
     commands = np.asarray(commands, dtype=float).reshape(len(t_ns), 6)
     zeros = np.zeros_like(commands)
-    data = cdr.joint_state_layout("", tuple(topics.CYLINDER_JOINTS)).many(
+    data = cdr.joint_state_layout("", tuple(CYLINDER_JOINTS)).many(
         sec, nanosec, zeros, zeros, commands)  # fmt: skip
     return topics.COMMANDS[suspension].name, data, t_ns
 
@@ -69,7 +70,7 @@ def static_loads_message(static_wheel_load_n) -> Message:
     zeros = [0.0] * 6
     return (
         topics.STATIC_WHEEL_LOADS.name,
-        cdr.joint_state(0, 0, "base_link", topics.WHEEL_JOINTS, zeros, zeros, loads),
+        cdr.joint_state(0, 0, "base_link", WHEEL_JOINTS, zeros, zeros, loads),
         0,
     )
 
@@ -92,7 +93,7 @@ def block_batches(block: Block, control_steps: int) -> list[Batch]:
         (topics.SEAT_IMU.name, cdr.imu_layout("seat_imu").many(
             sec, nanosec, seat.orientation_xyzw, seat.angular_rate_rad_s,
             seat.specific_force_m_s2), t_ns),
-        (topics.WHEEL_LOADS.name, cdr.joint_state_layout("base_link", tuple(topics.WHEEL_JOINTS))
+        (topics.WHEEL_LOADS.name, cdr.joint_state_layout("base_link", tuple(WHEEL_JOINTS))
             .many(sec[control], nanosec[control], zeros, zeros, loads), t_ns[control]),
         (topics.CHASSIS_POSE.name, cdr.pose_stamped_layout("world").many(
             sec[control], nanosec[control],

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from xt28_common import topics
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.io.run_messages import (
     bag_custom_data,
@@ -20,7 +21,6 @@ from xt28_sim.io.run_messages import (
     reading_batches,
     static_loads_message,
 )
-from xt28_sim.model import topics
 from xt28_sim.model.signals import SensorBlock
 
 if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate

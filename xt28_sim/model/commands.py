@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.model.params import CylinderParams, SuspensionParams
 
 KINDS = ("unsuspended", "passive", "semi_active", "active")

@@ -20,11 +20,16 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
-from xt28_metrics.gravity import G_M_S2
+from xt28_common.gravity import G_M_S2
+from xt28_common.topics import joint_names
 from xt28_sim.model.params import MachineParams, ParameterError
 
 CORNERS = ("fl", "fr", "ml", "mr", "rl", "rr")
 """The six corners, front to rear, left before right: the order of every per-wheel array."""
+ARM_JOINTS = joint_names("arm", CORNERS)
+WHEEL_JOINTS = joint_names("wheel", CORNERS)
+CYLINDER_JOINTS = joint_names("cylinder", CORNERS)
+"""The joint names of the corners' messages (the topic contract's naming)."""
 
 
 @dataclass(frozen=True)

@@ -21,9 +21,9 @@ from typing import Any
 
 import yaml
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.yaml_file import read_mapping
-from xt28_sim.model.ranges import range_of, ranged
+from xt28_common.errors import InputError
+from xt28_common.ranges import range_of, ranged
+from xt28_common.yaml_file import read_mapping
 
 STATUSES = ("sourced", "assumed", "calibrated")
 DEFAULT_FILE = "xt28.yaml"

@@ -14,7 +14,7 @@ from pathlib import Path
 import llvmlite.binding
 from numba import types
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.physics.bullet import pybullet
 
 LIBRARY = Path(__file__).with_name("xt28-bullet-bridge.so")

@@ -24,7 +24,7 @@ import time
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.model.geometry import G_M_S2, Geometry, StaticState
 from xt28_sim.model.params import MachineParams
 from xt28_sim.physics import bullet_bridge, kinematics

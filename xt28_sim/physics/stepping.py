@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import literal_unroll
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.model.compiled import compiled
 from xt28_sim.model.controller_interface import controller_step
 from xt28_sim.model.signals import READING_SIZE

@@ -27,7 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.model.commands import KINDS, cylinder_capacity_n
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.params import CylinderParams, SuspensionParams

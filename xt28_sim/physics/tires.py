@@ -34,7 +34,7 @@ from typing import NamedTuple, Protocol
 import numpy as np
 from scipy import optimize
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 from xt28_sim.model.compiled import compiled, seam, uniform_lookup
 from xt28_sim.model.params import TireParams
 from xt28_sim.physics.kinematics import FORCE_COLUMNS, WHEEL_COLUMNS

@@ -18,9 +18,9 @@ from pathlib import Path
 import rclpy
 from rclpy.node import Node
 
+from xt28_common.errors import BagError
+from xt28_common.ros.contract import message_class, qos_profile
 from xt28_sim.io.bag_reader import open_bag
-from xt28_sim.io.errors import BagError
-from xt28_sim.ros.contract import message_class, qos_profile
 
 
 def check_rate(rate: float) -> float:

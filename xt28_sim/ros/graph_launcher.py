@@ -36,10 +36,10 @@ from rclpy.validate_namespace import validate_namespace
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.interrupts import deferred
-from xt28_sim.model import topics
-from xt28_sim.ros.contract import qos_profile
+from xt28_common import topics
+from xt28_common.errors import InputError
+from xt28_common.interrupts import deferred
+from xt28_common.ros.contract import qos_profile
 
 NODE_GROUP = "xt28.nodes"
 """The entry-point group of the nodes a graph may hold (node name = module:class)."""

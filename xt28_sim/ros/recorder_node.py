@@ -20,14 +20,14 @@ from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from xt28_common import topics
+from xt28_common.ros.contract import publisher, subscription
+from xt28_common.ros.node_main import run_node
+from xt28_common.ros.parameters import accept_integers_for_doubles, declare
+from xt28_common.topics import absolute
 from xt28_sim.io import cdr
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.io.run_messages import bag_custom_data
-from xt28_sim.model import topics
-from xt28_sim.model.topics import absolute
-from xt28_sim.ros.contract import publisher, subscription
-from xt28_sim.ros.node_main import run_node
-from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 
 
 def default_bag_folder(suspension: str) -> str:

@@ -35,17 +35,16 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from xt28_metrics import json_output
-from xt28_metrics.errors import InputError
+from xt28_common import json_file, topics
+from xt28_common.errors import InputError
+from xt28_common.ranges import range_of
+from xt28_common.ros.contract import publisher, subscription
+from xt28_common.ros.node_main import run_node
+from xt28_common.ros.parameters import accept_integers_for_doubles, declare
 from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_sim.io.run_messages import block_messages, reading_messages, static_loads_message
-from xt28_sim.model import topics
 from xt28_sim.model.commands import KINDS
-from xt28_sim.model.ranges import range_of
 from xt28_sim.physics.tires import tire_summaries
-from xt28_sim.ros.contract import publisher, subscription
-from xt28_sim.ros.node_main import run_node
-from xt28_sim.ros.parameters import accept_integers_for_doubles, declare
 from xt28_sim.run.command_check import CommandCheck
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 from xt28_sim.run.options import (
@@ -395,7 +394,7 @@ class SimNode(Node):
         report["published"] = dict(self.published)
         if self.commanded:
             report["published"][topics.COMMANDS[config.suspension].name] = self.accepted
-        self.result_pub.publish(String(data=json_output.dumps(report)))
+        self.result_pub.publish(String(data=json_file.dumps(report)))
         level = DiagnosticStatus.OK if result.status == "finished" else DiagnosticStatus.ERROR
         self._diagnose(level, f"{result.status}: {self.failure}" if self.failure else result.status)
         self._close()

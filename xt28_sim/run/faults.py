@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
+from xt28_common.ranges import check_fields, ranged
 from xt28_sim.model.geometry import CORNERS
-from xt28_sim.model.ranges import check_fields, ranged
 from xt28_sim.model.signals import SensorReadings
 
 STUCK_CHANNELS = ("", "chassis_imu", *(f"arm_{c}" for c in CORNERS))

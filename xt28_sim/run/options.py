@@ -12,9 +12,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
+from xt28_common.yaml_file import typed_fields
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL
-from xt28_metrics.yaml_file import typed_fields
 from xt28_sim.model.params import load_params
 from xt28_sim.physics.drives import DEFAULT_DRIVE, DRIVES
 from xt28_sim.physics.tires import TIRE_MODELS

@@ -25,8 +25,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from xt28_common.errors import InputError
 from xt28_metrics import SignalError, WheelLoads, WholeBodyVibration, metrics_report, seat_axes
-from xt28_metrics.errors import InputError
 from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.report import no_metrics_report
 from xt28_metrics.streaming import (

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_metrics.csv_table import read_columns
-from xt28_metrics.errors import CsvError
+from xt28_common.csv_table import read_columns
+from xt28_common.errors import CsvError
 from xt28_sim.model.compiled import uniform_lookup
 from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
 

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 if TYPE_CHECKING:
     from xt28_sim.terrain.profile import TerrainProfile

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.text_file import read_text
+from xt28_common.errors import InputError
+from xt28_common.text_file import read_text
 
 
 def finite_or_none(value: float) -> float | None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 from contextlib import contextmanager
 from pathlib import Path
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 ENCODING = "utf-8-sig"
 """UTF-8, with or without the byte-order mark spreadsheets and some editors write."""

@@ -17,7 +17,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from xt28_sim.model.ranges import Range
+from xt28_common.ranges import Range
 
 
 def descriptor_of(limits: Range) -> ParameterDescriptor:

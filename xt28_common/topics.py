@@ -8,9 +8,10 @@ which ROS tools expect at the root; the namespace of an `xt28 run` remaps `/cloc
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from xt28_sim.model.geometry import CORNERS
+from xt28_common.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -81,9 +82,18 @@ NOT_CONNECTED = "not connected yet"
 """How the simulator's `~/start` refuses while the subscribers or the controller it expects are not
 matched, as it sees them: a launcher tries again (discovery takes a moment between processes)."""
 
-ARM_JOINTS = [f"arm_{c}" for c in CORNERS]
-WHEEL_JOINTS = [f"wheel_{c}" for c in CORNERS]
-CYLINDER_JOINTS = [f"cylinder_{c}" for c in CORNERS]
+
+def joint_names(part: str, corners: Sequence[str]) -> list[str]:
+    """The names that per-corner messages of `part` (arm, wheel, cylinder) carry, in order."""
+    return [f"{part}_{c}" for c in corners]
+
+
+def corners_of(part: str, names: Sequence[str]) -> tuple[str, ...]:
+    """The corners that joint names of `part` name: the inverse of `joint_names`."""
+    prefix = f"{part}_"
+    if not names or not all(n.startswith(prefix) and len(n) > len(prefix) for n in names):
+        raise InputError(f"{part} joint names must be {prefix}<corner>, got {list(names)}")
+    return tuple(n[len(prefix) :] for n in names)
 
 
 def run_topics(suspension: str, commanded: bool) -> list[Topic]:

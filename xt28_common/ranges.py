@@ -3,7 +3,7 @@
 A dataclass field made with `ranged` carries a `Range`: inclusive physical bounds, the size of a
 vector (None: a number), whether it is a whole number, and what it is. `Range.check` validates a
 value with an error that names the setting; the nodes build their parameter descriptors from the
-same `Range` (`xt28_sim.ros.parameters.descriptor_of`), so what a node advertises and what it
+same `Range` (`xt28_common.ros.parameters.descriptor_of`), so what a node advertises and what it
 accepts cannot disagree. Machine parameters, controller gains, sensor faults, the controller
 node's own settings, NSGA-II's settings and a study's constraint limits are declared this way.
 """
@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from xt28_metrics.errors import InputError
+from xt28_common.errors import InputError
 
 
 @dataclass(frozen=True)

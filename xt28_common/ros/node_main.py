@@ -24,8 +24,8 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.interrupts import deferred, raise_on_stop_signals
+from xt28_common.errors import InputError
+from xt28_common.interrupts import deferred, raise_on_stop_signals
 
 HELP_FLAGS = ("-h", "--help")
 SIGNAL_LATENCY_S = 0.1

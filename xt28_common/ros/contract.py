@@ -1,4 +1,4 @@
-"""The topic contract (`xt28_sim.model.topics`) in rclpy's terms: QoS profiles, message classes,
+"""The topic contract (`xt28_common.topics`) in rclpy's terms: QoS profiles, message classes,
 and publishers and subscriptions made from a contract topic, so that no node repeats a name, a
 type or a QoS."""
 
@@ -10,8 +10,8 @@ from collections.abc import Callable
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from xt28_sim.io.errors import BagError
-from xt28_sim.model.topics import Qos, Topic
+from xt28_common.errors import BagError
+from xt28_common.topics import Qos, Topic
 
 
 def message_class(type_name: str):

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_metrics.errors import CsvError
-from xt28_metrics.text_file import ENCODING, reading
+from xt28_common.errors import CsvError
+from xt28_common.text_file import ENCODING, reading
 
 DELIMITERS = (",", ";", "\t")
 """Accepted separators, found from the header row; with ';' (spreadsheets in locales that write

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import yaml
 
-from xt28_metrics.errors import InputError
-from xt28_metrics.text_file import read_text
+from xt28_common.errors import InputError
+from xt28_common.text_file import read_text
 
 
 def read_yaml(path: str | Path, what: str = "file", error: type[InputError] = InputError):
