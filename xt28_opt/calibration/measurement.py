@@ -28,7 +28,8 @@ from xt28_sim.io.run_recorder import ControlReads
 from xt28_sim.model.geometry import ARM_JOINTS, WHEEL_JOINTS
 
 if TYPE_CHECKING:
-    from xt28_sim.run.runner import Block, RunSession
+    from xt28_sim.model.signals import Block
+    from xt28_sim.run.runner import RunSession
 
 
 @dataclass(frozen=True)

@@ -14,17 +14,13 @@ from __future__ import annotations
 
 import json
 from importlib import metadata
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from xt28_common import topics
 from xt28_sim.io import cdr
 from xt28_sim.model.geometry import ARM_JOINTS, CYLINDER_JOINTS, WHEEL_JOINTS
-from xt28_sim.model.signals import SensorReadings
-
-if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
-    from xt28_sim.run.runner import Block
+from xt28_sim.model.signals import Block, SensorReadings
 
 Message = tuple[str, bytes, int]
 """(topic, CDR bytes, stamp in ns)."""

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,11 +20,7 @@ from xt28_sim.io.run_messages import (
     reading_batches,
     static_loads_message,
 )
-from xt28_sim.model.signals import SensorBlock
-
-if TYPE_CHECKING:  # the runner (and pybullet) for type hints only: recorders do not simulate
-    from xt28_sim.run.runner import Block
-
+from xt28_sim.model.signals import Block, SensorBlock
 
 READINGS = ("chassis_imu.orientation_xyzw", "chassis_imu.angular_rate_rad_s",
             "chassis_imu.specific_force_m_s2", "arm_angle_rad", "arm_rate_rad_s",

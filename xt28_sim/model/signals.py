@@ -131,3 +131,25 @@ class GroundTruthBlock:
     """Machine-frame origin (on the ground under the middle axle at static ride height)."""
     chassis_rpy_rad: np.ndarray
     chassis_velocity_m_s: np.ndarray
+
+
+@dataclass(frozen=True)
+class Block:
+    """Consecutive physics steps checked and streamed into the metrics: what gets published."""
+
+    first_step: int
+    sensors: SensorBlock
+    truth: GroundTruthBlock
+    commands: np.ndarray
+    """(n, 6) the commands held during each step."""
+    controls: ControlSteps
+
+
+@dataclass(frozen=True)
+class ControlSteps:
+    """The control steps whose commands start in a block: the physics step each read (the
+    block's own, or the one before it), and the commands answered (None: no controller; the
+    steps are then those a controller would have read)."""
+
+    read_steps: np.ndarray
+    commands: np.ndarray | None

@@ -41,7 +41,13 @@ from xt28_sim.model.compiled import compile_seconds
 from xt28_sim.model.controller_interface import Controller, ControllerContext, NoOpController
 from xt28_sim.model.geometry import CORNERS, Geometry, StaticState
 from xt28_sim.model.params import MachineParams
-from xt28_sim.model.signals import GroundTruthBlock, SensorBlock, SensorReadings
+from xt28_sim.model.signals import (
+    Block,
+    ControlSteps,
+    GroundTruthBlock,
+    SensorBlock,
+    SensorReadings,
+)
 from xt28_sim.physics.drives import DEFAULT_DRIVE
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
@@ -220,28 +226,6 @@ class RunResult:
             "rms_arm_travel_rad": self.rms_arm_travel_rad,
             "stroke_used_fraction": self.stroke_used_fraction,
         }
-
-
-@dataclass(frozen=True)
-class Block:
-    """Consecutive physics steps checked and streamed into the metrics: what gets published."""
-
-    first_step: int
-    sensors: SensorBlock
-    truth: GroundTruthBlock
-    commands: np.ndarray
-    """(n, 6) the commands held during each step."""
-    controls: ControlSteps
-
-
-@dataclass(frozen=True)
-class ControlSteps:
-    """The control steps whose commands start in a block: the physics step each read (the
-    block's own, or the one before it), and the commands answered (None: no controller; the
-    steps are then those a controller would have read)."""
-
-    read_steps: np.ndarray
-    commands: np.ndarray | None
 
 
 class RunSession:
