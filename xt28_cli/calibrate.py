@@ -26,8 +26,8 @@ from xt28_opt.calibration.sources import bag_problem, targets_problem
 from xt28_opt.calibration.targets import shipped_targets
 from xt28_opt.evaluators import make_evaluator
 from xt28_sim.io.output_folder import output_folder
-from xt28_sim.model.commands import KINDS
 from xt28_sim.model.params import load_params
+from xt28_sim.model.suspension_kinds import KINDS
 from xt28_sim.run.options import DRIVE_CHOICES, TERRAINS, TIRES
 
 

@@ -25,8 +25,8 @@ from xt28_opt.study.config import preset
 from xt28_opt.study.design_space import DesignSpace
 from xt28_opt.study.kernels import compile_kernels, compiled_kinds, kind_of
 from xt28_opt.study.study import Study, VerifyJob
-from xt28_sim.model.commands import COMMANDED
 from xt28_sim.model.compiled import kernel_cache_dir
+from xt28_sim.model.suspension_kinds import COMMANDED
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

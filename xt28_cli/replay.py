@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from xt28_common import json_file
+from xt28_sim.model.suspension_kinds import COMMANDED
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -28,7 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     check = parser.add_argument_group("for --check-controller, where the bag does not say")
     check.add_argument("--controller", help="the controller strategy (egh, l_egh, ...)")
-    check.add_argument("--suspension", choices=("semi_active", "active"))
+    check.add_argument("--suspension", choices=COMMANDED)
     check.add_argument("--params", type=Path, metavar="FILE.yaml", help="machine parameter file")
     check.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                        help="override a machine parameter")  # fmt: skip

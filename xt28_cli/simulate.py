@@ -15,15 +15,15 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_common import json_file, topics
+from xt28_common import json_file
 from xt28_common.errors import InputError
 from xt28_control.controller import SuspensionController
 from xt28_control.laws import STRATEGIES
 from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.io.run_recorder import RunBagRecorder
-from xt28_sim.model.commands import KINDS
 from xt28_sim.model.controller_interface import NoOpController
+from xt28_sim.model.suspension_kinds import COMMANDED, KINDS, suspension_kind
 from xt28_sim.physics.tires import tire_summaries
 from xt28_sim.run.options import (
     DRIVE_CHOICES,
@@ -132,9 +132,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def options_of(args: argparse.Namespace) -> RunOptions:
     """The run the command-line options describe; options it would ignore are refused."""
-    if args.controller != "none" and args.suspension not in topics.COMMANDS:
+    if args.controller != "none" and not suspension_kind(args.suspension).commanded:
         raise InputError(
-            f"--controller {args.controller} needs --suspension semi_active or active "
+            f"--controller {args.controller} needs --suspension {' or '.join(COMMANDED)} "
             f"(a {args.suspension} suspension takes no commands)"
         )
     chosen = {"terrain": args.terrain, "road_class": args.road_class, "seed": args.seed,

@@ -63,8 +63,8 @@ STATIC_WHEEL_LOADS = Topic("truth/static_wheel_loads", JOINT_STATE, LATCHED_QOS)
 """The design static loads (effort, N), what Nt is taken about: read live and from bags alike."""
 DAMPING_COMMAND = Topic("cylinders/damping_command", JOINT_STATE, CONTROL_QOS)
 FORCE_COMMAND = Topic("cylinders/force_command", JOINT_STATE, CONTROL_QOS)
-COMMANDS = {"semi_active": DAMPING_COMMAND, "active": FORCE_COMMAND}
-"""The command topic of each suspension that takes commands."""
+COMMAND_TOPICS = (DAMPING_COMMAND, FORCE_COMMAND)
+"""The command topics (each suspension kind that takes commands names its own)."""
 ESTOP = Topic("estop", "std_msgs/msg/Bool", LATCHED_QOS)
 SIM_RESULT = Topic("sim/result", STRING, LATCHED_QOS)
 RECORDER_DONE = Topic("recorder/done", STRING, LATCHED_QOS)
@@ -75,7 +75,7 @@ DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", Qos(d
 
 RECORDED = (CLOCK, CHASSIS_IMU, ARM_STATES, SEAT_IMU, WHEEL_LOADS, CHASSIS_POSE, STATIC_WHEEL_LOADS)
 """What every run's bag holds, besides the command topic of a commanded run."""
-CONTRACT = (*RECORDED, *COMMANDS.values(), ESTOP, SIM_RESULT, RECORDER_DONE, METRICS_SUMMARY,
+CONTRACT = (*RECORDED, *COMMAND_TOPICS, ESTOP, SIM_RESULT, RECORDER_DONE, METRICS_SUMMARY,
             OPTIMIZER_FRONT, OPTIMIZER_DONE, DIAGNOSTICS)  # fmt: skip
 
 NOT_CONNECTED = "not connected yet"
@@ -96,7 +96,6 @@ def corners_of(part: str, names: Sequence[str]) -> tuple[str, ...]:
     return tuple(n[len(prefix) :] for n in names)
 
 
-def run_topics(suspension: str, commanded: bool) -> list[Topic]:
+def run_topics(command: Topic | None) -> list[Topic]:
     """The topics of a run's bag: the command topic too if a controller commands the suspension."""
-    command = COMMANDS.get(suspension) if commanded else None
     return [*RECORDED, *([command] if command else [])]

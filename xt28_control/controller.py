@@ -32,10 +32,17 @@ from xt28_control.estimator import (
 )
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_control.laws import STRATEGIES, allocation_matrix, gain_vector, law, term_flags
-from xt28_sim.model.commands import COMMANDED, cylinder_capacity_n, safe_command
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.controller_interface import CONTROLLERS, Command, ControllerContext
+from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import ARM_RATES, SensorReadings
+from xt28_sim.model.suspension_kinds import (
+    ACTIVE,
+    COMMANDED,
+    SEMI_ACTIVE,
+    SuspensionKind,
+    cylinder_capacity_n,
+)
 
 
 def realise(data, vertical, corners, arm_rate, last):
@@ -83,6 +90,51 @@ def realise_active(d, vertical, corners, arm_rate, last):
 
 REALISATIONS[SemiActiveRealisation] = realise_semi_active
 REALISATIONS[ActiveRealisation] = realise_active
+
+
+class Realiser:
+    """How the controller commands one kind of suspension: the data of its realisation, and the
+    gain that limits its rate."""
+
+    kind: SuspensionKind
+
+    def data(self, params: MachineParams, step: float) -> NamedTuple:
+        """The realisation's data, `step` the largest change of a command per period."""
+        raise NotImplementedError
+
+    def rate_limit(self, gains: ControlGains) -> float:
+        """The largest change of a command per second."""
+        raise NotImplementedError
+
+
+class SemiActiveRealiser(Realiser):
+    kind = SEMI_ACTIVE
+
+    def data(self, params, step):
+        s = params.suspension
+        return SemiActiveRealisation(
+            np.array([s.damping_min_n_s_per_m, s.damping_max_n_s_per_m, step])
+        )
+
+    def rate_limit(self, gains):
+        return gains.damping_rate_limit_n_s_per_m_per_s
+
+
+class ActiveRealiser(Realiser):
+    kind = ACTIVE
+
+    def data(self, params, step):
+        push, pull = cylinder_capacity_n(params.cylinder)
+        return ActiveRealisation(np.array([pull, push, step]))
+
+    def rate_limit(self, gains):
+        return gains.force_rate_limit_n_per_s
+
+
+REALISERS: dict[SuspensionKind, Realiser] = {
+    r.kind: r for r in (SemiActiveRealiser(), ActiveRealiser())
+}
+"""The realiser of each kind that takes commands."""
 
 
 class ControlData(NamedTuple):
@@ -147,19 +199,16 @@ class SuspensionController:
 
     def _rate_limit(self) -> float:
         """The largest change of a command per second."""
-        g = self._gains
-        if self.suspension == "semi_active":
-            return g.damping_rate_limit_n_s_per_m_per_s
-        return g.force_rate_limit_n_per_s
+        return REALISERS[self.suspension].rate_limit(self._gains)
 
     def reset(self, context: ControllerContext) -> None:
-        if self.strategy != "passive" and context.suspension not in COMMANDED:
+        kind = context.suspension
+        if self.strategy != "passive" and kind not in REALISERS:
             raise InputError(
-                f"strategy {self.strategy} needs a semi_active or active suspension, "
-                f"not {context.suspension}"
+                f"strategy {self.strategy} needs a {' or '.join(COMMANDED)} suspension, not {kind}"
             )
         p, g = context.params, self.gains
-        kind = self.suspension = context.suspension
+        self.suspension = kind
         period = self.period = context.control_period_s
         self.estimator = CornerEstimator(context.geometry, context.static.arm_q_rad, period,
                                          g.highpass_hz)  # fmt: skip
@@ -167,18 +216,9 @@ class SuspensionController:
             self.data = None
             return
         allocation = allocation_matrix(context.static.wheel_x_m, context.geometry.corner_y_m)
-        safe = np.full(6, safe_command(kind, p.suspension, p.cylinder))
-        step = self._rate_limit() * period
-        if kind == "semi_active":
-            s = p.suspension
-            realisation = SemiActiveRealisation(
-                np.array([s.damping_min_n_s_per_m, s.damping_max_n_s_per_m, step])
-            )
-            resting = safe.copy()
-        else:
-            push, pull = cylinder_capacity_n(p.cylinder)
-            realisation = ActiveRealisation(np.array([pull, push, step]))
-            resting = np.zeros(6)
+        safe = np.full(6, kind.safe_command(p.suspension, p.cylinder))
+        realisation = REALISERS[kind].data(p, self._rate_limit() * period)
+        resting = safe.copy()  # the commands before any: the safe ones
         self.data = ControlData(self.estimator.data, gain_vector(g), term_flags(self.strategy),
                                 np.ascontiguousarray(np.linalg.pinv(allocation)), np.zeros(6),
                                 realisation, resting.copy(), resting, safe)  # fmt: skip

@@ -23,6 +23,7 @@ from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import machine_readings
+from xt28_sim.model.suspension_kinds import SUSPENSIONS
 
 
 def check_controller(
@@ -49,8 +50,8 @@ def check_controller(
         setup[key] = recorded_run.get(key) or given.get(key) or default
         if key not in recorded_run and setup[key] is not None:
             warn(f"the bag records no {key}: {setup[key]}, as given")
-    command = topics.COMMANDS.get(setup["suspension"])
-    if command is None or setup["controller"] in (None, "none"):
+    suspension = SUSPENSIONS.get(setup["suspension"])
+    if suspension is None or not suspension.commanded or setup["controller"] in (None, "none"):
         raise BagError(
             f"{folder}: no controller commands to check (controller {setup['controller']}, "
             f"suspension {setup['suspension']}): give --controller and --suspension"
@@ -70,9 +71,9 @@ def check_controller(
         setup["controller"], DEFAULT_GAINS.replace(**(recorded_gains | (gains or {})))
     )
     period = params.numerics.physics_step_s * params.numerics.control_steps
-    controller.reset(ControllerContext(setup["suspension"], period, params, geometry,
+    controller.reset(ControllerContext(suspension, period, params, geometry,
                                        geometry.static_state()))  # fmt: skip
-    wanted = (topics.CHASSIS_IMU.name, topics.ARM_STATES.name, command.name)
+    wanted = (topics.CHASSIS_IMU.name, topics.ARM_STATES.name, suspension.command_topic.name)
     names = {bag.resolve(t): t for t in wanted}
     if None in names:
         missing = [t for t in wanted if not bag.resolve(t)]

@@ -12,7 +12,7 @@ import pytest
 
 from xt28_cli import compile as compile_command
 from xt28_cli.simulate import summary_line
-from xt28_sim.model.commands import COMMANDED
+from xt28_sim.model.suspension_kinds import COMMANDED
 from xt28_sim.run import runner
 from xt28_sim.run.options import RunOptions
 from xt28_sim.run.runner import Simulator

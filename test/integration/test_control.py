@@ -16,6 +16,7 @@ from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import SensorReadings
+from xt28_sim.model.suspension_kinds import suspension_kind
 from xt28_sim.run.runner import RunConfig, Simulator
 from xt28_sim.terrain.iso8608 import Iso8608Spec, generate
 from xt28_sim.terrain.test_track import load_test_track
@@ -71,9 +72,9 @@ def test_allocation_reproduces_heave_and_moments(params):
     assert pitch_only[0] < 0 < pitch_only[4]  # nose-down moment: down at the front, up at rear
 
 
-def context(params, suspension):
+def context(params, suspension: str):
     g = Geometry(params)
-    return ControllerContext(suspension, 0.004, params, g, g.static_state())
+    return ControllerContext(suspension_kind(suspension), 0.004, params, g, g.static_state())
 
 
 def readings(params, q=None, arm_rate=None, force=(0.0, 0.0, 9.81), rate=(0.0, 0.0, 0.0),

@@ -23,6 +23,7 @@ from xt28_common.ros.contract import qos_profile
 from xt28_control.ros.controller_node import ControllerNode
 from xt28_sim.model.geometry import ARM_JOINTS, Geometry
 from xt28_sim.model.params import load_params
+from xt28_sim.model.suspension_kinds import SEMI_ACTIVE
 
 pytestmark = [pytest.mark.ros, pytest.mark.live]
 
@@ -480,7 +481,7 @@ def test_what_cannot_change_while_active_is_refused_and_what_is_accepted_applies
                         ("lockstep", True), ("gains.highpass_hz", 0.2)):  # fmt: skip
         result = node.set_parameters([Parameter(name, value=value)])[0]
         assert not result.successful and "while the controller is active" in result.reason, name
-    assert node.get_parameter("strategy").value == "l_egh" and node.suspension == "semi_active"
+    assert node.get_parameter("strategy").value == "l_egh" and node.suspension is SEMI_ACTIVE
     assert node.set_parameters([Parameter("gains.sky_damping_n_s_per_m", value=1e4)])[0].successful
     assert node.supervisor.controller.gains.sky_damping_n_s_per_m == 1e4  # applied live
     assert node.set_parameters([Parameter("watchdog_s", value=0.5)])[0].successful

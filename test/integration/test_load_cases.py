@@ -9,9 +9,15 @@ import pytest
 
 from xt28_opt.study.design_space import load_design_spaces
 from xt28_opt.study.evaluation import ConstraintLimits, Task, design, load_cases, scores
-from xt28_sim.model.commands import cylinder_capacity_n
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
+from xt28_sim.model.suspension_kinds import (
+    ACTIVE,
+    PASSIVE,
+    UNSUSPENDED,
+    cylinder_capacity_n,
+    suspension_kind,
+)
 from xt28_sim.physics.load_cases import (
     payload_loads_n,
     payload_margin,
@@ -34,7 +40,7 @@ def test_at_the_design_payload_a_passive_design_stands_at_its_design_lengths():
     static = Geometry(PARAMS).static_state()
     loads = payload_loads_n(PARAMS, PARAMS.payload.mass_kg)
     np.testing.assert_allclose(loads, static.wheel_load_n, rtol=1e-12)
-    lengths = rest_lengths_m(PARAMS, "passive", loads)
+    lengths = rest_lengths_m(PARAMS, PASSIVE, loads)
     np.testing.assert_allclose(lengths, static.cylinder_length_m, atol=1e-9)
 
 
@@ -46,7 +52,7 @@ def test_a_small_payload_change_moves_each_arm_by_the_load_over_its_wheel_rate(s
     geometry = Geometry(params)
     static = geometry.static_state()
     loads = payload_loads_n(params, params.payload.mass_kg + 200.0)
-    lengths = rest_lengths_m(params, "passive", loads)
+    lengths = rest_lengths_m(params, PASSIVE, loads)
     rate = geometry.wheel_rate_n_per_m(stiffness, static)
     _, lever = geometry.cylinder(static.arm_q_rad)
     _, z0 = geometry.wheel_offset(static.arm_q_rad)
@@ -57,16 +63,16 @@ def test_a_small_payload_change_moves_each_arm_by_the_load_over_its_wheel_rate(s
 
 
 def test_the_payload_margin_grows_as_the_spring_softens_and_levelling_is_about_force():
-    margins = [payload_margin(with_spring(k), "passive") for k in (3e6, 1e6, 6e5, 3e5)]
+    margins = [payload_margin(with_spring(k), PASSIVE) for k in (3e6, 1e6, 6e5, 3e5)]
     assert margins == sorted(margins) and margins[-1] > 1.0 > margins[0]  # 3e5 N/m: off a stop
     push, _ = cylinder_capacity_n(PARAMS.cylinder)
     geometry = Geometry(PARAMS)
     static = geometry.static_state()
     full = payload_loads_n(PARAMS, PARAMS.payload.capacity_kg)
     expected = np.max(geometry.holding_force_n(full, static.arm_q_rad)) / push
-    assert payload_margin(PARAMS, "active") == pytest.approx(expected, rel=1e-12)
+    assert payload_margin(PARAMS, ACTIVE) == pytest.approx(expected, rel=1e-12)
     assert expected > np.max(static.cylinder_force_n) / push  # full needs more than the design
-    assert payload_margin(PARAMS, "unsuspended") == 0.0
+    assert payload_margin(PARAMS, UNSUSPENDED) == 0.0
 
 
 @pytest.mark.slow
@@ -88,12 +94,15 @@ def test_the_side_slope_lean_is_what_the_simulator_gives(suspension, stiffness):
     seen = math.atan(math.tan(slope) / math.cos(roll))  # the slope the leaning wheels span
     load = np.mean(Geometry(params).static_state().wheel_load_n)
     centre = params.tire.radius_m - load / params.tire.vertical_stiffness_n_per_m
-    predicted = side_slope_roll_rad(params, suspension, seen, contact_height_m=centre) - seen
+    predicted = (
+        side_slope_roll_rad(params, suspension_kind(suspension), seen, contact_height_m=centre)
+        - seen
+    )
     assert roll - seen == pytest.approx(predicted, rel=0.05)
 
 
 def test_softer_designs_lean_more_and_the_limits_make_softness_cost():
-    rolls = [side_slope_roll_rad(with_spring(k), "passive", math.radians(10)) for k in
+    rolls = [side_slope_roll_rad(with_spring(k), PASSIVE, math.radians(10)) for k in
              (3e6, 1e6, 6e5)]  # fmt: skip
     assert rolls == sorted(rolls) and rolls[0] > math.radians(10)
     space = load_design_spaces()["passive"]
@@ -121,15 +130,15 @@ def test_a_task_is_scored_on_its_own_design():
     assert params.suspension.spring_stiffness_n_per_m == pytest.approx(2e6)
     assert params.payload.mass_kg == 12000.0  # the run's overrides count too
     softer, _ = design(dataclasses.replace(task, x=(math.log10(1e6), math.log10(5e4))))
-    assert payload_margin(softer, "passive") > payload_margin(params, "passive")
+    assert payload_margin(softer, PASSIVE) > payload_margin(params, PASSIVE)
 
 
 def test_an_active_levelling_law_holds_its_roll_on_a_side_slope():
     """Its roll stiffness gain takes the lean back: with more than the overturning stiffness
     the body stands nearer level than the slope; the semi-active and the EGH laws cannot."""
     slope = math.radians(10.0)
-    free = side_slope_roll_rad(PARAMS, "active", slope)
-    held = side_slope_roll_rad(PARAMS, "active", slope, levelling_n_m_per_rad=3e6)
+    free = side_slope_roll_rad(PARAMS, ACTIVE, slope)
+    held = side_slope_roll_rad(PARAMS, ACTIVE, slope, levelling_n_m_per_rad=3e6)
     assert free > slope > held > 0.0
     spaces = load_design_spaces()
     options = RunOptions(speed_m_s=0.5, duration_s=30.0)

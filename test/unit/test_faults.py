@@ -5,6 +5,7 @@ import pytest
 
 from xt28_common.errors import InputError
 from xt28_sim.model.signals import SensorReadings
+from xt28_sim.model.suspension_kinds import ACTIVE, SEMI_ACTIVE
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 
 
@@ -70,12 +71,12 @@ def test_bad_faults_are_named(bad):
 
 
 def test_command_check_refuses_limits_and_counts_late_and_missing_answers():
-    from xt28_sim.model.commands import cylinder_capacity_n
     from xt28_sim.model.params import load_params
+    from xt28_sim.model.suspension_kinds import cylinder_capacity_n
     from xt28_sim.run.command_check import CommandCheck
 
     params = load_params()
-    check = CommandCheck("active", params, max_late_fraction=0.1)
+    check = CommandCheck(ACTIVE, params, max_late_fraction=0.1)
     push, pull = cylinder_capacity_n(params.cylinder)
     assert list(check.check([np.nan, 0, 0, 0, 0, 0])) == [0.0] * 6  # refused: the safe command
     assert list(check.check([1e12, -1e12, 5.0, 0, 0, 0]))[:3] == [push, -pull, 5.0]
@@ -90,7 +91,7 @@ def test_command_check_refuses_limits_and_counts_late_and_missing_answers():
     assert (counts.received, counts.non_finite, counts.limited) == (2, 1, 1)
     assert (counts.answered_steps, counts.on_time, counts.late, counts.missing) == (20, 5, 1, 14)
     assert len(counts.reasons) == 3  # not finite, limited, too many late and missing
-    clean = CommandCheck("semi_active", params, max_late_fraction=0.1)
+    clean = CommandCheck(SEMI_ACTIVE, params, max_late_fraction=0.1)
     for k in range(10):
         clean.readings_sent(k)
         clean.answer(k)

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from xt28_sim.model.commands import cylinder_capacity_n
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import ParameterError, default_params_path, load_params
+from xt28_sim.model.suspension_kinds import cylinder_capacity_n
 from xt28_sim.physics.suspension import Active, SemiActive
 from xt28_sim.physics.tires import PointTire, fiala, make_tire
 from xt28_sim.terrain.profile import TerrainProfile

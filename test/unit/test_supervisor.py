@@ -12,6 +12,7 @@ from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import machine_readings
+from xt28_sim.model.suspension_kinds import SEMI_ACTIVE
 
 PERIOD_S = 0.004
 WATCHDOG_S = 5 * PERIOD_S  # the node's defaults: five control periods for all three settings
@@ -22,7 +23,7 @@ STATIC = GEOMETRY.static_state()
 
 def supervisor() -> Supervisor:
     controller = SuspensionController("l_egh", DEFAULT_GAINS)
-    controller.reset(ControllerContext("semi_active", PERIOD_S, PARAMS, GEOMETRY, STATIC))
+    controller.reset(ControllerContext(SEMI_ACTIVE, PERIOD_S, PARAMS, GEOMETRY, STATIC))
     return Supervisor(controller, WATCHDOG_S, WATCHDOG_S, WATCHDOG_S)
 
 

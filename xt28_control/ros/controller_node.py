@@ -55,11 +55,11 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_control.laws import STRATEGIES
 from xt28_control.supervisor import Decision, Supervisor
-from xt28_sim.model.commands import COMMANDED
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import ARM_JOINTS, CYLINDER_JOINTS, Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import SensorReadings, machine_readings
+from xt28_sim.model.suspension_kinds import COMMANDED, SEMI_ACTIVE, suspension_kind
 
 GAIN_NAMES = [f.name for f in dataclasses.fields(ControlGains)]
 RATE_HZ = Range(1.0, 2000.0, "control rate, Hz")
@@ -112,9 +112,8 @@ class ControllerNode(GuardedLifecycleNode):
         if "mode" in self._parameter_overrides:  # its name before 0.2: refuse, never ignore
             raise InputError("the controller node's parameter 'mode' is now 'suspension' (the "
                              "suspension it commands): rename it in the params file")  # fmt: skip
-        declare(
-            self, "suspension", "semi_active", f"the suspension it commands, one of {COMMANDED}"
-        )
+        suspension_doc = f"the suspension it commands, one of {', '.join(COMMANDED)}"
+        declare(self, "suspension", SEMI_ACTIVE.name, suspension_doc)
         rate = declare(self, "rate_hz", 250.0, RATE_HZ)
         for name, span in WATCHDOG.items():
             declare(self, name, WATCHDOG_PERIODS / rate, span)
@@ -148,8 +147,7 @@ class ControllerNode(GuardedLifecycleNode):
         gains = DEFAULT_GAINS.replace(**{n: float(values[f"gains.{n}"]) for n in GAIN_NAMES})
         if values["strategy"] not in STRATEGIES:
             raise InputError(f"strategy must be one of {STRATEGIES}, got {values['strategy']!r}")
-        if values["suspension"] not in COMMANDED:
-            raise InputError(f"suspension must be one of {COMMANDED}, got {values['suspension']!r}")
+        values["suspension"] = suspension_kind(values["suspension"], commanded=True)
         RATE_HZ.check("rate_hz", values["rate_hz"])
         for name, span in WATCHDOG.items():
             span.check(name, values[name])
@@ -208,8 +206,7 @@ class ControllerNode(GuardedLifecycleNode):
         except InputError as exc:
             self.get_logger().error(f"configure refused: {exc}")
             return TransitionCallbackReturn.FAILURE
-        self.damping_pub = lifecycle_publisher(self, topics.DAMPING_COMMAND)
-        self.force_pub = lifecycle_publisher(self, topics.FORCE_COMMAND)
+        self.command_pubs = {t.name: lifecycle_publisher(self, t) for t in topics.COMMAND_TOPICS}
         self.diagnostics_pub = publisher(self, topics.DIAGNOSTICS)
         self._handles = [
             subscription(self, topics.CHASSIS_IMU, self._on_imu),
@@ -330,7 +327,7 @@ class ControllerNode(GuardedLifecycleNode):
             command.header.stamp = Time(nanoseconds=round(decision.stamp_s * 1e9)).to_msg()
         else:
             command.header.stamp = self.get_clock().now().to_msg()
-        (self.damping_pub if self.suspension == "semi_active" else self.force_pub).publish(command)
+        self.command_pubs[self.suspension.command_topic.name].publish(command)
         self._counts["commands"] += 1
         self._counts["safe_commands"] += decision.level != 0
         worst = self._period_worst
@@ -349,7 +346,7 @@ class ControllerNode(GuardedLifecycleNode):
             decision = Decision(decision.command, 1, f"stamp: {ahead} sensor samples refused, "
                                 "stamped ahead of the node's clock", None)  # fmt: skip
         values = {
-            "suspension": self.suspension,
+            "suspension": self.suspension.name,
             "strategy": self.supervisor.controller.strategy,
             **{k: str(v) for k, v in self._counts.items()},
             "stamps_ahead": str(ahead),

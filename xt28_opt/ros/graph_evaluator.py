@@ -19,6 +19,7 @@ from xt28_common import topics
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.study.evaluation import Task, scored_row
+from xt28_sim.model.suspension_kinds import suspension_kind
 from xt28_sim.ros.graph_launcher import GraphError, Launcher, controller_clock
 
 GRAPH_NODES = ("xt28_sim", "xt28_controller", "xt28_recorder")
@@ -57,7 +58,7 @@ class GraphEvaluator(Evaluator):
         )
         options = dataclasses.replace(task.options, suspension=space.suspension)
         overrides = [*options.overrides, *(f"{k}={v!r}" for k, v in machine.items())]
-        commanded = space.strategy != "none" and space.suspension in topics.COMMANDS
+        commanded = space.strategy != "none" and suspension_kind(space.suspension).commanded
         launcher.latest.clear()
         launcher.set_parameters(
             "xt28_sim",

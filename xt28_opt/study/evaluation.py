@@ -38,6 +38,7 @@ from xt28_control.laws import LAWS
 from xt28_opt.study.design_space import DesignSpace
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model.params import LimitParams, MachineParams, load_params
+from xt28_sim.model.suspension_kinds import suspension_kind
 from xt28_sim.physics.load_cases import payload_margin, side_slope_roll_rad
 from xt28_sim.run.options import RunOptions, bag_set_up
 from xt28_sim.run.runner import RunConfig, RunResult, Simulator
@@ -145,13 +146,14 @@ def load_cases(
 ) -> dict:
     """The design's statics the constraints hold it to (see the module docstring). An active
     suspension whose law levels holds its roll statically with its roll stiffness gain."""
-    levels = space.suspension == "active" and "levelling" in LAWS.get(space.strategy, ())
+    kind = suspension_kind(space.suspension)
+    levels = kind.holds_force and "levelling" in LAWS.get(space.strategy, ())
     slope = math.radians(limits.side_slope_deg)
     holding = gains.roll_stiffness_n_m_per_rad if levels else 0.0
     return {
-        "payload_margin": payload_margin(params, space.suspension),
+        "payload_margin": payload_margin(params, kind),
         "side_slope_roll_rad": side_slope_roll_rad(
-            params, space.suspension, slope, levelling_n_m_per_rad=holding
+            params, kind, slope, levelling_n_m_per_rad=holding
         ),
     }
 

@@ -19,6 +19,7 @@ from xt28_opt.study.study import (
     paper_comparison,
     table1,
 )
+from xt28_sim.model.suspension_kinds import SUSPENSIONS
 from xt28_sim.terrain.plot import plot_terrain
 
 LABELS = {
@@ -29,12 +30,8 @@ LABELS = {
     "active_l_egh": "active L-EGH",
 }
 FIGURE4 = ("passive", "semi_active_l_egh", "active_l_egh")
-SYSTEM_LABELS = {
-    "unsuspended": "Unsuspended",
-    "passive": "Passive",
-    "semi_active": "Semi-active",
-    "active": "Active",
-}
+SYSTEM_LABELS = {name: kind.label for name, kind in SUSPENSIONS.items()}
+"""A study's systems are its suspension kinds."""
 
 
 def _pyplot():

@@ -47,8 +47,12 @@ from xt28_opt.study.evaluation import (
 from xt28_opt.study.trade_off import trade_off
 from xt28_opt.study_table import StudyTable
 from xt28_sim.io.output_folder import folder_lock
+from xt28_sim.model.suspension_kinds import UNSUSPENDED as UNSUSPENDED_KIND
+from xt28_sim.model.suspension_kinds import suspension_kind
 
-UNSUSPENDED = DesignSpace("unsuspended", "unsuspended", "none", ())
+UNSUSPENDED = DesignSpace(UNSUSPENDED_KIND.name, UNSUSPENDED_KIND.name, "none", ())
+REFERENCE = UNSUSPENDED.name
+"""The system the others are compared with (Table 1's reductions): the unsuspended machine."""
 
 
 @dataclass
@@ -247,7 +251,7 @@ class Study:
         """
         tire, folder = self.config.verify_tire, self.folder / "verify" / terrain
         queues: dict[str, list[tuple[DesignSpace, dict | None]]] = {
-            "unsuspended": [(UNSUSPENDED, None)]
+            REFERENCE: [(UNSUSPENDED, None)]
         }
         for system, candidates in SYSTEMS.items():
             name = next((c for c in candidates if c in fronts), None)
@@ -268,7 +272,7 @@ class Study:
                     space, row = queue.pop(0)
                     x = [float(v) for v in json.loads(row["x"])] if row else []
                     task = self.task(terrain, space, x, bag=False, tire=tire)
-                    where = folder / system / (row["run_id"] if row else "unsuspended")
+                    where = folder / system / (row["run_id"] if row else REFERENCE)
                     jobs.append((system, row, VerifyJob(task, str(where))))
             done = evaluator.map(verify_design, [job for _, _, job in jobs], lambda i, r: None)
             for (system, row, job), (report, status) in zip(jobs, done, strict=True):
@@ -318,7 +322,7 @@ def verify_design(job: VerifyJob) -> tuple[dict, str]:
     checked = scores(result.record() | statics, config.params.limits, task.limits)
     status = result.status
     violated = [c for c in CONSTRAINTS if checked[f"g_{c}"] > 0.0]
-    if status == "finished" and violated and task.space.suspension != "unsuspended":
+    if status == "finished" and violated and suspension_kind(task.space.suspension).suspended:
         status = "violates " + ", ".join(violated)
     keep = ("t_s", "seat_specific_force_m_s2", "truth_wheel_load_n")
     np.savez_compressed(job.series, **{k: result.timeseries[k] for k in keep})
@@ -339,7 +343,7 @@ def table1(result: StudyResult) -> dict:
     """
     out = {}
     for terrain, systems in result.verified.items():
-        base = systems.get("unsuspended")
+        base = systems.get(REFERENCE)
         out[terrain] = {}
         for system, v in systems.items():
             r = v.report
@@ -357,7 +361,7 @@ def table1(result: StudyResult) -> dict:
                 "run_id": v.run_id,
                 "rejected_first": v.rejected,
             }
-            if base is not None and system != "unsuspended" and r.get("a_v") is not None:
+            if base is not None and system != REFERENCE and r.get("a_v") is not None:
                 entry["reduction_pct"] = {
                     k: 100.0 * (1.0 - r[k] / base.report[k])
                     for k in ("nt_n", "a_v", "vdv_max_unfactored")
@@ -419,7 +423,7 @@ def paper_comparison(rows: dict) -> dict:
         name: {t.metric: t.value for t in run.targets} for name, run in targets.runs.items()
     }}  # fmt: skip
     ours = rows.get(paper["terrain"])
-    if not ours or "unsuspended" not in ours:
+    if not ours or REFERENCE not in ours:
         return {}
 
     def value(system: str, column: str) -> float | None:
@@ -434,16 +438,16 @@ def paper_comparison(rows: dict) -> dict:
         for column in COMPARED:
             mine, theirs = value(system, column), paper["systems"][system][column]
             entry[column] = {"ours": mine, "paper": theirs}
-            if system != "unsuspended" and column != "vdv_8h":
-                base = value("unsuspended", column)
+            if system != REFERENCE and column != "vdv_8h":
+                base = value(REFERENCE, column)
                 entry[column]["reduction_pct"] = {
                     "ours": None if mine is None or not base else 100.0 * (1.0 - mine / base),
-                    "paper": 100.0 * (1.0 - theirs / paper["systems"]["unsuspended"][column]),
+                    "paper": 100.0 * (1.0 - theirs / paper["systems"][REFERENCE][column]),
                 }
         entry["directive_vdv"] = {who: _vdv_verdict(entry["vdv_8h"][who])
                                   for who in ("ours", "paper")}  # fmt: skip
         out["systems"][system] = entry
-    suspended = [s for s in systems if s != "unsuspended"]
+    suspended = [s for s in systems if s != REFERENCE]
     for column in ("nt_kn", "a_v", "vdv"):
         out["order"][column] = {
             who: sorted(suspended, key=lambda s, w=who: out["systems"][s][column][w] or math.inf)

@@ -49,7 +49,7 @@ def reading_batches(t_s, orientation_xyzw, angular_rate, specific_force, arm_ang
             (topics.CHASSIS_IMU.name, imu, t_ns), (topics.ARM_STATES.name, arms, t_ns)]  # fmt: skip
 
 
-def command_batch(suspension: str, t_s, commands: np.ndarray) -> Batch:
+def command_batch(topic: topics.Topic, t_s, commands: np.ndarray) -> Batch:
     """Controllers' commands, six per row, as the controller node publishes them (effort;
     position and velocity 0), each stamped with the sample it answers."""
     sec, nanosec, t_ns = _stamps(t_s)
@@ -57,7 +57,7 @@ def command_batch(suspension: str, t_s, commands: np.ndarray) -> Batch:
     zeros = np.zeros_like(commands)
     data = cdr.joint_state_layout("", tuple(CYLINDER_JOINTS)).many(
         sec, nanosec, zeros, zeros, commands)  # fmt: skip
-    return topics.COMMANDS[suspension].name, data, t_ns
+    return topic.name, data, t_ns
 
 
 def static_loads_message(static_wheel_load_n) -> Message:

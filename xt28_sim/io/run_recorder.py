@@ -65,10 +65,10 @@ class RunBagRecorder:
         self._reads = ControlReads()
 
     def start(self, session, commanded: bool) -> None:
-        self.suspension = session.config.suspension
+        self.command_topic = session.config.suspension.command_topic if commanded else None
         self.control_steps = session.control_steps
         custom = bag_custom_data(self.custom_data, session.plant.static.wheel_load_n)
-        self.writer = BagWriter(self.folder, topics.run_topics(self.suspension, commanded), custom)
+        self.writer = BagWriter(self.folder, topics.run_topics(self.command_topic), custom)
         self.writer.write(*static_loads_message(session.plant.static.wheel_load_n))
 
     def on_block(self, block: Block) -> None:
@@ -76,7 +76,7 @@ class RunBagRecorder:
         t_s = read("t_s")
         batches = reading_batches(t_s, *(read(p) for p in READINGS))
         if block.controls.commands is not None and len(t_s):
-            batches.append(command_batch(self.suspension, t_s, block.controls.commands))
+            batches.append(command_batch(self.command_topic, t_s, block.controls.commands))
         self.writer.write_many(batches + block_batches(block, self.control_steps))
 
     def close(self, status: str) -> None:

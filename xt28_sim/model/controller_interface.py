@@ -25,13 +25,14 @@ from xt28_sim.model.compiled import seam
 from xt28_sim.model.geometry import Geometry, StaticState
 from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import SensorReadings
+from xt28_sim.model.suspension_kinds import SuspensionKind
 
 
 @dataclass(frozen=True)
 class ControllerContext:
     """What a controller may know besides its sensors: the design, not the state."""
 
-    suspension: str
+    suspension: SuspensionKind
     control_period_s: float
     params: MachineParams
     geometry: Geometry

@@ -23,13 +23,11 @@ import math
 
 import numpy as np
 
-from xt28_sim.model.commands import cylinder_capacity_n
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import MachineParams
+from xt28_sim.model.suspension_kinds import SuspensionKind, cylinder_capacity_n
 from xt28_sim.physics.suspension import make_element
 
-LEVELLING = ("semi_active", "active")
-"""Suspensions that re-set their preload to the payload (a passive spring cannot)."""
 BISECTIONS = 60
 
 
@@ -38,7 +36,9 @@ def payload_loads_n(params: MachineParams, payload_kg: float) -> np.ndarray:
     return Geometry(params.replace(**{"payload.mass_kg": payload_kg})).static_state().wheel_load_n
 
 
-def rest_lengths_m(params: MachineParams, suspension: str, loads_n: np.ndarray) -> np.ndarray:
+def rest_lengths_m(
+    params: MachineParams, suspension: SuspensionKind, loads_n: np.ndarray
+) -> np.ndarray:
     """Cylinder lengths at which the design's preloaded springs carry these wheel loads."""
     geometry = Geometry(params)
     static = geometry.static_state()
@@ -54,15 +54,15 @@ def rest_lengths_m(params: MachineParams, suspension: str, loads_n: np.ndarray) 
     return geometry.cylinder(0.5 * (low + high))[0]
 
 
-def payload_margin(params: MachineParams, suspension: str) -> float:
+def payload_margin(params: MachineParams, suspension: SuspensionKind) -> float:
     """The largest share (of the stroke left at rest, passive; of the push capacity, levelling)
     that standing empty or fully laden takes; 0 unsuspended."""
-    if suspension == "unsuspended":
+    if not suspension.suspended:
         return 0.0
     geometry = Geometry(params)
     static = geometry.static_state()
     cases = [payload_loads_n(params, m) for m in (0.0, params.payload.capacity_kg)]
-    if suspension in LEVELLING:
+    if suspension.levels:
         push, _ = cylinder_capacity_n(params.cylinder)
         return max(float(np.max(geometry.holding_force_n(loads, static.arm_q_rad) / push))
                    for loads in cases)  # fmt: skip
@@ -78,7 +78,7 @@ def payload_margin(params: MachineParams, suspension: str) -> float:
 
 def side_slope_roll_rad(
     params: MachineParams,
-    suspension: str,
+    suspension: SuspensionKind,
     slope_rad: float,
     contact_height_m: float = 0.0,
     levelling_n_m_per_rad: float = 0.0,
@@ -90,7 +90,7 @@ def side_slope_roll_rad(
     geometry = Geometry(params)
     static = geometry.static_state()
     tyre = params.tire.vertical_stiffness_n_per_m
-    if suspension == "unsuspended":
+    if not suspension.suspended:
         corner = np.full(6, tyre)
     else:
         element = make_element(suspension, params.suspension, params.cylinder,

@@ -27,6 +27,7 @@ from scipy.spatial.transform import Rotation
 from xt28_common.errors import InputError
 from xt28_sim.model.geometry import G_M_S2, Geometry, StaticState
 from xt28_sim.model.params import MachineParams
+from xt28_sim.model.suspension_kinds import SuspensionKind, suspension_kind
 from xt28_sim.physics import bullet_bridge, kinematics
 from xt28_sim.physics.bullet import pybullet
 from xt28_sim.physics.drives import DRIVES, DriveSetting
@@ -61,7 +62,7 @@ class XT28Plant:
         self,
         params: MachineParams,
         terrain: Terrain,
-        suspension: str,
+        suspension: SuspensionKind | str,
         tire: str,
         speed_m_s: float,
         x_start_m: float,
@@ -71,7 +72,7 @@ class XT28Plant:
     ) -> None:
         self.params = params
         self.terrain = terrain
-        self.suspension_kind = suspension
+        self.suspension_kind = suspension = suspension_kind(suspension)
         self.speed_m_s = speed_m_s
         if drive not in DRIVES:
             raise InputError(f"drive must be one of {', '.join(DRIVES)}, got {drive!r}")
@@ -133,7 +134,7 @@ class XT28Plant:
         moments, axes = _principal_axes(g.sprung.inertia_kg_m2)
         self.inertial_rotation = axes
         """Columns: the sprung body's principal axes in chassis axes (pybullet's base frame)."""
-        suspended = self.suspension_kind != "unsuspended"
+        suspended = self.suspension_kind.suspended
         length = p.geometry.arm_length_m
         arm_com = 0.5 * length * g.arm_direction
         wheel_at = length * g.arm_direction

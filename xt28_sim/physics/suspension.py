@@ -28,9 +28,15 @@ from typing import NamedTuple
 import numpy as np
 
 from xt28_common.errors import InputError
-from xt28_sim.model.commands import KINDS, cylinder_capacity_n
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.params import CylinderParams, SuspensionParams
+from xt28_sim.model.suspension_kinds import (
+    ACTIVE,
+    PASSIVE,
+    SEMI_ACTIVE,
+    SuspensionKind,
+    cylinder_capacity_n,
+)
 
 
 class LawData(NamedTuple):
@@ -58,7 +64,7 @@ LAWS = seam(suspension_law, "suspension law")
 class SuspensionElement:
     """Base: the preloaded spring shared by every suspended element. Values per corner (6)."""
 
-    kind = "passive"
+    kind: SuspensionKind
     Data: type[LawData] = LawData
 
     def __init__(
@@ -81,6 +87,12 @@ class SuspensionElement:
         self.l0, self.f0, self.params, self.state = self.data[:4]
         self.damper_force_n = self.data.damper
         """Force of the dissipative part in the last step (for energy checks)."""
+
+    @classmethod
+    def build(cls, params: SuspensionParams, cylinder: CylinderParams, static_length_m,
+              static_force_n, dt_s: float) -> SuspensionElement:  # fmt: skip
+        """The element of a run: the suspension's parameters, in the machine's cylinders."""
+        return cls(params, static_length_m, static_force_n, dt_s)
 
     @property
     def saturated_steps(self) -> int:
@@ -184,7 +196,7 @@ LAWS[ActiveLaw] = active_law
 
 
 class Passive(SuspensionElement):
-    kind = "passive"
+    kind = PASSIVE
     Data = PassiveLaw
 
     def __init__(self, params, static_length_m, static_force_n, dt_s) -> None:
@@ -194,11 +206,13 @@ class Passive(SuspensionElement):
 
 
 class SemiActive(SuspensionElement):
-    kind = "semi_active"
+    kind = SEMI_ACTIVE
     Data = SemiActiveLaw
 
     def __init__(self, params, static_length_m, static_force_n, dt_s) -> None:
         p = params
+        if p.damping_min_n_s_per_m > p.damping_max_n_s_per_m:
+            raise InputError("suspension.damping_min_n_s_per_m exceeds damping_max_n_s_per_m")
         blend = 1.0 - math.exp(-dt_s / p.damper_time_constant_s)
         super().__init__(p, static_length_m, static_force_n,
                          (p.spring_stiffness_n_per_m, p.damping_min_n_s_per_m,
@@ -213,7 +227,7 @@ class SemiActive(SuspensionElement):
 
 
 class Active(SuspensionElement):
-    kind = "active"
+    kind = ACTIVE
     Data = ActiveLaw
 
     def __init__(self, params, static_length_m, static_force_n, dt_s, capacity_n) -> None:
@@ -224,29 +238,31 @@ class Active(SuspensionElement):
                           1.0 - math.exp(-dt_s / p.actuator_time_constant_s),
                           p.actuator_rate_limit_n_per_s * dt_s, push, pull), 2)  # fmt: skip
 
+    @classmethod
+    def build(cls, params, cylinder, static_length_m, static_force_n, dt_s) -> Active:
+        return cls(params, static_length_m, static_force_n, dt_s, cylinder_capacity_n(cylinder))
+
     @property
     def actuator_n(self) -> np.ndarray:
         """The actuator force of each corner (N)."""
         return self.state[0]
 
 
+ELEMENTS: dict[SuspensionKind, type[SuspensionElement]] = {
+    e.kind: e for e in (Passive, SemiActive, Active)
+}
+"""The element of each suspended kind."""
+
+
 def make_element(
-    kind: str,
+    kind: SuspensionKind,
     params: SuspensionParams,
     cylinder: CylinderParams,
     static_length_m: Sequence[float],
     static_force_n: Sequence[float],
     dt_s: float,
 ) -> SuspensionElement | None:
-    """The element of `kind` (None for unsuspended, whose arms are fixed)."""
-    if kind == "unsuspended":
+    """The element of `kind` (None for a kind whose arms are fixed)."""
+    if not kind.suspended:
         return None
-    if kind == "passive":
-        return Passive(params, static_length_m, static_force_n, dt_s)
-    if kind == "semi_active":
-        if params.damping_min_n_s_per_m > params.damping_max_n_s_per_m:
-            raise InputError("suspension.damping_min_n_s_per_m exceeds damping_max_n_s_per_m")
-        return SemiActive(params, static_length_m, static_force_n, dt_s)
-    if kind == "active":
-        return Active(params, static_length_m, static_force_n, dt_s, cylinder_capacity_n(cylinder))
-    raise InputError(f"unknown suspension {kind!r} ({', '.join(KINDS)})")
+    return ELEMENTS[kind].build(params, cylinder, static_length_m, static_force_n, dt_s)

@@ -16,11 +16,13 @@ import sys
 import time
 from pathlib import Path
 
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from xt28_common import topics
+from xt28_common.errors import InputError
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
@@ -28,6 +30,7 @@ from xt28_common.topics import absolute
 from xt28_sim.io import cdr
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.io.run_messages import bag_custom_data
+from xt28_sim.model.suspension_kinds import KINDS, PASSIVE, suspension_kind
 
 
 def default_bag_folder(suspension: str) -> str:
@@ -45,17 +48,20 @@ class RecorderNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_recorder", **kwargs)
         declare(self, "bag", "", "bag folder to write ('': bags/<UTC time>-<suspension>-recorded)")
-        declare(self, "suspension", "passive", "the run's suspension")
+        declare(
+            self, "suspension", PASSIVE.name, f"the run's suspension, one of {', '.join(KINDS)}"
+        )
         declare(self, "commanded", False, "a controller commands")
         declare(self, "custom_data", "{}", "JSON added to custom_data")
         declare(self, "compression", "zstd", "zstd, lz4 or none")
         declare(self, "drain_timeout_s", 10.0, "wait for stragglers")
         accept_integers_for_doubles(self)
+        self.add_on_set_parameters_callback(self._check_parameters)
         self._inputs = {
             topic.name: subscription(self, topic,
                                      lambda data, name=topic.name: self._on_message(name, data),
                                      raw=True, depth=max(topic.qos.depth, RECORDER_DEPTH))
-            for topic in (*topics.RECORDED, topics.FORCE_COMMAND, topics.DAMPING_COMMAND)
+            for topic in (*topics.RECORDED, *topics.COMMAND_TOPICS)
         }  # fmt: skip
         subscription(self, topics.SIM_RESULT, self._on_result)
         self.create_service(Trigger, "~/ready", self._on_ready)
@@ -68,7 +74,8 @@ class RecorderNode(Node):
     def _open(self) -> None:
         """Ready for the next run's bag, from the current parameters (written once data comes)."""
         value = self.get_parameter
-        self.topics = topics.run_topics(value("suspension").value, value("commanded").value)
+        kind = suspension_kind(value("suspension").value)
+        self.topics = topics.run_topics(kind.command_topic if value("commanded").value else None)
         self.names = {t.name for t in self.topics}
         self.extra = json.loads(value("custom_data").value)
         self.folder = value("bag").value or default_bag_folder(value("suspension").value)
@@ -90,6 +97,15 @@ class RecorderNode(Node):
             f"{topics.NOT_CONNECTED}: no publisher on {', '.join(missing)}" if missing else "ready"
         )
         return response
+
+    def _check_parameters(self, parameters) -> SetParametersResult:
+        try:
+            for p in parameters:
+                if p.name == "suspension":
+                    suspension_kind(p.value)
+        except InputError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
 
     def _on_parameters(self, parameters) -> None:
         """New settings before a run's first message, or a new `bag` once the last is closed:

@@ -43,7 +43,7 @@ from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
 from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_sim.io.run_messages import block_messages, reading_messages, static_loads_message
-from xt28_sim.model.commands import KINDS
+from xt28_sim.model.suspension_kinds import KINDS
 from xt28_sim.physics.tires import tire_summaries
 from xt28_sim.run.command_check import CommandCheck
 from xt28_sim.run.faults import FaultInjector, SensorFaults
@@ -109,8 +109,8 @@ class SimNode(Node):
         self.diagnostics_pub = publisher(self, topics.DIAGNOSTICS)
         self._outputs = {topic.name: publisher(self, topic) for topic in topics.RECORDED}
         self._commands = {
-            kind: subscription(self, topic, self._on_command)
-            for kind, topic in topics.COMMANDS.items()
+            topic.name: subscription(self, topic, self._on_command)
+            for topic in topics.COMMAND_TOPICS
         }
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/start", self._on_start)
@@ -182,7 +182,7 @@ class SimNode(Node):
         self.settings, self.described = settings, described
         self.injector = FaultInjector(settings["faults"])
         controller = settings["controller"]
-        self.commanded = controller != "none" and config.suspension in topics.COMMANDS
+        self.commanded = controller != "none" and config.suspension.commanded
         self.session.commanded = self.commanded
         self.checker = (
             CommandCheck(config.suspension, config.params, settings["max_late_fraction"])
@@ -239,9 +239,9 @@ class SimNode(Node):
             ).items()
             if (have := self._outputs[name].get_subscription_count()) < count
         ]
-        kind = self.session.config.suspension
-        if self.commanded and self._commands[kind].get_publisher_count() == 0:
-            short.append(f"no controller publishes on {topics.COMMANDS[kind].name}")
+        command = self.session.config.suspension.command_topic
+        if self.commanded and self._commands[command.name].get_publisher_count() == 0:
+            short.append(f"no controller publishes on {command.name}")
         return "; ".join(short)
 
     def _on_reset(self, request, response):
@@ -393,7 +393,7 @@ class SimNode(Node):
             report["commands"] = report["custom_data"]["commands"] = counts.as_dict()
         report["published"] = dict(self.published)
         if self.commanded:
-            report["published"][topics.COMMANDS[config.suspension].name] = self.accepted
+            report["published"][config.suspension.command_topic.name] = self.accepted
         self.result_pub.publish(String(data=json_file.dumps(report)))
         level = DiagnosticStatus.OK if result.status == "finished" else DiagnosticStatus.ERROR
         self._diagnose(level, f"{result.status}: {self.failure}" if self.failure else result.status)

@@ -15,8 +15,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from xt28_sim.model.commands import command_range, safe_command
 from xt28_sim.model.params import MachineParams
+from xt28_sim.model.suspension_kinds import SuspensionKind
 
 
 @dataclass
@@ -38,9 +38,11 @@ class CommandCounts:
 
 
 class CommandCheck:
-    def __init__(self, suspension: str, params: MachineParams, max_late_fraction: float) -> None:
-        self.low, self.high = command_range(suspension, params.suspension, params.cylinder)
-        self.safe = np.full(6, safe_command(suspension, params.suspension, params.cylinder))
+    def __init__(
+        self, suspension: SuspensionKind, params: MachineParams, max_late_fraction: float
+    ) -> None:
+        self.low, self.high = suspension.command_range(params.suspension, params.cylinder)
+        self.safe = np.full(6, suspension.safe_command(params.suspension, params.cylinder))
         self.max_late_fraction = max_late_fraction
         self.counts = CommandCounts()
         self._sent: set[int] = set()

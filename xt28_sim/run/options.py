@@ -16,6 +16,7 @@ from xt28_common.errors import InputError
 from xt28_common.yaml_file import typed_fields
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL
 from xt28_sim.model.params import load_params
+from xt28_sim.model.suspension_kinds import PASSIVE
 from xt28_sim.physics.drives import DEFAULT_DRIVE, DRIVES
 from xt28_sim.physics.tires import TIRE_MODELS
 from xt28_sim.run.runner import START_MARGIN_M, RunConfig, RunResult, check_speed_and_duration
@@ -59,7 +60,7 @@ class RunOptions:
     ahead of the front tyres (the run starts level)."""
     cross_slope_deg: float = 0.0
     """The terrain tilted across (degrees; > 0: left track higher), built up likewise."""
-    suspension: str = "passive"
+    suspension: str = PASSIVE.name
     tire: str = "point"
     drive: str = DEFAULT_DRIVE
     """constant_speed (the seed paper's), hub_pi (the hub motors' speed loops) or free_rolling."""
@@ -226,7 +227,7 @@ def run_description(config: RunConfig, described: dict, controller: str) -> dict
     return described | {
         "speed_m_s": config.speed_m_s,
         "duration_s": config.duration_s,
-        "suspension": config.suspension,
+        "suspension": config.suspension.name,
         "tire": config.tire,
         "drive": config.drive,
         "seat_signal": config.seat_signal,

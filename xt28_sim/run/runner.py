@@ -36,7 +36,6 @@ from xt28_metrics.streaming import (
     check_seat_signal,
 )
 from xt28_metrics.vibration import MIN_DURATION_S
-from xt28_sim.model.commands import KINDS
 from xt28_sim.model.compiled import compile_seconds
 from xt28_sim.model.controller_interface import Controller, ControllerContext, NoOpController
 from xt28_sim.model.geometry import CORNERS, Geometry, StaticState
@@ -48,6 +47,7 @@ from xt28_sim.model.signals import (
     SensorBlock,
     SensorReadings,
 )
+from xt28_sim.model.suspension_kinds import PASSIVE, SuspensionKind, suspension_kind
 from xt28_sim.physics.drives import DEFAULT_DRIVE
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
@@ -73,7 +73,8 @@ class RunConfig:
     terrain: Terrain
     speed_m_s: float
     duration_s: float
-    suspension: str = "passive"
+    suspension: SuspensionKind | str = PASSIVE
+    """A kind, or its name (made the kind here)."""
     tire: str = "point"
     drive: str = DEFAULT_DRIVE
     """What moves the machine (`physics.drives.DRIVES`)."""
@@ -88,9 +89,10 @@ class RunConfig:
     gui: bool = False
     exposure_hours: float = 8.0
 
+    def __post_init__(self) -> None:
+        self.suspension = suspension_kind(self.suspension)
+
     def validate(self) -> None:
-        if self.suspension not in KINDS:
-            raise InputError(f"unknown suspension {self.suspension!r} ({', '.join(KINDS)})")
         check_speed_and_duration(self.speed_m_s, self.duration_s)
         check_exposure_hours(self.exposure_hours)
         check_seat_signal(self.seat_signal)
