@@ -41,7 +41,7 @@ def main() -> None:
     args = parser.parse_args()
     results: dict = {"road": {}, "cleat": {}}
     params = load_params()
-    p = params.tire
+    p, cams = params.tire, params.model("tire", "enveloping")
     load = Geometry(params).total_mass_kg * G_M_S2 / 6.0
     x = np.arange(-1.4, 1.4, 0.01)
     fig, axes = plt.subplots(2, len(OBSTACLES), figsize=(3.0 * len(OBSTACLES), 5.5), sharex=True)
@@ -49,15 +49,15 @@ def main() -> None:
         profile = obstacle(name)
         h = OBSTACLES[name][1]
         ref = tandem_cam_road(profile, x, p.radius_m, load / p.vertical_stiffness_n_per_m,
-                              p.cam_shift, p.cam_length_per_radius, p.cam_height_per_radius,
-                              p.cam_order)  # fmt: skip
+                              cams.cam_shift, cams.cam_length_per_radius,
+                              cams.cam_height_per_radius, cams.cam_order)  # fmt: skip
         top, bottom = axes[0, column], axes[1, column]
         top.plot(x, profile.track_heights(x, 0), color="0.75", lw=3, label="profile")
         top.plot(x, ref[0], color="k", lw=1, label="tandem cam (reference)")
         bottom.plot(x, ref[1], color="k", lw=1)
         deviations = []
         for kind, label in MODELS.items():
-            tire = make_tire(kind, p, profile, 0.002, load)
+            tire = make_tire(kind, params, profile, 0.002, load)
             height, slope = effective_road(tire, p.radius_m, x, load)
             top.plot(x, height, STYLES[kind], label=label)
             bottom.plot(x, slope, STYLES[kind])
@@ -82,7 +82,7 @@ def main() -> None:
     x = np.linspace(-1.5, 1.5, 301)
     fig, (vertical, longitudinal) = plt.subplots(1, 2, figsize=(10, 3.5), sharex=True)
     for kind, label in MODELS.items():
-        tire = make_tire(kind, p, profile, 0.002, load)
+        tire = make_tire(kind, params, profile, 0.002, load)
         height = p.radius_m - float(tire.static_deflection_m(np.array([load]))[0])
         fx, fz = fixed_height_forces(tire, x, height)
         vertical.plot(x, fz / 1e3, STYLES[kind], label=label)

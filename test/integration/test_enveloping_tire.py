@@ -40,7 +40,7 @@ def test_the_tangent_stiffness_at_the_static_load_is_the_parameter(kind, stiffne
     params = load_params(overrides=[f"tire.vertical_stiffness_n_per_m={stiffness}",
                                     f"tire.enveloping_springs={springs}"])  # fmt: skip
     load = Geometry(params).total_mass_kg * G_M_S2 / 6.0
-    tire = make_tire(kind, params.tire, FLAT, 0.002, load)
+    tire = make_tire(kind, params, FLAT, 0.002, load)
     r0 = params.tire.radius_m
     static = float(tire.static_deflection_m(np.array([load]))[0])
     assert level_load_n(tire, r0, static) == pytest.approx(load, rel=1e-3)
@@ -69,14 +69,14 @@ def test_the_effective_road_is_the_tandem_cams_of_the_literature(name):
     built independently in test/tandem_cam.py: heights within 5 % of the obstacle's height,
     slopes within 5 % of the largest slope, everywhere along the way."""
     profile = obstacle(name)
-    p = PARAMS.tire
-    tire = make_tire("enveloping", p, profile, 0.002, LOAD_N)
+    p, cams = PARAMS.tire, PARAMS.model("tire", "enveloping")
+    tire = make_tire("enveloping", PARAMS, profile, 0.002, LOAD_N)
     x = np.arange(-1.4, 1.4, 0.02)
     height, slope = effective_road(tire, p.radius_m, x, LOAD_N)
     deflection = LOAD_N / p.vertical_stiffness_n_per_m
-    ref_height, ref_slope = tandem_cam_road(profile, x, p.radius_m, deflection, p.cam_shift,
-                                            p.cam_length_per_radius, p.cam_height_per_radius,
-                                            p.cam_order)  # fmt: skip
+    ref_height, ref_slope = tandem_cam_road(profile, x, p.radius_m, deflection, cams.cam_shift,
+                                            cams.cam_length_per_radius, cams.cam_height_per_radius,
+                                            cams.cam_order)  # fmt: skip
     h = OBSTACLES[name][1]
     assert np.max(np.abs(height - ref_height)) < 0.05 * h
     assert np.max(np.abs(slope - ref_slope)) < 0.05 * np.max(np.abs(ref_slope))
@@ -90,7 +90,7 @@ def test_a_cleat_at_fixed_axle_height_gives_the_published_force_shapes():
     it climbs and forward as it comes down, antisymmetric, zero over the log's top."""
     p = PARAMS.tire
     profile = obstacle("cleat 0.15 x 0.50 m")
-    tire = make_tire("enveloping", p, profile, 0.002, LOAD_N)
+    tire = make_tire("enveloping", PARAMS, profile, 0.002, LOAD_N)
     x = np.linspace(-1.5, 1.5, 151)  # symmetric about the log at x = 0
     fx, fz = fixed_height_forces(tire, x, p.radius_m - LOAD_N / p.vertical_stiffness_n_per_m)
     assert fz[0] == pytest.approx(LOAD_N) and fz[-1] == pytest.approx(LOAD_N)
@@ -119,15 +119,17 @@ def test_the_tyres_reach_covers_the_tallest_obstacle_face(terrain):
     (+- their half angle) likewise. Both hold for the shipped test track and ISO 8608 classes
     up to F, the study's (G and H put faces of 0.30 and 0.61 m within a tyre radius)."""
     p = PARAMS.tire
+    cams = PARAMS.model("tire", "enveloping")
+    springs_params = PARAMS.model("tire", "radial_springs")
     profile = load_test_track() if terrain == "track" else generate(
         Iso8608Spec(length_m=120.0, gd_n0_m3=CLASS_GD_N0_M3[terrain], seed=7)
     )  # fmt: skip
-    cam = make_tire("enveloping", p, FLAT, 0.002, LOAD_N)
+    cam = make_tire("enveloping", PARAMS, FLAT, 0.002, LOAD_N)
     cam_static = float(cam.static_deflection_m(np.array([LOAD_N]))[0])
-    face = tallest_face_m(profile, p.cam_length_per_radius * p.radius_m)
-    assert face < p.cam_height_per_radius * p.radius_m - cam_static
-    springs = make_tire("radial_springs", p, FLAT, 0.002, LOAD_N)
+    face = tallest_face_m(profile, cams.cam_length_per_radius * p.radius_m)
+    assert face < cams.cam_height_per_radius * p.radius_m - cam_static
+    springs = make_tire("radial_springs", PARAMS, FLAT, 0.002, LOAD_N)
     static = float(springs.static_deflection_m(np.array([LOAD_N]))[0])
-    half = p.enveloping_half_angle_rad
+    half = springs_params.enveloping_half_angle_rad
     face = tallest_face_m(profile, p.radius_m * math.sin(half))
     assert face < p.radius_m * (1.0 - math.cos(half)) - static

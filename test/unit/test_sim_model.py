@@ -116,7 +116,7 @@ def test_point_tire_never_pulls(params):
 
 def test_enveloping_tire_is_the_point_tire_on_level_ground(params):
     nominal = 44e3
-    tire = make_tire("enveloping", params.tire, flat(), 0.002, nominal)
+    tire = make_tire("enveloping", params, flat(), 0.002, nominal)
     deflection = nominal / params.tire.vertical_stiffness_n_per_m
     forces = tire.forces(*still(params.tire.radius_m - deflection))
     assert forces.fz == pytest.approx([nominal] * 6, rel=1e-12)
@@ -138,7 +138,7 @@ def test_enveloping_tires_meet_a_step_over_their_footprint(params, kind):
     loads = {}
     tires = {
         "point": PointTire(params.tire, step, 0.002),
-        kind: make_tire(kind, params.tire, step, 0.002, nominal),
+        kind: make_tire(kind, params, step, 0.002, nominal),
     }
     for name, tire in tires.items():
         centre_z = r0 - float(tire.static_deflection_m(np.array([nominal]))[0])  # its own

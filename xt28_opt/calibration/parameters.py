@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from xt28_common.errors import InputError
 from xt28_common.ranges import Range, range_of
-from xt28_sim.model.params import GROUPS, MachineParams
+from xt28_sim.model.params import MachineParams, schema_fields
 from xt28_sim.run.options import RunOptions
 
 TERRAIN = "terrain."
@@ -127,8 +127,7 @@ def allowed_range(path: str) -> tuple[float, float] | None:
 
 
 def _range(key: str) -> Range:
-    group, name = key.split(".")
-    return range_of(next(f for f in dataclasses.fields(GROUPS[group]) if f.name == name))
+    return range_of(schema_fields()[key])
 
 
 def machine_values(

@@ -4,6 +4,9 @@
 #   model = ../shared/reference/xt28-model.md (the project's machine facts and assumed values)
 #   seed  = Baez et al., Multi-objective performance optimization of pendulum-arm suspensions
 #   dellamico = Dell'Amico et al., six-wheel pendulum arm forwarder (KTH MSc MMK 2015:49)
+# The tyre group holds every tyre's entries, then each model's own (cam_*: the enveloping tyre;
+# enveloping_*: the radial-spring tyre), which only a run on that model needs.
+schema_version: 2
 
 chassis:
   mass_kg: {value: 10700.0, status: assumed, source: "model: frames, cabin, engine, crane, bunk; with 650 kg wheels and 400 kg arms makes the 17 t empty machine (dellamico: 31 t - 14 t)"}

@@ -7,6 +7,11 @@ to which, and how well). The dataclasses below are the schema: names carry units
 metadata gives its physical range. Unknown keys, missing keys, wrong shapes, NaN and values out of
 range are errors naming the key. `overrides` ("group.name=value", as from `--set`) replace values
 after loading and are validated the same way.
+
+A model may own parameters (`MODEL_GROUPS`: the enveloping tyre its cams, the radial-spring tyre
+its springs): they sit in their group's entries, all or none, and only a run that chooses the
+model needs them. The file says its layout in `schema_version` (`SCHEMA_VERSION`; a file
+without it has the layout of version 1, which loads as it is).
 """
 
 from __future__ import annotations
@@ -96,6 +101,8 @@ class CylinderParams:
 
 @dataclass(frozen=True)
 class TireParams:
+    """What every tyre model reads."""
+
     radius_m: float = ranged(0.2, 2.0)
     """Unloaded radius."""
     width_m: float = ranged(0.1, 2.0)
@@ -107,18 +114,30 @@ class TireParams:
     cornering_stiffness_n_per_rad: float = ranged(1e3, 1e8)
     relaxation_length_m: float = ranged(0.01, 5.0)
     """Distance over which slip forces build up (carcass deflection / slip)."""
+
+
+@dataclass(frozen=True)
+class TandemCamParams:
+    """The enveloping (tandem-cam) tyre's own parameters."""
+
     cam_shift: float = ranged(0.1, 2.0)
-    """Enveloping tyre: distance between its two elliptical cams, per static contact length."""
+    """Distance between its two elliptical cams, per static contact length."""
     cam_length_per_radius: float = ranged(0.2, 3.0)
-    """Enveloping tyre: the cams' semi-axis along x, per unloaded radius."""
+    """The cams' semi-axis along x, per unloaded radius."""
     cam_height_per_radius: float = ranged(0.2, 3.0)
-    """Enveloping tyre: the cams' semi-axis along z, per unloaded radius."""
+    """The cams' semi-axis along z, per unloaded radius."""
     cam_order: float = ranged(1.0, 4.0)
-    """Enveloping tyre: the cams' exponent c in (x / a)^c + (z / b)^c = 1."""
+    """The cams' exponent c in (x / a)^c + (z / b)^c = 1."""
+
+
+@dataclass(frozen=True)
+class RadialSpringParams:
+    """The radial-spring tyre's own parameters."""
+
     enveloping_springs: int = ranged(30, 720, integer=True)
-    """Radial-spring tyre: springs over the lower rim."""
+    """Springs over the lower rim."""
     enveloping_half_angle_rad: float = ranged(0.3, 1.5)
-    """Radial-spring tyre: the springs span the lower rim +- this angle from straight down."""
+    """The springs span the lower rim +- this angle from straight down."""
 
 
 @dataclass(frozen=True)
@@ -199,16 +218,33 @@ class MachineParams:
     sensors: SensorParams
     limits: LimitParams
     numerics: NumericsParams
+    models: tuple[tuple[str, str, Any], ...] = ()
+    """The parameters of the models the file gives (`MODEL_GROUPS`): (group, model, values)."""
     provenance: dict[str, tuple[str, str]] = field(default_factory=dict, compare=False)
     """Per key: (status, source)."""
 
+    def model(self, group: str, model: str) -> Any:
+        """The parameters `model` owns in `group` (None for a model that owns none); an error
+        naming them if the file gives none."""
+        for g, m, values in self.models:
+            if (g, m) == (group, model):
+                return values
+        kind = MODEL_GROUPS.get(group, {}).get(model)
+        if kind is None:
+            return None
+        keys = ", ".join(f"{group}.{f.name}" for f in dataclasses.fields(kind))
+        raise ParameterError(f"the {model} {group} model needs {keys}: the parameters have none")
+
     def flat(self) -> dict[str, Any]:
-        """Every value by dotted key, as JSON-ready numbers and lists."""
+        """Every value by dotted key, as JSON-ready numbers and lists: each group's shared
+        entries, then those of its models."""
         out = {}
-        for group, kind in GROUPS.items():
-            for f in dataclasses.fields(kind):
-                value = getattr(getattr(self, group), f.name)
-                out[f"{group}.{f.name}"] = list(value) if isinstance(value, tuple) else value
+        for group in GROUPS:
+            sections = [getattr(self, group), *(v for g, _, v in self.models if g == group)]
+            for values in sections:
+                for f in dataclasses.fields(values):
+                    value = getattr(values, f.name)
+                    out[f"{group}.{f.name}"] = list(value) if isinstance(value, tuple) else value
         return out
 
     def replace(self, **overrides: Any) -> MachineParams:
@@ -222,7 +258,7 @@ class MachineParams:
             k: {"value": v, "status": self.provenance[k][0], "source": self.provenance[k][1]}
             for k, v in self.flat().items()
         }
-        unknown = sorted(set(raw) - set(merged))
+        unknown = sorted(set(raw) - set(schema_fields()))
         if unknown:
             raise ParameterError(f"unknown parameter {unknown[0]!r}")
         return _build(merged | raw, "override")
@@ -231,6 +267,7 @@ class MachineParams:
         """The parameter file of these values, laid out as the shipped one (`load_params` reads
         it back to the same values), `header` as its leading comment."""
         lines = [f"# {line}".rstrip() for line in header.splitlines()]
+        lines.append(f"{SCHEMA_KEY}: {SCHEMA_VERSION}")
         group = None
         for key, value in self.flat().items():
             if key.split(".")[0] != group:
@@ -247,8 +284,43 @@ class MachineParams:
 GROUPS: dict[str, type] = {
     name: kind
     for name, kind in typing.get_type_hints(MachineParams).items()
-    if name != "provenance"
+    if name not in ("models", "provenance")
 }
+"""The groups every parameter file gives in full (group -> its dataclass)."""
+
+MODEL_GROUPS: dict[str, dict[str, type]] = {
+    "tire": {"enveloping": TandemCamParams, "radial_springs": RadialSpringParams},
+}
+"""The parameters a model owns (group -> model name -> its dataclass): in the file among its
+group's entries (`tire.cam_shift`), all or none of them, needed only by a run that chooses the
+model. A new model adds its own with `register_model_parameters`."""
+
+SCHEMA_KEY = "schema_version"
+SCHEMA_VERSION = 2
+"""The file layout: 1 (no `schema_version`) needed every model's parameters; 2 needs a model's
+only where it is chosen. Both load."""
+SCHEMA_VERSIONS = (1, 2)
+
+
+def register_model_parameters(group: str, model: str, kind: type) -> None:
+    """Make `kind` (a dataclass of ranged fields) the parameters `model` owns in `group`."""
+    if group not in GROUPS:
+        raise ValueError(f"no parameter group {group!r}")
+    clash = {f.name for f in dataclasses.fields(kind)} & {
+        key.split(".")[1] for key in schema_fields() if key.startswith(f"{group}.")
+    }
+    if clash:
+        raise ValueError(f"{group}.{sorted(clash)[0]} is a parameter already")
+    MODEL_GROUPS.setdefault(group, {})[model] = kind
+
+
+def schema_fields() -> dict[str, dataclasses.Field]:
+    """Every parameter a file may give, shared or a model's, by dotted key."""
+    out = {}
+    for group, kind in GROUPS.items():
+        for section in (kind, *MODEL_GROUPS.get(group, {}).values()):
+            out.update({f"{group}.{f.name}": f for f in dataclasses.fields(section)})
+    return out
 
 
 def default_params_path() -> Path:
@@ -261,6 +333,12 @@ def load_params(
     """Load and validate a parameter file, then apply "group.name=value" overrides."""
     path = Path(path) if path is not None else default_params_path()
     document = read_mapping(path, "file", "groups of parameters at the top level", ParameterError)
+    version = document.pop(SCHEMA_KEY, 1)
+    if version not in SCHEMA_VERSIONS:
+        raise ParameterError(
+            f"{path}: {SCHEMA_KEY} {version!r} is not one this xt28 reads "
+            f"({', '.join(map(str, SCHEMA_VERSIONS))})"
+        )
     flat: dict[str, Any] = {}
     for group, entries in document.items():
         if not isinstance(entries, dict):
@@ -285,16 +363,11 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 
 def _build(flat: dict[str, Any], origin: str) -> MachineParams:
-    groups = {}
-    provenance = {}
-    known = set()
-    for group, kind in GROUPS.items():
+    groups, models, provenance = {}, [], {}
+
+    def values_of(kind: type, keys: list[str]) -> Any:
         values = {}
-        for f in dataclasses.fields(kind):
-            key = f"{group}.{f.name}"
-            known.add(key)
-            if key not in flat:
-                raise ParameterError(f"{origin}: missing parameter {key!r}")
+        for f, key in zip(dataclasses.fields(kind), keys, strict=True):
             entry = flat[key]
             if not isinstance(entry, dict) or not {"value", "status", "source"} <= set(entry):
                 raise ParameterError(f"{origin}: {key} must be {{value, status, source}}")
@@ -305,8 +378,26 @@ def _build(flat: dict[str, Any], origin: str) -> MachineParams:
                 )
             values[f.name] = range_of(f).check(f"{origin}: {key}", entry["value"], ParameterError)
             provenance[key] = (entry["status"], str(entry["source"]))
-        groups[group] = kind(**values)
-    unknown = sorted(set(flat) - known)
+        return kind(**values)
+
+    for group, kind in GROUPS.items():
+        keys = [f"{group}.{f.name}" for f in dataclasses.fields(kind)]
+        missing = [key for key in keys if key not in flat]
+        if missing:
+            raise ParameterError(f"{origin}: missing parameter {missing[0]!r}")
+        groups[group] = values_of(kind, keys)
+        for model, own in MODEL_GROUPS.get(group, {}).items():
+            keys = [f"{group}.{f.name}" for f in dataclasses.fields(own)]
+            missing = [key for key in keys if key not in flat]
+            if len(missing) == len(keys):
+                continue  # the file does not give this model: only a run that chooses it fails
+            if missing:
+                raise ParameterError(
+                    f"{origin}: missing parameter {missing[0]!r} (the {model} {group} model's "
+                    f"parameters come all together or not at all)"
+                )
+            models.append((group, model, values_of(own, keys)))
+    unknown = sorted(set(flat) - set(schema_fields()))
     if unknown:
         raise ParameterError(f"{origin}: unknown parameter {unknown[0]!r}")
-    return MachineParams(**groups, provenance=provenance)
+    return MachineParams(**groups, models=tuple(models), provenance=provenance)

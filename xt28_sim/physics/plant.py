@@ -80,7 +80,7 @@ class XT28Plant:
         self.geometry = Geometry(params)
         self.dt = params.numerics.physics_step_s
         nominal = self.geometry.total_mass_kg * G_M_S2 / 6.0
-        self.tire = make_tire(tire, params.tire, terrain, self.dt, nominal)
+        self.tire = make_tire(tire, params, terrain, self.dt, nominal)
         self.static: StaticState = self.geometry.static_state(self.tire.static_deflection_m)
         """At rest on level ground on this tyre model: its own equilibrium."""
         element: SuspensionElement | None = make_element(

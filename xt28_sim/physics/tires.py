@@ -36,7 +36,7 @@ from scipy import optimize
 
 from xt28_common.errors import InputError
 from xt28_sim.model.compiled import compiled, seam, uniform_lookup
-from xt28_sim.model.params import TireParams
+from xt28_sim.model.params import MachineParams, RadialSpringParams, TandemCamParams, TireParams
 from xt28_sim.physics.kinematics import FORCE_COLUMNS, WHEEL_COLUMNS
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
 
@@ -293,12 +293,17 @@ class RadialSpringTire(_Tire):
     """Halvings of the bracket of a level-ground deflection (0.5 r0 wide): to below 1e-18 m."""
 
     def __init__(
-        self, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float
+        self,
+        params: TireParams,
+        terrain: Terrain,
+        dt_s: float,
+        nominal_load_n: float,
+        springs: RadialSpringParams,
     ) -> None:
         self.p = params
         self.terrain = terrain
-        half = params.enveloping_half_angle_rad
-        self.angles = np.linspace(-half, half, params.enveloping_springs)
+        half = springs.enveloping_half_angle_rad
+        self.angles = np.linspace(-half, half, springs.enveloping_springs)
         self.sin, self.cos = np.sin(self.angles), np.cos(self.angles)
         self.tracks = np.repeat(np.array(TRACKS)[:, None], self.angles.size, axis=1)
         r0, k = params.radius_m, params.vertical_stiffness_n_per_m
@@ -400,7 +405,12 @@ class TandemCamTire(_Tire):
     5 mm."""
 
     def __init__(
-        self, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float
+        self,
+        params: TireParams,
+        terrain: Terrain,
+        dt_s: float,
+        nominal_load_n: float,
+        cams: TandemCamParams,
     ) -> None:
         self.p = params
         self.grid = terrain.grid()
@@ -408,13 +418,13 @@ class TandemCamTire(_Tire):
         deflection = nominal_load_n / params.vertical_stiffness_n_per_m
         self.contact_half_length_m = math.sqrt(2.0 * r0 * deflection - deflection * deflection)
         """Half the rim's chord at the nominal static deflection."""
-        self.base_m = params.cam_shift * 2.0 * self.contact_half_length_m
+        self.base_m = cams.cam_shift * 2.0 * self.contact_half_length_m
         """Distance between the two cams."""
-        a_e, b_e = params.cam_length_per_radius * r0, params.cam_height_per_radius * r0
+        a_e, b_e = cams.cam_length_per_radius * r0, cams.cam_height_per_radius * r0
         n = 2 * math.ceil(a_e * self.SAMPLES_PER_M) + 1
         self.cam_x_m = np.linspace(-a_e, a_e, n)
-        ratio = np.clip(1.0 - np.abs(self.cam_x_m / a_e) ** params.cam_order, 0.0, 1.0)
-        self.cam_z_m = b_e * (1.0 - ratio ** (1.0 / params.cam_order))
+        ratio = np.clip(1.0 - np.abs(self.cam_x_m / a_e) ** cams.cam_order, 0.0, 1.0)
+        self.cam_z_m = b_e * (1.0 - ratio ** (1.0 / cams.cam_order))
         """Height of each cam sample above the cam's lowest point."""
         # Cam samples less their heights above the lowest point: the rear cam's, the front's.
         cams = np.array([
@@ -500,9 +510,10 @@ def _along(a: np.ndarray) -> np.ndarray:
     return d
 
 
-TireFactory = Callable[[TireParams, Terrain, float, float], TireModel]
-"""Builds a tyre model from its parameters, the terrain, the physics step (s) and the nominal
-static load of one wheel (N): each model class is one."""
+TireFactory = Callable[..., TireModel]
+"""Builds a tyre model from the shared tyre parameters, the terrain, the physics step (s), the
+nominal static load of one wheel (N) and, for a model that owns parameters
+(`params.MODEL_GROUPS["tire"]`), its own: each model class is one."""
 
 TIRE_MODELS: dict[str, TireFactory] = {
     "point": PointTire,
@@ -525,9 +536,14 @@ def tire_summaries() -> str:
 
 
 def make_tire(
-    kind: str, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float
+    kind: str, params: MachineParams, terrain: Terrain, dt_s: float, nominal_load_n: float
 ) -> TireModel:
-    """The tyre model named `kind`, stepping every dt_s."""
+    """The tyre model named `kind`, stepping every dt_s, with its own parameters if it owns any
+    (an error naming them if `params` has none)."""
     if kind not in TIRE_MODELS:
         raise InputError(f"unknown tyre model {kind!r} ({', '.join(TIRE_MODELS)})")
-    return TIRE_MODELS[kind](params, terrain, dt_s, nominal_load_n)
+    own = params.model("tire", kind)
+    model = TIRE_MODELS[kind]
+    if own is None:
+        return model(params.tire, terrain, dt_s, nominal_load_n)
+    return model(params.tire, terrain, dt_s, nominal_load_n, own)
