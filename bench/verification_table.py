@@ -22,6 +22,7 @@ from xt28_control.controller import SuspensionController  # noqa: E402
 from xt28_metrics.report import a_w_by_direction  # noqa: E402
 from xt28_sim.model.geometry import G_M_S2, Geometry  # noqa: E402
 from xt28_sim.model.params import load_params  # noqa: E402
+from xt28_sim.physics.drives import DRIVES  # noqa: E402
 from xt28_sim.run.drop_test import drop_test  # noqa: E402
 from xt28_sim.run.runner import RunConfig, Simulator  # noqa: E402
 from xt28_sim.terrain.iso8608 import Iso8608Spec, generate  # noqa: E402
@@ -102,7 +103,7 @@ def runs(params, class_f) -> dict:
                                             "nt_kn": r["nt_n"] / 1e3}  # fmt: skip
     for drive in ("constant_speed", "hub_pi"):
         for tire in ("point", "enveloping"):
-            r = run(params, load_test_track(), 0.5, 30.0, tire=tire, drive=drive).report
+            r = run(params, load_test_track(), 0.5, 30.0, tire=tire, drive=DRIVES[drive]).report
             peak = max(w["max_n"] for w in r["wheels"].values()) / 1e3
             print(f"track, passive, {tire}, {drive}: peak wheel load {peak:.1f} kN")
             out[f"track, passive, {tire}, {drive}"] = {"peak_wheel_load_kn": peak}
@@ -118,7 +119,7 @@ def conditions(params, class_f) -> dict:
         for suspension in ("unsuspended", "passive"):
             for drive in ("constant_speed", "hub_pi"):
                 for signal in ("specific_force", "translational"):
-                    result = run(params, terrain, speed, duration, suspension, drive=drive,
+                    result = run(params, terrain, speed, duration, suspension, drive=DRIVES[drive],
                                  seat_signal=signal)  # fmt: skip
                     r, a_w = result.report, a_w_by_direction(result.report)
                     print(f"{name}, {suspension}, {drive}, {signal}: a_v {r['a_v']:.3f} "

@@ -18,6 +18,7 @@ import yaml
 
 from xt28_control.controller import SuspensionController
 from xt28_sim.model.params import load_params
+from xt28_sim.physics.drives import DRIVES
 from xt28_sim.run.runner import RunConfig, Simulator
 from xt28_sim.terrain.iso8608 import Iso8608Spec, generate
 from xt28_sim.terrain.test_track import load_test_track
@@ -49,7 +50,9 @@ def golden() -> dict:
 def measure(run: dict) -> dict[str, float]:
     """The values of one golden run's set-up, as the file holds them."""
     strategy = run["controller"]
-    chosen = {k: run[k] for k in ("drive", "seat_signal") if k in run}  # else the defaults
+    chosen = {k: run[k] for k in ("seat_signal",) if k in run}  # else the defaults
+    if "drive" in run:
+        chosen["drive"] = DRIVES[run["drive"]]
     config = RunConfig(
         load_params(), terrain(run["terrain"]), run["speed_m_s"], run["duration_s"],
         run["suspension"], controller=SuspensionController(strategy) if strategy else None,

@@ -15,9 +15,9 @@ import shlex
 import sys
 from pathlib import Path
 
+from xt28_cli.run_options import add_run_options, given_options, run_option_fields
 from xt28_common.errors import InputError
 from xt28_control.laws import STRATEGIES
-from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_opt.calibration.fit import FitSettings, calibrate
 from xt28_opt.calibration.measurement import MACHINE_NOISE, SIGNALS
 from xt28_opt.calibration.parameters import fit_parameters, parse_fit
@@ -27,8 +27,7 @@ from xt28_opt.calibration.targets import shipped_targets
 from xt28_opt.evaluators import make_evaluator
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.model.params import load_params
-from xt28_sim.model.suspension_kinds import KINDS
-from xt28_sim.run.options import DRIVE_CHOICES, TERRAINS, TIRES
+from xt28_sim.run.options import option_spec
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -80,14 +79,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     conditions = parser.add_argument_group(
         "a bag's run conditions", "where the bag has no xt28 run record (a given one overrides it)"
     )
-    conditions.add_argument("--terrain", choices=TERRAINS)
-    conditions.add_argument("--profile", type=Path, metavar="FILE.csv",
-                            help="the measured profile driven (x,z_left,z_right)")  # fmt: skip
-    conditions.add_argument("--speed", type=float, metavar="M_S", help="the speed held, m/s")
-    conditions.add_argument("--suspension", choices=KINDS)
-    conditions.add_argument("--tire", choices=TIRES)
-    conditions.add_argument("--drive", choices=DRIVE_CHOICES)
-    conditions.add_argument("--seat-signal", choices=SEAT_SIGNALS)
+    add_run_options(conditions, CONDITIONS, required=False)
     conditions.add_argument("--controller", choices=("none", *STRATEGIES))
     conditions.add_argument(
         "--window-from",
@@ -119,13 +111,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+CONDITIONS = tuple(f.name for f in run_option_fields() if option_spec(f).condition)
+"""The run options a bag's conditions may be given by (where it has no xt28 run record)."""
+
+
 def given_conditions(args: argparse.Namespace) -> dict:
     """The run conditions given for a bag, as RunOptions fields (and controller, window)."""
-    chosen = {"terrain": args.terrain, "profile": str(args.profile) if args.profile else None,
-              "speed_m_s": args.speed, "suspension": args.suspension, "tire": args.tire,
-              "drive": args.drive, "seat_signal": args.seat_signal,
-              "controller": args.controller, "window_from_s": args.window_from}  # fmt: skip
-    return {k: v for k, v in chosen.items() if v is not None}
+    chosen = {"controller": args.controller, "window_from_s": args.window_from}
+    return given_options(args, CONDITIONS) | {k: v for k, v in chosen.items() if v is not None}
 
 
 def sensor_noise(text: str) -> dict[str, float]:

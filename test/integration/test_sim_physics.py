@@ -6,6 +6,7 @@ import pytest
 
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import load_params
+from xt28_sim.physics.drives import DRIVES
 from xt28_sim.run.drop_test import drop_test, rig_params
 from xt28_sim.run.runner import RunConfig, Simulator
 from xt28_sim.terrain.iso8608 import Iso8608Spec, generate
@@ -128,7 +129,7 @@ def test_the_drives_hold_the_speed_and_the_run_stays_straight(params):
     ripple a run reports is that of its time series."""
     ripple = {}
     for drive, mean_rtol in (("constant_speed", 1e-3), ("hub_pi", 0.01)):
-        result = simulate(params, load_test_track(), 0.5, 30.0, drive=drive)
+        result = simulate(params, load_test_track(), 0.5, 30.0, drive=DRIVES[drive])
         ts = result.timeseries
         velocity = ts["truth_chassis_velocity_m_s"][:, 0]
         assert velocity.mean() == pytest.approx(0.5, rel=mean_rtol), drive
@@ -236,7 +237,7 @@ def test_the_compiled_c_api_loop_steps_as_the_python_api_does_to_the_bit(
     from xt28_sim.physics.plant import XT28Plant
 
     c_api, python_api = (XT28Plant(params, load_test_track(), suspension, tire, 1.0, 4.0,
-                                   drive=drive) for _ in "ab")  # fmt: skip
+                                   drive=DRIVES[drive]) for _ in "ab")  # fmt: skip
     assert isinstance(c_api.stepping, stepping.CApiStepping)
     python_api.stepping = stepping.PythonApiStepping(
         python_api.client, python_api.body, python_api.joints, python_api._torque_slice,

@@ -110,3 +110,12 @@ def test_the_verification_table_quotes_the_golden_runs():
                          ("passive", runs[f"{terrain}_passive"]))
         ]  # fmt: skip
         assert row == f"| {label} | {'; '.join(parts)} |"
+
+
+def test_the_run_options_table_is_the_options_specs():
+    """docs/usage.md's table of the run options is what their specs generate."""
+    from xt28_cli.run_options import options_table
+
+    assert options_table() in (ROOT / "docs" / "usage.md").read_text(encoding="utf-8"), (
+        "docs/usage.md's run options table is out of date; put in:\n" + options_table()
+    )

@@ -69,15 +69,21 @@ class SuspensionKind:
 
 
 class Unsuspended(SuspensionKind):
+    """No suspension: the arms fixed at their static angle."""
+
     name, label, suspended = "unsuspended", "Unsuspended", False
 
 
 class Passive(SuspensionKind):
+    """A spring and a damper in each cylinder."""
+
     name, label = "passive", "Passive"
 
 
 class SemiActive(SuspensionKind):
-    """A damper whose coefficient is commanded, in [c_min, c_max]; safe: the mid damping."""
+    """A spring and a damper whose coefficient is commanded (N s/m, in [c_min, c_max]).
+
+    Safe: the mid damping."""
 
     name, label, levels = "semi_active", "Semi-active", True
     command_topic = topics.DAMPING_COMMAND
@@ -92,7 +98,9 @@ class SemiActive(SuspensionKind):
 
 
 class Active(SuspensionKind):
-    """An actuator force within the cylinder's pull and push capacity; safe: no force."""
+    """An actuator whose force is commanded (N, within the cylinder's capacity), with a spring.
+
+    Safe: no force."""
 
     name, label, levels, holds_force = "active", "Active", True, True
     command_topic = topics.FORCE_COMMAND

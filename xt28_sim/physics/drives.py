@@ -65,6 +65,8 @@ class Drive(Protocol):
 
 
 class _Drive:
+    name: str
+    """Its choice's name (`DRIVES`)."""
     data: NamedTuple
 
     def apply(self, row: np.ndarray, load: np.ndarray) -> None:
@@ -81,6 +83,8 @@ class SpeedHoldData(NamedTuple):
 class SpeedHold(_Drive):
     """The forward speed held by a force on the sprung body, the wheels rolling free: PI, tuned
     critically damped on the machine's mass with `drive.speed_hold_time_constant_s`."""
+
+    name = "constant_speed"
 
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
         tau, mass = params.drive.speed_hold_time_constant_s, setting.machine_mass_kg
@@ -110,6 +114,8 @@ class HubLoopsData(NamedTuple):
 
 class HubSpeedLoops(_Drive):
     """Torque-limited PI loops holding each wheel at its set speed (no wind-up while saturated)."""
+
+    name = "hub_pi"
 
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
         hub = params.hub_motor
@@ -143,6 +149,8 @@ class NoDrive(NamedTuple):
 class FreeRolling(_Drive):
     """No drive: the wheels roll free and nothing holds the speed."""
 
+    name = "free_rolling"
+
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
         self.data = NoDrive()
 
@@ -155,10 +163,9 @@ def free_rolling(d, row, load):
 KERNELS[NoDrive] = free_rolling
 
 
-DRIVES: dict[str, Callable[[MachineParams, DriveSetting], Drive]] = {
-    "constant_speed": SpeedHold,
-    "hub_pi": HubSpeedLoops,
-    "free_rolling": FreeRolling,
-}
-"""The drives by name (runs, the command line and the simulator node take their choices here)."""
-DEFAULT_DRIVE = "constant_speed"
+DriveModel = Callable[[MachineParams, DriveSetting], Drive]
+"""A drive class: built by the plant for its run's setting."""
+
+DRIVES: dict[str, DriveModel] = {d.name: d for d in (SpeedHold, HubSpeedLoops, FreeRolling)}
+"""The drives by name (a run's options resolve the name here, once; the plant gets the class)."""
+DEFAULT_DRIVE = SpeedHold.name

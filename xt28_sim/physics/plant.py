@@ -30,7 +30,7 @@ from xt28_sim.model.params import MachineParams
 from xt28_sim.model.suspension_kinds import SuspensionKind, suspension_kind
 from xt28_sim.physics import bullet_bridge, kinematics
 from xt28_sim.physics.bullet import pybullet
-from xt28_sim.physics.drives import DRIVES, DriveSetting
+from xt28_sim.physics.drives import DriveModel, DriveSetting, SpeedHold
 from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement, NoTorque
 from xt28_sim.physics.kinematics import MachineFrame
 from xt28_sim.physics.plant_states import PlantStates, StateLog
@@ -68,15 +68,13 @@ class XT28Plant:
         x_start_m: float,
         gui: bool = False,
         start_offset: tuple[float, float] = (0.0, 0.0),
-        drive: str = "constant_speed",
+        drive: DriveModel = SpeedHold,
     ) -> None:
         self.params = params
         self.terrain = terrain
         self.suspension_kind = suspension = suspension_kind(suspension)
         self.speed_m_s = speed_m_s
-        if drive not in DRIVES:
-            raise InputError(f"drive must be one of {', '.join(DRIVES)}, got {drive!r}")
-        self.drive_kind = drive
+        self.drive_model = drive
         self.geometry = Geometry(params)
         self.dt = params.numerics.physics_step_s
         nominal = self.geometry.total_mass_kg * G_M_S2 / 6.0
@@ -225,7 +223,7 @@ class XT28Plant:
             physicsClientId=c,
         )
         setting = DriveSetting(self.speed_m_s, omega.tolist(), g.total_mass_kg, self.dt)
-        self.drive = DRIVES[self.drive_kind](self.params, setting)
+        self.drive = self.drive_model(self.params, setting)
         for i in range(6):
             if suspended:
                 pybullet.resetJointState(

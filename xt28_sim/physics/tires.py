@@ -522,17 +522,7 @@ TIRE_MODELS: dict[str, TireFactory] = {
 }
 """The tyre models by name: every choice of a tyre (command line, nodes, study configs) is one of
 these; a new model is a class with `forces` registered here. What each is: the first line of its
-class's docstring (`tire_summaries`)."""
-
-
-def tire_summaries() -> str:
-    """The tyre choices with what each is, for help texts ("point: ...; enveloping: ...")."""
-
-    def summary(model) -> str:
-        text = " ".join(model.__doc__.strip().split("\n\n")[0].split()).rstrip(".")
-        return text[0].lower() + text[1:]
-
-    return "; ".join(f"{name}: {summary(model)}" for name, model in TIRE_MODELS.items())
+class's docstring (`xt28_common.choices.choice_summaries`)."""
 
 
 def make_tire(

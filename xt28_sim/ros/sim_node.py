@@ -41,55 +41,30 @@ from xt28_common.ranges import range_of
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
-from xt28_metrics.streaming import SEAT_SIGNALS
 from xt28_sim.io.run_messages import block_messages, reading_messages, static_loads_message
-from xt28_sim.model.suspension_kinds import KINDS
-from xt28_sim.physics.tires import tire_summaries
 from xt28_sim.run.command_check import CommandCheck
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 from xt28_sim.run.options import (
-    DRIVE_CHOICES,
     PACINGS,
-    TERRAINS,
     RunOptions,
     bag_set_up,
+    option_spec,
     results_json,
 )
 from xt28_sim.run.runner import RunSession
 
 FAULT_CHANNEL_DOC = "sensor fault: the sensor that freezes, chassis_imu or arm_<corner> ('' none)"
 """The one fault that is not a number (the numeric ones carry their ranges)."""
-OPTION_DOCS = {
-    "speed_m_s": "forward speed, m/s",
-    "duration_s": "simulated time, s",
-    "terrain": f"one of {', '.join(TERRAINS)}",
-    "road_class": "ISO 8608 class A-H",
-    "seed": "ISO 8608 terrain seed",
-    "level_m": "ISO 8608: level ground at the start, m",
-    "fade_m": "ISO 8608: fade-in of the roughness after the level start, m",
-    "obstacle_height_scale": "the test track: its obstacles' heights times this",
-    "obstacle_length_scale": "the test track: its obstacles' lengths times this",
-    "profile": "measured profile CSV x,z_left,z_right ('' for none)",
-    "grade_deg": "the terrain climbing at this grade, degrees (built up over 10 m from just "
-    "ahead of the machine)",
-    "cross_slope_deg": "the terrain tilted across, degrees (> 0: left track higher)",
-    "suspension": f"one of {', '.join(KINDS)}",
-    "tire": tire_summaries(),
-    "drive": f"one of {', '.join(DRIVE_CHOICES)}",
-    "seat_signal": f"what the run's seat metrics weight, one of {', '.join(SEAT_SIGNALS)}",
-    "params_file": "machine parameter YAML ('' for the shipped one)",
-    "overrides": "machine parameter overrides KEY=VALUE",
-    "exposure_hours": "daily exposure for A(8) and the 8 h VDV, h",
-}
+RUN_OPTIONS = {f.name: f for f in dataclasses.fields(RunOptions)}
+"""The run's options, one parameter each (named, typed and described by their specs)."""
 
 
 class SimNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_sim", **kwargs)
-        defaults = RunOptions(speed_m_s=0.5, duration_s=30.0)
-        for name, doc in OPTION_DOCS.items():
-            value = [""] if name == "overrides" else getattr(defaults, name)
-            declare(self, name, value, doc)  # [""]: a typed empty list
+        defaults = RunOptions(speed_m_s=0.5, duration_s=30.0).node_parameters()
+        for name, f in RUN_OPTIONS.items():
+            declare(self, name, defaults[name], option_spec(f).text())
         declare(self, "mode", "lockstep", f"pacing, one of {PACINGS}")
         declare(self, "controller", "none", "the controller in the loop ('none': none)")
         declare(self, "command_timeout_s", 2.0, "lockstep: longest wait for a command, s")
@@ -131,11 +106,11 @@ class SimNode(Node):
     # -- parameters ----------------------------------------------------------------------------
 
     def _settings(self, overrides: dict | None = None) -> dict:
-        names = [*OPTION_DOCS, "mode", "controller", "command_timeout_s", "timeseries_file"]
+        names = [*RUN_OPTIONS, "mode", "controller", "command_timeout_s", "timeseries_file"]
         names += ["max_late_fraction"]
         names += [f"faults.{f.name}" for f in dataclasses.fields(SensorFaults)]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
-        options = RunOptions(**{n: values[n] for n in OPTION_DOCS})
+        options = RunOptions(**{n: values[n] for n in RUN_OPTIONS})
         options.overrides = [o for o in options.overrides if o]
         options.checked()
         faults = SensorFaults(

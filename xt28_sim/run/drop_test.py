@@ -13,6 +13,7 @@ from scipy.spatial.transform import Rotation
 
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import MachineParams, load_params
+from xt28_sim.physics.drives import FreeRolling
 from xt28_sim.run.runner import RunConfig, Simulator
 from xt28_sim.terrain.profile import TerrainProfile
 
@@ -34,7 +35,7 @@ def drop_test(mode: int, params: MachineParams | None = None, drop_m: float = 0.
     geometry = Geometry(params)
     frequencies, shapes = geometry.ride_modes(params.suspension.spring_stiffness_n_per_m)
     heave, pitch, _ = shapes[:, mode] / shapes[0, mode] * drop_m
-    config = RunConfig(params, FLAT, 0.0, duration_s, drive="free_rolling", record=True,
+    config = RunConfig(params, FLAT, 0.0, duration_s, drive=FreeRolling, record=True,
                        start_offset=(heave, pitch))  # fmt: skip
     ts = Simulator().run(config).timeseries
     rotation = Rotation.from_quat(ts["chassis_orientation_xyzw"]).as_matrix()

@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
+from xt28_common.choices import choice_summaries
 from xt28_common.errors import InputError
 from xt28_common.yaml_file import typed_fields
-from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL
+from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL, SEAT_SIGNALS
 from xt28_sim.model.params import load_params
-from xt28_sim.model.suspension_kinds import PASSIVE
+from xt28_sim.model.suspension_kinds import PASSIVE, SUSPENSIONS
 from xt28_sim.physics.drives import DEFAULT_DRIVE, DRIVES
 from xt28_sim.physics.tires import TIRE_MODELS
 from xt28_sim.run.runner import START_MARGIN_M, RunConfig, RunResult, check_speed_and_duration
@@ -28,49 +30,100 @@ from xt28_sim.terrain.surface import Terrain
 from xt28_sim.terrain.test_track import build_test_track, load_test_track
 
 TIRES = tuple(TIRE_MODELS)
-DRIVE_CHOICES = tuple(DRIVES)
 PACINGS = ("lockstep", "realtime")
 """How the simulator node steps: waiting for each command, or paced to the wall clock."""
 
 
+@dataclass(frozen=True)
+class OptionSpec:
+    """How a run option is given and what it is: one text for the command line, the simulator
+    node's parameter and docs/usage.md (all generated from here)."""
+
+    doc: str
+    flag: str
+    """Its command-line flag."""
+    metavar: str | None = None
+    choices: Callable[[], Mapping[str, object] | Sequence[str]] | None = None
+    """Its choices: names, or a registry whose entries say what they are."""
+    terrain: str = ""
+    """The terrain that alone reads it ('' every run); other terrains refuse it."""
+    condition: bool = False
+    """A bag's run condition: `xt28 calibrate` takes it where the bag has no xt28 run record."""
+
+    def choice_names(self) -> tuple[str, ...] | None:
+        return None if self.choices is None else tuple(self.choices())
+
+    def text(self) -> str:
+        """The doc with the choices (what each is, or their names) and where it applies."""
+        choices = None if self.choices is None else self.choices()
+        if isinstance(choices, Mapping):
+            text = f"{self.doc}: {choice_summaries(choices)}"
+        else:
+            text = f"{self.doc}, one of {', '.join(choices)}" if choices else self.doc
+        return text + (f" ({self.terrain} only)" if self.terrain else "")
+
+
+def option(doc: str, flag: str, default=dataclasses.MISSING, **spec) -> Any:
+    """A RunOptions field with its spec."""
+    return field(default=default, metadata={"option": OptionSpec(doc, flag, **spec)})
+
+
+def option_spec(f: dataclasses.Field) -> OptionSpec:
+    return f.metadata["option"]
+
+
 @dataclass
 class RunOptions:
-    """A run: terrain, speed, duration, suspension, tyre and machine parameters."""
+    """A run: terrain, speed, duration, suspension, tyre and machine parameters. Each field is
+    an option whose spec (`option`) says how it is given and what it is."""
 
-    speed_m_s: float
-    duration_s: float
-    terrain: str = "track"
-    """track (the shipped test track) or iso8608 (a generated profile)."""
-    road_class: str = "F"
-    """ISO 8608 class A-H."""
-    seed: int = 0
-    """ISO 8608 terrain seed."""
-    level_m: float = 10.0
-    """ISO 8608: level ground at the start, m."""
-    fade_m: float = 10.0
-    """ISO 8608: raised-cosine fade-in of the roughness after the level start, m."""
-    obstacle_height_scale: float = 1.0
-    """The test track: every obstacle's height times this (the real track's are not public)."""
-    obstacle_length_scale: float = 1.0
-    """The test track: every obstacle's length times this."""
-    profile: str = ""
-    """A measured profile (CSV x,z_left,z_right) instead of `terrain`; '' for none."""
-    grade_deg: float = 0.0
-    """The terrain tilted to climb at this grade (degrees), built up over 10 m from just
-    ahead of the front tyres (the run starts level)."""
-    cross_slope_deg: float = 0.0
-    """The terrain tilted across (degrees; > 0: left track higher), built up likewise."""
-    suspension: str = PASSIVE.name
-    tire: str = "point"
-    drive: str = DEFAULT_DRIVE
-    """constant_speed (the seed paper's), hub_pi (the hub motors' speed loops) or free_rolling."""
-    seat_signal: str = DEFAULT_SEAT_SIGNAL
-    """specific_force (a seat-pad accelerometer's) or translational (a multibody tool's)."""
-    params_file: str = ""
-    """A machine parameter YAML; '' for the shipped one."""
-    overrides: list[str] = field(default_factory=list)
-    """KEY=VALUE machine parameter overrides."""
-    exposure_hours: float = 8.0
+    speed_m_s: float = option("forward speed, m/s, in [0, 10] (the test track: 0.5)", "--speed",
+                              metavar="M_S", condition=True)  # fmt: skip
+    duration_s: float = option("simulated time, s, at least 1 (the metrics' 1 s window)",
+                               "--duration", metavar="S")  # fmt: skip
+    terrain: str = option(
+        "the terrain", "--terrain", "track", choices=lambda: TERRAIN_CHOICES, condition=True
+    )
+    road_class: str = option("ISO 8608 roughness class", "--class", "F",
+                             choices=lambda: sorted(CLASS_GD_N0_M3), terrain="iso8608")  # fmt: skip
+    seed: int = option("ISO 8608 terrain seed", "--seed", 0, terrain="iso8608")
+    level_m: float = option("ISO 8608: level ground at the start, m (the metrics start once the "
+                            "rear wheels are past it and the fade)", "--level", 10.0,
+                            metavar="M", terrain="iso8608")  # fmt: skip
+    fade_m: float = option("ISO 8608: the roughness' raised-cosine fade-in after the level "
+                           "start, m", "--fade", 10.0, metavar="M", terrain="iso8608")  # fmt: skip
+    obstacle_height_scale: float = option("the test track's obstacle heights times this (the real "
+                                          "track's are not public)", "--obstacle-height-scale",
+                                          1.0, metavar="X", terrain="track")  # fmt: skip
+    obstacle_length_scale: float = option("the test track's obstacle lengths times this",
+                                          "--obstacle-length-scale", 1.0, metavar="X",
+                                          terrain="track")  # fmt: skip
+    profile: str = option("a measured two-track profile CSV x,z_left,z_right in m, instead of "
+                          "the terrain ('': none)", "--profile", "",
+                          metavar="FILE.csv", condition=True)  # fmt: skip
+    grade_deg: float = option("the terrain climbing at this grade, degrees, built up over 10 m "
+                              "from just ahead of the front tyres (the run starts level)",
+                              "--grade", 0.0, metavar="DEG")  # fmt: skip
+    cross_slope_deg: float = option("the terrain tilted across, degrees (> 0: left track "
+                                    "higher), built up likewise", "--cross-slope", 0.0,
+                                    metavar="DEG")  # fmt: skip
+    suspension: str = option("the suspension", "--suspension", PASSIVE.name,
+                             choices=lambda: SUSPENSIONS, condition=True)  # fmt: skip
+    tire: str = option(
+        "the tyre model", "--tire", "point", choices=lambda: TIRE_MODELS, condition=True
+    )
+    drive: str = option("what moves the machine", "--drive", DEFAULT_DRIVE,
+                        choices=lambda: DRIVES, condition=True)  # fmt: skip
+    seat_signal: str = option("what the seat metrics weight", "--seat-signal",
+                              DEFAULT_SEAT_SIGNAL, choices=lambda: SEAT_SIGNALS,
+                              condition=True)  # fmt: skip
+    params_file: str = option("a machine parameter YAML ('': the shipped one)", "--params", "",
+                              metavar="FILE.yaml")  # fmt: skip
+    overrides: list[str] = field(default_factory=list, metadata={"option": OptionSpec(
+        "a machine parameter override (repeat for more)", "--set", metavar="KEY=VALUE"
+    )})  # fmt: skip
+    exposure_hours: float = option("daily exposure for A(8) and the 8 h VDV, h", "--exposure-hours",
+                                   8.0, metavar="H")  # fmt: skip
 
     @classmethod
     def from_mapping(cls, value, where: str, what: str = "the run") -> RunOptions:
@@ -96,8 +149,8 @@ class RunOptions:
         """The RunConfig (`config`: controller, record, gui) and the run's description."""
         if self.tire not in TIRES:
             raise InputError(f"tire must be one of {TIRES}, got {self.tire!r}")
-        if self.drive not in DRIVE_CHOICES:
-            raise InputError(f"drive must be one of {DRIVE_CHOICES}, got {self.drive!r}")
+        if self.drive not in DRIVES:
+            raise InputError(f"drive must be one of {tuple(DRIVES)}, got {self.drive!r}")
         params = load_params(Path(self.params_file) if self.params_file else None, self.overrides)
         self.checked()
         step = params.numerics.physics_step_s
@@ -111,7 +164,7 @@ class RunOptions:
             duration_s=self.duration_s,
             suspension=self.suspension,
             tire=self.tire,
-            drive=self.drive,
+            drive=DRIVES[self.drive],
             seat_signal=self.seat_signal,
             exposure_hours=self.exposure_hours,
             **config,
@@ -174,11 +227,18 @@ class RunOptions:
 
 @dataclass(frozen=True)
 class TerrainChoice:
-    """A terrain a run may name: how to build it from the options, and which options only it
-    reads (refused for other terrains)."""
+    """A terrain a run may name: what it is, and how to build it from the options (those only
+    it reads say so in their spec: `OptionSpec.terrain`)."""
 
+    summary: str
     build: Callable[[RunOptions], tuple[Terrain, dict]]
-    options: tuple[str, ...] = ()
+
+    @property
+    def options(self) -> tuple[str, ...]:
+        """The options only this terrain reads (refused for others)."""
+        name = next(n for n, c in TERRAIN_CHOICES.items() if c is self)
+        return tuple(f.name for f in dataclasses.fields(RunOptions)
+                     if option_spec(f).terrain == name)  # fmt: skip
 
 
 def _test_track(options: RunOptions) -> tuple[Terrain, dict]:
@@ -207,8 +267,8 @@ def _iso8608(options: RunOptions) -> tuple[Terrain, dict]:
 
 
 TERRAIN_CHOICES: dict[str, TerrainChoice] = {
-    "track": TerrainChoice(_test_track, ("obstacle_height_scale", "obstacle_length_scale")),
-    "iso8608": TerrainChoice(_iso8608, ("road_class", "seed", "level_m", "fade_m")),
+    "track": TerrainChoice("the shipped test track", _test_track),
+    "iso8608": TerrainChoice("a generated ISO 8608 profile", _iso8608),
 }
 """The terrains by name: the command line, the simulator node and study configs take their
 choices from here; a new terrain is a builder registered here."""
@@ -229,7 +289,7 @@ def run_description(config: RunConfig, described: dict, controller: str) -> dict
         "duration_s": config.duration_s,
         "suspension": config.suspension.name,
         "tire": config.tire,
-        "drive": config.drive,
+        "drive": config.drive.name,
         "seat_signal": config.seat_signal,
         "metrics_from_s": config.metrics_from_s(),
         "controller": controller,

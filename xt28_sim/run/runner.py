@@ -48,7 +48,7 @@ from xt28_sim.model.signals import (
     SensorReadings,
 )
 from xt28_sim.model.suspension_kinds import PASSIVE, SuspensionKind, suspension_kind
-from xt28_sim.physics.drives import DEFAULT_DRIVE
+from xt28_sim.physics.drives import DriveModel, SpeedHold
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
@@ -76,8 +76,8 @@ class RunConfig:
     suspension: SuspensionKind | str = PASSIVE
     """A kind, or its name (made the kind here)."""
     tire: str = "point"
-    drive: str = DEFAULT_DRIVE
-    """What moves the machine (`physics.drives.DRIVES`)."""
+    drive: DriveModel = SpeedHold
+    """What moves the machine (a class of `physics.drives`, built by the plant)."""
     seat_signal: str = DEFAULT_SEAT_SIGNAL
     """What the seat metrics weight (`xt28_metrics.streaming.SEAT_SIGNALS`)."""
     controller: Controller | None = None
@@ -91,6 +91,8 @@ class RunConfig:
 
     def __post_init__(self) -> None:
         self.suspension = suspension_kind(self.suspension)
+        if not callable(self.drive):
+            raise TypeError(f"drive is a drive class (physics.drives.DRIVES), not {self.drive!r}")
 
     def validate(self) -> None:
         check_speed_and_duration(self.speed_m_s, self.duration_s)
