@@ -24,6 +24,7 @@ from xt28_control.gains import DEFAULT_GAINS
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.run.faults import SensorFaults
 from xt28_sim.run.options import PACINGS
+from xt28_sim.run.run_status import RunStatus
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -132,4 +133,4 @@ def run(args: argparse.Namespace) -> int:
             results.pop("failure", None)
         simulate.write_outputs(args.out, results, None)
     print(simulate.summary_line(results, args.out), file=sys.stderr)
-    return 0 if results["status"] != "failed" else 1
+    return 0 if results["status"] != RunStatus.FAILED else 1

@@ -19,6 +19,7 @@ from xt28_opt.calibration.measurement import MeasurementObserver
 from xt28_opt.calibration.targets import METRICS, metric_of
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.run.options import RunOptions, bag_set_up
+from xt28_sim.run.run_status import RunStatus
 from xt28_sim.run.runner import RunConfig, RunResult, Simulator
 
 
@@ -70,11 +71,11 @@ def evaluate(task: RunTask) -> dict:
         "metrics": {name: metric_of(result.report, name) for name in METRICS},
         "features": None,
     }
-    if task.signals and result.status == "finished":
+    if task.signals and result.status == RunStatus.FINISHED:
         try:
             measured = observer.measurement().window(task.window_from_s)
             found = features(measured, task.layout, dict(task.noise))
             out["features"] = found.values.tolist()
         except InputError as exc:
-            out |= {"status": "failed", "error": str(exc)}
+            out |= {"status": RunStatus.FAILED.value, "error": str(exc)}
     return out

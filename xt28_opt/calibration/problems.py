@@ -16,6 +16,7 @@ from xt28_opt.calibration.evaluation import RunTask
 from xt28_opt.calibration.features import Features, residuals
 from xt28_opt.calibration.measurement import SIGNALS, Measurement
 from xt28_opt.calibration.targets import METRICS, TargetRun
+from xt28_sim.run.run_status import RunStatus
 
 FAILED_RESIDUAL = 1e3
 """Every residual of a trial whose run did not finish (it tipped over, went unstable, or its
@@ -59,7 +60,11 @@ class CalibrationProblem:
 
     def failed(self, results: list[dict]) -> str:
         """Why a trial's runs gave no residuals ('' if they did)."""
-        bad = [r for i, r in enumerate(results) if r["status"] != "finished" or self._lacks(i, r)]
+        bad = [
+            r
+            for i, r in enumerate(results)
+            if r["status"] != RunStatus.FINISHED or self._lacks(i, r)
+        ]
         return "; ".join(f"{r['status']}: {r['error'] or 'no metrics'}" for r in bad)
 
     def _lacks(self, index: int, result: dict) -> bool:

@@ -41,6 +41,7 @@ from xt28_sim.model.params import LimitParams, MachineParams, load_params
 from xt28_sim.model.suspension_kinds import suspension_kind
 from xt28_sim.physics.load_cases import payload_margin, side_slope_roll_rad
 from xt28_sim.run.options import RunOptions, bag_set_up
+from xt28_sim.run.run_status import RunStatus
 from xt28_sim.run.runner import RunConfig, RunResult, Simulator
 
 OBJECTIVES = ("a_v_m_s2", "nt_kn")
@@ -207,7 +208,7 @@ def scores(results: dict, machine_limits: LimitParams, limits: ConstraintLimits)
         results["side_slope_roll_rad"] / roll_limit - 1.0 if roll_limit > 0.0 else 0.0,
     ]
     reason = ""
-    if results["status"] != "finished":
+    if results["status"] != RunStatus.FINISHED:
         constraints = [max(g, 1.0) for g in constraints]
         reason = f"the run ended {results['status']} at {results['sim_time_s']:g} s"
     return {

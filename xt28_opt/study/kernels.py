@@ -18,6 +18,7 @@ from pathlib import Path
 from xt28_opt.evaluators import Evaluator
 from xt28_opt.study.study import Study, VerifyJob, verify_design
 from xt28_sim.model.compiled import kernel_cache_dir
+from xt28_sim.run.run_status import RunStatus
 
 MARK = "compiled.json"
 """In the kernel cache folder: the kinds of run whose kernels are compiled there."""
@@ -49,7 +50,7 @@ def compile_kernels(jobs: Sequence[VerifyJob], evaluator: Evaluator,
          f"({evaluator.where})")  # fmt: skip
     answers = evaluator.map(verify_design, [j for _, j in todo], lambda i, r: None)
     ended = [f"{kind}: {status}" for (kind, _), (_, status) in zip(todo, answers, strict=True)
-             if status != "finished" and not status.startswith("violates")]  # fmt: skip
+             if status != RunStatus.FINISHED and not status.startswith("violates")]  # fmt: skip
     if ended:  # their kernels compiled all the same: a run that ends early has stepped
         note(f"note: {'; '.join(ended)}")
     cache = kernel_cache_dir()

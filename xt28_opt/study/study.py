@@ -49,6 +49,7 @@ from xt28_opt.study_table import StudyTable
 from xt28_sim.io.output_folder import folder_lock
 from xt28_sim.model.suspension_kinds import UNSUSPENDED as UNSUSPENDED_KIND
 from xt28_sim.model.suspension_kinds import suspension_kind
+from xt28_sim.run.run_status import RunStatus
 
 UNSUSPENDED = DesignSpace(UNSUSPENDED_KIND.name, UNSUSPENDED_KIND.name, "none", ())
 REFERENCE = UNSUSPENDED.name
@@ -278,7 +279,7 @@ class Study:
             for (system, row, job), (report, status) in zip(jobs, done, strict=True):
                 values = job.task.space.values(job.task.x)
                 run_id = row["run_id"] if row else ""
-                if status == "finished":
+                if status == RunStatus.FINISHED:
                     out[system] = Verified(
                         system,
                         job.task.space.name,
@@ -322,7 +323,11 @@ def verify_design(job: VerifyJob) -> tuple[dict, str]:
     checked = scores(result.record() | statics, config.params.limits, task.limits)
     status = result.status
     violated = [c for c in CONSTRAINTS if checked[f"g_{c}"] > 0.0]
-    if status == "finished" and violated and suspension_kind(task.space.suspension).suspended:
+    if (
+        status == RunStatus.FINISHED
+        and violated
+        and suspension_kind(task.space.suspension).suspended
+    ):
         status = "violates " + ", ".join(violated)
     keep = ("t_s", "seat_specific_force_m_s2", "truth_wheel_load_n")
     np.savez_compressed(job.series, **{k: result.timeseries[k] for k in keep})

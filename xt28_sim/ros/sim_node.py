@@ -51,6 +51,7 @@ from xt28_sim.run.options import (
     option_spec,
     results_json,
 )
+from xt28_sim.run.run_status import RunStatus
 from xt28_sim.run.runner import RunSession
 
 FAULT_CHANNEL_DOC = "sensor fault: the sensor that freezes, chassis_imu or arm_<corner> ('' none)"
@@ -352,9 +353,9 @@ class SimNode(Node):
         result = session.result()
         counts = self.checker.close() if self.checker is not None else None
         if self.failure:
-            result = dataclasses.replace(result, status="failed")
-        elif counts is not None and counts.reasons and result.status == "finished":
-            result = dataclasses.replace(result, status="degraded")
+            result = dataclasses.replace(result, status=RunStatus.FAILED)
+        elif counts is not None and counts.reasons and result.status == RunStatus.FINISHED:
+            result = dataclasses.replace(result, status=RunStatus.DEGRADED)
             self.get_logger().warning(f"run degraded: {'; '.join(counts.reasons)}")
         config, controller = session.config, settings["controller"]
         report = results_json(result, config, self.described, controller)
@@ -370,7 +371,9 @@ class SimNode(Node):
         if self.commanded:
             report["published"][config.suspension.command_topic.name] = self.accepted
         self.result_pub.publish(String(data=json_file.dumps(report)))
-        level = DiagnosticStatus.OK if result.status == "finished" else DiagnosticStatus.ERROR
+        level = (
+            DiagnosticStatus.OK if result.status == RunStatus.FINISHED else DiagnosticStatus.ERROR
+        )
         self._diagnose(level, f"{result.status}: {self.failure}" if self.failure else result.status)
         self._close()
 

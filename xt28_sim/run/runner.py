@@ -52,6 +52,7 @@ from xt28_sim.physics.drives import DriveModel, SpeedHold
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
+from xt28_sim.run.run_status import RunStatus
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
 
 BLOCK_S = 1.0
@@ -177,18 +178,19 @@ def check_speed_and_duration(speed_m_s: float, duration_s: float) -> None:
         )
 
 
-@dataclass
+@dataclass(kw_only=True)
 class RunResult:
-    status: str
+    """A run's end: its status and times, the checks of its end state (each field of those
+    once: `record` lists them in this order), the metrics report and what was recorded."""
+
+    status: RunStatus
     sim_time_s: float
     wall_time_s: float
     """The run's own time on the wall clock, without `compile_time_s`."""
-    report: dict[str, Any]
-    """The xt28_metrics report (null metrics if the run ended too early for them)."""
+    compile_time_s: float = 0.0
+    """Wall time the run spent compiling kernels (their first use on this machine: once)."""
     bump_stop_contacts: int
     wheel_lift_offs: int
-    static_wheel_load_n: np.ndarray
-    """The design static loads Nt is taken about."""
     peak_roll_rad: float = 0.0
     """Largest |roll| and |pitch| of the chassis over the checked steps (tip-over margin)."""
     peak_pitch_rad: float = 0.0
@@ -206,30 +208,22 @@ class RunResult:
     stroke_used_fraction: float = 0.0
     """Largest share of the cylinder stroke left at rest on either side (towards fully closed
     or fully extended) that any corner used: 1 at a bump stop."""
+    report: dict[str, Any]
+    """The xt28_metrics report (null metrics if the run ended too early for them)."""
+    static_wheel_load_n: np.ndarray
+    """The design static loads Nt is taken about."""
     timeseries: dict[str, np.ndarray] | None = None
-    compile_time_s: float = 0.0
-    """Wall time the run spent compiling kernels (their first use on this machine: once)."""
 
     def record(self) -> dict[str, Any]:
         """The run's metrics and end state: what metrics.json, the simulator node's result and
         the optimiser's scores read."""
-        return self.report | {
-            "status": self.status,
-            "sim_time_s": self.sim_time_s,
-            "wall_time_s": self.wall_time_s,
-            "compile_time_s": self.compile_time_s,
-            "bump_stop_contacts": self.bump_stop_contacts,
-            "wheel_lift_offs": self.wheel_lift_offs,
-            "peak_roll_rad": self.peak_roll_rad,
-            "peak_pitch_rad": self.peak_pitch_rad,
-            "min_wheel_load_n": self.min_wheel_load_n,
-            "actuator_saturation": self.actuator_saturation,
-            "speed_ripple_rms_m_s": self.speed_ripple_rms_m_s,
-            "speed_ripple_peak_m_s": self.speed_ripple_peak_m_s,
-            "peak_arm_travel_rad": self.peak_arm_travel_rad,
-            "rms_arm_travel_rad": self.rms_arm_travel_rad,
-            "stroke_used_fraction": self.stroke_used_fraction,
-        }
+        end = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+               if f.name not in NOT_RECORDED}  # fmt: skip
+        return self.report | end | {"status": self.status.value}
+
+
+NOT_RECORDED = ("report", "static_wheel_load_n", "timeseries")
+"""RunResult's fields that `record` leaves out (the report is merged in, the others are data)."""
 
 
 class RunSession:
@@ -285,7 +279,7 @@ class RunSession:
         self._block = self.control_steps * max(1, round(BLOCK_S / (self.dt * self.control_steps)))
         self.step_index = 0
         """Physics steps done; the next control step's readings are of step `step_index - 1`."""
-        self.status = "finished"
+        self.status = RunStatus.FINISHED
         self.steps_checked = 0
         self._in_block = 0  # physics steps stepped since the last block closed
         self._before = None  # the state before the block being filled
@@ -296,7 +290,7 @@ class RunSession:
 
     @property
     def done(self) -> bool:
-        return self.step_index >= self.n_steps or self.status != "finished"
+        return self.step_index >= self.n_steps or self.status != RunStatus.FINISHED
 
     def readings(self) -> SensorReadings | None:
         """What the sensors show at this control step (the latest physics step); None at first."""
@@ -376,7 +370,7 @@ class RunSession:
         self._before = states.tail()
         self.status = self._checks(sensor_block, truth)
         self.steps_checked = first + len(states)
-        if self.status != "finished":
+        if self.status != RunStatus.FINISHED:
             return None
         block = Block(first, sensor_block, truth, states.command, self._control_steps(first))
         for observer in self._observers:
@@ -437,7 +431,7 @@ class Simulator:
 
     def run(self, config: RunConfig, observer: RunObserver | None = None) -> RunResult:
         session = RunSession(config)
-        status = "failed"
+        status = RunStatus.FAILED
         try:
             controller = config.controller or NoOpController()
             controller.reset(session.context)
@@ -455,12 +449,12 @@ class Simulator:
             status = session.status
             return session.result()
         except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: what ran, marked interrupted
-            status = "interrupted"
+            status = RunStatus.INTERRUPTED
             exc.result = dataclasses.replace(session.result(), status=status)
             raise
         finally:
             if observer is not None:
-                observer.close(status)
+                observer.close(status.value)
             session.close()
 
     def _step_from_python(self, session: RunSession, controller: Controller,
@@ -487,7 +481,7 @@ class _EndStates:
         self.peak_roll = self.peak_pitch = 0.0
         self.min_load = math.inf
 
-    def __call__(self, sensors: SensorBlock, truth: GroundTruthBlock) -> str:
+    def __call__(self, sensors: SensorBlock, truth: GroundTruthBlock) -> RunStatus:
         values = (
             truth.chassis_position_m,
             truth.chassis_velocity_m_s,
@@ -496,20 +490,20 @@ class _EndStates:
             sensors.arm_angle_rad,
         )
         if not all(np.all(np.isfinite(v)) for v in values):
-            return "unstable"
+            return RunStatus.UNSTABLE
         if np.max(np.abs(truth.chassis_velocity_m_s)) > self.limits.unstable_speed_m_s:
-            return "unstable"
+            return RunStatus.UNSTABLE
         roll, pitch = np.abs(truth.chassis_rpy_rad[:, 0]), np.abs(truth.chassis_rpy_rad[:, 1])
         self.peak_roll = max(self.peak_roll, float(roll.max()))
         self.peak_pitch = max(self.peak_pitch, float(pitch.max()))
         self.min_load = min(self.min_load, float(truth.wheel_load_n.min()))
         if roll.max() > self.limits.tip_roll_rad or pitch.max() > self.limits.tip_pitch_rad:
-            return "tipped_over"
+            return RunStatus.TIPPED_OVER
         loaded = truth.wheel_load_n > 0.0
         history = np.vstack([self.loaded, loaded])
         self.lift_offs += int(np.count_nonzero(history[:-1] & ~history[1:]))
         self.loaded = loaded[-1]
-        return "finished"
+        return RunStatus.FINISHED
 
 
 class _Metrics:
