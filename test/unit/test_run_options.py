@@ -55,3 +55,21 @@ def test_speed_and_duration_are_required_and_the_rest_default():
         _parser().parse_args(["--speed", "1"])
     given = given_options(_parser().parse_args(["--speed", "1", "--duration", "14"]))
     assert RunOptions(**given) == RunOptions(speed_m_s=1.0, duration_s=14.0)
+
+
+def test_the_cheap_checks_build_no_terrain_and_refuse_what_cannot_run(monkeypatch, tmp_path):
+    """What the simulator node does on a parameter set: no terrain or plant built (the run is
+    built once, at ~/reset), yet every value that cannot make a run is refused."""
+
+    def no_build(self):
+        raise AssertionError("a terrain was built")
+
+    monkeypatch.setattr(RunOptions, "terrain_profile", no_build)
+    options = RunOptions(speed_m_s=1.667, duration_s=60.0, terrain="iso8608", seed=7)
+    assert options.checked().tire.radius_m > 0.0  # the machine file, loaded and returned
+    bad = {"tire": "square", "terrain": "moon", "suspension": "hover", "speed_m_s": -1.0,
+           "exposure_hours": -1.0, "profile": str(tmp_path / "none.csv"),
+           "overrides": ["chassis.mass_kg=-5"], "obstacle_height_scale": 2.0}  # fmt: skip
+    for name, value in bad.items():
+        with pytest.raises(InputError):
+            dataclasses.replace(options, **{name: value}).checked()

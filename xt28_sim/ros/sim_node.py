@@ -126,15 +126,16 @@ class SimNode(Node):
         return values | {"options": options, "faults": faults}
 
     def _check_parameters(self, parameters) -> SetParametersResult:
-        """The whole run the new values describe is built (terrain, machine, tyre, suspension)
-        and refused with the reason if it cannot be; nothing is kept (`~/reset` builds it)."""
+        """The new values' cheap checks (`RunOptions.checked`: choices, ranges, the machine
+        file, a profile that exists, options the terrain ignores), refused with the reason;
+        the run is built once, by `~/reset`, which refuses one that cannot be built."""
         if self.running:
             return SetParametersResult(successful=False, reason="a run is going: reset after it")
         try:
             values = {p.name: p.value for p in parameters}
             if "expected_subscribers" in values:
                 self._expected(values.pop("expected_subscribers"))
-            self._settings(values)["options"].build()
+            self._settings(values)
         except (InputError, TypeError, ValueError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)

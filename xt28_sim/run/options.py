@@ -16,8 +16,9 @@ from typing import Any
 from xt28_common.choices import choice_summaries
 from xt28_common.errors import InputError
 from xt28_common.yaml_file import typed_fields
+from xt28_metrics.exposure import check_exposure_hours
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL, SEAT_SIGNALS
-from xt28_sim.model.params import load_params
+from xt28_sim.model.params import MachineParams, load_params
 from xt28_sim.model.suspension_kinds import PASSIVE, SUSPENSIONS
 from xt28_sim.physics.drives import DEFAULT_DRIVE, DRIVES
 from xt28_sim.physics.tires import TIRE_MODELS
@@ -147,12 +148,7 @@ class RunOptions:
 
     def build(self, **config) -> tuple[RunConfig, dict]:
         """The RunConfig (`config`: controller, record, gui) and the run's description."""
-        if self.tire not in TIRES:
-            raise InputError(f"tire must be one of {TIRES}, got {self.tire!r}")
-        if self.drive not in DRIVES:
-            raise InputError(f"drive must be one of {tuple(DRIVES)}, got {self.drive!r}")
-        params = load_params(Path(self.params_file) if self.params_file else None, self.overrides)
-        self.checked()
+        params = self.checked()
         step = params.numerics.physics_step_s
         check_memory(run_bytes(self.duration_s, step, bool(config.get("record"))),
                      f"recording the time series of {self.duration_s:g} s")  # fmt: skip
@@ -210,10 +206,20 @@ class RunOptions:
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
 
-    def checked(self) -> RunOptions:
-        """The cheap checks, before a terrain is built (speed, duration)."""
+    def checked(self) -> MachineParams:
+        """The cheap checks, before a terrain or a plant is built: each option within its
+        choices, speed and duration, the exposure, a profile that is a file, the options this
+        run's terrain would ignore; and the machine file with its overrides, which it returns."""
+        for f in dataclasses.fields(self):
+            names, value = option_spec(f).choice_names(), getattr(self, f.name)
+            if names is not None and value not in names:
+                raise InputError(f"{f.name} must be one of {names}, got {value!r}")
         check_speed_and_duration(self.speed_m_s, self.duration_s)
-        return self
+        check_exposure_hours(self.exposure_hours)
+        if self.profile and not Path(self.profile).is_file():
+            raise InputError(f"profile {self.profile}: no such file")
+        self.check_applicable(self.given())
+        return load_params(Path(self.params_file) if self.params_file else None, self.overrides)
 
     def node_parameters(self) -> dict:
         """The options as the simulator node's parameters: typed (a whole number of seconds is
