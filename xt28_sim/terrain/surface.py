@@ -8,14 +8,11 @@ from `run.options.TERRAIN_CHOICES`.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
+from typing import Protocol
 
 import numpy as np
 
 from xt28_common.errors import InputError
-
-if TYPE_CHECKING:
-    from xt28_sim.terrain.profile import TerrainProfile
 
 LEFT, RIGHT = 0, 1
 """The two tracks, as indices."""
@@ -23,6 +20,15 @@ LEFT, RIGHT = 0, 1
 
 class TerrainError(InputError):
     """A terrain that cannot be used (malformed, too coarse, too short for the run)."""
+
+
+class Grid(Protocol):
+    """A terrain on a uniform grid, linear between its points: what the compiled tyres read."""
+
+    z_m: np.ndarray
+    """Heights (m) of the left and right track (columns) at x0_m + i step_m."""
+    x0_m: float
+    step_m: float
 
 
 class Terrain(Protocol):
@@ -57,9 +63,8 @@ class Terrain(Protocol):
         """Raise `TerrainError` unless the terrain spans [x_from_m, x_to_m]."""
         ...
 
-    def grid(self) -> TerrainProfile:
-        """The terrain on a uniform grid, linear between its points: what the compiled tyres
-        read (every look-up above agrees with it)."""
+    def grid(self) -> Grid:
+        """The terrain on its uniform grid (every look-up above agrees with it)."""
         ...
 
 
