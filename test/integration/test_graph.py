@@ -216,6 +216,32 @@ def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
         rig.close()
 
 
+def test_a_command_on_another_kind_s_topic_is_never_taken(tmp_path, capfd):
+    """An active run takes forces: damping commands (another unit), stamped right, are ignored
+    with a warning, and the lockstep run fails for want of a force command."""
+    rig = SimRig(tmp_path)
+    try:
+        assert rig.sim.reset()[0]
+        damping = rig.harness.create_publisher(JointState, "cylinders/damping_command", 10)
+        rig.harness.create_publisher(JointState, "cylinders/force_command", 10)  # never sends
+
+        def answer(arms):
+            damping.publish(JointState(header=arms.header, name=["c"] * 6, position=[0.0] * 6,
+                                       velocity=[0.0] * 6, effort=[3e4] * 6))  # fmt: skip
+
+        rig.harness.create_subscription(JointState, "arms/joint_states", answer, 10)
+        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_command") > 0)
+        assert rig.sim.start()[0]
+        assert rig.spin(lambda: rig.results and rig.recorder.closed)
+        result = json.loads(rig.results[-1].data)
+        assert result["status"] == "failed" and "no command for the step" in result["failure"]
+        assert result["published"]["cylinders/force_command"] == 0
+        err = capfd.readouterr().err
+        assert "cylinders/damping_command: command ignored: this run's active suspension" in err
+    finally:
+        rig.close()
+
+
 @pytest.mark.slow
 def test_commands_not_finite_or_beyond_the_actuator_are_refused_limited_and_flagged(tmp_path):
     rig = SimRig(tmp_path)

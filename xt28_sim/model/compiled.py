@@ -14,6 +14,7 @@ set, else $XDG_CACHE_HOME/xt28 (~/.cache/xt28).
 
 from __future__ import annotations
 
+import hashlib
 import os
 import sys
 import time
@@ -32,7 +33,9 @@ def kernel_cache_dir() -> Path:
     base = Path(os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "xt28"
     ))  # fmt: skip
-    digest = kernel_digest(Path(__file__).resolve().parents[2], base / "sources.json")
+    root = Path(__file__).resolve().parents[2]
+    checkout = hashlib.sha256(str(root).encode()).hexdigest()[:12]  # each its own file stamps
+    digest = kernel_digest(root, base / f"sources-{checkout}.json")
     return base / f"kernels-{digest[:16]}"
 
 

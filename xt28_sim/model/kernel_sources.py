@@ -8,8 +8,9 @@ docstrings, so an edit of a docstring, a comment or the layout keeps the cache, 
 module no kernel reads (a bag reader, a node, the command line) is not seen at all.
 
 Parsing the ~30 modules costs some tens of milliseconds on every start-up, so each module's
-digest and imports are remembered by its size and modification time (`sources.json` beside the
-caches); a start-up with nothing edited only looks at the files' stamps.
+digest and imports are remembered by its size and modification time (`sources-<checkout>.json`
+beside the caches, one per checkout); a start-up with nothing edited only looks at the files'
+stamps.
 """
 
 from __future__ import annotations

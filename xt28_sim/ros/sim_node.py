@@ -85,7 +85,7 @@ class SimNode(Node):
         self.diagnostics_pub = publisher(self, topics.DIAGNOSTICS)
         self._outputs = {topic.name: publisher(self, topic) for topic in topics.RECORDED}
         self._commands = {
-            topic.name: subscription(self, topic, self._on_command)
+            topic.name: subscription(self, topic, lambda m, t=topic: self._on_command(t, m))
             for topic in topics.COMMAND_TOPICS
         }
         self.create_service(Trigger, "~/reset", self._on_reset)
@@ -312,8 +312,16 @@ class SimNode(Node):
             self._control_step()
             self._advance()
 
-    def _on_command(self, message: JointState) -> None:
+    def _on_command(self, topic: topics.Topic, message: JointState) -> None:
         if not self.running:
+            return
+        expected = self.session.config.suspension.command_topic if self.commanded else None
+        if topic is not expected:  # another kind's command (its unit is not this one's)
+            self.get_logger().warning(
+                f"{topic.name}: command ignored: this run's {self.session.config.suspension} "
+                f"suspension takes {expected.name if expected else 'no commands'}",
+                throttle_duration_sec=1.0,
+            )
             return
         stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
         if len(message.effort) != 6:
