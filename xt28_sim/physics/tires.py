@@ -171,6 +171,13 @@ class _Tire:
         return TireForces(*(out[:, k].tolist() for k in (0, 1, 2, 3, 5, 6)))
 
 
+def spring_of(params: TireParams) -> tuple[float, float, float]:
+    """The tyre's radial spring as its kernels read it: radius (m), stiffness (N/m), damping
+    (N s/m), each a float (one compiled type, whatever the file wrote)."""
+    return (float(params.radius_m), float(params.vertical_stiffness_n_per_m),
+            float(params.vertical_damping_n_s_per_m))  # fmt: skip
+
+
 class PointTire(_Tire):
     """One radial spring-damper at the point under the wheel centre (the study optimises on it).
 
@@ -183,24 +190,24 @@ class PointTire(_Tire):
         self.p = params
         self.grid = terrain.grid()
         self.slip = slip = SlipForces(params, dt_s)
-        spring = np.array([params.radius_m, params.vertical_stiffness_n_per_m,
-                           params.vertical_damping_n_s_per_m])  # fmt: skip
         g = self.grid
-        self.data = PointContact(g.z_m, g.x0_m, g.step_m, spring, slip.params, slip.state, dt_s)
+        self.data = PointContact(g.z_m, g.x0_m, g.step_m, *spring_of(params), slip.params,
+                                 slip.state, dt_s)  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
 
 
 class PointContact(NamedTuple):
-    """The point tyre's data: the terrain grid (`TerrainProfile`), the spring (radius m,
-    stiffness N/m, damping N s/m), the slip law's parameters and state (`SlipForces`), the step
-    (s)."""
+    """The point tyre's data: the terrain grid (`Grid`), the spring, the slip law's parameters
+    and state (`SlipForces`), the step (s)."""
 
     z_m: np.ndarray
     x0_m: float
     step_m: float
-    spring: np.ndarray
+    radius_m: float
+    stiffness_n_per_m: float
+    damping_n_s_per_m: float
     slip_params: np.ndarray
     slip_state: np.ndarray
     dt_s: float
@@ -209,7 +216,7 @@ class PointContact(NamedTuple):
 @compiled
 def point_contact(d, wheels, out):
     """The point tyre's forces (see `TireModel.contact`)."""
-    r0, k, c = d.spring[0], d.spring[1], d.spring[2]
+    r0, k, c = d.radius_m, d.stiffness_n_per_m, d.damping_n_s_per_m
     for i in range(6):
         x, z, vx, vz, spin = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5], wheels[i, 6]
         ground, slope = uniform_lookup(d.z_m, d.x0_m, d.step_m, x, i % 2)  # tracks left, right
@@ -432,11 +439,10 @@ class TandemCamTire(_Tire):
             np.tile(self.cam_z_m, 2),
         ])  # fmt: skip
         self.slip = slip = SlipForces(params, dt_s)
-        spring = np.array([r0, params.vertical_stiffness_n_per_m,
-                           params.vertical_damping_n_s_per_m, self.base_m])  # fmt: skip
         g = self.grid
-        self.data = TandemCamContact(g.z_m, g.x0_m, g.step_m, cams, spring, slip.params,
-                                     slip.state, dt_s)  # fmt: skip
+        self.data = TandemCamContact(g.z_m, g.x0_m, g.step_m, cams, self.base_m,
+                                     *spring_of(params), slip.params, slip.state,
+                                     dt_s)  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
@@ -444,14 +450,16 @@ class TandemCamTire(_Tire):
 
 class TandemCamContact(NamedTuple):
     """The tandem-cam tyre's data: as `PointContact`, with the cams (offsets along x, heights
-    above the lowest point; the rear cam's half first) and the spring's fourth entry the cam
-    base (m)."""
+    above the lowest point; the rear cam's half first) and the distance between them."""
 
     z_m: np.ndarray
     x0_m: float
     step_m: float
     cams: np.ndarray
-    spring: np.ndarray
+    cam_base_m: float
+    radius_m: float
+    stiffness_n_per_m: float
+    damping_n_s_per_m: float
     slip_params: np.ndarray
     slip_state: np.ndarray
     dt_s: float
@@ -476,10 +484,10 @@ def tandem_cam_road(z_m, x0_m, step_m, x, track, cams, base_m):
 @compiled
 def tandem_cam_contact(d, wheels, out):
     """The tandem-cam tyre's forces (see `TireModel.contact`)."""
-    r0, k, c = d.spring[0], d.spring[1], d.spring[2]
+    r0, k, c = d.radius_m, d.stiffness_n_per_m, d.damping_n_s_per_m
     for i in range(6):
         x, z, vx, vz = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5]
-        height, slope = tandem_cam_road(d.z_m, d.x0_m, d.step_m, x, i % 2, d.cams, d.spring[3])
+        height, slope = tandem_cam_road(d.z_m, d.x0_m, d.step_m, x, i % 2, d.cams, d.cam_base_m)
         secant = np.sqrt(1.0 + slope * slope)
         deflection = r0 - (z - height) / secant
         normal = 0.0
