@@ -79,7 +79,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     conditions = parser.add_argument_group(
         "a bag's run conditions", "where the bag has no xt28 run record (a given one overrides it)"
     )
-    add_run_options(conditions, CONDITIONS, required=False)
+    add_run_options(conditions, CONDITIONS, require=False)
     conditions.add_argument("--controller", choices=("none", *STRATEGIES))
     conditions.add_argument(
         "--window-from",

@@ -18,27 +18,33 @@ def run_option_fields(names: Iterable[str] | None = None) -> list[dataclasses.Fi
     return [f for f in dataclasses.fields(RunOptions) if wanted is None or f.name in wanted]
 
 
+def required(f: dataclasses.Field) -> bool:
+    """An option without a default (speed, duration)."""
+    return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+
+
 def default_of(f: dataclasses.Field):
     if f.default_factory is not dataclasses.MISSING:
         return f.default_factory()
-    return None if f.default is dataclasses.MISSING else f.default
+    return None if required(f) else f.default
 
 
 def help_of(f: dataclasses.Field) -> str:
-    """The option's text, then its default."""
+    """The option's text, then its default (if it has one worth saying)."""
     default = default_of(f)
-    shown = "" if default in (None, [], "") else f" (default {default:g})" if isinstance(
-        default, float) else f" (default {default})"  # fmt: skip
-    return f"{option_spec(f).text()}{shown}"
+    if default in (None, [], ""):
+        return option_spec(f).text()
+    shown = f"{default:g}" if isinstance(default, float) else default
+    return f"{option_spec(f).text()} (default {shown})"
 
 
 def add_run_options(
     parser: argparse.ArgumentParser | argparse._ArgumentGroup,
     names: Iterable[str] | None = None,
-    required: bool = True,
+    require: bool = True,
 ) -> None:
     """A flag for each option (those named): none given is None, so that what a user gave is
-    known; an option without a default is required if `required`."""
+    known; an option without a default is required if `require`."""
     for f in run_option_fields(names):
         spec = option_spec(f)
         kwargs: dict = {"dest": f.name, "default": None, "help": help_of(f).replace("%", "%%")}
@@ -50,7 +56,7 @@ def add_run_options(
             kwargs["metavar"] = spec.metavar
         if spec.choices is not None:
             kwargs["choices"] = spec.choice_names()
-        if required and default_of(f) is None and f.default is dataclasses.MISSING:
+        if require and required(f):
             kwargs["required"] = True
         parser.add_argument(spec.flag, **kwargs)
 
@@ -69,8 +75,7 @@ def options_table() -> str:
     rows = ["| option | simulator node parameter | default | what |", "|---|---|---|---|"]
     for f in run_option_fields():
         spec, default = option_spec(f), default_of(f)
-        shown = "(required)" if f.default is dataclasses.MISSING and default is None else (
-            f"`{default!r}`")  # fmt: skip
+        shown = "(required)" if required(f) else f"`{default!r}`"
         flag = f"`{spec.flag} {spec.metavar}`" if spec.metavar else f"`{spec.flag}`"
         rows.append(f"| {flag} | `{f.name}` | {shown} | {spec.text()} |")
     return "\n".join(rows) + "\n"

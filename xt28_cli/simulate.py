@@ -23,7 +23,7 @@ from xt28_control.laws import STRATEGIES
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model.controller_interface import NoOpController
-from xt28_sim.model.suspension_kinds import COMMANDED, PASSIVE, suspension_kind
+from xt28_sim.model.suspension_kinds import COMMANDED, suspension_kind
 from xt28_sim.run.options import (
     RunOptions,
     bag_set_up,
@@ -59,13 +59,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def options_of(args: argparse.Namespace) -> RunOptions:
     """The run the command-line options describe; options it would ignore are refused."""
-    if args.controller != "none" and not suspension_kind(args.suspension or PASSIVE).commanded:
+    given = given_options(args)
+    options = RunOptions(**given)
+    if args.controller != "none" and not suspension_kind(options.suspension).commanded:
         raise InputError(
             f"--controller {args.controller} needs --suspension {' or '.join(COMMANDED)} "
-            f"(a {args.suspension or PASSIVE.name} suspension takes no commands)"
+            f"(a {options.suspension} suspension takes no commands)"
         )
-    given = given_options(args)
-    return RunOptions(**given).check_applicable(set(given))
+    return options.check_applicable(set(given))
 
 
 def out_dir(args: argparse.Namespace, options: RunOptions) -> Path:

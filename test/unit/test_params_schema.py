@@ -68,8 +68,9 @@ def test_a_model_s_parameters_are_needed_only_where_it_is_chosen(tmp_path):
     params = load_params(_file_without(tmp_path, "cam_"))
     ground = TerrainProfile(0.0, 0.05, np.zeros((1200, 2)), "flat")
     load = Geometry(params).total_mass_kg * G_M_S2 / 6.0
-    assert make_tire("point", params, ground, 0.002, load) is not None
-    assert make_tire("radial_springs", params, ground, 0.002, load) is not None
+    for model in ("point", "radial_springs"):  # they own no cams: they build, and stand
+        tire = make_tire(model, params, ground, 0.002, load)
+        assert tire.static_deflection_m(np.array([load]))[0] > 0.0
     message = r"the enveloping tire model needs tire\.cam_shift, tire\.cam_length_per_radius"
     with pytest.raises(ParameterError, match=message):
         make_tire("enveloping", params, ground, 0.002, load)

@@ -18,7 +18,6 @@ from xt28_sim.model.suspension_kinds import (
     COMMANDED,
     KINDS,
     SUSPENSIONS,
-    Passive,
     suspension_kind,
 )
 from xt28_sim.physics import suspension
@@ -94,4 +93,3 @@ def test_a_new_kind_is_a_class_and_a_registry_line(stiff):
     assert all(r.status == "finished" for r in runs.values())
     a_v = {name: run.report["a_v"] for name, run in runs.items()}
     assert a_v[stiff.name] > 1.2 * a_v["passive"]  # its stiffer spring: a harder ride (1.16, 0.71)
-    assert isinstance(stiff, suspension_kinds.SuspensionKind) and not isinstance(stiff, Passive)

@@ -365,6 +365,9 @@ def parse_override(text: str) -> tuple[str, Any]:
 def _build(flat: dict[str, Any], origin: str) -> MachineParams:
     groups, models, provenance = {}, [], {}
 
+    def keys_of(group: str, kind: type) -> list[str]:
+        return [f"{group}.{f.name}" for f in dataclasses.fields(kind)]
+
     def values_of(kind: type, keys: list[str]) -> Any:
         values = {}
         for f, key in zip(dataclasses.fields(kind), keys, strict=True):
@@ -381,13 +384,13 @@ def _build(flat: dict[str, Any], origin: str) -> MachineParams:
         return kind(**values)
 
     for group, kind in GROUPS.items():
-        keys = [f"{group}.{f.name}" for f in dataclasses.fields(kind)]
+        keys = keys_of(group, kind)
         missing = [key for key in keys if key not in flat]
         if missing:
             raise ParameterError(f"{origin}: missing parameter {missing[0]!r}")
         groups[group] = values_of(kind, keys)
         for model, own in MODEL_GROUPS.get(group, {}).items():
-            keys = [f"{group}.{f.name}" for f in dataclasses.fields(own)]
+            keys = keys_of(group, own)
             missing = [key for key in keys if key not in flat]
             if len(missing) == len(keys):
                 continue  # the file does not give this model: only a run that chooses it fails
