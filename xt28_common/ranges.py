@@ -26,8 +26,14 @@ class Range:
     doc: str = ""
     """What the value is, with its unit (a parameter descriptor's description)."""
     size: int | None = None
-    """Length of a vector value; None for a number."""
+    """Length of a vector value; None for a number (or a vector of min_size or more)."""
     integer: bool = False
+    min_size: int | None = None
+    """A vector of any length from min_size (the machine's axles: as many as its file lists)."""
+
+    @property
+    def vector(self) -> bool:
+        return self.size is not None or self.min_size is not None
 
     def check(self, name: str, value: Any, error: type[InputError] = InputError) -> Any:
         """The value as float (int if whole), or a tuple of them for a vector; `error` naming
@@ -35,11 +41,19 @@ class Range:
         Numbers written as strings (YAML 1.1 reads 8e5 as one) are read."""
         vector = isinstance(value, list | tuple)
         items = value if vector else [value]
-        if (self.size is None) == vector or (self.size is not None and len(items) != self.size):
-            shape = "a number" if self.size is None else f"a list of {self.size} numbers"
-            raise error(f"{name} must be {shape}, got {value!r}")
+        if (
+            self.vector != vector
+            or (self.size is not None and len(items) != self.size)
+            or (self.min_size is not None and len(items) < self.min_size)
+        ):
+            raise error(f"{name} must be {self._shape()}, got {value!r}")
         numbers = [self._number(name, item, error) for item in items]
-        return numbers[0] if self.size is None else tuple(numbers)
+        return tuple(numbers) if self.vector else numbers[0]
+
+    def _shape(self) -> str:
+        if self.size is not None:
+            return f"a list of {self.size} numbers"
+        return "a number" if self.min_size is None else f"a list of {self.min_size} or more numbers"
 
     def _number(self, name: str, item: Any, error: type[InputError]) -> float | int:
         if isinstance(item, str):
@@ -65,10 +79,11 @@ def ranged(
     default: Any = dataclasses.MISSING,
     size: int | None = None,
     integer: bool = False,
+    min_size: int | None = None,
 ) -> Any:
     """A dataclass field whose values must lie in [low, high] (see `Range`)."""
     return dataclasses.field(
-        default=default, metadata={"range": Range(low, high, doc, size, integer)}
+        default=default, metadata={"range": Range(low, high, doc, size, integer, min_size)}
     )
 
 

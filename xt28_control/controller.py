@@ -35,7 +35,7 @@ from xt28_control.laws import STRATEGIES, allocation_matrix, gain_vector, law, t
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.controller_interface import CONTROLLERS, Command, ControllerContext
 from xt28_sim.model.params import MachineParams
-from xt28_sim.model.signals import ARM_RATES, SensorReadings
+from xt28_sim.model.signals import ARM_RATES, SensorReadings, reading_at
 from xt28_sim.model.suspension_kinds import (
     ACTIVE,
     COMMANDED,
@@ -54,16 +54,18 @@ REALISATIONS = seam(realise, "realisation")
 
 
 class SemiActiveRealisation(NamedTuple):
-    limits: np.ndarray
-    """c_min, c_max (N s/m), largest change per period."""
+    damping_min_n_s_per_m: float
+    damping_max_n_s_per_m: float
+    step: np.ndarray
+    """The largest change of a command per period (one value: the gains set it)."""
 
 
 @compiled
 def realise_semi_active(d, vertical, corners, arm_rate, last):
     """Damping commands: where the force and the cylinder's motion oppose, the damping that
     gives it, else c_min; clipped, rate-limited."""
-    c_min, c_max, step = d.limits[0], d.limits[1], d.limits[2]
-    for i in range(6):
+    c_min, c_max, step = d.damping_min_n_s_per_m, d.damping_max_n_s_per_m, d.step[0]
+    for i in range(vertical.shape[0]):
         force = vertical[i] / (corners[i, LEVER] / corners[i, OFFSET_X])
         cylinder_rate = corners[i, LEVER] * arm_rate[i]
         damping = c_min
@@ -73,16 +75,19 @@ def realise_semi_active(d, vertical, corners, arm_rate, last):
 
 
 class ActiveRealisation(NamedTuple):
-    limits: np.ndarray
-    """Pull and push capacity (N), largest change per period."""
+    pull_n: float
+    push_n: float
+    """The cylinder's capacity."""
+    step: np.ndarray
+    """The largest change of a command per period (one value: the gains set it)."""
 
 
 @compiled
 def realise_active(d, vertical, corners, arm_rate, last):
     """Actuator force commands: the cylinder force that gives the corner force, rate-limited
     and within the capacity."""
-    pull, push, step = d.limits[0], d.limits[1], d.limits[2]
-    for i in range(6):
+    pull, push, step = d.pull_n, d.push_n, d.step[0]
+    for i in range(vertical.shape[0]):
         force = vertical[i] / (corners[i, LEVER] / corners[i, OFFSET_X])
         force = min(max(force, last[i] - step), last[i] + step)
         last[i] = min(max(force, -pull), push)
@@ -112,9 +117,8 @@ class SemiActiveRealiser(Realiser):
 
     def data(self, params, step):
         s = params.suspension
-        return SemiActiveRealisation(
-            np.array([s.damping_min_n_s_per_m, s.damping_max_n_s_per_m, step])
-        )
+        return SemiActiveRealisation(float(s.damping_min_n_s_per_m),
+                                     float(s.damping_max_n_s_per_m), np.array([step]))  # fmt: skip
 
     def rate_limit(self, gains):
         return gains.damping_rate_limit_n_s_per_m_per_s
@@ -125,7 +129,7 @@ class ActiveRealiser(Realiser):
 
     def data(self, params, step):
         push, pull = cylinder_capacity_n(params.cylinder)
-        return ActiveRealisation(np.array([pull, push, step]))
+        return ActiveRealisation(float(pull), float(push), np.array([step]))
 
     def rate_limit(self, gains):
         return gains.force_rate_limit_n_per_s
@@ -155,18 +159,19 @@ class ControlData(NamedTuple):
 
 @compiled
 def control_step(d, values, command):
-    """The commands for readings `values` (`signals.MACHINE_READINGS`) into command; False,
-    and the safe command, if a value is NaN or infinite."""
+    """The commands for readings `values` (`signals.machine_readings_layout`) into command;
+    False, and the safe command, if a value is NaN or infinite."""
     for v in values:
         if not np.isfinite(v):
             d.last[:] = d.resting
             command[:] = d.safe
             return False
     e = d.estimator
-    estimate(values, e.integrators, e.pivot_from_imu, e.static_wheel_z, e.arm, e.table,
-             e.table_at, e.dt, e.leak, e.corners, e.chassis)  # fmt: skip
+    estimate(values, e)
     law(e.corners, e.chassis, d.gains, d.terms, d.share, d.vertical)
-    realise(d.realisation, d.vertical, e.corners, values[ARM_RATES], d.last)
+    n = d.last.shape[0]
+    rates = reading_at(ARM_RATES, n)
+    realise(d.realisation, d.vertical, e.corners, values[rates : rates + n], d.last)
     command[:] = d.last
     return True
 
@@ -195,7 +200,7 @@ class SuspensionController:
         self._gains = gains.validated()
         if self.data is not None:
             self.data.gains[:] = gain_vector(self._gains)
-            self.data.realisation.limits[2] = self._rate_limit() * self.period
+            self.data.realisation.step[0] = self._rate_limit() * self.period
 
     def _rate_limit(self) -> float:
         """The largest change of a command per second."""
@@ -216,24 +221,30 @@ class SuspensionController:
             self.data = None
             return
         allocation = allocation_matrix(context.static.wheel_x_m, context.geometry.corner_y_m)
-        safe = np.full(6, kind.safe_command(p.suspension, p.cylinder))
+        safe = np.full(self.corners, kind.safe_command(p.suspension, p.cylinder))
         realisation = REALISERS[kind].data(p, self._rate_limit() * period)
         resting = safe.copy()  # the commands before any: the safe ones
         self.data = ControlData(self.estimator.data, gain_vector(g), term_flags(self.strategy),
-                                np.ascontiguousarray(np.linalg.pinv(allocation)), np.zeros(6),
-                                realisation, resting.copy(), resting, safe)  # fmt: skip
+                                np.ascontiguousarray(np.linalg.pinv(allocation)),
+                                np.zeros(self.corners), realisation, resting.copy(), resting,
+                                safe)  # fmt: skip
+
+    @property
+    def corners(self) -> int:
+        """The corners of the machine of the last reset."""
+        return self.estimator.data.corners.shape[0]
 
     def safe_command(self) -> np.ndarray:
-        return np.full(6, np.nan) if self.data is None else self.data.safe.copy()
+        return np.full(self.corners, np.nan) if self.data is None else self.data.safe.copy()
 
     def step(self, readings: SensorReadings) -> Command:
         if self.data is None:
-            return Command(np.full(6, np.nan))
+            return Command(np.full(self.corners, np.nan))
         try:
-            values = readings_vector(readings)
+            values = readings_vector(readings, self.corners)
         except InputError:
             self.data.last[:] = self.data.resting
             return Command(self.safe_command(), safe=True)
-        command = np.empty(6)
+        command = np.empty(self.corners)
         usable = control_step(self.data, values, command)
         return Command(command, safe=not usable)

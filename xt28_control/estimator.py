@@ -1,7 +1,8 @@
 """Corner states from the machine's own sensors: the chassis IMU and the arm angle sensors.
 
-Per corner i (fl, fr, ml, mr, rl, rr) it estimates the vertical velocity and a drift-free
-vertical displacement of the body (at the arm pivot) and of the wheel centre, in the world frame:
+Per corner i (in corner order: fl, fr, ml, mr, rl, rr on the XT28) it estimates the vertical
+velocity and a drift-free vertical displacement of the body (at the arm pivot) and of the wheel
+centre, in the world frame:
 
 - The chassis IMU's specific force, rotated to the world by its orientation, plus gravity, is the
   IMU point's vertical acceleration. Two leaky integrators (each a first-order high-pass with
@@ -32,17 +33,19 @@ from xt28_sim.model import signals
 from xt28_sim.model.compiled import compiled, uniform_lookup
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.quaternion import rotation
-from xt28_sim.model.signals import MACHINE_READINGS, SensorReadings
+from xt28_sim.model.signals import SensorReadings, machine_readings_layout
 
-BODY_V, BODY_Z, WHEEL_V, WHEEL_Z, LEVER, OFFSET_X = range(6)
-"""Columns of the (6, 6) corner states."""
-PITCH, ROLL, PITCH_RATE, ROLL_RATE, RIDE, RIDE_RATE = range(6)
+CORNER_STATES = ("body_v", "body_z", "wheel_v", "wheel_z", "lever", "offset_x")
+BODY_V, BODY_Z, WHEEL_V, WHEEL_Z, LEVER, OFFSET_X = range(len(CORNER_STATES))
+"""Columns of the (corners, CORNER_STATES) corner states."""
+CHASSIS_STATES = ("pitch", "roll", "pitch_rate", "roll_rate", "ride", "ride_rate")
+PITCH, ROLL, PITCH_RATE, ROLL_RATE, RIDE, RIDE_RATE = range(len(CHASSIS_STATES))
 """Entries of the chassis states."""
 
 
 @dataclass(frozen=True)
 class CornerStates:
-    """Vertical motion of each corner, world frame (arrays of 6)."""
+    """Vertical motion of each corner, world frame (an array per state, one value per corner)."""
 
     body_velocity_m_s: np.ndarray
     body_displacement_m: np.ndarray
@@ -65,7 +68,8 @@ class CornerStates:
         return cls(*corners[:, :4].T, *(float(v) for v in chassis), *corners[:, 4:].T)
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """The (6, 6) corner states and the chassis states that the compiled laws take."""
+        """The corner states (corners, CORNER_STATES) and the chassis states that the compiled
+        laws take."""
         corners = np.column_stack([self.body_velocity_m_s, self.body_displacement_m,
                                    self.wheel_velocity_m_s, self.wheel_displacement_m,
                                    self.lever_m, self.wheel_offset_x_m])  # fmt: skip
@@ -83,12 +87,19 @@ class CornerStates:
 
 
 @compiled
-def estimate(values, integrators, pivot_from_imu, static_wheel_z, arm, table, table_at, dt, leak,
-             corners, chassis):  # fmt: skip
-    """One update from `values` (`signals.MACHINE_READINGS`): the leaky integrators (velocity,
-    displacement) advance by dt, the corner and chassis states are written. arm: (length,
-    angle at q = 0); table, table_at: the cylinder table and its (first angle, spacing)."""
-    q, q_rate = values[signals.ARM_ANGLES], values[signals.ARM_RATES]
+def estimate(values, d):
+    """One update from `values` (`signals.machine_readings_layout`) with the estimator's data d
+    (`EstimatorData`): its leaky integrators (velocity, displacement) advance by its period,
+    its corner and chassis states are written."""
+    integrators, pivot_from_imu, static_wheel_z = d.integrators, d.pivot_from_imu, d.static_wheel_z
+    table, table_at, dt, leak = d.table, d.table_at, d.dt, d.leak
+    arm_length, arm_angle, corners, chassis = d.arm_length_m, d.arm_angle_rad, d.corners, d.chassis
+    n = corners.shape[0]
+    at, rate_at = (
+        signals.reading_at(signals.ARM_ANGLES, n),
+        signals.reading_at(signals.ARM_RATES, n),
+    )
+    q, q_rate = values[at : at + n], values[rate_at : rate_at + n]
     f, w = values[signals.SPECIFIC_FORCE], values[signals.ANGULAR_RATE]
     quat = values[signals.ORIENTATION]
     m = rotation(quat / math.sqrt(quat[0] ** 2 + quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2))
@@ -101,7 +112,7 @@ def estimate(values, integrators, pivot_from_imu, static_wheel_z, arm, table, ta
     wy = m[1, 0] * w[0] + m[1, 1] * w[1] + m[1, 2] * w[2]
     rise = 0.0
     rise_rate = 0.0
-    for i in range(6):
+    for i in range(n):
         r = pivot_from_imu[i]  # IMU -> pivot, chassis axes; world: m r
         px = m[0, 0] * r[0] + m[0, 1] * r[1] + m[0, 2] * r[2]
         py = m[1, 0] * r[0] + m[1, 1] * r[1] + m[1, 2] * r[2]
@@ -109,8 +120,11 @@ def estimate(values, integrators, pivot_from_imu, static_wheel_z, arm, table, ta
         # Only vertical components are needed: (omega x r)_z = omega_x r_y - omega_y r_x.
         body_v = velocity + wx * py - wy * px
         body_z = displacement + pz - r[2]
-        angle = arm[1] - q[i]
-        ax, az = -arm[0] * math.cos(angle), -arm[0] * math.sin(angle)  # pivot -> wheel, chassis
+        angle = arm_angle - q[i]
+        ax, az = (
+            -arm_length * math.cos(angle),
+            -arm_length * math.sin(angle),
+        )  # pivot -> wheel, chassis
         arm_x = m[0, 0] * ax + m[0, 2] * az
         arm_y = m[1, 0] * ax + m[1, 2] * az
         arm_z = m[2, 0] * ax + m[2, 2] * az
@@ -128,25 +142,28 @@ def estimate(values, integrators, pivot_from_imu, static_wheel_z, arm, table, ta
     chassis[ROLL] = math.atan2(m[2, 1], m[2, 2])
     chassis[PITCH_RATE] = wy
     chassis[ROLL_RATE] = wx
-    chassis[RIDE] = rise / 6.0
-    chassis[RIDE_RATE] = rise_rate / 6.0
+    chassis[RIDE] = rise / n
+    chassis[RIDE_RATE] = rise_rate / n
 
 
 class EstimatorData(NamedTuple):
-    """What `estimate` takes besides the readings: the IMU -> pivot offsets (chassis axes), the
-    static wheel heights, the arm (length, angle at q = 0), the cylinder table and its (first
-    angle, spacing), the period and the integrators' leak (1/s); the integrators (the IMU
+    """What `estimate` takes besides the readings, and what it keeps: the integrators (the IMU
     point's high-passed vertical velocity and displacement) and the latest corner and chassis
     states (`BODY_V`... and `PITCH`... say which is which)."""
 
     integrators: np.ndarray
     pivot_from_imu: np.ndarray
+    """IMU -> pivot of each corner, chassis axes (m)."""
     static_wheel_z: np.ndarray
-    arm: np.ndarray
+    arm_length_m: float
+    arm_angle_rad: float
+    """The arms' angle below horizontal at q = 0."""
     table: np.ndarray
+    """The cylinder table (`Geometry.cylinder_table`) at table_at (first angle, spacing)."""
     table_at: np.ndarray
     dt: float
     leak: float
+    """The integrators' leak (1/s)."""
     corners: np.ndarray
     chassis: np.ndarray
 
@@ -156,28 +173,25 @@ class CornerEstimator:
                  highpass_hz: float) -> None:  # fmt: skip
         p = geometry.params
         imu = np.array(p.sensors.chassis_imu_position_m)
-        pivots = np.column_stack([geometry.pivot_x_m, geometry.corner_y_m,
-                                  np.full(6, p.geometry.pivot_height_m)])  # fmt: skip
         _, static_wheel_z = geometry.wheel_offset(np.asarray(static_arm_q_rad, dtype=float))
         self.data = EstimatorData(
-            np.zeros(2), np.ascontiguousarray(pivots - imu), static_wheel_z,
-            np.array([p.geometry.arm_length_m, geometry.theta0_rad]), geometry.cylinder_table(),
+            np.zeros(2), np.ascontiguousarray(geometry.pivots_m() - imu), static_wheel_z,
+            float(p.geometry.arm_length_m), float(geometry.theta0_rad), geometry.cylinder_table(),
             np.array(geometry.TABLE_Q_RAD[:2]), float(dt_s), 2.0 * math.pi * highpass_hz,
-            np.zeros((6, 6)), np.zeros(6),
+            np.zeros((geometry.corners.count, len(CORNER_STATES))), np.zeros(len(CHASSIS_STATES)),
         )  # fmt: skip
 
     def update(self, r: SensorReadings) -> CornerStates:
         d = self.data
-        estimate(readings_vector(r), d.integrators, d.pivot_from_imu, d.static_wheel_z, d.arm,
-                 d.table, d.table_at, d.dt, d.leak, d.corners, d.chassis)  # fmt: skip
+        estimate(readings_vector(r, d.corners.shape[0]), d)
         return CornerStates.of(d.corners.copy(), d.chassis)
 
 
-def readings_vector(r: SensorReadings) -> np.ndarray:
-    """The readings the estimator uses, in one array; wrong sizes raise (NaN and infinite values
-    are the compiled control step's to refuse, in the loop as here)."""
+def readings_vector(r: SensorReadings, corners: int) -> np.ndarray:
+    """The readings of a machine of `corners` corners, in one array; wrong sizes raise (NaN and
+    infinite values are the compiled control step's to refuse, in the loop as here)."""
     parts = []
-    for name, field, where in MACHINE_READINGS:
+    for name, field, where in machine_readings_layout(corners):
         value, size = getattr(r, field), where.stop - where.start
         if np.shape(value) != (size,):
             raise InputError(f"{name}: expected {size} values, got shape {np.shape(value)}")

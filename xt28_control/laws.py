@@ -13,9 +13,10 @@ terms. This is the working form of `xt28-model.md`: the paper's exact form is no
 
 L-EGH adds a level controller (the XT28's three-loop levelling): PD loops on the chassis's
 heave (ride height from the arm sensors), pitch and roll (from the IMU's orientation and rates)
-ask for a heave force and pitch and roll moments, shared out to the six corners by the
-pseudo-inverse of the 3x6 map [1; -x_i; y_i] (pitch about +y is nose down, so an upward force at
-x_i gives the moment -x_i f about y; roll about +x, moment y_i f): the least-squares share.
+ask for a heave force and pitch and roll moments, shared out to the corners by the
+pseudo-inverse of the 3 x corners map [1; -x_i; y_i] (pitch about +y is nose down, so an upward
+force at x_i gives the moment -x_i f about y; roll about +x, moment y_i f): the least-squares
+share.
 """
 
 from __future__ import annotations
@@ -29,19 +30,20 @@ from xt28_sim.model.compiled import compiled
 
 
 def allocation_matrix(corner_x_m: np.ndarray, corner_y_m: np.ndarray) -> np.ndarray:
-    """The 3x6 map from corner forces to (heave force, pitch moment, roll moment)."""
-    return np.vstack([np.ones(6), -np.asarray(corner_x_m), np.asarray(corner_y_m)])
+    """The 3 x corners map from corner forces to (heave force, pitch moment, roll moment)."""
+    return np.vstack([np.ones(len(corner_x_m)), -np.asarray(corner_x_m), np.asarray(corner_y_m)])
 
 
 def allocate(share: np.ndarray, heave_n: float, pitch_n_m: float, roll_n_m: float) -> np.ndarray:
-    """Six corner forces that produce the requested heave force and moments (minimum norm).
+    """Corner forces that produce the requested heave force and moments (minimum norm).
 
-    `share` is the pseudo-inverse of the allocation matrix (6x3), computed once.
+    `share` is the pseudo-inverse of the allocation matrix (corners x 3), computed once.
     """
     return share @ np.array([heave_n, pitch_n_m, roll_n_m])
 
 
 TERMS = ("sky_hook", "ground_hook", "levelling")
+SKY_HOOK, GROUND_HOOK, LEVELLING = range(len(TERMS))
 """The terms a law sums, in this order:
 - sky_hook: damper and spring on the body's corner motion;
 - ground_hook: damper and spring on the wheel's motion;
@@ -62,6 +64,8 @@ GAINS = ("sky_damping_n_s_per_m", "sky_stiffness_n_per_m", "ground_damping_n_s_p
          "ground_stiffness_n_per_m", "heave_stiffness_n_per_m", "heave_damping_n_s_per_m",
          "pitch_stiffness_n_m_per_rad", "pitch_damping_n_m_s_per_rad",
          "roll_stiffness_n_m_per_rad", "roll_damping_n_m_s_per_rad")  # fmt: skip
+(SKY_C, SKY_K, GROUND_C, GROUND_K, HEAVE_K, HEAVE_C, PITCH_K, PITCH_C, ROLL_K,
+ ROLL_C) = range(len(GAINS))  # fmt: skip
 """The gains `law` takes, in its order."""
 
 
@@ -79,24 +83,32 @@ def law(corners, chassis, gains, terms, share, force):
     """Desired vertical corner forces of the terms flagged in `terms` (TERMS' order) into force,
     from the corner and chassis states (`estimator`), gains (GAINS' order) and `allocate`'s
     share."""
-    c_sky, k_sky, c_gnd, k_gnd = gains[0], gains[1], gains[2], gains[3]
+    c_sky, k_sky, c_gnd, k_gnd = gains[SKY_C], gains[SKY_K], gains[GROUND_C], gains[GROUND_K]
     force[:] = 0.0
-    if terms[0]:
+    if terms[SKY_HOOK]:
         force -= c_sky * corners[:, estimator.BODY_V]
         force -= k_sky * corners[:, estimator.BODY_Z]
-    if terms[1]:
+    if terms[GROUND_HOOK]:
         force += c_gnd * corners[:, estimator.WHEEL_V]
         force += k_gnd * corners[:, estimator.WHEEL_Z]
-    if terms[2]:
-        heave = -gains[4] * chassis[estimator.RIDE] - gains[5] * chassis[estimator.RIDE_RATE]
-        pitch = -gains[6] * chassis[estimator.PITCH] - gains[7] * chassis[estimator.PITCH_RATE]
-        roll = -gains[8] * chassis[estimator.ROLL] - gains[9] * chassis[estimator.ROLL_RATE]
-        for i in range(6):
+    if terms[LEVELLING]:
+        heave = (
+            -gains[HEAVE_K] * chassis[estimator.RIDE]
+            - gains[HEAVE_C] * chassis[estimator.RIDE_RATE]
+        )
+        pitch = (
+            -gains[PITCH_K] * chassis[estimator.PITCH]
+            - gains[PITCH_C] * chassis[estimator.PITCH_RATE]
+        )
+        roll = (
+            -gains[ROLL_K] * chassis[estimator.ROLL] - gains[ROLL_C] * chassis[estimator.ROLL_RATE]
+        )
+        for i in range(force.shape[0]):
             force[i] += share[i, 0] * heave + share[i, 1] * pitch + share[i, 2] * roll
 
 
 def corner_forces(strategy: str, g: ControlGains, s: CornerStates, share: np.ndarray) -> np.ndarray:
     """Desired vertical corner forces of a strategy (zeros for passive); `share` as `allocate`."""
-    force = np.zeros(6)
+    force = np.zeros(len(s.lever_m))
     law(*s.arrays(), gain_vector(g), term_flags(strategy), np.ascontiguousarray(share), force)
     return force

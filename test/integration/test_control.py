@@ -266,8 +266,10 @@ def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
     from geometry_msgs.msg import Quaternion, Vector3
     from sensor_msgs.msg import Imu, JointState
 
+    from xt28_common.topics import joint_names
     from xt28_control.ros.controller_node import readings_from
-    from xt28_sim.model.geometry import ARM_JOINTS
+
+    arm_joints = joint_names("arm", ("fl", "fr", "ml", "mr", "rl", "rr"))
     from xt28_sim.model.signals import machine_readings
 
     q, rate, force = (
@@ -280,18 +282,18 @@ def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
               linear_acceleration=Vector3(x=0.5, y=-0.2, z=9.8))  # fmt: skip
     order = [3, 0, 5, 1, 4, 2]
     arms = JointState(
-        name=[ARM_JOINTS[i] for i in order], position=[q[i] for i in order],
+        name=[arm_joints[i] for i in order], position=[q[i] for i in order],
         velocity=[rate[i] for i in order], effort=[force[i] for i in order],
     )  # fmt: skip
     arms.header.stamp.sec, arms.header.stamp.nanosec = 12, 500_000_000
-    node = readings_from(imu, arms)
+    node = readings_from(imu, arms, arm_joints)
     bag = machine_readings(12.5, [0.5, -0.2, 9.8], [0.1, 0.2, 0.3], [0.0, 0.1, 0.0, 0.995],
                            q, rate, force)  # fmt: skip
     for field in dataclasses.fields(SensorReadings):
         np.testing.assert_array_equal(getattr(node, field.name), getattr(bag, field.name))
     assert np.isnan(node.seat_specific_force_m_s2).all() and np.isnan(node.wheel_speed_rad_s).all()
     arms.name = [*arms.name[:5], "arm_xx"]
-    assert np.isnan(readings_from(imu, arms).arm_angle_rad).all()
+    assert np.isnan(readings_from(imu, arms, arm_joints).arm_angle_rad).all()
 
 
 class _Controls:

@@ -21,7 +21,7 @@ from std_srvs.srv import Trigger
 from xt28_common import topics
 from xt28_common.ros.contract import qos_profile
 from xt28_control.ros.controller_node import ControllerNode
-from xt28_sim.model.geometry import ARM_JOINTS, Geometry
+from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.suspension_kinds import SEMI_ACTIVE
 
@@ -30,6 +30,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.live]
 SENSOR_QOS = qos_profile(topics.CONTROL_QOS)
 LATCHED_QOS = qos_profile(topics.LATCHED_QOS)
 STATIC_Q = Geometry(load_params()).static_state().arm_q_rad.tolist()
+ARM_JOINTS = Geometry(load_params()).corners.joints("arm")
 MID_DAMPING = 0.5 * (5e3 + 300e3)
 
 
@@ -327,8 +328,11 @@ import sys, time, rclpy
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import Imu, JointState
 from xt28_common.topics import CONTROL_QOS
-from xt28_sim.model.geometry import ARM_JOINTS
+from xt28_sim.model.corners import Corners
+from xt28_sim.model.params import load_params
 from xt28_common.ros.contract import qos_profile
+
+ARM_JOINTS = Corners.of(load_params().geometry).joints("arm")
 
 SENSOR_QOS = qos_profile(CONTROL_QOS)
 rate, seconds, q = float(sys.argv[1]), float(sys.argv[2]), [float(v) for v in sys.argv[3:9]]

@@ -112,7 +112,7 @@ def block(rpy=(0.0, 0.0, 0.0), load=4e4, speed=0.5, value=0.0):
 
 
 def test_end_states():
-    checks = _EndStates(load_params())
+    checks = _EndStates(load_params(), 6)
     assert checks(*block()) == "finished"
     assert checks(*block(rpy=(0.7, 0.0, 0.0))) == "tipped_over"
     assert checks(*block(rpy=(0.0, -0.65, 0.0))) == "tipped_over"

@@ -151,13 +151,14 @@ def test_tyres_see_the_wheel_centres_of_the_step_they_act_in(params, suspension,
     the step read) equal pybullet's forward kinematics of that state: centres, their velocities,
     the wheels' spin; and the step's record holds the state it read."""
     from xt28_sim.physics.bullet import pybullet
-    from xt28_sim.physics.plant import WHEELS, XT28Plant
+    from xt28_sim.physics.plant import XT28Plant, wheel_links
 
     plant = XT28Plant(params, load_test_track(), suspension, tire, 2.0, 3.0)
+    wheels_links = wheel_links(plant.corners.count)
     try:
         for _ in range(200):
             links = pybullet.getLinkStates(
-                plant.body, WHEELS, computeLinkVelocity=1, computeForwardKinematics=1,
+                plant.body, wheels_links, computeLinkVelocity=1, computeForwardKinematics=1,
                 physicsClientId=plant.client,
             )  # fmt: skip
             pose = pybullet.getBasePositionAndOrientation(plant.body, physicsClientId=plant.client)
@@ -182,9 +183,15 @@ def test_tyre_forces_as_generalised_forces_move_the_machine_as_the_forces_do(
     its point on the wheel, to the last bits."""
     from xt28_sim.physics import drives, force_elements, stepping
     from xt28_sim.physics.bullet import pybullet
-    from xt28_sim.physics.kinematics import ARM_TORQUES
-    from xt28_sim.physics.plant import WHEELS, XT28Plant
-    from xt28_sim.physics.plant_states import NORMAL_LOAD
+    from xt28_sim.physics.kinematics import Loads
+    from xt28_sim.physics.plant import XT28Plant, wheel_links
+    from xt28_sim.physics.plant_states import NORMAL_LOAD, columns
+
+    wheels_links, arm_torques, normal_loads = (
+        wheel_links(6),
+        Loads.of(6).arm_torques,
+        columns(NORMAL_LOAD, 6),
+    )
 
     generalised, at_wheels = (XT28Plant(params, load_test_track(), suspension, "point", 2.0, 5.8)
                               for _ in "ab")  # fmt: skip
@@ -196,18 +203,18 @@ def test_tyre_forces_as_generalised_forces_move_the_machine_as_the_forces_do(
 
     def loads_at_the_wheels(model, command, row):
         forces, load = model.forces, model.load
-        row[NORMAL_LOAD] = forces[:, 6]
+        row[normal_loads] = forces[:, 6]
         # applyExternalForce takes the lever from the link frames pybullet last computed
-        pybullet.getLinkStates(at_wheels.body, WHEELS, computeForwardKinematics=1,
+        pybullet.getLinkStates(at_wheels.body, wheels_links, computeForwardKinematics=1,
                                physicsClientId=at_wheels.client)  # fmt: skip
-        for i, link in enumerate(WHEELS):
+        for i, link in enumerate(wheels_links):
             pybullet.applyExternalForce(
                 at_wheels.body, link, forces[i, 0:3].tolist(), forces[i, 3:6].tolist(),
                 pybullet.WORLD_FRAME, physicsClientId=at_wheels.client,
             )  # fmt: skip
         drives.KERNELS[type(model.drive)](model.drive, row, load)
         for element in model.elements:
-            force_elements.KERNELS[type(element)](element, row, command, load[ARM_TORQUES])
+            force_elements.KERNELS[type(element)](element, row, command, load[arm_torques])
 
     monkeypatch.setattr(stepping, "loads", loads_at_the_wheels)
     try:

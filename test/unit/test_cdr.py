@@ -11,9 +11,13 @@ from sensor_msgs.msg import Imu, JointState
 
 from xt28_common.errors import BagError
 from xt28_sim.io import cdr, messages
-from xt28_sim.model.geometry import ARM_JOINTS, WHEEL_JOINTS
+from xt28_sim.model.corners import Corners
+from xt28_sim.model.params import load_params
 
 pytestmark = pytest.mark.ros
+
+XT28 = Corners.of(load_params().geometry)
+ARM_JOINTS, WHEEL_JOINTS = XT28.joints("arm"), XT28.joints("wheel")
 
 
 @pytest.mark.parametrize("frame", ["", "seat_imu", "a", "chassis_imu_long"])

@@ -1,5 +1,7 @@
 """Sensor fault injection: noise, delay, dropouts and a stuck sensor, seeded."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -9,21 +11,24 @@ from xt28_sim.model.suspension_kinds import ACTIVE, SEMI_ACTIVE
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 
 
-def reading(k):
+def reading(k, corners=6):
     t = k * 0.004
-    three, six = np.full(3, float(k)), np.full(6, float(k))
+    three, each = np.full(3, float(k)), np.full(corners, float(k))
     return SensorReadings(t, three, three, np.ones(4), three, three, np.array([0, 0, 0, 1.0]),
-                          six, six, six, six)  # fmt: skip
+                          each, each, each, each)  # fmt: skip
+
+
+XT28_CORNERS = ("fl", "fr", "ml", "mr", "rl", "rr")
 
 
 def delivered(faults, n=2000):
-    injector = FaultInjector(faults)
+    injector = FaultInjector(faults, XT28_CORNERS)
     return [injector.apply(reading(k)) for k in range(n)]
 
 
 def test_no_faults_passes_readings_through_untouched():
     r = reading(3)
-    assert FaultInjector(SensorFaults()).apply(r) is r
+    assert FaultInjector(SensorFaults(), XT28_CORNERS).apply(r) is r
 
 
 def test_noise_has_the_asked_spread_and_repeats_with_its_seed():
@@ -70,13 +75,24 @@ def test_bad_faults_are_named(bad):
         SensorFaults(**bad).validated()
 
 
+def test_a_stuck_arm_the_machine_does_not_have_is_named():
+    faults = SensorFaults(stuck_channel="arm_m2l")
+    with pytest.raises(InputError, match="no corner 'm2l' on this machine"):
+        FaultInjector(faults, XT28_CORNERS)
+    eight = ("fl", "fr", "m1l", "m1r", "m2l", "m2r", "rl", "rr")
+    injector = FaultInjector(dataclasses.replace(faults, stuck_after_s=0.01), eight)
+    held = [injector.apply(reading(k, 8)).arm_angle_rad for k in range(6)]
+    assert [a[4] for a in held] == [0.0, 1.0, 2.0, 2.0, 2.0, 2.0]  # m2l sticks after 0.01 s
+    assert [a[5] for a in held] == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+
+
 def test_command_check_refuses_limits_and_counts_late_and_missing_answers():
     from xt28_sim.model.params import load_params
     from xt28_sim.model.suspension_kinds import cylinder_capacity_n
     from xt28_sim.run.command_check import CommandCheck
 
     params = load_params()
-    check = CommandCheck(ACTIVE, params, max_late_fraction=0.1)
+    check = CommandCheck(ACTIVE, params, 6, max_late_fraction=0.1)
     push, pull = cylinder_capacity_n(params.cylinder)
     assert list(check.check([np.nan, 0, 0, 0, 0, 0])) == [0.0] * 6  # refused: the safe command
     assert list(check.check([1e12, -1e12, 5.0, 0, 0, 0]))[:3] == [push, -pull, 5.0]
@@ -91,7 +107,7 @@ def test_command_check_refuses_limits_and_counts_late_and_missing_answers():
     assert (counts.received, counts.non_finite, counts.limited) == (2, 1, 1)
     assert (counts.answered_steps, counts.on_time, counts.late, counts.missing) == (20, 5, 1, 14)
     assert len(counts.reasons) == 3  # not finite, limited, too many late and missing
-    clean = CommandCheck(SEMI_ACTIVE, params, max_late_fraction=0.1)
+    clean = CommandCheck(SEMI_ACTIVE, params, 6, max_late_fraction=0.1)
     for k in range(10):
         clean.readings_sent(k)
         clean.answer(k)

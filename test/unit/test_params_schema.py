@@ -92,10 +92,11 @@ class StiffeningParams:
 class StiffeningTire(PointTire):
     """A test's own tyre: the point tyre with a spring of its own stiffness factor."""
 
-    def __init__(self, params, terrain, dt_s, nominal_load_n, own: StiffeningParams) -> None:
+    def __init__(self, params, terrain, dt_s, tracks, nominal_load_n,
+                 own: StiffeningParams) -> None:  # fmt: skip
         stiffer = params.vertical_stiffness_n_per_m * own.stiffness_factor
         super().__init__(dataclasses.replace(params, vertical_stiffness_n_per_m=stiffer), terrain,
-                         dt_s)  # fmt: skip
+                         dt_s, tracks)  # fmt: skip
 
 
 @pytest.fixture

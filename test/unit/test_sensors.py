@@ -11,8 +11,8 @@ from xt28_sim.physics.plant_states import (
     BASE_ANGULAR_VELOCITY,
     BASE_QUATERNION,
     BASE_VELOCITY,
-    WIDTH,
     PlantStates,
+    width,
 )
 from xt28_sim.physics.sensors import SensorModel
 
@@ -25,7 +25,7 @@ COM = np.array([0.2, 0.0, 1.0])
 def spinning(n: int, yaw_rate: float, principal: np.ndarray) -> PlantStates:
     """Rows of a body turning at a constant yaw rate about its centre of mass, which is still;
     the state is given in principal axes (`principal`: their rotation from chassis axes)."""
-    rows = np.zeros((n, WIDTH))
+    rows = np.zeros((n, width(6)))
     yaw = Rotation.from_euler("z", yaw_rate * DT * np.arange(n)[:, None])
     rows[:, BASE_QUATERNION] = (yaw * principal).as_quat()
     rows[:, BASE_ANGULAR_VELOCITY] = [0.0, 0.0, yaw_rate]
@@ -63,7 +63,7 @@ def test_a_controllers_latest_sample_is_the_blocks_row_to_the_bit():
     states = spinning(40, 0.3, principal)
     states.rows[:, BASE_VELOCITY] = rng.normal(0.0, 1.0, (40, 3))
     states.rows[:, BASE_ANGULAR_VELOCITY] = rng.normal(0.0, 0.5, (40, 3))
-    states.rows[:, 13:] = rng.normal(0.0, 1.0, (40, WIDTH - 13))
+    states.rows[:, 13:] = rng.normal(0.0, 1.0, (40, width(6) - 13))
     first = PlantStates(states.rows[:25])
     later = PlantStates(states.rows[25:])
     block, _ = model.process(later, 25, before=first.tail())

@@ -12,6 +12,9 @@ from xt28_sim.physics.suspension import Active, SemiActive
 from xt28_sim.physics.tires import PointTire, fiala, make_tire
 from xt28_sim.terrain.profile import TerrainProfile
 
+TRACKS = [0, 1] * 3
+"""The XT28's wheels' tracks: left, right on each of its three axles."""
+
 
 @pytest.fixture(scope="module")
 def params():
@@ -104,7 +107,7 @@ def still(z):
 
 
 def test_point_tire_never_pulls(params):
-    tire = PointTire(params.tire, flat(), 0.002)
+    tire = PointTire(params.tire, flat(), 0.002, TRACKS)
     loaded = tire.forces(*still(params.tire.radius_m - 0.05))
     assert loaded.normal_n == pytest.approx([0.05 * params.tire.vertical_stiffness_n_per_m] * 6)
     airborne = tire.forces(*still(params.tire.radius_m + 0.01))
@@ -137,7 +140,7 @@ def test_enveloping_tires_meet_a_step_over_their_footprint(params, kind):
     xs = np.linspace(4.4, 5.0, 61)
     loads = {}
     tires = {
-        "point": PointTire(params.tire, step, 0.002),
+        "point": PointTire(params.tire, step, 0.002, TRACKS),
         kind: make_tire(kind, params, step, 0.002, nominal),
     }
     for name, tire in tires.items():
@@ -187,16 +190,16 @@ def test_active_actuator_lag_rate_and_force_limits(params):
 def test_the_plant_state_log_grows_and_gives_the_latest_steps_across_takes():
     """Rows are written where next_rows says, beyond the first capacity; a take hands over what
     was written; latest(2) still gives the step before after a take (the IMUs need it)."""
-    from xt28_sim.physics.plant_states import WIDTH, StateLog
+    from xt28_sim.physics.plant_states import StateLog, width
 
-    log = StateLog(capacity=4)
+    log = StateLog(6, capacity=4)
     assert log.latest(2) is None
     for step in range(7):
         rows, first = log.next_rows(1)
         rows[first] = step
     rows, first = log.next_rows(3)
     rows[first : first + 3] = np.arange(7, 10)[:, None]
-    assert log.rows.shape == (16, WIDTH)
+    assert log.rows.shape == (16, width(6))
     taken = log.take()
     assert taken.rows[:, 0].tolist() == list(range(10))
     assert log.latest(2).rows[:, 0].tolist() == [8, 9]

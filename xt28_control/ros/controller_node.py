@@ -56,7 +56,7 @@ from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_control.laws import STRATEGIES
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_sim.model.controller_interface import ControllerContext
-from xt28_sim.model.geometry import ARM_JOINTS, CYLINDER_JOINTS, Geometry
+from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.signals import SensorReadings, machine_readings
 from xt28_sim.model.suspension_kinds import COMMANDED, SEMI_ACTIVE, suspension_kind
@@ -90,9 +90,10 @@ def _stamp(header) -> tuple[int, int]:
     return header.stamp.sec, header.stamp.nanosec
 
 
-def readings_from(imu: Imu, arms: JointState) -> SensorReadings:
-    """SensorReadings from the chassis IMU and the arm joint states (what the law uses)."""
-    order = [arms.name.index(n) if n in arms.name else -1 for n in ARM_JOINTS]
+def readings_from(imu: Imu, arms: JointState, arm_joints: list[str]) -> SensorReadings:
+    """SensorReadings from the chassis IMU and the arm joint states (what the law uses), in the
+    order of the machine's `arm_joints`."""
+    order = [arms.name.index(n) if n in arms.name else -1 for n in arm_joints]
 
     def pick(values) -> np.ndarray:
         if -1 in order or len(values) != len(arms.name):
@@ -196,6 +197,7 @@ class ControllerNode(GuardedLifecycleNode):
         self.supervisor = Supervisor(controller, **{n: float(settings[n]) for n in WATCHDOG})
         self.supervisor.latched = latched
         self.suspension = settings["suspension"]
+        self.corners = geometry.corners
 
     # -- lifecycle ----------------------------------------------------------------------------
 
@@ -293,7 +295,9 @@ class ControllerNode(GuardedLifecycleNode):
 
     def _use(self, arms: JointState) -> None:
         arrived_s = self._steady.now().nanoseconds * 1e-9
-        self.supervisor.sensors(readings_from(self.imu, arms), self._now_s(), arrived_s)
+        self.supervisor.sensors(
+            readings_from(self.imu, arms, self.corners.joints("arm")), self._now_s(), arrived_s
+        )
         if self.active and self.get_parameter("lockstep").value:
             self._publish(self._decide())  # answer this step
 
@@ -318,9 +322,10 @@ class ControllerNode(GuardedLifecycleNode):
     def _publish(self, decision: Decision) -> None:
         if self.supervisor.controller.strategy == "passive" and decision.level == 0:
             return
-        zeros = [0.0] * len(CYLINDER_JOINTS)  # unused, filled: some bag decoders need full arrays
+        joints = self.corners.joints("cylinder")
+        zeros = [0.0] * len(joints)  # unused, filled: some bag decoders need full arrays
         command = JointState(
-            name=CYLINDER_JOINTS, position=zeros, velocity=zeros,
+            name=joints, position=zeros, velocity=zeros,
             effort=[float(v) for v in decision.command],
         )  # fmt: skip
         if decision.stamp_s is not None:
@@ -338,9 +343,9 @@ class ControllerNode(GuardedLifecycleNode):
 
     def _diagnose(self) -> None:
         """The period's worst state and its counts (steady rate, so flapping cannot flood)."""
-        decision = self._period_worst or Decision(np.zeros(6), 0, "idle", None)
+        decision = self._period_worst or Decision(np.empty(0), 0, "idle", None)
         if not self.active and self._period_worst is None:
-            decision = Decision(np.zeros(6), 0, "inactive", None)
+            decision = Decision(np.empty(0), 0, "inactive", None)
         ahead, self.supervisor.ahead = self.supervisor.ahead, 0
         if ahead and decision.level == 0:  # refused, while the last good data still served
             decision = Decision(decision.command, 1, f"stamp: {ahead} sensor samples refused, "

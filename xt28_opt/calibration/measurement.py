@@ -19,13 +19,13 @@ import numpy as np
 
 from xt28_common import topics
 from xt28_common.errors import InputError
-from xt28_common.topics import Topic
+from xt28_common.topics import Topic, joint_names
 from xt28_metrics.streaming import RATE_SAMPLES, SEAT_SIGNALS, rate_from_stamps, stamp_ns
 from xt28_sim.io.bag_reader import Bag
 from xt28_sim.io.messages import read_imu, read_joint_state
 from xt28_sim.io.run_messages import control_rate_steps
 from xt28_sim.io.run_recorder import ControlReads
-from xt28_sim.model.geometry import ARM_JOINTS, WHEEL_JOINTS
+from xt28_sim.model.corners import corner_names
 
 if TYPE_CHECKING:
     from xt28_sim.model.signals import Block
@@ -59,13 +59,18 @@ class Signal(NamedTuple):
     unit: str
 
 
+XT28_CORNERS = corner_names(3)
+"""The corners whose channels a calibration fits: the XT28's three axles (its bags' joints)."""
+
 SIGNALS = {
     "seat": Signal(topics.SEAT_IMU, ("x", "y", "z"),
                    "seat acceleration, ISO 2631-1 weighted", "m/s²"),  # the metrics' signal
     "chassis_rate": Signal(topics.CHASSIS_IMU, ("roll", "pitch", "yaw"),
                            "chassis angular rate", "rad/s"),
-    "arm_angle": Signal(topics.ARM_STATES, tuple(ARM_JOINTS), "arm angle", "rad"),
-    "wheel_load": Signal(topics.WHEEL_LOADS, tuple(WHEEL_JOINTS), "wheel load", "N"),
+    "arm_angle": Signal(topics.ARM_STATES, tuple(joint_names("arm", XT28_CORNERS)), "arm angle",
+                        "rad"),
+    "wheel_load": Signal(topics.WHEEL_LOADS, tuple(joint_names("wheel", XT28_CORNERS)),
+                         "wheel load", "N"),
 }  # fmt: skip
 
 

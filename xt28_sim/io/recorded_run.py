@@ -15,7 +15,6 @@ from xt28_common.errors import BagError
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL, StreamingMetrics
 from xt28_sim.io.bag_reader import open_bag, read_messages
 from xt28_sim.io.messages import READERS, read_imu, read_joint_state
-from xt28_sim.model.geometry import CORNERS
 
 
 @dataclass
@@ -76,7 +75,8 @@ def metrics_from_bag(
     run = _recorded_run(bag)
     signal = seat_signal or run.get("seat_signal", DEFAULT_SEAT_SIGNAL)
     window = run.get("metrics_from_s", 0.0) if window_from_s is None else window_from_s
-    live = StreamingMetrics(CORNERS, None, static, exposure_hours, signal, window)
+    wheels = topics.corners_of("wheel", loads[0].names) if loads else ()
+    live = StreamingMetrics(wheels, None, static, exposure_hours, signal, window)
     for stamp, force, orientation in sorted(seat, key=lambda s: s[0]):  # a graph recorder
         live.add_seat(force, stamp, orientation)  # writes in arrival order
     for sample in sorted(loads, key=lambda m: (m.sec, m.nanosec)):

@@ -19,7 +19,7 @@ import numpy as np
 
 from xt28_common import topics
 from xt28_sim.io import cdr
-from xt28_sim.model.geometry import ARM_JOINTS, CYLINDER_JOINTS, WHEEL_JOINTS
+from xt28_sim.model.corners import Corners
 from xt28_sim.model.signals import Block, SensorReadings
 
 Message = tuple[str, bytes, int]
@@ -35,67 +35,86 @@ def _stamps(t_s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return sec, nanosec, t_ns
 
 
-def reading_batches(t_s, orientation_xyzw, angular_rate, specific_force, arm_angle, arm_rate,
-                    cylinder_force) -> list[Batch]:  # fmt: skip
-    """/clock, chassis/imu and arms/joint_states of control steps' readings (a row each)."""
-    if len(t_s) == 0:
-        return []
-    sec, nanosec, t_ns = _stamps(t_s)
-    imu = cdr.imu_layout("chassis_imu").many(sec, nanosec, orientation_xyzw, angular_rate,
-                                             specific_force)  # fmt: skip
-    arms = cdr.joint_state_layout("base_link", tuple(ARM_JOINTS)).many(
-        sec, nanosec, arm_angle, arm_rate, cylinder_force)  # fmt: skip
-    return [(topics.CLOCK.name, cdr.clock_layout().many(sec, nanosec), t_ns),
-            (topics.CHASSIS_IMU.name, imu, t_ns), (topics.ARM_STATES.name, arms, t_ns)]  # fmt: skip
+class RunMessages:
+    """The messages of a run of a machine with these corners (their joint names)."""
 
+    def __init__(self, corners: Corners) -> None:
+        self.arm_joints = tuple(corners.joints("arm"))
+        self.wheel_joints = tuple(corners.joints("wheel"))
+        self.cylinder_joints = tuple(corners.joints("cylinder"))
 
-def command_batch(topic: topics.Topic, t_s, commands: np.ndarray) -> Batch:
-    """Controllers' commands, six per row, as the controller node publishes them (effort;
-    position and velocity 0), each stamped with the sample it answers."""
-    sec, nanosec, t_ns = _stamps(t_s)
-    commands = np.asarray(commands, dtype=float).reshape(len(t_ns), 6)
-    zeros = np.zeros_like(commands)
-    data = cdr.joint_state_layout("", tuple(CYLINDER_JOINTS)).many(
-        sec, nanosec, zeros, zeros, commands)  # fmt: skip
-    return topic.name, data, t_ns
+    def reading_batches(self, t_s, orientation_xyzw, angular_rate, specific_force, arm_angle,
+                        arm_rate, cylinder_force) -> list[Batch]:  # fmt: skip
+        """/clock, chassis/imu and arms/joint_states of control steps' readings (a row each)."""
+        if len(t_s) == 0:
+            return []
+        sec, nanosec, t_ns = _stamps(t_s)
+        imu = cdr.imu_layout("chassis_imu").many(sec, nanosec, orientation_xyzw, angular_rate,
+                                                 specific_force)  # fmt: skip
+        arms = cdr.joint_state_layout("base_link", self.arm_joints).many(
+            sec, nanosec, arm_angle, arm_rate, cylinder_force)  # fmt: skip
+        clock = cdr.clock_layout().many(sec, nanosec)
+        return [(topics.CLOCK.name, clock, t_ns), (topics.CHASSIS_IMU.name, imu, t_ns),
+                (topics.ARM_STATES.name, arms, t_ns)]  # fmt: skip
 
+    def command_batch(self, topic: topics.Topic, t_s, commands: np.ndarray) -> Batch:
+        """Controllers' commands, one per corner in a row, as the controller node publishes
+        them (effort; position and velocity 0), each stamped with the sample it answers."""
+        sec, nanosec, t_ns = _stamps(t_s)
+        commands = np.asarray(commands, dtype=float).reshape(len(t_ns), len(self.cylinder_joints))
+        zeros = np.zeros_like(commands)
+        data = cdr.joint_state_layout("", self.cylinder_joints).many(
+            sec, nanosec, zeros, zeros, commands)  # fmt: skip
+        return topic.name, data, t_ns
 
-def static_loads_message(static_wheel_load_n) -> Message:
-    """The run's static wheel loads (effort, N), stamped at the run's start."""
-    loads = [float(v) for v in static_wheel_load_n]
-    zeros = [0.0] * 6
-    return (
-        topics.STATIC_WHEEL_LOADS.name,
-        cdr.joint_state(0, 0, "base_link", WHEEL_JOINTS, zeros, zeros, loads),
-        0,
-    )
+    def static_loads_message(self, static_wheel_load_n) -> Message:
+        """The run's static wheel loads (effort, N), stamped at the run's start."""
+        loads = [float(v) for v in static_wheel_load_n]
+        zeros = [0.0] * len(loads)
+        return (
+            topics.STATIC_WHEEL_LOADS.name,
+            cdr.joint_state(0, 0, "base_link", list(self.wheel_joints), zeros, zeros, loads),
+            0,
+        )
+
+    def block_batches(self, block: Block, control_steps: int) -> list[Batch]:
+        """seat/imu of every step, truth/wheel_loads and truth/chassis_pose at the control
+        rate."""
+        s, truth = block.sensors, block.truth
+        seat = s.seat_imu
+        sec, nanosec, t_ns = _stamps(s.t_s)
+        control = control_rate_steps(block, control_steps)
+        loads = truth.wheel_load_n[control]
+        zeros = np.zeros_like(loads)
+        return [
+            (topics.SEAT_IMU.name, cdr.imu_layout("seat_imu").many(
+                sec, nanosec, seat.orientation_xyzw, seat.angular_rate_rad_s,
+                seat.specific_force_m_s2), t_ns),
+            (topics.WHEEL_LOADS.name, cdr.joint_state_layout("base_link", self.wheel_joints)
+                .many(sec[control], nanosec[control], zeros, zeros, loads), t_ns[control]),
+            (topics.CHASSIS_POSE.name, cdr.pose_stamped_layout("world").many(
+                sec[control], nanosec[control],
+                np.hstack([truth.chassis_position_m[control], seat.orientation_xyzw[control]])),
+             t_ns[control]),
+        ]  # fmt: skip
+
+    def reading_messages(self, r: SensorReadings) -> list[Message]:
+        """/clock, chassis/imu and arms/joint_states of one control step's readings."""
+        fields = (r.chassis_orientation_xyzw, r.chassis_angular_rate_rad_s,
+                  r.chassis_specific_force_m_s2, r.arm_angle_rad, r.arm_rate_rad_s,
+                  r.cylinder_force_n)  # fmt: skip
+        rows = (np.asarray(v)[None, :] for v in fields)
+        return messages_of(self.reading_batches([r.t_s], *rows))
+
+    def block_messages(self, block: Block, control_steps: int) -> list[Message]:
+        """A block's seat, wheel-load and pose messages (`block_batches`), in stamp order."""
+        return messages_of(self.block_batches(block, control_steps))
 
 
 def control_rate_steps(block: Block, control_steps: int) -> np.ndarray:
     """Which of a block's physics steps the control-rate truth topics carry (a mask): every
     `control_steps`-th step of the run, its first included."""
     return (block.first_step + np.arange(len(block.sensors.t_s))) % control_steps == 0
-
-
-def block_batches(block: Block, control_steps: int) -> list[Batch]:
-    """seat/imu of every step, truth/wheel_loads and truth/chassis_pose at the control rate."""
-    s, truth = block.sensors, block.truth
-    seat = s.seat_imu
-    sec, nanosec, t_ns = _stamps(s.t_s)
-    control = control_rate_steps(block, control_steps)
-    loads = truth.wheel_load_n[control]
-    zeros = np.zeros_like(loads)
-    return [
-        (topics.SEAT_IMU.name, cdr.imu_layout("seat_imu").many(
-            sec, nanosec, seat.orientation_xyzw, seat.angular_rate_rad_s,
-            seat.specific_force_m_s2), t_ns),
-        (topics.WHEEL_LOADS.name, cdr.joint_state_layout("base_link", tuple(WHEEL_JOINTS))
-            .many(sec[control], nanosec[control], zeros, zeros, loads), t_ns[control]),
-        (topics.CHASSIS_POSE.name, cdr.pose_stamped_layout("world").many(
-            sec[control], nanosec[control],
-            np.hstack([truth.chassis_position_m[control], seat.orientation_xyzw[control]])),
-         t_ns[control]),
-    ]  # fmt: skip
 
 
 def messages_of(batches: list[Batch]) -> list[Message]:
@@ -105,19 +124,6 @@ def messages_of(batches: list[Batch]) -> list[Message]:
            for row, t in zip(rows, times, strict=True)]  # fmt: skip
     order = np.argsort(np.array([m[2] for m in out], dtype=np.int64), kind="stable")
     return [out[i] for i in order]
-
-
-def reading_messages(r: SensorReadings) -> list[Message]:
-    """/clock, chassis/imu and arms/joint_states of one control step's readings."""
-    fields = (r.chassis_orientation_xyzw, r.chassis_angular_rate_rad_s,
-              r.chassis_specific_force_m_s2, r.arm_angle_rad, r.arm_rate_rad_s,
-              r.cylinder_force_n)  # fmt: skip
-    return messages_of(reading_batches([r.t_s], *(np.asarray(v)[None, :] for v in fields)))
-
-
-def block_messages(block: Block, control_steps: int) -> list[Message]:
-    """A block's seat, wheel-load and pose messages (`block_batches`), in stamp order."""
-    return messages_of(block_batches(block, control_steps))
 
 
 def bag_custom_data(custom_data: dict[str, object], static_wheel_load_n) -> dict[str, str]:

@@ -13,19 +13,13 @@ import numpy as np
 
 from xt28_common import topics
 from xt28_sim.io.rosbag import BagWriter
-from xt28_sim.io.run_messages import (
-    bag_custom_data,
-    block_batches,
-    command_batch,
-    reading_batches,
-    static_loads_message,
-)
+from xt28_sim.io.run_messages import RunMessages, bag_custom_data
 from xt28_sim.model.signals import Block, SensorBlock
 
 READINGS = ("chassis_imu.orientation_xyzw", "chassis_imu.angular_rate_rad_s",
             "chassis_imu.specific_force_m_s2", "arm_angle_rad", "arm_rate_rad_s",
             "cylinder_force_n")  # fmt: skip
-"""What `reading_batches` records of a control step's readings, in its order."""
+"""What `RunMessages.reading_batches` records of a control step's readings, in its order."""
 
 
 def _field(block: SensorBlock, path: str) -> np.ndarray:
@@ -67,17 +61,19 @@ class RunBagRecorder:
     def start(self, session, commanded: bool) -> None:
         self.command_topic = session.config.suspension.command_topic if commanded else None
         self.control_steps = session.control_steps
+        self.messages = RunMessages(session.corners)
         custom = bag_custom_data(self.custom_data, session.plant.static.wheel_load_n)
         self.writer = BagWriter(self.folder, topics.run_topics(self.command_topic), custom)
-        self.writer.write(*static_loads_message(session.plant.static.wheel_load_n))
+        self.writer.write(*self.messages.static_loads_message(session.plant.static.wheel_load_n))
 
     def on_block(self, block: Block) -> None:
         read = self._reads.of(block)
         t_s = read("t_s")
-        batches = reading_batches(t_s, *(read(p) for p in READINGS))
+        m = self.messages
+        batches = m.reading_batches(t_s, *(read(p) for p in READINGS))
         if block.controls.commands is not None and len(t_s):
-            batches.append(command_batch(self.command_topic, t_s, block.controls.commands))
-        self.writer.write_many(batches + block_batches(block, self.control_steps))
+            batches.append(m.command_batch(self.command_topic, t_s, block.controls.commands))
+        self.writer.write_many(batches + m.block_batches(block, self.control_steps))
 
     def close(self, status: str) -> None:
         if self.writer is not None:

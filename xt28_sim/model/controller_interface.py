@@ -1,4 +1,4 @@
-"""The controller seam: sensor readings in, six cylinder commands out, at the control rate.
+"""The controller seam: sensor readings in, a cylinder command per corner out, at the control rate.
 
 A controller sees only `SensorReadings` (what the real machine measures) and the design facts in
 `ControllerContext`; never the simulator's ground truth. Its command means what the suspension
@@ -10,7 +10,7 @@ carries the controllers of `xt28_control` and, over ROS, the nodes.
 
 A controller may also offer its step compiled (`data`, a NamedTuple whose class it registers
 with its kernel in `CONTROLLERS`): compiled code calls `controller_step(data, values,
-command)` (values: `signals.MACHINE_READINGS`; False and the safe command when they cannot be
+command)` (values: `signals.machine_readings_layout`; False and the safe command when they cannot be
 used), so the simulator's compiled loop can run it between physics steps, as `step` would.
 """
 
@@ -42,7 +42,7 @@ class ControllerContext:
 
 @dataclass(frozen=True)
 class Command:
-    """A controller's answer: six cylinder commands for the next control period."""
+    """A controller's answer: a cylinder command per corner for the next control period."""
 
     values: np.ndarray
     safe: bool = False
@@ -76,7 +76,7 @@ class NoOpController:
     data = None
 
     def reset(self, context: ControllerContext) -> None:
-        self._command = np.full(6, np.nan)
+        self._command = np.full(context.geometry.corners.count, np.nan)
 
     def step(self, readings: SensorReadings) -> Command:
         return Command(self._command)

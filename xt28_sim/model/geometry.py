@@ -1,11 +1,11 @@
 """XT28 geometry and statics: corners, arm and cylinder kinematics, masses, static equilibrium.
 
 Pure analysis, no pybullet: the plant builds its multibody from this, and the tests check the
-multibody against it. Corners are ordered front-left, front-right, middle-left, middle-right,
-rear-left, rear-right. The arm coordinate q of a corner is its rotation about +y from the nominal
-static angle: q > 0 raises the wheel (bump).
+multibody against it. The corners (`corners`: as many axles as the machine file lists, a left
+and a right corner each) order every per-wheel array. The arm coordinate q of a corner is its
+rotation about +y from the nominal static angle: q > 0 raises the wheel (bump).
 
-Static loads: six wheels on three axles are statically indeterminate. The rule used here: the
+Static loads: wheels on more than two axles are statically indeterminate. The rule used here: the
 minimum-norm tyre loads N that satisfy heave, pitch and roll equilibrium of the whole machine,
 N = A^T (A A^T)^-1 b with A = [1; x_i; y_i], b = m g [1; x_cg; y_cg]; each cylinder's preload
 then follows from the torque balance of its arm at the static angle that load gives.
@@ -21,15 +21,8 @@ import numpy as np
 from scipy import optimize
 
 from xt28_common.gravity import G_M_S2
-from xt28_common.topics import joint_names
+from xt28_sim.model.corners import Corners
 from xt28_sim.model.params import MachineParams, ParameterError
-
-CORNERS = ("fl", "fr", "ml", "mr", "rl", "rr")
-"""The six corners, front to rear, left before right: the order of every per-wheel array."""
-ARM_JOINTS = joint_names("arm", CORNERS)
-WHEEL_JOINTS = joint_names("wheel", CORNERS)
-CYLINDER_JOINTS = joint_names("cylinder", CORNERS)
-"""The joint names of the corners' messages (the topic contract's naming)."""
 
 
 @dataclass(frozen=True)
@@ -74,12 +67,13 @@ class StaticState:
 
 
 class Geometry:
-    """Kinematics of the six corners, built from the machine parameters."""
+    """Kinematics of the corners, built from the machine parameters."""
 
     def __init__(self, params: MachineParams) -> None:
         self.params = params
         g, t = params.geometry, params.tire
-        self.corner_y_m = np.array([0.5, -0.5] * 3) * g.track_width_m
+        self.corners = Corners.of(g)
+        self.corner_y_m = self.corners.y_m
         self.sprung = combine(
             [
                 MassProperties(
@@ -94,13 +88,11 @@ class Geometry:
                 ),
             ]
         )
-        unsprung = 6 * (params.mass.wheel_kg + params.mass.arm_kg)
+        unsprung = self.corners.count * (params.mass.wheel_kg + params.mass.arm_kg)
         self.total_mass_kg = self.sprung.mass_kg + unsprung
-        nominal_load = self.total_mass_kg * G_M_S2 / 6.0
-        self.theta0_rad = self.arm_angle(nominal_load)
-        """Nominal static arm angle below horizontal (all six loads equal)."""
-        wheel_x = np.repeat(np.array(g.wheel_x_m), 2)
-        self.pivot_x_m = wheel_x + g.arm_length_m * math.cos(self.theta0_rad)
+        self.theta0_rad = self.arm_angle(self.nominal_load_n)
+        """Nominal static arm angle below horizontal (all loads equal)."""
+        self.pivot_x_m = self.corners.wheel_x_m + g.arm_length_m * math.cos(self.theta0_rad)
         self.arm_direction = np.array([-math.cos(self.theta0_rad), -math.sin(self.theta0_rad)])
         """Unit vector pivot -> wheel centre in (x, z) at q = 0."""
         normal_up = np.array([self.arm_direction[1], -self.arm_direction[0]])
@@ -109,6 +101,16 @@ class Geometry:
         self.chassis_point_m = np.array(params.cylinder.chassis_point_m)
         if not 0.0 < g.pivot_height_m - (t.radius_m - 0.1) < g.arm_length_m:
             raise ParameterError("geometry: the arm cannot reach the ground from the pivot height")
+
+    @property
+    def nominal_load_n(self) -> float:
+        """The machine's weight shared equally by its wheels."""
+        return self.total_mass_kg * G_M_S2 / self.corners.count
+
+    def pivots_m(self) -> np.ndarray:
+        """(corners, 3) the arm pivots, machine axes at the designed ride height."""
+        height = np.full(self.corners.count, self.params.geometry.pivot_height_m)
+        return np.column_stack([self.pivot_x_m, self.corner_y_m, height])
 
     def arm_angle(
         self, wheel_load_n: float | np.ndarray, tyre_deflection: TyreDeflection | None = None
@@ -182,11 +184,10 @@ class Geometry:
     def static_state(self, tyre_deflection: TyreDeflection | None = None) -> StaticState:
         """Minimum-norm static loads and the arm angles and cylinder preloads they imply, on
         tyres deflecting as `tyre_deflection` says (default: linearly, at their stiffness)."""
-        g = self.params.geometry
-        wheel_x = np.repeat(np.array(g.wheel_x_m), 2)
+        wheel_x = self.corners.wheel_x_m
         for _ in range(8):  # loads move the wheels a few mm along x: iterate to consistency
             com = self._total_com(wheel_x)
-            a = np.vstack([np.ones(6), wheel_x, self.corner_y_m])
+            a = np.vstack([np.ones_like(wheel_x), wheel_x, self.corner_y_m])
             b = self.total_mass_kg * G_M_S2 * np.array([1.0, com[0], com[1]])
             loads = a.T @ np.linalg.solve(a @ a.T, b)
             q = self.theta0_rad - self.arm_angle(loads, tyre_deflection)
@@ -238,7 +239,7 @@ class Geometry:
         return (n1 - n0) / (z1 - z0)
 
     def ride_modes(self, spring_n_per_m: float) -> tuple[np.ndarray, np.ndarray]:
-        """Heave, pitch and roll modes of the sprung body on the six corners (analytic estimate).
+        """Heave, pitch and roll modes of the sprung body on its corners (analytic estimate).
 
         A linear model: the sprung body (chassis, payload and two thirds of each arm, at its
         pivot) in heave, pitch and roll; at each corner the linearised wheel rate of the cylinder
@@ -264,8 +265,9 @@ class Geometry:
         )
         a = static.wheel_x_m - body.com_m[0]
         b = self.corner_y_m - body.com_m[1]
-        corner = np.stack([np.ones(6), -a, b])  # corner height per unit heave, pitch, roll
-        stiffness = np.zeros((9, 9))
+        corner = np.stack([np.ones_like(a), -a, b])  # corner height per unit heave, pitch, roll
+        n = self.corners.count
+        stiffness = np.zeros((3 + n, 3 + n))
         stiffness[:3, :3] = (corner * k_wheel) @ corner.T
         stiffness[:3, 3:] = -(corner * k_wheel)
         stiffness[3:, :3] = stiffness[:3, 3:].T
@@ -275,10 +277,10 @@ class Geometry:
         # that is their own coordinate), which adds to its pitch and roll inertia.
         _, wheel_z = self.wheel_offset(static.arm_q_rad)
         lever_z = height + wheel_z - body.com_m[2]
-        swing = 6 * unsprung * np.mean(lever_z**2)
+        swing = n * unsprung * np.mean(lever_z**2)
         mass = np.diag(
             [body.mass_kg, body.inertia_kg_m2[1, 1] + swing, body.inertia_kg_m2[0, 0] + swing]
-            + [unsprung] * 6
+            + [unsprung] * n
         )
         eigenvalues, vectors = np.linalg.eig(np.linalg.solve(mass, stiffness))
         body_modes = np.argsort(

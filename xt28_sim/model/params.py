@@ -64,8 +64,9 @@ class PayloadParams:
 class GeometryParams:
     """REP 103 machine axes (x forward, y left, z up), origin on ground under the middle axle."""
 
-    wheel_x_m: tuple[float, ...] = ranged(-10.0, 10.0, size=3)
-    """Wheel-centre x at static ride height: front, middle, rear axle."""
+    wheel_x_m: tuple[float, ...] = ranged(-10.0, 10.0, min_size=2)
+    """Wheel-centre x at static ride height, one per axle, front to rear: each axle is a left
+    and a right corner, a pendulum arm and its wheel (`xt28_sim.model.corners`)."""
     track_width_m: float = ranged(1.0, 4.0)
     pivot_height_m: float = ranged(0.3, 3.0)
     """Arm pivot height above level ground at the designed ride height."""

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from xt28_sim.model.compiled import compiled
+
 
 @dataclass(frozen=True)
 class ImuBlock:
@@ -64,7 +66,8 @@ class SensorBlock:
 
 @dataclass(frozen=True)
 class SensorReadings:
-    """One sample of every sensor; the controller seam's input (arrays of 3, 4 or 6)."""
+    """One sample of every sensor; the controller seam's input (arrays of 3, 4 or one value per
+    corner)."""
 
     t_s: float
     seat_specific_force_m_s2: np.ndarray
@@ -79,19 +82,45 @@ class SensorReadings:
     wheel_speed_rad_s: np.ndarray
 
 
-MACHINE_READINGS = (
-    ("arm angles", "arm_angle_rad", slice(0, 6)),
-    ("arm rates", "arm_rate_rad_s", slice(6, 12)),
-    ("chassis specific force", "chassis_specific_force_m_s2", slice(12, 15)),
-    ("chassis angular rate", "chassis_angular_rate_rad_s", slice(15, 18)),
-    ("chassis orientation", "chassis_orientation_xyzw", slice(18, 22)),
+SPECIFIC_FORCE = slice(0, 3)
+ANGULAR_RATE = slice(SPECIFIC_FORCE.stop, SPECIFIC_FORCE.stop + 3)
+ORIENTATION = slice(ANGULAR_RATE.stop, ANGULAR_RATE.stop + 4)
+IMU_READINGS = (
+    ("chassis specific force", "chassis_specific_force_m_s2", SPECIFIC_FORCE),
+    ("chassis angular rate", "chassis_angular_rate_rad_s", ANGULAR_RATE),
+    ("chassis orientation", "chassis_orientation_xyzw", ORIENTATION),
 )
-"""What a controller of the real machine reads, laid out in one array of READING_SIZE values as
-compiled controllers take it: name, `SensorReadings` field, where."""
-READING_SIZE = 22
-(ARM_ANGLES, ARM_RATES, SPECIFIC_FORCE, ANGULAR_RATE, ORIENTATION) = (
-    where for _, _, where in MACHINE_READINGS
-)
+IMU_SIZE = ORIENTATION.stop
+CORNER_READINGS = (("arm angles", "arm_angle_rad"), ("arm rates", "arm_rate_rad_s"))
+"""What a controller of the real machine reads, laid out in one array as compiled controllers
+take it (`machine_readings_layout`): the chassis IMU's (name, `SensorReadings` field, where),
+then a block of one value per corner for each corner reading."""
+ARM_ANGLES, ARM_RATES = range(len(CORNER_READINGS))
+
+
+@compiled
+def reading_at(block: int, corners: int) -> int:
+    """Where a corner reading's block starts in the readings of a machine of `corners` corners."""
+    return IMU_SIZE + block * corners
+
+
+def reading_size(corners: int) -> int:
+    return IMU_SIZE + len(CORNER_READINGS) * corners
+
+
+@compiled
+def reading_corners(size: int) -> int:
+    """The corners of a machine whose readings are `size` values long."""
+    return (size - IMU_SIZE) // len(CORNER_READINGS)
+
+
+def machine_readings_layout(corners: int) -> tuple[tuple[str, str, slice], ...]:
+    """Every reading's name, `SensorReadings` field and where it sits in the array."""
+    blocks = tuple(
+        (name, field, slice(reading_at(k, corners), reading_at(k + 1, corners)))
+        for k, (name, field) in enumerate(CORNER_READINGS)
+    )
+    return IMU_READINGS + blocks
 
 
 def machine_readings(
@@ -118,7 +147,7 @@ def machine_readings(
         arm_angle_rad=np.array(arm_angle_rad, dtype=float),
         arm_rate_rad_s=np.array(arm_rate_rad_s, dtype=float),
         cylinder_force_n=np.array(cylinder_force_n, dtype=float),
-        wheel_speed_rad_s=np.full(6, np.nan),
+        wheel_speed_rad_s=np.full(len(arm_angle_rad), np.nan),
     )
 
 
@@ -141,7 +170,7 @@ class Block:
     sensors: SensorBlock
     truth: GroundTruthBlock
     commands: np.ndarray
-    """(n, 6) the commands held during each step."""
+    """(n, corners) the commands held during each step."""
     controls: ControlSteps
 
 

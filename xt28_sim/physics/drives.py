@@ -3,8 +3,8 @@ sprung body.
 
 A drive is given, each physics step, the step's state row (`plant_states`: the hub speeds
 relative to the arms, as the motors' encoders see them, and the machine's forward speed) and
-adds six hub torques and a force along world x on the sprung body's centre of mass to the
-generalised forces (`kinematics.LOAD_SIZE`); its per-step work is compiled: a drive's arrays and
+adds a torque per hub and a force along world x on the sprung body's centre of mass to the
+generalised forces (`kinematics.Loads`); its per-step work is compiled: a drive's arrays and
 numbers are its `data`, a NamedTuple whose class it registers with its kernel in `KERNELS`, and
 compiled code calls `drive_load(data, row, load)`. The plant applies the loads and knows no drive
 by name; a run picks one from `DRIVES`.
@@ -29,11 +29,10 @@ import numpy as np
 
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.params import MachineParams
-from xt28_sim.physics.kinematics import BASE_FORCE, HUB_TORQUES
-from xt28_sim.physics.plant_states import BASE_VELOCITY, WHEEL_SPEED
+from xt28_sim.physics.kinematics import base_force_at, hub_torque_at
+from xt28_sim.physics.plant_states import BASE_VELOCITY, WHEEL_SPEED, corner_column
 
-_FORWARD, _PUSH = BASE_VELOCITY.start, BASE_FORCE.start
-_HUB, _HUB_TORQUE = WHEEL_SPEED.start, HUB_TORQUES.start
+_FORWARD = BASE_VELOCITY.start
 
 
 @dataclass(frozen=True)
@@ -74,8 +73,12 @@ class _Drive:
 
 
 class SpeedHoldData(NamedTuple):
-    gains: np.ndarray
-    """Proportional gain (N s/m), integral gain (N/m), set speed (m/s), step (s)."""
+    gain_n_s_per_m: float
+    integral_gain_n_per_m: float
+    speed_m_s: float
+    dt_s: float
+    push_at: int
+    """Where the base's force along x sits in the load array."""
     integral: np.ndarray
     """The speed error's integral (m), one value."""
 
@@ -88,16 +91,17 @@ class SpeedHold(_Drive):
 
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
         tau, mass = params.drive.speed_hold_time_constant_s, setting.machine_mass_kg
-        gains = np.array([mass / tau, mass / (4.0 * tau * tau), setting.speed_m_s, setting.dt_s])
-        self.data = SpeedHoldData(gains, np.zeros(1))
+        push_at = base_force_at(len(setting.wheel_speed_rad_s))
+        self.data = SpeedHoldData(mass / tau, mass / (4.0 * tau * tau), float(setting.speed_m_s),
+                                  float(setting.dt_s), push_at, np.zeros(1))  # fmt: skip
 
 
 @compiled
 def speed_hold(d, row, load):
-    gains, integral = d.gains, d.integral
-    error = gains[2] - row[_FORWARD]
-    integral[0] += error * gains[3]
-    load[_PUSH] += gains[0] * error + gains[1] * integral[0]
+    integral = d.integral
+    error = d.speed_m_s - row[_FORWARD]
+    integral[0] += error * d.dt_s
+    load[d.push_at] += d.gain_n_s_per_m * error + d.integral_gain_n_per_m * integral[0]
 
 
 KERNELS[SpeedHoldData] = speed_hold
@@ -106,8 +110,10 @@ KERNELS[SpeedHoldData] = speed_hold
 class HubLoopsData(NamedTuple):
     target: np.ndarray
     """Each hub's set speed (rad/s)."""
-    gains: np.ndarray
-    """Proportional gain (N m s/rad), integral gain (N m/rad), torque limit (N m), step (s)."""
+    gain_n_m_s_per_rad: float
+    integral_gain_n_m_per_rad: float
+    torque_max_n_m: float
+    dt_s: float
     integral: np.ndarray
     """Each loop's speed error integral (rad)."""
 
@@ -119,24 +125,25 @@ class HubSpeedLoops(_Drive):
 
     def __init__(self, params: MachineParams, setting: DriveSetting) -> None:
         hub = params.hub_motor
-        gains = np.array([hub.speed_gain_nm_s_per_rad, hub.integral_gain_nm_per_rad,
-                          hub.torque_max_nm, setting.dt_s])  # fmt: skip
         target = np.asarray(setting.wheel_speed_rad_s, dtype=float)
-        self.data = HubLoopsData(target, gains, np.zeros(6))
+        self.data = HubLoopsData(target, float(hub.speed_gain_nm_s_per_rad),
+                                 float(hub.integral_gain_nm_per_rad), float(hub.torque_max_nm),
+                                 float(setting.dt_s), np.zeros(target.size))  # fmt: skip
 
 
 @compiled
 def hub_speed_loops(d, row, load):
-    target, integral = d.target, d.integral
-    kp, ki, limit, dt = d.gains[0], d.gains[1], d.gains[2], d.gains[3]
-    for i in range(6):
-        error = target[i] - row[_HUB + i]
+    target, integral, n = d.target, d.integral, d.target.shape[0]
+    kp, ki, limit, dt = d.gain_n_m_s_per_rad, d.integral_gain_n_m_per_rad, d.torque_max_n_m, d.dt_s
+    speed, torque = corner_column(WHEEL_SPEED, n), hub_torque_at(n)
+    for i in range(n):
+        error = target[i] - row[speed + i]
         raw = kp * error + ki * integral[i]
         if -limit <= raw <= limit:
             integral[i] += error * dt
-            load[_HUB_TORQUE + i] += raw
+            load[torque + i] += raw
         else:
-            load[_HUB_TORQUE + i] += limit if raw > 0.0 else -limit
+            load[torque + i] += limit if raw > 0.0 else -limit
 
 
 KERNELS[HubLoopsData] = hub_speed_loops

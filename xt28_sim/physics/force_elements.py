@@ -25,14 +25,12 @@ import numpy as np
 from xt28_sim.model.compiled import compiled, seam, uniform_lookup
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import BumpStopParams
-from xt28_sim.physics.plant_states import ARM_ANGLE, ARM_RATE, CYLINDER_FORCE
+from xt28_sim.physics.plant_states import ARM_ANGLE, ARM_RATE, CYLINDER_FORCE, corner_column
 from xt28_sim.physics.suspension import LawData, SuspensionElement, suspension_law
-
-_ARM, _RATE, _FORCE = ARM_ANGLE.start, ARM_RATE.start, CYLINDER_FORCE.start
 
 
 def arm_torques(data, row, command, torques):
-    """Compiled code only: add the torque about each of the six arm pivots for this physics
+    """Compiled code only: add the torque about each arm pivot (one per corner) for this physics
     step to torques (N m, in the joints' positive sense), by the element whose data this is."""
 
 
@@ -68,13 +66,14 @@ class CylindersData(NamedTuple):
 
 
 class CylinderElements(_Element):
-    """The six suspension cylinders acting on the arm pivots (torque F dL/dq)."""
+    """The suspension cylinders acting on the arm pivots (torque F dL/dq)."""
 
     def __init__(self, element: SuspensionElement, geometry: Geometry) -> None:
         self.element = element
         grid = np.array(geometry.TABLE_Q_RAD[:2])
-        self.data = CylindersData(geometry.cylinder_table(), grid, np.zeros(6), np.zeros(6),
-                                  np.zeros(6), np.zeros(6), element.data)  # fmt: skip
+        n = geometry.corners.count
+        self.data = CylindersData(geometry.cylinder_table(), grid, np.zeros(n), np.zeros(n),
+                                  np.zeros(n), np.zeros(n), element.data)  # fmt: skip
         self.force_n = self.data.force_n
         """Applied cylinder force of the last step (push > 0), as the load cells read it."""
 
@@ -83,23 +82,28 @@ class CylinderElements(_Element):
 def cylinders(d, row, command, torques):
     """Cylinder length, lever dL/dq and rate dL/dt from the arm angles and rates, the element's
     force, its torque about the pivot."""
-    q0, step = d.grid[0], d.grid[1]
-    for i in range(6):
-        d.length_m[i] = uniform_lookup(d.table, q0, step, row[_ARM + i], 0)[0]
-        d.lever_m[i] = uniform_lookup(d.table, q0, step, row[_ARM + i], 1)[0]
-        d.rate_m_s[i] = d.lever_m[i] * row[_RATE + i]
+    q0, step, n = d.grid[0], d.grid[1], torques.shape[0]
+    arm, rate, force = (corner_column(ARM_ANGLE, n), corner_column(ARM_RATE, n),
+                        corner_column(CYLINDER_FORCE, n))  # fmt: skip
+    for i in range(n):
+        d.length_m[i] = uniform_lookup(d.table, q0, step, row[arm + i], 0)[0]
+        d.lever_m[i] = uniform_lookup(d.table, q0, step, row[arm + i], 1)[0]
+        d.rate_m_s[i] = d.lever_m[i] * row[rate + i]
     suspension_law(d.law, d.length_m, d.rate_m_s, command, d.force_n)
-    for i in range(6):
+    for i in range(n):
         torques[i] += d.force_n[i] * d.lever_m[i]
-        row[_FORCE + i] = d.force_n[i]
+        row[force + i] = d.force_n[i]
 
 
 KERNELS[CylindersData] = cylinders
 
 
 class BumpStopsData(NamedTuple):
-    limits: np.ndarray
-    """Low and high arm angle (rad), stiffness (N m/rad), damping (N m s/rad)."""
+    low_rad: float
+    high_rad: float
+    """The arm angles past which a stop acts."""
+    stiffness_n_m_per_rad: float
+    damping_n_m_s_per_rad: float
     active: np.ndarray
     """Which arms touched a stop in the last step."""
     contacts: np.ndarray
@@ -110,10 +114,13 @@ class BumpStops(_Element):
     """One-sided stiff torques past the arm coordinates where the cylinder is fully extended
     (low) and fully closed (high); counts each new contact."""
 
-    def __init__(self, params: BumpStopParams, low_rad: float, high_rad: float) -> None:
-        limits = np.array([low_rad, high_rad, params.stiffness_n_m_per_rad,
-                           params.damping_n_m_s_per_rad])  # fmt: skip
-        self.data = BumpStopsData(limits, np.zeros(6, dtype=np.bool_), np.zeros(1, np.int64))
+    def __init__(self, params: BumpStopParams, low_rad: float, high_rad: float,
+                 corners: int) -> None:  # fmt: skip
+        self.data = BumpStopsData(float(low_rad), float(high_rad),
+                                  float(params.stiffness_n_m_per_rad),
+                                  float(params.damping_n_m_s_per_rad),
+                                  np.zeros(corners, dtype=np.bool_),
+                                  np.zeros(1, np.int64))  # fmt: skip
         self.active = self.data.active
 
     @property
@@ -125,13 +132,15 @@ class BumpStops(_Element):
 @compiled
 def bump_stops(d, row, command, torques):
     """Add the stops' torques; the arms touching a stop into active; count new contacts."""
-    low, high, k, c = d.limits[0], d.limits[1], d.limits[2], d.limits[3]
-    for i in range(6):
-        q = row[_ARM + i]
+    low, high, k, c = d.low_rad, d.high_rad, d.stiffness_n_m_per_rad, d.damping_n_m_s_per_rad
+    n = torques.shape[0]
+    arm, rate = corner_column(ARM_ANGLE, n), corner_column(ARM_RATE, n)
+    for i in range(n):
+        q = row[arm + i]
         over = q - high if q > high else (q - low if q < low else 0.0)
         touching = over != 0.0
         if touching:
-            torque = -k * over - c * row[_RATE + i]
+            torque = -k * over - c * row[rate + i]
             # A stop pushes back, never pulls the arm in.
             torques[i] += min(torque, 0.0) if over > 0.0 else max(torque, 0.0)
             d.contacts[0] += not d.active[i]

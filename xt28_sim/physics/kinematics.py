@@ -21,19 +21,51 @@ from xt28_sim.model.compiled import compiled
 from xt28_sim.model.quaternion import rotation
 from xt28_sim.physics import plant_states as columns
 
-WHEEL_COLUMNS = 7
+WHEEL_CENTRE = slice(0, 3)
+WHEEL_VELOCITY = slice(WHEEL_CENTRE.stop, WHEEL_CENTRE.stop + 3)
+WHEEL_SPIN = WHEEL_VELOCITY.stop
 """Per wheel: centre x, y, z (m), its velocity x, y, z (m/s), spin about world y (rad/s)."""
-FORCE_COLUMNS = 7
+WHEEL_COLUMNS = WHEEL_SPIN + 1
+TYRE_FORCE = slice(0, 3)
+FORCE_POINT = slice(TYRE_FORCE.stop, TYRE_FORCE.stop + 3)
+NORMAL = FORCE_POINT.stop
 """Per tyre: force fx, fy, fz (N) on the wheel at the point x, y, z (m), world axes; normal load."""
-LOAD_SIZE = 18
-"""Generalised forces: arm pivot torques (6), hub torques (6), base force (3), base torque (3)."""
-ARM_TORQUES, HUB_TORQUES = slice(0, 6), slice(6, 12)
-BASE_FORCE, BASE_TORQUE = slice(12, 15), slice(15, 18)
+FORCE_COLUMNS = NORMAL + 1
+
+
+@compiled
+def hub_torque_at(corners):
+    """Where the hub torques start in the load array: after a pivot torque per corner."""
+    return corners
+
+
+@compiled
+def base_force_at(corners):
+    """Where the base force starts in the load array: after a pivot and a hub torque per corner;
+    the base torque follows it."""
+    return 2 * corners
+
+
+class Loads(NamedTuple):
+    """The generalised forces of a machine's joints and base, where each sits in the load
+    array: arm pivot torques and hub torques (one per corner), base force and torque (3)."""
+
+    arm_torques: slice
+    hub_torques: slice
+    base_force: slice
+    base_torque: slice
+    size: int
+
+    @classmethod
+    def of(cls, corners: int) -> Loads:
+        hub, base = hub_torque_at(corners), base_force_at(corners)
+        torque = base + 3
+        return cls(slice(0, hub), slice(hub, base), slice(base, torque),
+                   slice(torque, torque + 3), torque + 3)  # fmt: skip
+
 
 _POSITION, _QUATERNION = columns.BASE_POSITION.start, columns.BASE_QUATERNION.start
 _VELOCITY, _ANGULAR = columns.BASE_VELOCITY.start, columns.BASE_ANGULAR_VELOCITY.start
-_ARM, _RATE, _HUB = columns.ARM_ANGLE.start, columns.ARM_RATE.start, columns.WHEEL_SPEED.start
-_COMMAND = columns.COMMAND.start
 
 
 BASE_STATE = 13
@@ -65,14 +97,15 @@ class MachineFrame(NamedTuple):
         fixed_arm_q_rad: np.ndarray | None,
     ) -> MachineFrame:
         """principal_axes: the sprung body's principal axes (columns) in chassis axes; com_m its
-        centre of mass; pivots_m (6, 3) the arm pivots; arm_vector_m (x, z) of the wheel centre
-        from its pivot in the arm's frame; fixed_arm_q_rad the arms' angles when they are fixed
-        (unsuspended), None when they swing on their joints."""
-        fixed = np.full(6, np.nan) if fixed_arm_q_rad is None else fixed_arm_q_rad
+        centre of mass; pivots_m (corners, 3) the arm pivots; arm_vector_m (x, z) of the wheel
+        centre from its pivot in the arm's frame; fixed_arm_q_rad the arms' angles when they are
+        fixed (unsuspended), None when they swing on their joints."""
+        corners = pivots_m.shape[0]
+        fixed = np.full(corners, np.nan) if fixed_arm_q_rad is None else fixed_arm_q_rad
         return cls(np.ascontiguousarray(principal_axes.T), np.asarray(com_m, dtype=float),
                    np.ascontiguousarray(pivots_m, dtype=float),
                    np.asarray(arm_vector_m, dtype=float), np.asarray(fixed, dtype=float),
-                   np.zeros((6, 3)), np.zeros(3))  # fmt: skip
+                   np.zeros((corners, 3)), np.zeros(3))  # fmt: skip
 
 
 @compiled
@@ -85,10 +118,17 @@ def wheel_kinematics(base, q, qd, command, row, wheels, load, frame):
     principal_to_chassis, com, pivots = frame.principal_to_chassis, frame.com_m, frame.pivots_m
     arm_vector, fixed_q = frame.arm_vector_m, frame.fixed_arm_q_rad
     pivots_world, axle = frame.pivots_world, frame.axle_world
+    n = wheels.shape[0]
+    arm, rate_at = (
+        columns.corner_column(columns.ARM_ANGLE, n),
+        columns.corner_column(columns.ARM_RATE, n),
+    )
+    hub_at = columns.corner_column(columns.WHEEL_SPEED, n)
+    command_at = columns.corner_column(columns.COMMAND, n)
     load[:] = 0.0
-    row[_COMMAND : _COMMAND + 6] = command
-    swinging = len(q) == 12
-    first_hub = 6 if swinging else 0
+    row[command_at : command_at + n] = command
+    swinging = len(q) == 2 * n
+    first_hub = n if swinging else 0
     for k in range(3):
         row[_POSITION + k] = position[k]
         row[_VELOCITY + k] = velocity[k]
@@ -101,11 +141,11 @@ def wheel_kinematics(base, q, qd, command, row, wheels, load, frame):
         origin[k] = position[k] - (chassis[k, 0] * com[0] + chassis[k, 1] * com[1]
                                    + chassis[k, 2] * com[2])  # fmt: skip
         axle[k] = chassis[k, 1]
-    for i in range(6):
+    for i in range(n):
         angle = q[i] if swinging else fixed_q[i]
         rate = qd[i] if swinging else 0.0
         hub = qd[first_hub + i]
-        row[_ARM + i], row[_RATE + i], row[_HUB + i] = angle, rate, hub
+        row[arm + i], row[rate_at + i], row[hub_at + i] = angle, rate, hub
         c, s = np.cos(angle), np.sin(angle)
         reach_x = arm_vector[0] * c + arm_vector[1] * s  # R_y(angle) (x, 0, z), chassis axes
         reach_z = arm_vector[1] * c - arm_vector[0] * s
@@ -125,7 +165,7 @@ def wheel_kinematics(base, q, qd, command, row, wheels, load, frame):
                         + rate * (axle[2] * ax - axle[0] * az))  # fmt: skip
         wheels[i, 5] = (velocity[2] + angular[0] * ry - angular[1] * rx
                         + rate * (axle[0] * ay - axle[1] * ax))  # fmt: skip
-        wheels[i, 6] = angular[1] + (rate + hub) * axle[1]
+        wheels[i, WHEEL_SPIN] = angular[1] + (rate + hub) * axle[1]
 
 
 @compiled
@@ -137,23 +177,29 @@ def _axial_moment(axis, rx, ry, rz, fx, fy, fz):
 
 @compiled
 def generalised_forces(forces, wheels, pivots_world, axle, row, load):
-    """Add the tyres' forces to the generalised forces (see LOAD_SIZE) as their virtual work:
+    """Add the tyres' forces to the generalised forces (see `Loads`) as their virtual work:
     on the base at its centre of mass, about each pivot and each hub; their normal loads to the
     step's row."""
     px, py, pz = row[_POSITION], row[_POSITION + 1], row[_POSITION + 2]
-    normal = columns.NORMAL_LOAD.start
-    for i in range(6):
+    n = forces.shape[0]
+    normal, hub, force = (
+        columns.corner_column(columns.NORMAL_LOAD, n),
+        hub_torque_at(n),
+        base_force_at(n),
+    )
+    torque = force + 3
+    for i in range(n):
         fx, fy, fz = forces[i, 0], forces[i, 1], forces[i, 2]
         x, y, z = forces[i, 3], forces[i, 4], forces[i, 5]
-        load[12] += fx
-        load[13] += fy
-        load[14] += fz
+        load[force] += fx
+        load[force + 1] += fy
+        load[force + 2] += fz
         rx, ry, rz = x - px, y - py, z - pz
-        load[15] += ry * fz - rz * fy
-        load[16] += rz * fx - rx * fz
-        load[17] += rx * fy - ry * fx
+        load[torque] += ry * fz - rz * fy
+        load[torque + 1] += rz * fx - rx * fz
+        load[torque + 2] += rx * fy - ry * fx
         load[i] += _axial_moment(axle, x - pivots_world[i, 0], y - pivots_world[i, 1],
                                  z - pivots_world[i, 2], fx, fy, fz)  # fmt: skip
-        load[6 + i] += _axial_moment(axle, x - wheels[i, 0], y - wheels[i, 1], z - wheels[i, 2],
+        load[hub + i] += _axial_moment(axle, x - wheels[i, 0], y - wheels[i, 1], z - wheels[i, 2],
                                      fx, fy, fz)  # fmt: skip
-        row[normal + i] = forces[i, 6]
+        row[normal + i] = forces[i, NORMAL]

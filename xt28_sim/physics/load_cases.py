@@ -32,7 +32,7 @@ BISECTIONS = 60
 
 
 def payload_loads_n(params: MachineParams, payload_kg: float) -> np.ndarray:
-    """The six static wheel loads with this payload on the bunk."""
+    """The static wheel loads with this payload on the bunk."""
     return Geometry(params.replace(**{"payload.mass_kg": payload_kg})).static_state().wheel_load_n
 
 
@@ -45,7 +45,7 @@ def rest_lengths_m(
     element = make_element(suspension, params.suspension, params.cylinder,
                            static.cylinder_length_m, static.cylinder_force_n, 1.0)  # fmt: skip
     low, high = geometry.stroke_ends_q_rad()
-    low, high = np.full(6, low - 0.5), np.full(6, high + 0.5)
+    low, high = np.full(loads_n.shape, low - 0.5), np.full(loads_n.shape, high + 0.5)
     for _ in range(BISECTIONS):  # the load an arm holds grows as it swings up (bump)
         q = 0.5 * (low + high)
         length, _ = geometry.cylinder(q)
@@ -91,7 +91,7 @@ def side_slope_roll_rad(
     static = geometry.static_state()
     tyre = params.tire.vertical_stiffness_n_per_m
     if not suspension.suspended:
-        corner = np.full(6, tyre)
+        corner = np.full(geometry.corners.count, tyre)
     else:
         element = make_element(suspension, params.suspension, params.cylinder,
                                static.cylinder_length_m, static.cylinder_force_n, 1.0)  # fmt: skip

@@ -2,12 +2,13 @@
 
 Bodies: the chassis (frames, cabin, engine, crane and bunk, with the payload rigid to it; the
 articulation joints are locked, as the steering cylinders hold them on straight runs) is the
-base; six arms hang on revolute pivots about y (fixed joints at the static angle when
-unsuspended); six wheels spin on revolute hubs at the arm ends. Nothing has a collision shape:
-pybullet integrates the multibody, and every ground force is this project's tyre model (the
-`tires` seam), applied as the generalised forces it exerts (`kinematics`). Everything else
-acting about the joints is a force element (the `force_elements` seam): cylinders and bump stops
-on the arm pivots. The drive (the `drives` seam) acts on the wheel hubs and the sprung body.
+base; an arm per corner (`corners`) hangs on a revolute pivot about y (a fixed joint at the
+static angle when unsuspended); its wheel spins on a revolute hub at the arm's end. Nothing has
+a collision shape: pybullet integrates the multibody, and every ground force is this project's
+tyre model (the `tires` seam), applied as the generalised forces it exerts (`kinematics`).
+Everything else acting about the joints is a force element (the `force_elements` seam):
+cylinders and bump stops on the arm pivots. The drive (the `drives` seam) acts on the wheel hubs
+and the sprung body.
 
 A physics step is one read of the base and joint states, the compiled models of each seam, one
 write of the joint torques and the base's force and torque (`stepping`: a compiled loop over
@@ -32,16 +33,22 @@ from xt28_sim.physics import bullet_bridge, kinematics
 from xt28_sim.physics.bullet import pybullet
 from xt28_sim.physics.drives import DriveModel, DriveSetting, SpeedHold
 from xt28_sim.physics.force_elements import BumpStops, CylinderElements, ForceElement, NoTorque
-from xt28_sim.physics.kinematics import MachineFrame
+from xt28_sim.physics.kinematics import Loads, MachineFrame
 from xt28_sim.physics.plant_states import PlantStates, StateLog
 from xt28_sim.physics.stepping import CApiStepping, ControlLoop, Model, PythonApiStepping
 from xt28_sim.physics.suspension import SuspensionElement, make_element
 from xt28_sim.physics.tires import make_tire
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
 
-ARMS = list(range(0, 12, 2))
-WHEELS = list(range(1, 12, 2))
-"""Link (and joint) indices: pybullet orders links depth-first, each arm followed by its wheel."""
+
+def arm_links(corners: int) -> list[int]:
+    """Link (and joint) indices of the arms: pybullet orders links depth-first, each arm
+    followed by its wheel."""
+    return list(range(0, 2 * corners, 2))
+
+
+def wheel_links(corners: int) -> list[int]:
+    return [arm + 1 for arm in arm_links(corners)]
 
 
 def _principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -76,9 +83,9 @@ class XT28Plant:
         self.speed_m_s = speed_m_s
         self.drive_model = drive
         self.geometry = Geometry(params)
+        self.corners = self.geometry.corners
         self.dt = params.numerics.physics_step_s
-        nominal = self.geometry.total_mass_kg * G_M_S2 / 6.0
-        self.tire = make_tire(tire, params, terrain, self.dt, nominal)
+        self.tire = make_tire(tire, params, terrain, self.dt, self.geometry.nominal_load_n)
         self.static: StaticState = self.geometry.static_state(self.tire.static_deflection_m)
         """At rest on level ground on this tyre model: its own equilibrium."""
         element: SuspensionElement | None = make_element(
@@ -91,7 +98,7 @@ class XT28Plant:
         )
         self.cylinders = None if element is None else CylinderElements(element, self.geometry)
         self.stroke_ends_q_rad = self.geometry.stroke_ends_q_rad()
-        self.bump_stops = BumpStops(params.bump_stop, *self.stroke_ends_q_rad)
+        self.bump_stops = BumpStops(params.bump_stop, *self.stroke_ends_q_rad, self.corners.count)
         self.arm_elements: list[ForceElement] = (
             [] if self.cylinders is None else [self.cylinders, self.bump_stops]
         )
@@ -99,16 +106,17 @@ class XT28Plant:
         if gui and not os.environ.get("DISPLAY"):
             raise InputError("--gui needs a display: DISPLAY is not set")
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
-        self.log = StateLog()
+        self.log = StateLog(self.corners.count)
         self._rolling_radius = params.tire.radius_m - self.tire.static_deflection_m(
             self.static.wheel_load_n
         )
         self._build(x_start_m, start_offset, gui)
         elements = tuple(e.data for e in self.arm_elements) or (NoTorque(),)
+        n = self.corners.count
         model = Model(self.frame, self.tire.data, self.drive.data, elements,
-                      np.zeros((6, kinematics.WHEEL_COLUMNS)),
-                      np.zeros((6, kinematics.FORCE_COLUMNS)),
-                      np.zeros(kinematics.LOAD_SIZE))  # fmt: skip
+                      np.zeros((n, kinematics.WHEEL_COLUMNS)),
+                      np.zeros((n, kinematics.FORCE_COLUMNS)),
+                      np.zeros(Loads.of(n).size))  # fmt: skip
         setting = (self.client, self.body, self.joints, self._torque_slice, model, self.log)
         self.stepping: CApiStepping | PythonApiStepping
         if not gui and self.tire.data is not None and bullet_bridge.available():
@@ -136,15 +144,15 @@ class XT28Plant:
         length = p.geometry.arm_length_m
         arm_com = 0.5 * length * g.arm_direction
         wheel_at = length * g.arm_direction
-        pivots = np.column_stack([g.pivot_x_m, g.corner_y_m, np.full(6, p.geometry.pivot_height_m)])
-        self.frame = MachineFrame.of(
-            axes, g.sprung.com_m, pivots, wheel_at, None if suspended else self.static.arm_q_rad
-        )
+        self.frame = MachineFrame.of(axes, g.sprung.com_m, g.pivots_m(), wheel_at,
+                                     None if suspended else self.static.arm_q_rad)  # fmt: skip
+        n = self.corners.count
+        arms, wheels = arm_links(n), wheel_links(n)
         link = {
             k: []
             for k in ("mass", "col", "vis", "pos", "orn", "ipos", "iorn", "parent", "joint", "axis")
         }
-        for i in range(6):  # pybullet keeps links in depth-first order: arm i, then its wheel
+        for i in range(n):  # pybullet keeps links in depth-first order: arm i, then its wheel
             angle = 0.0 if suspended else float(self.static.arm_q_rad[i])
             self._add_link(
                 link,
@@ -163,7 +171,7 @@ class XT28Plant:
                 [wheel_at[0], 0.0, wheel_at[1]],
                 [0, 0, 0, 1],
                 [0, 0, 0],
-                ARMS[i] + 1,
+                arms[i] + 1,
                 pybullet.JOINT_REVOLUTE,
             )
         heave, pitch = start_offset
@@ -200,19 +208,21 @@ class XT28Plant:
         # One setting per call: pybullet silently drops localInertiaDiagonal when it shares a
         # changeDynamics call with linearDamping, angularDamping or maxJointVelocity.
         settings = [(-1, {"localInertiaDiagonal": list(moments)})]
-        for j in ARMS + WHEELS:
-            inertia = arm_inertia if j in ARMS else [tilt, spin, tilt]
+        for j in arms + wheels:
+            inertia = arm_inertia if j in arms else [tilt, spin, tilt]
             settings += [
                 (j, {"localInertiaDiagonal": inertia}),
                 (j, {"jointDamping": 0.0}),
                 (j, {"maxJointVelocity": 1e3}),
             ]
-        for j in [-1, *ARMS, *WHEELS]:
+        for j in [-1, *arms, *wheels]:
             settings += [(j, {"linearDamping": 0.0}), (j, {"angularDamping": 0.0})]
         for j, setting in settings:
             pybullet.changeDynamics(self.body, j, physicsClientId=c, **setting)
-        self.joints = (ARMS if suspended else []) + WHEELS
-        self._torque_slice = slice(0, 12) if suspended else kinematics.HUB_TORQUES
+        self.joints = (arms if suspended else []) + wheels
+        loads = Loads.of(n)
+        self._torque_slice = (slice(loads.arm_torques.start, loads.hub_torques.stop) if suspended
+                              else loads.hub_torques)  # fmt: skip
         """The generalised forces of the joints, in `joints` order."""
         omega = self.speed_m_s / self._rolling_radius
         pybullet.setJointMotorControlArray(
@@ -224,12 +234,12 @@ class XT28Plant:
         )
         setting = DriveSetting(self.speed_m_s, omega.tolist(), g.total_mass_kg, self.dt)
         self.drive = self.drive_model(self.params, setting)
-        for i in range(6):
+        for i in range(n):
             if suspended:
                 pybullet.resetJointState(
-                    self.body, ARMS[i], float(self.static.arm_q_rad[i]), physicsClientId=c
+                    self.body, arms[i], float(self.static.arm_q_rad[i]), physicsClientId=c
                 )
-            pybullet.resetJointState(self.body, WHEELS[i], 0.0, float(omega[i]), physicsClientId=c)
+            pybullet.resetJointState(self.body, wheels[i], 0.0, float(omega[i]), physicsClientId=c)
         pybullet.resetBaseVelocity(
             self.body, [self.speed_m_s, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=c
         )

@@ -11,30 +11,62 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from xt28_sim.model.compiled import compiled
+
 BASE_POSITION = slice(0, 3)
 """Centre of mass of the sprung body."""
 BASE_QUATERNION = slice(3, 7)
 """Principal axes of the sprung body, [x, y, z, w]; `SensorModel` gives the chassis'."""
 BASE_VELOCITY = slice(7, 10)
 BASE_ANGULAR_VELOCITY = slice(10, 13)
-ARM_ANGLE = slice(13, 19)
-ARM_RATE = slice(19, 25)
-WHEEL_SPEED = slice(25, 31)
-"""Hub speed relative to the arm, as the motor's encoder sees it."""
-CYLINDER_FORCE = slice(31, 37)
-"""Applied cylinder force, push > 0 (NaN: no cylinders)."""
-NORMAL_LOAD = slice(37, 43)
-"""Tyre normal load: the ground-truth wheel load of the metrics."""
-COMMAND = slice(43, 49)
-"""The controller's command held during the step (NaN: none)."""
-WIDTH = 49
+BASE_WIDTH = 13
+"""The base's columns; a block of one column per corner for each of CORNER_SIGNALS follows."""
+
+CORNER_SIGNALS = (
+    ("arm_angle", "arm angle q (rad)"),
+    ("arm_rate", "arm rate (rad/s)"),
+    ("wheel_speed", "hub speed relative to the arm, as the motor's encoder sees it (rad/s)"),
+    ("cylinder_force", "applied cylinder force, push > 0 (N; NaN: no cylinders)"),
+    ("normal_load", "tyre normal load: the ground-truth wheel load of the metrics (N)"),
+    ("command", "the controller's command held during the step (NaN: none)"),
+)
+ARM_ANGLE, ARM_RATE, WHEEL_SPEED, CYLINDER_FORCE, NORMAL_LOAD, COMMAND = range(len(CORNER_SIGNALS))
+"""The per-corner blocks, in row order (`corner_column` says where each starts)."""
+
+
+@compiled
+def corner_column(block: int, corners: int) -> int:
+    """The first column of a per-corner block in the rows of a machine of `corners` corners."""
+    return BASE_WIDTH + block * corners
+
+
+def columns(block: int, corners: int) -> slice:
+    """The columns of a per-corner block."""
+    start = corner_column(block, corners)
+    return slice(start, start + corners)
+
+
+def width(corners: int) -> int:
+    """Columns of a row: the base's, then a block per corner signal."""
+    return BASE_WIDTH + len(CORNER_SIGNALS) * corners
+
+
+def _corner_signal(block: int) -> property:
+    def view(self: PlantStates) -> np.ndarray:
+        return self.rows[:, columns(block, self.corners)]
+
+    return property(view, doc=CORNER_SIGNALS[block][1])
 
 
 @dataclass(frozen=True)
 class PlantStates:
-    """Consecutive steps' rows (n, WIDTH), oldest first, with a named view of each column."""
+    """Consecutive steps' rows (n, width), oldest first, with a named view of each column."""
 
     rows: np.ndarray
+
+    @property
+    def corners(self) -> int:
+        return (self.rows.shape[1] - BASE_WIDTH) // len(CORNER_SIGNALS)
 
     def __len__(self) -> int:
         return self.rows.shape[0]
@@ -50,12 +82,12 @@ class PlantStates:
     base_inertial_quaternion = property(lambda self: self.rows[:, BASE_QUATERNION])
     base_velocity_m_s = property(lambda self: self.rows[:, BASE_VELOCITY])
     base_angular_velocity_rad_s = property(lambda self: self.rows[:, BASE_ANGULAR_VELOCITY])
-    arm_q_rad = property(lambda self: self.rows[:, ARM_ANGLE])
-    arm_rate_rad_s = property(lambda self: self.rows[:, ARM_RATE])
-    wheel_speed_rad_s = property(lambda self: self.rows[:, WHEEL_SPEED])
-    cylinder_force_n = property(lambda self: self.rows[:, CYLINDER_FORCE])
-    normal_load_n = property(lambda self: self.rows[:, NORMAL_LOAD])
-    command = property(lambda self: self.rows[:, COMMAND])
+    arm_q_rad = _corner_signal(ARM_ANGLE)
+    arm_rate_rad_s = _corner_signal(ARM_RATE)
+    wheel_speed_rad_s = _corner_signal(WHEEL_SPEED)
+    cylinder_force_n = _corner_signal(CYLINDER_FORCE)
+    normal_load_n = _corner_signal(NORMAL_LOAD)
+    command = _corner_signal(COMMAND)
 
 
 class StateLog:
@@ -64,11 +96,11 @@ class StateLog:
     KEEP = 2
     """Rows kept after a take for `latest`: the IMUs' acceleration needs the step before."""
 
-    def __init__(self, capacity: int = 256) -> None:
-        self.rows = np.full((capacity, WIDTH), np.nan)
+    def __init__(self, corners: int, capacity: int = 256) -> None:
+        self.rows = np.full((capacity, width(corners)), np.nan)
         self.n = 0
         """Rows written since the last `take`: the next step writes row n."""
-        self._taken = np.empty((0, WIDTH))  # the last rows taken, for `latest`
+        self._taken = np.empty((0, width(corners)))  # the last rows taken, for `latest`
 
     def next_rows(self, n: int) -> tuple[np.ndarray, int]:
         """The buffer and the first of the n rows the next n steps write (growing the log when

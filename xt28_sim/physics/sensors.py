@@ -22,11 +22,7 @@ from xt28_sim.physics import plant_states as columns
 from xt28_sim.physics.plant_states import PlantStates
 
 _QUAT, _VELOCITY = columns.BASE_QUATERNION.start, columns.BASE_VELOCITY.start
-_ANGULAR, _ARM, _RATE = (
-    columns.BASE_ANGULAR_VELOCITY.start,
-    columns.ARM_ANGLE.start,
-    columns.ARM_RATE.start,
-)
+_ANGULAR = columns.BASE_ANGULAR_VELOCITY.start
 SEAT, CHASSIS = 0, 1
 """The IMUs, in the order of `imu_rows`' sensors."""
 
@@ -84,15 +80,20 @@ class ImuData(NamedTuple):
 @compiled
 def controller_values(imu, rows, values):
     """What a controller reads at the last of `rows` (one or two consecutive rows: the one
-    before gives the IMU's acceleration), into values (`signals.MACHINE_READINGS`)."""
+    before gives the IMU's acceleration), into values (`signals.machine_readings_layout`)."""
     specific, rate = np.empty((1, 2, 3)), np.empty((1, 3))
     quat, matrix = np.empty((1, 4)), np.empty((1, 3, 3))
     imu_rows(rows[:, _QUAT : _QUAT + 4], rows[:, _VELOCITY : _VELOCITY + 3],
              rows[:, _ANGULAR : _ANGULAR + 3], rows.shape[0] - 1, imu.principal_inverse,
              imu.offsets, imu.dt_s, specific, rate, quat, matrix)  # fmt: skip
     last = rows[rows.shape[0] - 1]
-    values[signals.ARM_ANGLES] = last[_ARM : _ARM + 6]
-    values[signals.ARM_RATES] = last[_RATE : _RATE + 6]
+    n = signals.reading_corners(values.shape[0])
+    angles = columns.corner_column(columns.ARM_ANGLE, n)
+    rates = columns.corner_column(columns.ARM_RATE, n)
+    at = signals.reading_at(signals.ARM_ANGLES, n)
+    values[at : at + n] = last[angles : angles + n]
+    at = signals.reading_at(signals.ARM_RATES, n)
+    values[at : at + n] = last[rates : rates + n]
     values[signals.SPECIFIC_FORCE] = specific[0, CHASSIS]
     values[signals.ANGULAR_RATE] = rate[0]
     values[signals.ORIENTATION] = quat[0]

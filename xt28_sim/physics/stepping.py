@@ -21,19 +21,13 @@ from numba import literal_unroll
 from xt28_common.errors import InputError
 from xt28_sim.model.compiled import compiled
 from xt28_sim.model.controller_interface import controller_step
-from xt28_sim.model.signals import READING_SIZE
+from xt28_sim.model.signals import reading_size
 from xt28_sim.physics import bullet_bridge, kinematics
 from xt28_sim.physics.bullet import pybullet
 from xt28_sim.physics.drives import drive_load
 from xt28_sim.physics.force_elements import arm_torques
-from xt28_sim.physics.kinematics import (
-    ARM_TORQUES,
-    BASE_FORCE,
-    BASE_STATE,
-    BASE_TORQUE,
-    MachineFrame,
-)
-from xt28_sim.physics.plant_states import WIDTH, StateLog
+from xt28_sim.physics.kinematics import BASE_STATE, MachineFrame, base_force_at
+from xt28_sim.physics.plant_states import StateLog, width
 from xt28_sim.physics.sensors import ImuData, controller_values
 from xt28_sim.physics.tires import TireModel, tire_contact
 
@@ -50,7 +44,7 @@ class Model(NamedTuple):
     wheels: np.ndarray
     forces: np.ndarray
     load: np.ndarray
-    """The generalised forces (kinematics.LOAD_SIZE)."""
+    """The generalised forces (`kinematics.Loads`)."""
 
 
 @compiled
@@ -60,7 +54,7 @@ def loads(model, command, row):
     kinematics.generalised_forces(model.forces, model.wheels, frame.pivots_world,
                                   frame.axle_world, row, load)  # fmt: skip
     drive_load(model.drive, row, load)
-    arms = load[ARM_TORQUES]
+    arms = load[: model.wheels.shape[0]]
     for element in literal_unroll(model.elements):
         arm_torques(element, row, command, arms)
 
@@ -72,9 +66,6 @@ def model_step(model, base, q, qd, command, row):
     kinematics.wheel_kinematics(base, q, qd, command, row, model.wheels, model.load, model.frame)
     tire_contact(model.tire, model.wheels, model.forces)
     loads(model, command, row)
-
-
-_FORCE, _TORQUE = BASE_FORCE.start, BASE_TORQUE.start
 
 
 class Joints(NamedTuple):
@@ -101,9 +92,11 @@ class ControlLoop(NamedTuple):
     values: np.ndarray
 
     @classmethod
-    def of(cls, controller: NamedTuple, imu: ImuData, period_steps: int) -> ControlLoop:
-        window, filled = np.zeros((2, WIDTH)), np.zeros(1, dtype=np.int64)
-        return cls(controller, imu, int(period_steps), window, filled, np.zeros(READING_SIZE))
+    def of(cls, controller: NamedTuple, imu: ImuData, period_steps: int,
+           corners: int) -> ControlLoop:  # fmt: skip
+        window, filled = np.zeros((2, width(corners))), np.zeros(1, dtype=np.int64)
+        return cls(controller, imu, int(period_steps), window, filled,
+                   np.zeros(reading_size(corners)))  # fmt: skip
 
 
 @compiled
@@ -116,8 +109,9 @@ def control(loop, step, command, record):
         return
     controller_values(loop.imu, loop.window[2 - filled :], loop.values)
     usable = controller_step(loop.controller, loop.values, command)
-    record[:6] = command
-    record[6] = 1.0 if usable else 0.0
+    n = command.shape[0]
+    record[:n] = command
+    record[n] = 1.0 if usable else 0.0
 
 
 @compiled
@@ -134,8 +128,11 @@ def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, pu
     """n physics steps, the state of step k into rows[first + k]; the number of steps done
     (fewer if pybullet refused a call). The command is held, or, with a control loop, the
     controller's at each control step (step0: the first step's number in the run); records:
-    (n, 7) each control step's command and whether it was usable (NaN at other steps)."""
+    (n, corners + 1) each control step's command and whether it was usable (NaN at other
+    steps)."""
     count, start = joints.q_index.shape[0], joints.torques[0]
+    force = base_force_at(model.wheels.shape[0])
+    torque = force + 3
     for k in range(n):
         if loop is not None:
             control(loop, step0 + k, command, records[k])
@@ -159,10 +156,11 @@ def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, pu
         load = model.load
         for j in range(count):
             torques[j] = load[start + j]
+        push_force, push_at, push_torque = push[0], push[1], push[2]
         for j in range(3):
-            push[j] = load[_FORCE + j]  # at the centre of mass
-            push[3 + j] = base[j]
-            push[6 + j] = load[_TORQUE + j]
+            push_force[j] = load[force + j]  # at the centre of mass
+            push_at[j] = base[j]
+            push_torque[j] = load[torque + j]
         if (
             bullet_bridge.write(
                 joints.slot,
@@ -170,9 +168,9 @@ def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, pu
                 count,
                 joints.u_index.ctypes,
                 torques.ctypes,
-                push[0:3].ctypes,
-                push[3:6].ctypes,
-                push[6:9].ctypes,
+                push_force.ctypes,
+                push_at.ctypes,
+                push_torque.ctypes,
             )
             != 0
             or bullet_bridge.step(joints.slot) != 0
@@ -194,14 +192,15 @@ class CApiStepping:
         self.model, self.log = model, log
         n = len(joints)
         self._base, self._q, self._qd = np.zeros(BASE_STATE), np.zeros(n), np.zeros(n)
-        self._torques, self._push = np.zeros(n), np.zeros(9)
+        self._torques, self._push = np.zeros(n), np.zeros((3, 3))
+        """The base's push: force, where it acts, torque (world axes)."""
 
     def advance(self, command: np.ndarray, n: int, step0: int = 0,
                 loop: ControlLoop | None = None) -> np.ndarray | None:  # fmt: skip
         """n steps from step number step0, the command held or the loop's controller's; with
         a loop, its records (see `c_api_steps`)."""
         rows, first = self.log.next_rows(n)
-        records = None if loop is None else np.full((n, 7), np.nan)
+        records = None if loop is None else np.full((n, command.size + 1), np.nan)
         done = c_api_steps(self.joints, self.model, n, command, rows, first, self._base, self._q,
                            self._qd, self._torques, self._push, step0, loop, records)  # fmt: skip
         if done != n:
@@ -217,6 +216,7 @@ class PythonApiStepping:
         self.client, self.body, self.joints, self.torques = client, body, joints, torques
         self.model, self.log, self.tire_model = model, log, tire_model
         self._base = np.zeros(BASE_STATE)
+        self._loads = kinematics.Loads.of(model.wheels.shape[0])
 
     def advance(self, command: np.ndarray, n: int) -> None:
         c, body, model, base = self.client, self.body, self.model, self._base
@@ -237,9 +237,9 @@ class PythonApiStepping:
             pybullet.setJointMotorControlArray(body, self.joints, pybullet.TORQUE_CONTROL,
                                                forces=load[self.torques].tolist(),
                                                physicsClientId=c)  # fmt: skip
-            push = load[kinematics.BASE_FORCE].tolist()
+            push = load[self._loads.base_force].tolist()
             pybullet.applyExternalForce(body, -1, push, position, pybullet.WORLD_FRAME,
                                         physicsClientId=c)  # fmt: skip
-            pybullet.applyExternalTorque(body, -1, load[kinematics.BASE_TORQUE].tolist(),
+            pybullet.applyExternalTorque(body, -1, load[self._loads.base_torque].tolist(),
                                          pybullet.WORLD_FRAME, physicsClientId=c)  # fmt: skip
             pybullet.stepSimulation(physicsClientId=c)

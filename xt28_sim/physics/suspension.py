@@ -62,7 +62,7 @@ LAWS = seam(suspension_law, "suspension law")
 
 
 class SuspensionElement:
-    """Base: the preloaded spring shared by every suspended element. Values per corner (6)."""
+    """Base: the preloaded spring shared by every suspended element. Values per corner."""
 
     kind: SuspensionKind
     Data: type[LawData] = LawData
@@ -76,12 +76,13 @@ class SuspensionElement:
         state_rows: int,
     ) -> None:
         self.p = params
+        corners = len(static_length_m)
         self.data = self.Data(
             np.asarray(static_length_m, dtype=float).copy(),
             np.asarray(static_force_n, dtype=float).copy(),
             np.asarray(law_params, dtype=float),
-            np.zeros((max(state_rows, 1), 6)),
-            np.zeros(6),
+            np.zeros((max(state_rows, 1), corners)),
+            np.zeros(corners),
             np.zeros(1, dtype=np.int64),
         )
         self.l0, self.f0, self.params, self.state = self.data[:4]
@@ -115,7 +116,7 @@ class SuspensionElement:
 
     def force(self, length_m, rate_m_s, command) -> list[float]:
         """`apply` to sequences: the applied forces."""
-        out = np.empty(6)
+        out = np.empty(self.l0.size)
         self.apply(*(np.asarray(v, dtype=float) for v in (length_m, rate_m_s, command)), out)
         return out.tolist()
 
@@ -123,7 +124,7 @@ class SuspensionElement:
 @compiled
 def _held(state, command):
     """The new command where one is given, the previous (state[1]) where it is NaN."""
-    for i in range(6):
+    for i in range(command.shape[0]):
         if not np.isnan(command[i]):
             state[1, i] = command[i]
 
@@ -144,7 +145,7 @@ class PassiveLaw(LawData):
 def passive_law(d, length, rate, command, force):
     """Spring and linear damper; params: stiffness, damping."""
     k, c = d.params[0], d.params[1]
-    for i in range(6):
+    for i in range(force.shape[0]):
         force[i] = _spring_and_damper(d, i, k, c, length, rate)
 
 
@@ -159,7 +160,7 @@ def semi_active_law(d, length, rate, command, force):
     k, low, high, blend = d.params[0], d.params[1], d.params[2], d.params[3]
     state = d.state
     _held(state, command)
-    for i in range(6):
+    for i in range(force.shape[0]):
         c = state[0, i]
         c = c + (min(max(state[1, i], low), high) - c) * blend
         state[0, i] = c
@@ -179,7 +180,7 @@ def active_law(d, length, rate, command, force):
     k, c, blend, step, push, pull = p[0], p[1], p[2], p[3], p[4], p[5]
     _held(state, command)
     saturated = 0
-    for i in range(6):
+    for i in range(force.shape[0]):
         a = state[0, i]
         # first-order lag, rate limit, and no wind-up past the capacity
         a = min(max(a + min(max((state[1, i] - a) * blend, -step), step), -pull), push)

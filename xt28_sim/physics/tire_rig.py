@@ -21,14 +21,15 @@ BISECTIONS = 50
 
 
 def _forces_at(tire: TireModel, x_m: np.ndarray, z_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(fx, fz) on still wheels with centres at (x, z), six at a time (the model's wheels)."""
+    """(fx, fz) on still wheels with centres at (x, z), as many at a time as the model has."""
     fx, fz = np.empty(x_m.size), np.empty(x_m.size)
-    for first in range(0, x_m.size, 6):
-        x, z = x_m[first : first + 6], z_m[first : first + 6]
+    wheels = len(tire.tracks)
+    for first in range(0, x_m.size, wheels):
+        x, z = x_m[first : first + wheels], z_m[first : first + wheels]
         n = x.size
-        x, z = np.pad(x, (0, 6 - n), mode="edge"), np.pad(z, (0, 6 - n), mode="edge")
-        out = tire.forces([(a, 0.0, b) for a, b in zip(x, z, strict=True)], [(0.0,) * 3] * 6,
-                          [0.0] * 6)  # fmt: skip
+        x, z = np.pad(x, (0, wheels - n), mode="edge"), np.pad(z, (0, wheels - n), mode="edge")
+        out = tire.forces([(a, 0.0, b) for a, b in zip(x, z, strict=True)],
+                          [(0.0,) * 3] * wheels, [0.0] * wheels)  # fmt: skip
         fx[first : first + n], fz[first : first + n] = out.fx[:n], out.fz[:n]
     return fx, fz
 

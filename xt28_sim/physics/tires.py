@@ -1,7 +1,8 @@
 """Tyre-ground force models against a two-track terrain profile (the tyre is not pybullet's).
 
-Each model takes the six wheel centres' kinematics and returns the force each tyre puts on its
-wheel, in world axes, with the point to apply it at. They never pull (lift-off gives zero).
+Each model takes the wheel centres' kinematics (one wheel per corner) and returns the force each
+tyre puts on its wheel, in world axes, with the point to apply it at. They never pull (lift-off
+gives zero).
 
 - `PointTire`: a radial spring-damper at the one point under the wheel centre. Used by the
   optimiser, like the simple point-contact tyre of the seed paper.
@@ -36,12 +37,19 @@ from scipy import optimize
 
 from xt28_common.errors import InputError
 from xt28_sim.model.compiled import compiled, seam, uniform_lookup
+from xt28_sim.model.corners import Corners
 from xt28_sim.model.params import MachineParams, RadialSpringParams, TandemCamParams, TireParams
-from xt28_sim.physics.kinematics import FORCE_COLUMNS, WHEEL_COLUMNS
+from xt28_sim.physics.kinematics import (
+    FORCE_COLUMNS,
+    FORCE_POINT,
+    NORMAL,
+    TYRE_FORCE,
+    WHEEL_CENTRE,
+    WHEEL_COLUMNS,
+    WHEEL_SPIN,
+    WHEEL_VELOCITY,
+)
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
-
-TRACKS = (LEFT, RIGHT) * 3
-"""Track of each wheel, corners ordered fl, fr, ml, mr, rl, rr."""
 
 
 @dataclass
@@ -63,11 +71,13 @@ Vec3 = tuple[float, float, float]
 class TireModel(Protocol):
     data: NamedTuple | None
     """The compiled model's arrays and numbers (registered in CONTACTS); None if not compiled."""
+    tracks: np.ndarray
+    """The terrain track each of its wheels rolls on (`Corners.side`): one wheel per corner."""
 
     def contact(self, wheels: np.ndarray, out: np.ndarray) -> None:
-        """Forces of the six tyres on their wheels for this physics step into out (6,
-        FORCE_COLUMNS) from the wheels' kinematics (6, WHEEL_COLUMNS): centres and velocities in
-        world axes, spins about the axles. Advances the slip state one step."""
+        """Forces of the tyres on their wheels for this physics step into out (wheels,
+        FORCE_COLUMNS) from the wheels' kinematics (wheels, WHEEL_COLUMNS): centres and
+        velocities in world axes, spins about the axles. Advances the slip state one step."""
         ...
 
     def forces(
@@ -131,19 +141,19 @@ class SlipForces:
     low-speed slip law stable at the physics step. u is held where the tyre slides.
     """
 
-    def __init__(self, params: TireParams, dt_s: float) -> None:
+    def __init__(self, params: TireParams, dt_s: float, wheels: int) -> None:
         self.dt = dt_s
         self.params = np.array([params.relaxation_length_m, params.friction_coefficient,
                                 params.longitudinal_slip_stiffness_n,
                                 params.cornering_stiffness_n_per_rad])  # fmt: skip
-        self.state = np.zeros((2, 6))
+        self.state = np.zeros((2, wheels))
         """Carcass deflections u (m), longitudinal and lateral, per wheel."""
 
     def forces(self, vx, vy, roll_speed, normal) -> tuple[list[float], list[float]]:
-        """Slip forces of the six wheels, moving at (vx, vy) with their treads at roll_speed."""
+        """Slip forces of the wheels, moving at (vx, vy) with their treads at roll_speed."""
         pairs = [slip_force(i, float(vx[i]), float(vy[i]), float(roll_speed[i]),
                             float(normal[i]), self.state, self.params, self.dt)
-                 for i in range(6)]  # fmt: skip
+                 for i in range(len(vx))]  # fmt: skip
         return [f[0] for f in pairs], [f[1] for f in pairs]
 
 
@@ -159,16 +169,19 @@ class _Tire:
 
     slip: SlipForces
     data: NamedTuple | None = None
+    tracks: np.ndarray
 
     def contact(self, wheels: np.ndarray, out: np.ndarray) -> None:
         CONTACTS[type(self.data)](self.data, wheels, out)
 
     def forces(self, centres, velocities, spins) -> TireForces:
-        wheels = np.empty((6, WHEEL_COLUMNS))
-        wheels[:, 0:3], wheels[:, 3:6], wheels[:, 6] = centres, velocities, spins
-        out = np.empty((6, FORCE_COLUMNS))
+        wheels = np.empty((len(self.tracks), WHEEL_COLUMNS))
+        wheels[:, WHEEL_CENTRE], wheels[:, WHEEL_VELOCITY] = centres, velocities
+        wheels[:, WHEEL_SPIN] = spins
+        out = np.empty((len(self.tracks), FORCE_COLUMNS))
         self.contact(wheels, out)
-        return TireForces(*(out[:, k].tolist() for k in (0, 1, 2, 3, 5, 6)))
+        force, at = out[:, TYRE_FORCE].T.tolist(), out[:, FORCE_POINT].T.tolist()
+        return TireForces(*force, at[0], at[2], out[:, NORMAL].tolist())
 
 
 def spring_of(params: TireParams) -> tuple[float, float, float]:
@@ -184,27 +197,28 @@ class PointTire(_Tire):
     Its spring needs no calibration against a load: `nominal_load_n` is not used.
     """
 
-    def __init__(
-        self, params: TireParams, terrain: Terrain, dt_s: float, nominal_load_n: float = 0.0
-    ) -> None:
+    def __init__(self, params: TireParams, terrain: Terrain, dt_s: float, tracks: np.ndarray,
+                 nominal_load_n: float = 0.0) -> None:  # fmt: skip
         self.p = params
         self.grid = terrain.grid()
-        self.slip = slip = SlipForces(params, dt_s)
+        self.tracks = np.asarray(tracks, dtype=np.int64)
+        self.slip = slip = SlipForces(params, dt_s, self.tracks.size)
         g = self.grid
-        self.data = PointContact(g.z_m, g.x0_m, g.step_m, *spring_of(params), slip.params,
-                                 slip.state, dt_s)  # fmt: skip
+        self.data = PointContact(g.z_m, g.x0_m, g.step_m, self.tracks, *spring_of(params),
+                                 slip.params, slip.state, dt_s)  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
 
 
 class PointContact(NamedTuple):
-    """The point tyre's data: the terrain grid (`Grid`), the spring, the slip law's parameters
-    and state (`SlipForces`), the step (s)."""
+    """The point tyre's data: the terrain grid (`Grid`), each wheel's track, the spring, the slip
+    law's parameters and state (`SlipForces`), the step (s)."""
 
     z_m: np.ndarray
     x0_m: float
     step_m: float
+    tracks: np.ndarray
     radius_m: float
     stiffness_n_per_m: float
     damping_n_s_per_m: float
@@ -217,9 +231,10 @@ class PointContact(NamedTuple):
 def point_contact(d, wheels, out):
     """The point tyre's forces (see `TireModel.contact`)."""
     r0, k, c = d.radius_m, d.stiffness_n_per_m, d.damping_n_s_per_m
-    for i in range(6):
-        x, z, vx, vz, spin = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5], wheels[i, 6]
-        ground, slope = uniform_lookup(d.z_m, d.x0_m, d.step_m, x, i % 2)  # tracks left, right
+    for i in range(d.tracks.shape[0]):
+        x, z, vx, vz = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5]
+        spin = wheels[i, WHEEL_SPIN]
+        ground, slope = uniform_lookup(d.z_m, d.x0_m, d.step_m, x, d.tracks[i])
         deflection = r0 - (z - ground)
         normal, roll = 0.0, spin * r0
         if deflection > 0.0:
@@ -228,7 +243,7 @@ def point_contact(d, wheels, out):
         fx, fy = slip_force(i, vx, wheels[i, 4], roll, normal, d.slip_state, d.slip_params,
                             d.dt_s)  # fmt: skip
         out[i, 0], out[i, 1], out[i, 2] = fx, fy, normal
-        out[i, 3], out[i, 4], out[i, 5], out[i, 6] = x, wheels[i, 1], ground, normal
+        out[i, 3], out[i, 4], out[i, 5], out[i, NORMAL] = x, wheels[i, 1], ground, normal
 
 
 CONTACTS[PointContact] = point_contact
@@ -304,15 +319,17 @@ class RadialSpringTire(_Tire):
         params: TireParams,
         terrain: Terrain,
         dt_s: float,
+        tracks: np.ndarray,
         nominal_load_n: float,
         springs: RadialSpringParams,
     ) -> None:
         self.p = params
         self.terrain = terrain
+        self.tracks = np.asarray(tracks, dtype=np.int64)
         half = springs.enveloping_half_angle_rad
         self.angles = np.linspace(-half, half, springs.enveloping_springs)
         self.sin, self.cos = np.sin(self.angles), np.cos(self.angles)
-        self.tracks = np.repeat(np.array(TRACKS)[:, None], self.angles.size, axis=1)
+        self._spring_tracks = np.repeat(self.tracks[:, None], self.angles.size, axis=1)
         r0, k = params.radius_m, params.vertical_stiffness_n_per_m
 
         def excess(height_m: float) -> float:  # load / tangent stiffness against its target
@@ -322,7 +339,7 @@ class RadialSpringTire(_Tire):
         level = self.level_contact(optimize.brentq(excess, 0.5 * r0, r0 * (1.0 - 1e-9)))
         self.spring_n_per_m = k / float(level.stiffness)
         self.damping_n_s_per_m = params.vertical_damping_n_s_per_m / float(level.damping)
-        self.slip = SlipForces(params, dt_s)
+        self.slip = SlipForces(params, dt_s, self.tracks.size)
 
     def level_contact(self, centre_height_m) -> LevelContact:
         """The springs on level ground with the wheel centre at these heights (unit stiffness
@@ -346,17 +363,20 @@ class RadialSpringTire(_Tire):
 
     def contact(self, wheels, out):
         r0 = self.p.radius_m
-        centre, velocity, spins = wheels[:, 0:3], wheels[:, 3:6], wheels[:, 6]
+        centre, velocity = wheels[:, WHEEL_CENTRE], wheels[:, WHEEL_VELOCITY]
+        spins = wheels[:, WHEEL_SPIN]
         x, z = centre[:, :1], centre[:, 2:]
-        rho = np.full((6, self.angles.size), r0)
+        n = self.tracks.size
+        rho = np.full((n, self.angles.size), r0)
         ground = np.empty_like(rho)
         for _ in range(self.ITERATIONS):
             tips = x + rho * self.sin
-            for track in (LEFT, RIGHT):  # rows alternate left, right (TRACKS)
-                ground[track::2] = self.terrain.track_heights(tips[track::2], track)
+            for track in (LEFT, RIGHT):
+                on = self.tracks == track
+                ground[on] = self.terrain.track_heights(tips[on], track)
             rho = np.minimum((z - ground) / self.cos, r0)
         dx, dz = rho * self.sin, -rho * self.cos  # contact points from the centre
-        slope = self.terrain.slopes(x + dx, self.tracks)
+        slope = self.terrain.slopes(x + dx, self._spring_tracks)
         deflection, share = cell_deflection(r0 - (z - ground) / self.cos)
         rate = (slope * velocity[:, :1] - velocity[:, 2:]) / self.cos
         f = self.spring_n_per_m * deflection + self.damping_n_s_per_m * share * rate
@@ -372,10 +392,10 @@ class RadialSpringTire(_Tire):
         fz_list, fxn_list, moments = fz_sum.tolist(), fx_sum.tolist(), moment.tolist()
         normals = [math.hypot(a, b) for a, b in zip(fz_list, fxn_list, strict=True)]
         loaded = (total > 0.0).tolist()
-        rolls = [spins[i] * (math.hypot(at_dx[i], at_dz[i]) if loaded[i] else r0) for i in range(6)]
+        rolls = [spins[i] * (math.hypot(at_dx[i], at_dz[i]) if loaded[i] else r0) for i in range(n)]
         slips, fys = self.slip.forces(velocity[:, 0].tolist(), velocity[:, 1].tolist(), rolls,
                                       normals)  # fmt: skip
-        for i in range(6):
+        for i in range(n):
             cx_i, cz_i = centre[i, 0], centre[i, 2]
             if not loaded[i]:
                 values = (0.0, 0.0, cx_i, cz_i - r0)
@@ -389,7 +409,7 @@ class RadialSpringTire(_Tire):
                 shift = (sz * fx - total_moment) / fz if abs(fz) > 1e-6 else sx
                 values = (fx, fz, cx_i + shift, cz_i + sz)
             out[i, 0], out[i, 2], out[i, 3], out[i, 5] = values
-        out[:, 1], out[:, 4], out[:, 6] = fys, centre[:, 1], normals
+        out[:, 1], out[:, 4], out[:, NORMAL] = fys, centre[:, 1], normals
 
 
 class TandemCamTire(_Tire):
@@ -416,11 +436,13 @@ class TandemCamTire(_Tire):
         params: TireParams,
         terrain: Terrain,
         dt_s: float,
+        tracks: np.ndarray,
         nominal_load_n: float,
         cams: TandemCamParams,
     ) -> None:
         self.p = params
         self.grid = terrain.grid()
+        self.tracks = np.asarray(tracks, dtype=np.int64)
         r0 = params.radius_m
         deflection = nominal_load_n / params.vertical_stiffness_n_per_m
         self.contact_half_length_m = math.sqrt(2.0 * r0 * deflection - deflection * deflection)
@@ -438,9 +460,9 @@ class TandemCamTire(_Tire):
             np.concatenate([self.cam_x_m - 0.5 * self.base_m, self.cam_x_m + 0.5 * self.base_m]),
             np.tile(self.cam_z_m, 2),
         ])  # fmt: skip
-        self.slip = slip = SlipForces(params, dt_s)
+        self.slip = slip = SlipForces(params, dt_s, self.tracks.size)
         g = self.grid
-        self.data = TandemCamContact(g.z_m, g.x0_m, g.step_m, cams, self.base_m,
+        self.data = TandemCamContact(g.z_m, g.x0_m, g.step_m, self.tracks, cams, self.base_m,
                                      *spring_of(params), slip.params, slip.state,
                                      dt_s)  # fmt: skip
 
@@ -455,6 +477,7 @@ class TandemCamContact(NamedTuple):
     z_m: np.ndarray
     x0_m: float
     step_m: float
+    tracks: np.ndarray
     cams: np.ndarray
     cam_base_m: float
     radius_m: float
@@ -485,17 +508,18 @@ def tandem_cam_road(z_m, x0_m, step_m, x, track, cams, base_m):
 def tandem_cam_contact(d, wheels, out):
     """The tandem-cam tyre's forces (see `TireModel.contact`)."""
     r0, k, c = d.radius_m, d.stiffness_n_per_m, d.damping_n_s_per_m
-    for i in range(6):
+    for i in range(d.tracks.shape[0]):
         x, z, vx, vz = wheels[i, 0], wheels[i, 2], wheels[i, 3], wheels[i, 5]
-        height, slope = tandem_cam_road(d.z_m, d.x0_m, d.step_m, x, i % 2, d.cams, d.cam_base_m)
+        height, slope = tandem_cam_road(d.z_m, d.x0_m, d.step_m, x, d.tracks[i], d.cams,
+                                        d.cam_base_m)  # fmt: skip
         secant = np.sqrt(1.0 + slope * slope)
         deflection = r0 - (z - height) / secant
         normal = 0.0
         if deflection > 0.0:
             normal = max(k * deflection + c * (slope * vx - vz) / secant, 0.0)
         lever = r0 - max(deflection, 0.0)  # centre to the plane
-        slip, fy = slip_force(i, vx, wheels[i, 4], wheels[i, 6] * lever, normal, d.slip_state,
-                              d.slip_params, d.dt_s)  # fmt: skip
+        slip, fy = slip_force(i, vx, wheels[i, 4], wheels[i, WHEEL_SPIN] * lever, normal,
+                              d.slip_state, d.slip_params, d.dt_s)  # fmt: skip
         along = slip / secant  # slip force along the plane, (1, slope)
         out[i, 0] = -normal * slope / secant + along
         out[i, 1] = fy
@@ -503,7 +527,7 @@ def tandem_cam_contact(d, wheels, out):
         out[i, 3] = x + lever * slope / secant  # the foot of the centre on the plane
         out[i, 4] = wheels[i, 1]
         out[i, 5] = z - lever / secant
-        out[i, 6] = normal
+        out[i, NORMAL] = normal
 
 
 CONTACTS[TandemCamContact] = tandem_cam_contact
@@ -520,8 +544,8 @@ def _along(a: np.ndarray) -> np.ndarray:
 
 TireFactory = Callable[..., TireModel]
 """Builds a tyre model from the shared tyre parameters, the terrain, the physics step (s), the
-nominal static load of one wheel (N) and, for a model that owns parameters
-(`params.MODEL_GROUPS["tire"]`), its own: each model class is one."""
+track of each wheel (`Corners.side`), the nominal static load of one wheel (N) and, for a model
+that owns parameters (`params.MODEL_GROUPS["tire"]`), its own: each model class is one."""
 
 TIRE_MODELS: dict[str, TireFactory] = {
     "point": PointTire,
@@ -536,12 +560,13 @@ class's docstring (`xt28_common.choices.choice_summaries`)."""
 def make_tire(
     kind: str, params: MachineParams, terrain: Terrain, dt_s: float, nominal_load_n: float
 ) -> TireModel:
-    """The tyre model named `kind`, stepping every dt_s, with its own parameters if it owns any
-    (an error naming them if `params` has none)."""
+    """The tyre model named `kind` on each wheel of the machine, stepping every dt_s, with its
+    own parameters if it owns any (an error naming them if `params` has none)."""
     if kind not in TIRE_MODELS:
         raise InputError(f"unknown tyre model {kind!r} ({', '.join(TIRE_MODELS)})")
     own = params.model("tire", kind)
     model = TIRE_MODELS[kind]
+    tracks = Corners.of(params.geometry).side
     if own is None:
-        return model(params.tire, terrain, dt_s, nominal_load_n)
-    return model(params.tire, terrain, dt_s, nominal_load_n, own)
+        return model(params.tire, terrain, dt_s, tracks, nominal_load_n)
+    return model(params.tire, terrain, dt_s, tracks, nominal_load_n, own)

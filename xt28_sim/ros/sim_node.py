@@ -41,7 +41,7 @@ from xt28_common.ranges import range_of
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
-from xt28_sim.io.run_messages import block_messages, reading_messages, static_loads_message
+from xt28_sim.io.run_messages import RunMessages
 from xt28_sim.run.command_check import CommandCheck
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 from xt28_sim.run.options import (
@@ -154,19 +154,25 @@ class SimNode(Node):
                 record=bool(settings["timeseries_file"]), gui=self.get_parameter("gui").value
             )
             self.session = RunSession(config)
+            self.injector = FaultInjector(settings["faults"], self.session.corners.names)
+            self.messages = RunMessages(self.session.corners)
         except InputError as exc:
             return False, f"reset refused: {exc}"
         self.settings, self.described = settings, described
-        self.injector = FaultInjector(settings["faults"])
         controller = settings["controller"]
         self.commanded = controller != "none" and config.suspension.commanded
         self.session.commanded = self.commanded
         self.checker = (
-            CommandCheck(config.suspension, config.params, settings["max_late_fraction"])
+            CommandCheck(
+                config.suspension,
+                config.params,
+                self.session.corners.count,
+                settings["max_late_fraction"],
+            )
             if self.commanded
             else None
         )
-        self.command = np.full(6, np.nan)
+        self.command = np.full(self.session.corners.count, np.nan)
         self._outbox: deque[tuple[str, bytes]] = deque()
         self.published: Counter[str] = Counter()
         self.accepted = 0
@@ -189,7 +195,7 @@ class SimNode(Node):
         self.running = True
         self.started_wall = time.monotonic()
         self._diagnose(DiagnosticStatus.OK, "running")
-        self._publish([static_loads_message(self.session.plant.static.wheel_load_n)])
+        self._publish([self.messages.static_loads_message(self.session.plant.static.wheel_load_n)])
         if self.settings["mode"] == "realtime":
             self._pacer = self.create_timer(self.session.context.control_period_s, self._pace)
         else:
@@ -272,7 +278,7 @@ class SimNode(Node):
         """Publish readings through the sensor faults; what arrived (None: nothing)."""
         delivered = self.injector.apply(readings)
         if delivered is not None:
-            self._publish(reading_messages(delivered))
+            self._publish(self.messages.reading_messages(delivered))
             if self.checker is not None and self.settings["mode"] == "realtime":
                 self.checker.readings_sent(round(delivered.t_s * 1e9))
         return delivered
@@ -282,7 +288,7 @@ class SimNode(Node):
             if not self.commanded:
                 for readings in self.session.control_readings(block):
                     self._deliver(readings)
-            self._publish(block_messages(block, self.session.control_steps))
+            self._publish(self.messages.block_messages(block, self.session.control_steps))
 
     def _step(self) -> None:
         """Lockstep, one turn: publish what waits, else the next control step, until a command
@@ -324,8 +330,10 @@ class SimNode(Node):
             )
             return
         stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
-        if len(message.effort) != 6:
-            self.get_logger().warning(f"command with {len(message.effort)} values ignored")
+        if len(message.effort) != self.session.corners.count:
+            corners = self.session.corners.count
+            self.get_logger().warning(f"command with {len(message.effort)} values ignored: this "
+                                      f"machine has {corners} corners")  # fmt: skip
             return
         if self.settings["mode"] == "realtime":
             self.command = self.checker.check(message.effort)

@@ -38,11 +38,10 @@ class CommandCounts:
 
 
 class CommandCheck:
-    def __init__(
-        self, suspension: SuspensionKind, params: MachineParams, max_late_fraction: float
-    ) -> None:
+    def __init__(self, suspension: SuspensionKind, params: MachineParams, corners: int,
+                 max_late_fraction: float) -> None:  # fmt: skip
         self.low, self.high = suspension.command_range(params.suspension, params.cylinder)
-        self.safe = np.full(6, suspension.safe_command(params.suspension, params.cylinder))
+        self.safe = np.full(corners, suspension.safe_command(params.suspension, params.cylinder))
         self.max_late_fraction = max_late_fraction
         self.counts = CommandCounts()
         self._sent: set[int] = set()
@@ -50,7 +49,7 @@ class CommandCheck:
         self._latest: int | None = None
 
     def check(self, values) -> np.ndarray:
-        """The command to apply for six received values."""
+        """The command to apply for received values (one per corner)."""
         command = np.asarray(values, dtype=float)
         self.counts.received += 1
         if not np.all(np.isfinite(command)):

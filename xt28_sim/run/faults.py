@@ -15,10 +15,10 @@ import numpy as np
 
 from xt28_common.errors import InputError
 from xt28_common.ranges import check_fields, ranged
-from xt28_sim.model.geometry import CORNERS
 from xt28_sim.model.signals import SensorReadings
 
-STUCK_CHANNELS = ("", "chassis_imu", *(f"arm_{c}" for c in CORNERS))
+IMU_CHANNEL, ARM_CHANNEL = "chassis_imu", "arm_"
+"""The channels that can stick: the chassis IMU, or one corner's arm sensors (arm_<corner>)."""
 
 
 @dataclass(frozen=True)
@@ -50,8 +50,12 @@ class SensorFaults:
 
     def validated(self) -> SensorFaults:
         check_fields(self, "faults.")
-        if self.stuck_channel not in STUCK_CHANNELS:
-            raise InputError(f"faults.stuck_channel must be one of {STUCK_CHANNELS[1:]} or ''")
+        channel = self.stuck_channel
+        if channel not in ("", IMU_CHANNEL) and not (
+            channel.startswith(ARM_CHANNEL) and len(channel) > len(ARM_CHANNEL)
+        ):
+            raise InputError(f"faults.stuck_channel must be {IMU_CHANNEL}, {ARM_CHANNEL}<corner> "
+                             f"or '', got {channel!r}")  # fmt: skip
         return self
 
     @property
@@ -62,8 +66,17 @@ class SensorFaults:
 class FaultInjector:
     """Turns each control step's true readings into what the controller receives (or None)."""
 
-    def __init__(self, faults: SensorFaults) -> None:
+    def __init__(self, faults: SensorFaults, corners: tuple[str, ...]) -> None:
+        """Faults on the sensors of a machine with these corners (`Corners.names`)."""
         self.faults = faults.validated()
+        arm = faults.stuck_channel.removeprefix(ARM_CHANNEL)
+        self._stuck_arm = None
+        if faults.stuck_channel.startswith(ARM_CHANNEL):
+            if arm not in corners:
+                raise InputError(f"faults.stuck_channel {faults.stuck_channel!r}: no corner "
+                                 f"{arm!r} on this machine ({', '.join(corners)})")  # fmt: skip
+            self._stuck_arm = corners.index(arm)
+        self._noise_size = 6 + len(corners)  # the IMU's specific force and rate, each arm
         self._rng = np.random.default_rng(faults.seed)
         self._queue: deque[SensorReadings] = deque()
         self._stuck: SensorReadings | None = None
@@ -72,7 +85,7 @@ class FaultInjector:
         f = self.faults
         if not f.any:
             return readings
-        noise = self._rng.standard_normal(12)
+        noise = self._rng.standard_normal(self._noise_size)
         noisy = dataclasses.replace(
             readings,
             chassis_specific_force_m_s2=readings.chassis_specific_force_m_s2
@@ -98,14 +111,14 @@ class FaultInjector:
         if self._stuck is None:  # stuck from the first sample
             self._stuck = r
         held = self._stuck
-        if f.stuck_channel == "chassis_imu":
+        if f.stuck_channel == IMU_CHANNEL:
             return dataclasses.replace(
                 r,
                 chassis_specific_force_m_s2=held.chassis_specific_force_m_s2,
                 chassis_angular_rate_rad_s=held.chassis_angular_rate_rad_s,
                 chassis_orientation_xyzw=held.chassis_orientation_xyzw,
             )
-        i = CORNERS.index(f.stuck_channel.removeprefix("arm_"))
+        i = self._stuck_arm
         angle, rate = r.arm_angle_rad.copy(), r.arm_rate_rad_s.copy()
         angle[i], rate[i] = held.arm_angle_rad[i], held.arm_rate_rad_s[i]
         return dataclasses.replace(r, arm_angle_rad=angle, arm_rate_rad_s=rate)

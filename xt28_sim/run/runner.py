@@ -38,7 +38,7 @@ from xt28_metrics.streaming import (
 from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_sim.model.compiled import compile_seconds
 from xt28_sim.model.controller_interface import Controller, ControllerContext, NoOpController
-from xt28_sim.model.geometry import CORNERS, Geometry, StaticState
+from xt28_sim.model.geometry import Geometry, StaticState
 from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import (
     Block,
@@ -53,7 +53,7 @@ from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
 from xt28_sim.run.run_status import RunStatus
-from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
+from xt28_sim.terrain.surface import Terrain, ground_height_m
 
 BLOCK_S = 1.0
 START_MARGIN_M = 0.04
@@ -130,15 +130,16 @@ class RunConfig:
         """The tyres meet the ground at the start as on level ground (`LEVEL_START_SHARE`)."""
         p, x_start = self.params, self.start_m()
         ground, radius = ground_height_m(self.terrain, x_start), p.tire.radius_m
-        static = Geometry(p).static_state()
+        geometry = Geometry(p)
+        static = geometry.static_state()
         sink = static.wheel_load_n / p.tire.vertical_stiffness_n_per_m
         worst, at = 0.0, ("", 0.0, 0.0)
-        for i, corner in enumerate(CORNERS):
+        for i, corner in enumerate(geometry.corners.names):
             centre = x_start + static.wheel_x_m[i]
             x = centre + np.linspace(-radius, radius, 265)
             lift = np.sqrt(np.maximum(radius**2 - (x - centre) ** 2, 0.0))
             rim = ground + radius - sink[i] - lift  # the undeformed tyre's underside
-            z = self.terrain.track_heights(x, LEFT if corner.endswith("l") else RIGHT)
+            z = self.terrain.track_heights(x, int(geometry.corners.side[i]))
             change = np.abs(np.maximum(z - rim, 0.0) - np.maximum(ground - rim, 0.0))
             if change.max() / sink[i] > worst:
                 k = int(np.argmax(change))
@@ -261,10 +262,11 @@ class RunSession:
         self.sensors = SensorModel(
             params.sensors, plant.geometry.sprung.com_m, plant.inertial_rotation, self.dt
         )
-        self._checks = _EndStates(params)
+        self.corners = plant.corners
+        self._checks = _EndStates(params, self.corners.count)
         self._metrics = _Metrics(
-            self.dt, self.control_steps, self.plant.static.wheel_load_n, config.seat_signal,
-            config.metrics_from_s(),
+            self.dt, self.control_steps, self.corners.names, self.plant.static.wheel_load_n,
+            config.seat_signal, config.metrics_from_s(),
         )  # fmt: skip
         self._timeseries = _TimeSeries() if config.record else None
         self._ripple = _SpeedRipple(config.speed_m_s)
@@ -283,7 +285,8 @@ class RunSession:
         self.steps_checked = 0
         self._in_block = 0  # physics steps stepped since the last block closed
         self._before = None  # the state before the block being filled
-        self._held = np.full(6, np.nan)  # the command a compiled loop holds and updates
+        # the command a compiled loop holds and updates
+        self._held = np.full(self.corners.count, np.nan)
         self._controls: list[tuple[int, np.ndarray]] = []  # answered since the last block
         self.commanded = False
         """Whether a controller answers this run's readings (set by whoever steps it)."""
@@ -334,7 +337,8 @@ class RunSession:
         compiled step: it is then called from Python each control period)."""
         if not self.plant.loops_compiled or controller.data is None:
             return None
-        return ControlLoop.of(controller.data, self.sensors.data, self.control_steps)
+        return ControlLoop.of(controller.data, self.sensors.data, self.control_steps,
+                              self.corners.count)  # fmt: skip
 
     def run_block(self, loop: ControlLoop | None) -> Block | None:
         """Step to the block's end (or the run's) with the loop's controller, if any, in the
@@ -345,8 +349,9 @@ class RunSession:
             self.plant.advance(self._held, n)
         else:
             records = self.plant.advance_controlled(self._held, n, first, loop)
-            for k in np.flatnonzero(~np.isnan(records[:, 6])):
-                self._controls.append((first + int(k) - 1, records[k, :6].copy()))
+            corners = self.corners.count  # a record: the commands, then whether usable
+            for k in np.flatnonzero(~np.isnan(records[:, corners])):
+                self._controls.append((first + int(k) - 1, records[k, :corners].copy()))
         self.step_index += n
         self._in_block += n
         return self._close_block()
@@ -356,7 +361,9 @@ class RunSession:
         answered, or (none did) those it would have read."""
         if self._controls or self.commanded:
             steps = np.array([step for step, _ in self._controls], dtype=np.int64)
-            commands = np.array([c for _, c in self._controls]).reshape(len(steps), 6)
+            commands = np.array([c for _, c in self._controls]).reshape(
+                len(steps), self.corners.count
+            )
             self._controls = []
             return ControlSteps(steps, commands)
         cs = self.control_steps
@@ -395,7 +402,7 @@ class RunSession:
             peak_pitch_rad=self._checks.peak_pitch,
             min_wheel_load_n=self._checks.min_load if self.steps_checked else 0.0,
             actuator_saturation=(
-                self.plant.saturated_corner_steps / (6 * self.step_index)
+                self.plant.saturated_corner_steps / (self.corners.count * self.step_index)
                 if self.step_index
                 else 0.0
             ),
@@ -460,7 +467,7 @@ class Simulator:
     def _step_from_python(self, session: RunSession, controller: Controller,
                           observer: RunObserver | None) -> None:  # fmt: skip
         """The whole run, the controller called from Python each control period."""
-        command = np.full(6, np.nan)
+        command = np.full(session.corners.count, np.nan)
         while not session.done:
             readings = session.readings()
             if readings is not None:
@@ -474,9 +481,9 @@ class Simulator:
 class _EndStates:
     """Run-end checks of each block, and wheel lift-off counting."""
 
-    def __init__(self, params: MachineParams) -> None:
+    def __init__(self, params: MachineParams, corners: int) -> None:
         self.limits = params.limits
-        self.loaded = np.ones(6, dtype=bool)
+        self.loaded = np.ones(corners, dtype=bool)
         self.lift_offs = 0
         self.peak_roll = self.peak_pitch = 0.0
         self.min_load = math.inf
@@ -511,14 +518,14 @@ class _Metrics:
     as published and recorded, about the design static loads), streamed block by block from
     the window's start on."""
 
-    def __init__(self, dt_s: float, control_steps: int, static_load_n: np.ndarray,
-                 seat_signal: str, from_s: float) -> None:  # fmt: skip
+    def __init__(self, dt_s: float, control_steps: int, corners: tuple[str, ...],
+                 static_load_n: np.ndarray, seat_signal: str, from_s: float) -> None:  # fmt: skip
         self.rate_hz = 1.0 / dt_s
         self.control_steps = control_steps
         self.signal = SEAT_SIGNALS[seat_signal]
         self.from_s = from_s
         self.seat = WholeBodyVibration(seat_axes(SEAT_AXES), self.rate_hz)
-        self.wheels = WheelLoads(CORNERS, static_n=static_load_n)
+        self.wheels = WheelLoads(corners, static_n=static_load_n)
 
     def on_block(self, block: Block) -> None:
         imu, t = block.sensors.seat_imu, block.sensors.t_s

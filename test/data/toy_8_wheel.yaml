@@ -1,0 +1,95 @@
+# A toy machine of eight wheels on four axles of pendulum arms: the XT28's parameter file with a
+# fourth axle and its wheels spread over a longer frame (test_machine_description). Nothing in the
+# code names its wheels: the corners come from geometry.wheel_x_m.
+# Based on the XT28 machine parameters. Every entry: value, status (sourced | assumed), source.
+# Machine axes REP 103: x forward, y left, z up; origin on the ground under the middle axle at the
+# designed (static) ride height. SI units, as the names say. References:
+#   model = ../shared/reference/xt28-model.md (the project's machine facts and assumed values)
+#   seed  = Baez et al., Multi-objective performance optimization of pendulum-arm suspensions
+#   dellamico = Dell'Amico et al., six-wheel pendulum arm forwarder (KTH MSc MMK 2015:49)
+# The tyre group holds every tyre's entries, then each model's own (cam_*: the enveloping tyre;
+# enveloping_*: the radial-spring tyre), which only a run on that model needs.
+schema_version: 2
+
+chassis:
+  mass_kg: {value: 10700.0, status: assumed, source: "model: frames, cabin, engine, crane, bunk; with 650 kg wheels and 400 kg arms makes the 17 t empty machine (dellamico: 31 t - 14 t)"}
+  com_m: {value: [0.5, 0.0, 1.5], status: assumed, source: model}
+  box_m: {value: [9.0, 2.8, 1.6], status: assumed, source: "model: inertia of a 9.0 x 2.8 x 1.6 m box"}
+
+payload:
+  mass_kg: {value: 10000.0, status: sourced, source: "seed §2: 10 t, 70 % of the 14 t capacity"}
+  capacity_kg: {value: 14000.0, status: sourced, source: "Dell'Amico et al.: 31 t total, of which 14 t load"}
+  com_m: {value: [-1.6, 0.0, 2.0], status: assumed, source: "model: logs on the rear bunk"}
+  box_m: {value: [4.5, 2.4, 1.6], status: assumed, source: model}
+
+geometry:
+  wheel_x_m: {value: [3.45, 1.15, -1.15, -3.45], status: assumed, source: "a test: four axles 2.3 m apart"}
+  track_width_m: {value: 2.30, status: assumed, source: model}
+  pivot_height_m: {value: 1.05, status: assumed, source: model}
+  arm_length_m: {value: 1.10, status: assumed, source: model}
+
+mass:
+  wheel_kg: {value: 650.0, status: assumed, source: "model: wheel + hub motor"}
+  wheel_spin_inertia_kg_m2: {value: 150.0, status: assumed, source: "0.53 m_wheel r² (tyre mass near the rim)"}
+  arm_kg: {value: 400.0, status: assumed, source: model}
+
+cylinder:
+  arm_point_m: {value: [0.50, 0.0], status: assumed, source: "rod end 0.5 m along the arm"}
+  chassis_point_m: {value: [-0.4262, 0.6972], status: assumed, source: "placed so the lever arm is 0.45 m at static (model), cylinder 0.90 m long"}
+  stroke_m: {value: 0.40, status: assumed, source: "model: about 1 m wheel travel (forstpraxis.de 2016) through the 1.1 m arm and the 0.45 m lever: +-0.45 rad of arm"}
+  static_stroke_fraction: {value: 0.54, status: assumed, source: "model: the ends at the +-0.45 rad of arm rotation about static of the earlier model"}
+  bore_m: {value: 0.125, status: assumed, source: model}
+  rod_m: {value: 0.080, status: assumed, source: model}
+  pressure_max_pa: {value: 28.0e+6, status: assumed, source: "model: 28 MPa, about 340 kN push"}
+
+tire:
+  radius_m: {value: 0.66, status: assumed, source: "model: 710/45-26.5 class"}
+  width_m: {value: 0.71, status: assumed, source: model}
+  vertical_stiffness_n_per_m: {value: 800.0e+3, status: assumed, source: model}
+  vertical_damping_n_s_per_m: {value: 4.0e+3, status: assumed, source: model}
+  friction_coefficient: {value: 0.8, status: assumed, source: "model: hard ground"}
+  longitudinal_slip_stiffness_n: {value: 350.0e+3, status: assumed, source: "about 8 x the static load, a large agricultural tyre"}
+  cornering_stiffness_n_per_rad: {value: 220.0e+3, status: assumed, source: "about 5 x the static load per rad"}
+  relaxation_length_m: {value: 0.3, status: assumed, source: "about half the tyre radius"}
+  cam_shift: {value: 0.8, status: assumed, source: "MF-Swift's default ELLIPS_SHIFT (Schmeitz 2004, tandem elliptical cam); fitted there to car tyres, not to a 710/45-26.5"}
+  cam_length_per_radius: {value: 1.0, status: assumed, source: "MF-Swift's default ELLIPS_LENGTH"}
+  cam_height_per_radius: {value: 1.0, status: assumed, source: "MF-Swift's default ELLIPS_HEIGHT"}
+  cam_order: {value: 1.8, status: assumed, source: "MF-Swift's default ELLIPS_ORDER"}
+  enveloping_springs: {value: 41, status: assumed, source: "3 degree spacing over +-60 degrees"}
+  enveloping_half_angle_rad: {value: 1.0472, status: assumed, source: "60 degrees: reaches a 0.2 m log face"}
+
+suspension:
+  spring_stiffness_n_per_m: {value: 1.0e+6, status: assumed, source: "model: wheel rate about 200 kN/m through the arm (body bounce near 1.2 Hz)"}
+  damping_n_s_per_m: {value: 80.0e+3, status: assumed, source: "about 0.3 of critical for body bounce"}
+  damping_min_n_s_per_m: {value: 5.0e+3, status: assumed, source: "semi-active valve fully open"}
+  damping_max_n_s_per_m: {value: 300.0e+3, status: assumed, source: "semi-active valve closed"}
+  damper_time_constant_s: {value: 0.02, status: assumed, source: "proportional valve response"}
+  actuator_time_constant_s: {value: 0.03, status: assumed, source: "hydraulic force loop response"}
+  actuator_rate_limit_n_per_s: {value: 2.0e+6, status: assumed, source: "pump and valve flow"}
+  active_spring_stiffness_n_per_m: {value: 0.5e+6, status: assumed, source: "parallel spring (accumulator), half the passive"}
+  active_damping_n_s_per_m: {value: 20.0e+3, status: assumed, source: "parallel damping"}
+
+bump_stop:
+  stiffness_n_m_per_rad: {value: 5.0e+6, status: assumed, source: "rubber stop, about 5 MN/m at the wheel"}
+  damping_n_m_s_per_rad: {value: 5.0e+4, status: assumed, source: "rubber stop"}
+
+hub_motor:
+  torque_max_nm: {value: 30.0e+3, status: assumed, source: "above mu x static load x radius (23 kN m)"}
+  speed_gain_nm_s_per_rad: {value: 20.0e+3, status: assumed, source: "speed loop well faster than the body modes"}
+  integral_gain_nm_per_rad: {value: 50.0e+3, status: assumed, source: "integral corner near 0.4 Hz"}
+
+drive:
+  speed_hold_time_constant_s: {value: 0.05, status: assumed, source: "the seed paper's constant forward speed, held as a motion on the chassis would hold it: well faster than the body modes (0.5-2 Hz)"}
+
+sensors:
+  seat_position_m: {value: [2.6, 0.3, 2.6], status: assumed, source: "model: cabin over the front section"}
+  chassis_imu_position_m: {value: [0.0, 0.0, 1.5], status: assumed, source: "on the frame above the middle axle"}
+
+limits:
+  tip_roll_rad: {value: 0.6, status: assumed, source: "34 degrees: past recovery for a 2.3 m track with the centre of mass 1.7 m up"}
+  tip_pitch_rad: {value: 0.6, status: assumed, source: "34 degrees"}
+  unstable_speed_m_s: {value: 50.0, status: assumed, source: "no body of a forwarder moves this fast"}
+
+numerics:
+  physics_step_s: {value: 0.002, status: assumed, source: "500 Hz, the largest step with the seat IMU at the 500 Hz the metrics need: a_v, VDV and Nt within 0.3 % of a 0.5 ms run on the track and class F (test_sim_physics)"}
+  control_steps: {value: 2, status: assumed, source: "250 Hz control"}
