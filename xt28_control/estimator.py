@@ -31,7 +31,7 @@ import numpy as np
 from xt28_common.errors import InputError
 from xt28_sim.model import signals
 from xt28_sim.model.compiled import compiled, uniform_lookup
-from xt28_sim.model.geometry import G_M_S2, Geometry
+from xt28_sim.model.geometry import G_M_S2, CylinderTable, Geometry
 from xt28_sim.model.quaternion import rotation
 from xt28_sim.model.signals import SensorReadings, machine_readings_layout
 
@@ -92,7 +92,7 @@ def estimate(values, d):
     (`EstimatorData`): its leaky integrators (velocity, displacement) advance by its period,
     its corner and chassis states are written."""
     integrators, pivot_from_imu, static_wheel_z = d.integrators, d.pivot_from_imu, d.static_wheel_z
-    table, table_at, dt, leak = d.table, d.table_at, d.dt, d.leak
+    table, dt, leak = d.table, d.dt, d.leak
     arm_length, arm_angle, corners, chassis = d.arm_length_m, d.arm_angle_rad, d.corners, d.chassis
     n = corners.shape[0]
     at, rate_at = (
@@ -134,7 +134,8 @@ def estimate(values, d):
         corners[i, BODY_Z] = body_z
         corners[i, WHEEL_V] = body_v + wx * arm_y - wy * arm_x + arm_rate_z
         corners[i, WHEEL_Z] = body_z + arm_z - static_wheel_z[i]
-        corners[i, LEVER] = uniform_lookup(table, table_at[0], table_at[1], q[i], 1)[0]
+        corners[i, LEVER] = uniform_lookup(table.values, table.first_q_rad, table.step_q_rad, q[i],
+                                           1)[0]  # fmt: skip
         corners[i, OFFSET_X] = ax
         rise += static_wheel_z[i] - az
         rise_rate += ax * q_rate[i]
@@ -158,9 +159,8 @@ class EstimatorData(NamedTuple):
     arm_length_m: float
     arm_angle_rad: float
     """The arms' angle below horizontal at q = 0."""
-    table: np.ndarray
-    """The cylinder table (`Geometry.cylinder_table`) at table_at (first angle, spacing)."""
-    table_at: np.ndarray
+    table: CylinderTable
+    """The cylinder table (`Geometry.cylinder_table`)."""
     dt: float
     leak: float
     """The integrators' leak (1/s)."""
@@ -177,7 +177,7 @@ class CornerEstimator:
         self.data = EstimatorData(
             np.zeros(2), np.ascontiguousarray(geometry.pivots_m() - imu), static_wheel_z,
             float(p.geometry.arm_length_m), float(geometry.theta0_rad), geometry.cylinder_table(),
-            np.array(geometry.TABLE_Q_RAD[:2]), float(dt_s), 2.0 * math.pi * highpass_hz,
+            float(dt_s), 2.0 * math.pi * highpass_hz,
             np.zeros((geometry.corners.count, len(CORNER_STATES))), np.zeros(len(CHASSIS_STATES)),
         )  # fmt: skip
 

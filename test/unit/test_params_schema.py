@@ -92,6 +92,8 @@ class StiffeningParams:
 class StiffeningTire(PointTire):
     """A test's own tyre: the point tyre with a spring of its own stiffness factor."""
 
+    name = "stiffening"
+
     def __init__(self, params, terrain, dt_s, tracks, nominal_load_n,
                  own: StiffeningParams) -> None:  # fmt: skip
         stiffer = params.vertical_stiffness_n_per_m * own.stiffness_factor

@@ -1,11 +1,12 @@
 """A study's kernels compiled once, each kind of run on one worker, before its evaluations.
 
-numba compiles a kernel on its first use on a machine, for each kind of run (tyre, drive,
-suspension, controller: `Study.kernel_jobs`), and caches it on disk (`xt28_sim.model.compiled`).
-Left to the evaluations, every worker compiles the same kinds at once (the first generation of a
-problem starts them all together). Here each kind not yet compiled in this cache folder is one
-short recorded run on one worker, the kinds spread over the workers; the folder keeps a list of
-the kinds compiled in it (`MARK`), so a later study, or `xt28 compile`, runs none of them again.
+numba compiles a kernel on its first use on a machine, for each kind of run (its design space's
+suspension and controller, and the run options that choose kernels: `Study.kernel_jobs`), and
+caches it on disk (`xt28_sim.model.compiled`). Left to the evaluations, every worker compiles
+the same kinds at once (the first generation of a problem starts them all together). Here each
+kind not yet compiled in this cache folder is one short recorded run on one worker, the kinds
+spread over the workers; the folder keeps a list of the kinds compiled in it (`MARK`), so a
+later study, or `xt28 compile`, runs none of them again.
 """
 
 from __future__ import annotations
@@ -25,9 +26,9 @@ MARK = "compiled.json"
 
 
 def kind_of(job: VerifyJob) -> str:
-    """A kind of run, as the kernels see it: its design space and tyre."""
-    options = job.task.options
-    return f"{job.task.space.name} on the {options.tire} tyre, {options.drive}"
+    """A kind of run, as the kernels see it: its design space and the options that choose
+    kernels (`RunOptions.kernel_kind`: tyre, drive)."""
+    return f"{job.task.space.name} on {job.task.options.kernel_kind()}"
 
 
 def compiled_kinds() -> set[str]:

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy import optimize
@@ -51,6 +52,15 @@ def combine(parts: list[MassProperties]) -> MassProperties:
 
 TyreDeflection = Callable[[np.ndarray], np.ndarray]
 """Static radial deflection (m) of a tyre on level ground under each load (N)."""
+
+
+class CylinderTable(NamedTuple):
+    """(n, 2) cylinder length (m) and lever dL/dq (m/rad) at arm angles from first_q_rad, every
+    step_q_rad: what compiled code looks up (`compiled.uniform_lookup`)."""
+
+    values: np.ndarray
+    first_q_rad: float
+    step_q_rad: float
 
 
 @dataclass(frozen=True)
@@ -168,11 +178,12 @@ class Geometry:
     TABLE_Q_RAD = (-1.2, 0.0005, 4801)
     """The cylinder table's first arm angle, spacing and size: 0.5 mrad (error below 1e-7 m)."""
 
-    def cylinder_table(self) -> np.ndarray:
-        """(n, 2): cylinder length and lever at the TABLE_Q_RAD angles, for `uniform_lookup`."""
+    def cylinder_table(self) -> CylinderTable:
+        """Cylinder length and lever at the TABLE_Q_RAD angles, for `uniform_lookup`."""
         if not hasattr(self, "_table"):
             first, step, n = self.TABLE_Q_RAD
-            self._table = np.column_stack(self.cylinder(first + step * np.arange(n)))
+            values = np.column_stack(self.cylinder(first + step * np.arange(n)))
+            self._table = CylinderTable(values, float(first), float(step))
         return self._table
 
     def unsprung_moment_n_m(self, q_rad: np.ndarray) -> np.ndarray:

@@ -23,7 +23,7 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 from xt28_sim.model.compiled import compiled, seam, uniform_lookup
-from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.geometry import CylinderTable, Geometry
 from xt28_sim.model.params import BumpStopParams
 from xt28_sim.physics.plant_states import ARM_ANGLE, ARM_RATE, CYLINDER_FORCE, corner_column
 from xt28_sim.physics.suspension import LawData, SuspensionElement, suspension_law
@@ -54,9 +54,7 @@ class _Element:
 
 
 class CylindersData(NamedTuple):
-    table: np.ndarray
-    """`Geometry.cylinder_table`, at `grid` (first angle, spacing: rad)."""
-    grid: np.ndarray
+    table: CylinderTable
     length_m: np.ndarray
     lever_m: np.ndarray
     rate_m_s: np.ndarray
@@ -70,9 +68,8 @@ class CylinderElements(_Element):
 
     def __init__(self, element: SuspensionElement, geometry: Geometry) -> None:
         self.element = element
-        grid = np.array(geometry.TABLE_Q_RAD[:2])
         n = geometry.corners.count
-        self.data = CylindersData(geometry.cylinder_table(), grid, np.zeros(n), np.zeros(n),
+        self.data = CylindersData(geometry.cylinder_table(), np.zeros(n), np.zeros(n),
                                   np.zeros(n), np.zeros(n), element.data)  # fmt: skip
         self.force_n = self.data.force_n
         """Applied cylinder force of the last step (push > 0), as the load cells read it."""
@@ -82,12 +79,13 @@ class CylinderElements(_Element):
 def cylinders(d, row, command, torques):
     """Cylinder length, lever dL/dq and rate dL/dt from the arm angles and rates, the element's
     force, its torque about the pivot."""
-    q0, step, n = d.grid[0], d.grid[1], torques.shape[0]
+    table, n = d.table, torques.shape[0]
+    values, q0, step = table.values, table.first_q_rad, table.step_q_rad
     arm, rate, force = (corner_column(ARM_ANGLE, n), corner_column(ARM_RATE, n),
                         corner_column(CYLINDER_FORCE, n))  # fmt: skip
     for i in range(n):
-        d.length_m[i] = uniform_lookup(d.table, q0, step, row[arm + i], 0)[0]
-        d.lever_m[i] = uniform_lookup(d.table, q0, step, row[arm + i], 1)[0]
+        d.length_m[i] = uniform_lookup(values, q0, step, row[arm + i], 0)[0]
+        d.lever_m[i] = uniform_lookup(values, q0, step, row[arm + i], 1)[0]
         d.rate_m_s[i] = d.lever_m[i] * row[rate + i]
     suspension_law(d.law, d.length_m, d.rate_m_s, command, d.force_n)
     for i in range(n):

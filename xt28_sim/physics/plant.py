@@ -37,7 +37,7 @@ from xt28_sim.physics.kinematics import Loads, MachineFrame
 from xt28_sim.physics.plant_states import PlantStates, StateLog
 from xt28_sim.physics.stepping import CApiStepping, ControlLoop, Model, PythonApiStepping
 from xt28_sim.physics.suspension import SuspensionElement, make_element
-from xt28_sim.physics.tires import make_tire
+from xt28_sim.physics.tires import TireFactory, make_tire
 from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
 
 
@@ -70,7 +70,7 @@ class XT28Plant:
         params: MachineParams,
         terrain: Terrain,
         suspension: SuspensionKind | str,
-        tire: str,
+        tire: TireFactory | str,
         speed_m_s: float,
         x_start_m: float,
         gui: bool = False,

@@ -70,13 +70,20 @@ def model_step(model, base, q, qd, command, row):
 
 class Joints(NamedTuple):
     """The bridge's view of the multibody: slot, body, the driven joints' q and u indices, and
-    which generalised forces are their torques."""
+    which generalised forces are their torques; the arrays a step reads into and writes from
+    (`BASE_STATE`, the joints' q and qd, their torques, the base's push: force, where it acts,
+    torque)."""
 
     slot: int
     body: int
     q_index: np.ndarray
     u_index: np.ndarray
     torques: tuple[int, int]
+    base: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    joint_torques: np.ndarray
+    push: np.ndarray
 
 
 class ControlLoop(NamedTuple):
@@ -123,14 +130,14 @@ def remember(loop, row):
 
 
 @compiled
-def c_api_steps(joints, model, n, command, rows, first, base, q, qd, torques, push, step0, loop,
-                records):  # fmt: skip
+def c_api_steps(joints, model, n, command, rows, first, step0, loop, records):
     """n physics steps, the state of step k into rows[first + k]; the number of steps done
     (fewer if pybullet refused a call). The command is held, or, with a control loop, the
     controller's at each control step (step0: the first step's number in the run); records:
     (n, corners + 1) each control step's command and whether it was usable (NaN at other
     steps)."""
     count, start = joints.q_index.shape[0], joints.torques[0]
+    base, q, qd, torques, push = joints.base, joints.q, joints.qd, joints.joint_torques, joints.push
     force = base_force_at(model.wheels.shape[0])
     torque = force + 3
     for k in range(n):
@@ -185,15 +192,13 @@ class CApiStepping:
     def __init__(self, client: int, body: int, joints: list[int], torques: slice,
                  model: Model, log: StateLog) -> None:  # fmt: skip
         info = [pybullet.getJointInfo(body, j, physicsClientId=client) for j in joints]
+        n = len(joints)
         self.joints = Joints(bullet_bridge.attach(client), body,
                              np.array([i[3] for i in info], dtype=np.int32),
                              np.array([i[4] for i in info], dtype=np.int32),
-                             (torques.start, torques.stop))  # fmt: skip
+                             (torques.start, torques.stop), np.zeros(BASE_STATE), np.zeros(n),
+                             np.zeros(n), np.zeros(n), np.zeros((3, 3)))  # fmt: skip
         self.model, self.log = model, log
-        n = len(joints)
-        self._base, self._q, self._qd = np.zeros(BASE_STATE), np.zeros(n), np.zeros(n)
-        self._torques, self._push = np.zeros(n), np.zeros((3, 3))
-        """The base's push: force, where it acts, torque (world axes)."""
 
     def advance(self, command: np.ndarray, n: int, step0: int = 0,
                 loop: ControlLoop | None = None) -> np.ndarray | None:  # fmt: skip
@@ -201,8 +206,7 @@ class CApiStepping:
         a loop, its records (see `c_api_steps`)."""
         rows, first = self.log.next_rows(n)
         records = None if loop is None else np.full((n, command.size + 1), np.nan)
-        done = c_api_steps(self.joints, self.model, n, command, rows, first, self._base, self._q,
-                           self._qd, self._torques, self._push, step0, loop, records)  # fmt: skip
+        done = c_api_steps(self.joints, self.model, n, command, rows, first, step0, loop, records)
         if done != n:
             raise InputError(f"pybullet refused a call of the C-API loop at its step {done + 1}")
         return records

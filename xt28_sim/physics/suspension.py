@@ -1,4 +1,5 @@
-"""Suspension elements in the six pendulum-arm cylinders: unsuspended, passive, semi-active, active.
+"""Suspension elements in the pendulum-arm cylinders (one per corner): unsuspended, passive,
+semi-active, active.
 
 Each element turns cylinder length L, rate dL/dt and the controller's command into the force it
 really applies along the cylinder (push > 0, which lowers the wheel), keeping whatever internal
@@ -40,14 +41,14 @@ from xt28_sim.model.suspension_kinds import (
 
 
 class LawData(NamedTuple):
-    """An element's arrays: its static lengths and forces, law parameters (spring stiffness N/m
-    first), state rows, the damper's force of the last step (N) and the corner-steps at the
-    cylinder's capacity so far (one count). Each element has its own subclass: the law is
-    chosen by it."""
+    """An element's arrays: its static lengths and forces, its law's parameters (a NamedTuple of
+    the law's own, spring stiffness first), state rows, the damper's force of the last step (N)
+    and the corner-steps at the cylinder's capacity so far (one count). Each element has its
+    own subclass: the law is chosen by it."""
 
     l0: np.ndarray
     f0: np.ndarray
-    params: np.ndarray
+    params: NamedTuple
     state: np.ndarray
     damper: np.ndarray
     saturated: np.ndarray
@@ -72,7 +73,7 @@ class SuspensionElement:
         params: SuspensionParams,
         static_length_m: Sequence[float],
         static_force_n: Sequence[float],
-        law_params: Sequence[float],
+        law_params: NamedTuple,
         state_rows: int,
     ) -> None:
         self.p = params
@@ -80,7 +81,7 @@ class SuspensionElement:
         self.data = self.Data(
             np.asarray(static_length_m, dtype=float).copy(),
             np.asarray(static_force_n, dtype=float).copy(),
-            np.asarray(law_params, dtype=float),
+            law_params,
             np.zeros((max(state_rows, 1), corners)),
             np.zeros(corners),
             np.zeros(1, dtype=np.int64),
@@ -103,7 +104,7 @@ class SuspensionElement:
     @property
     def k(self) -> float:
         """Spring stiffness (N/m)."""
-        return float(self.params[0])
+        return self.params.stiffness_n_per_m
 
     def springs(self, length_m: np.ndarray) -> np.ndarray:
         """The preloaded spring's force at these lengths."""
@@ -137,16 +138,29 @@ def _spring_and_damper(d, i, k, c, length, rate):
     return d.f0[i] + k * (d.l0[i] - length[i]) + d.damper[i]
 
 
+class PassiveParams(NamedTuple):
+    stiffness_n_per_m: float
+    damping_n_s_per_m: float
+
+
 class PassiveLaw(LawData):
     __slots__ = ()
 
 
 @compiled
 def passive_law(d, length, rate, command, force):
-    """Spring and linear damper; params: stiffness, damping."""
-    k, c = d.params[0], d.params[1]
+    """Spring and linear damper."""
+    k, c = d.params.stiffness_n_per_m, d.params.damping_n_s_per_m
     for i in range(force.shape[0]):
         force[i] = _spring_and_damper(d, i, k, c, length, rate)
+
+
+class SemiActiveParams(NamedTuple):
+    stiffness_n_per_m: float
+    damping_min_n_s_per_m: float
+    damping_max_n_s_per_m: float
+    blend: float
+    """The lag's share of the way to the command per step."""
 
 
 class SemiActiveLaw(LawData):
@@ -156,8 +170,10 @@ class SemiActiveLaw(LawData):
 @compiled
 def semi_active_law(d, length, rate, command, force):
     """Spring and a damper whose coefficient (state[0]) follows the held command (state[1])
-    clipped, with a first-order lag; params: stiffness, c_min, c_max, lag blend per step."""
-    k, low, high, blend = d.params[0], d.params[1], d.params[2], d.params[3]
+    clipped, with a first-order lag."""
+    p = d.params
+    k, low, high, blend = (p.stiffness_n_per_m, p.damping_min_n_s_per_m, p.damping_max_n_s_per_m,
+                           p.blend)  # fmt: skip
     state = d.state
     _held(state, command)
     for i in range(force.shape[0]):
@@ -167,6 +183,17 @@ def semi_active_law(d, length, rate, command, force):
         force[i] = _spring_and_damper(d, i, k, c, length, rate)
 
 
+class ActiveParams(NamedTuple):
+    stiffness_n_per_m: float
+    damping_n_s_per_m: float
+    blend: float
+    """The lag's share of the way to the command per step."""
+    step_n: float
+    """The largest change of the actuator force per step."""
+    push_n: float
+    pull_n: float
+
+
 class ActiveLaw(LawData):
     __slots__ = ()
 
@@ -174,10 +201,10 @@ class ActiveLaw(LawData):
 @compiled
 def active_law(d, length, rate, command, force):
     """Actuator force (state[0]) following the held command (state[1]) with a lag and a rate
-    limit, with a spring and a damper, within the capacity; params: stiffness, damping, lag
-    blend, largest change per step, push and pull capacity."""
+    limit, with a spring and a damper, within the capacity."""
     p, state = d.params, d.state
-    k, c, blend, step, push, pull = p[0], p[1], p[2], p[3], p[4], p[5]
+    k, c, blend, step = p.stiffness_n_per_m, p.damping_n_s_per_m, p.blend, p.step_n
+    push, pull = p.push_n, p.pull_n
     _held(state, command)
     saturated = 0
     for i in range(force.shape[0]):
@@ -202,8 +229,8 @@ class Passive(SuspensionElement):
 
     def __init__(self, params, static_length_m, static_force_n, dt_s) -> None:
         p = params
-        super().__init__(p, static_length_m, static_force_n,
-                         (p.spring_stiffness_n_per_m, p.damping_n_s_per_m), 0)  # fmt: skip
+        law = PassiveParams(float(p.spring_stiffness_n_per_m), float(p.damping_n_s_per_m))
+        super().__init__(p, static_length_m, static_force_n, law, 0)
 
 
 class SemiActive(SuspensionElement):
@@ -215,9 +242,9 @@ class SemiActive(SuspensionElement):
         if p.damping_min_n_s_per_m > p.damping_max_n_s_per_m:
             raise InputError("suspension.damping_min_n_s_per_m exceeds damping_max_n_s_per_m")
         blend = 1.0 - math.exp(-dt_s / p.damper_time_constant_s)
-        super().__init__(p, static_length_m, static_force_n,
-                         (p.spring_stiffness_n_per_m, p.damping_min_n_s_per_m,
-                          p.damping_max_n_s_per_m, blend), 2)  # fmt: skip
+        law = SemiActiveParams(float(p.spring_stiffness_n_per_m), float(p.damping_min_n_s_per_m),
+                               float(p.damping_max_n_s_per_m), blend)  # fmt: skip
+        super().__init__(p, static_length_m, static_force_n, law, 2)
         self.state[:] = min(max(p.damping_n_s_per_m, p.damping_min_n_s_per_m),
                             p.damping_max_n_s_per_m)  # fmt: skip
 
@@ -234,10 +261,12 @@ class Active(SuspensionElement):
     def __init__(self, params, static_length_m, static_force_n, dt_s, capacity_n) -> None:
         p = params
         push, pull = capacity_n
-        super().__init__(p, static_length_m, static_force_n,
-                         (p.active_spring_stiffness_n_per_m, p.active_damping_n_s_per_m,
-                          1.0 - math.exp(-dt_s / p.actuator_time_constant_s),
-                          p.actuator_rate_limit_n_per_s * dt_s, push, pull), 2)  # fmt: skip
+        law = ActiveParams(float(p.active_spring_stiffness_n_per_m),
+                           float(p.active_damping_n_s_per_m),
+                           1.0 - math.exp(-dt_s / p.actuator_time_constant_s),
+                           float(p.actuator_rate_limit_n_per_s * dt_s), float(push),
+                           float(pull))  # fmt: skip
+        super().__init__(p, static_length_m, static_force_n, law, 2)
 
     @classmethod
     def build(cls, params, cylinder, static_length_m, static_force_n, dt_s) -> Active:

@@ -103,13 +103,22 @@ def fiala(slip, stiffness, limit_n):
     return np.copysign(limit_n * u * (3.0 - 3.0 * u + u * u), slip)
 
 
+class SlipLaw(NamedTuple):
+    """The slip law's parameters (`TireParams`' of the same names)."""
+
+    relaxation_length_m: float
+    friction_coefficient: float
+    longitudinal_slip_stiffness_n: float
+    cornering_stiffness_n_per_rad: float
+
+
 @compiled
 def slip_force(i, vx, vy, roll_speed, normal, state, p, dt):
     """Longitudinal and lateral slip force of wheel i moving at (vx, vy) with its tread at
     roll_speed under this normal load; advances its carcass deflections state[:, i] one step
-    (see `SlipForces`). p: relaxation length, friction coefficient, slip stiffness, cornering
-    stiffness."""
-    sigma, mu, cx, cy = p[0], p[1], p[2], p[3]
+    (see `SlipForces`); p: the `SlipLaw`."""
+    sigma, mu = p.relaxation_length_m, p.friction_coefficient
+    cx, cy = p.longitudinal_slip_stiffness_n, p.cornering_stiffness_n_per_rad
     decay = abs(vx) / sigma
     if decay * dt > 1e-9:
         keep = np.exp(-decay * dt)
@@ -143,16 +152,14 @@ class SlipForces:
 
     def __init__(self, params: TireParams, dt_s: float, wheels: int) -> None:
         self.dt = dt_s
-        self.params = np.array([params.relaxation_length_m, params.friction_coefficient,
-                                params.longitudinal_slip_stiffness_n,
-                                params.cornering_stiffness_n_per_rad])  # fmt: skip
+        self.law = SlipLaw(*(float(getattr(params, f)) for f in SlipLaw._fields))
         self.state = np.zeros((2, wheels))
         """Carcass deflections u (m), longitudinal and lateral, per wheel."""
 
     def forces(self, vx, vy, roll_speed, normal) -> tuple[list[float], list[float]]:
         """Slip forces of the wheels, moving at (vx, vy) with their treads at roll_speed."""
         pairs = [slip_force(i, float(vx[i]), float(vy[i]), float(roll_speed[i]),
-                            float(normal[i]), self.state, self.params, self.dt)
+                            float(normal[i]), self.state, self.law, self.dt)
                  for i in range(len(vx))]  # fmt: skip
         return [f[0] for f in pairs], [f[1] for f in pairs]
 
@@ -167,6 +174,8 @@ CONTACTS = seam(tire_contact, "tyre contact")
 class _Tire:
     """What every tyre model shares: `forces` from its `contact`, and its slip state."""
 
+    name: str
+    """Its choice's name (`TIRE_MODELS`)."""
     slip: SlipForces
     data: NamedTuple | None = None
     tracks: np.ndarray
@@ -197,6 +206,8 @@ class PointTire(_Tire):
     Its spring needs no calibration against a load: `nominal_load_n` is not used.
     """
 
+    name = "point"
+
     def __init__(self, params: TireParams, terrain: Terrain, dt_s: float, tracks: np.ndarray,
                  nominal_load_n: float = 0.0) -> None:  # fmt: skip
         self.p = params
@@ -205,7 +216,7 @@ class PointTire(_Tire):
         self.slip = slip = SlipForces(params, dt_s, self.tracks.size)
         g = self.grid
         self.data = PointContact(g.z_m, g.x0_m, g.step_m, self.tracks, *spring_of(params),
-                                 slip.params, slip.state, dt_s)  # fmt: skip
+                                 slip.law, slip.state, dt_s)  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
         return np.asarray(load_n, dtype=float) / self.p.vertical_stiffness_n_per_m
@@ -222,7 +233,7 @@ class PointContact(NamedTuple):
     radius_m: float
     stiffness_n_per_m: float
     damping_n_s_per_m: float
-    slip_params: np.ndarray
+    slip_law: SlipLaw
     slip_state: np.ndarray
     dt_s: float
 
@@ -240,7 +251,7 @@ def point_contact(d, wheels, out):
         if deflection > 0.0:
             normal = max(k * deflection + c * (slope * vx - vz), 0.0)
             roll = spin * (r0 - deflection)
-        fx, fy = slip_force(i, vx, wheels[i, 4], roll, normal, d.slip_state, d.slip_params,
+        fx, fy = slip_force(i, vx, wheels[i, 4], roll, normal, d.slip_state, d.slip_law,
                             d.dt_s)  # fmt: skip
         out[i, 0], out[i, 1], out[i, 2] = fx, fy, normal
         out[i, 3], out[i, 4], out[i, 5], out[i, NORMAL] = x, wheels[i, 1], ground, normal
@@ -310,6 +321,7 @@ class RadialSpringTire(_Tire):
     own `static_deflection_m`.
     """
 
+    name = "radial_springs"
     ITERATIONS = 3
     BISECTIONS = 60
     """Halvings of the bracket of a level-ground deflection (0.5 r0 wide): to below 1e-18 m."""
@@ -427,6 +439,7 @@ class TandemCamTire(_Tire):
     10), the role FTire has in the seed paper.
     """
 
+    name = "enveloping"
     SAMPLES_PER_M = 200
     """Cam samples along x: twice the test track's grid, so that a step's edge is met within
     5 mm."""
@@ -463,7 +476,7 @@ class TandemCamTire(_Tire):
         self.slip = slip = SlipForces(params, dt_s, self.tracks.size)
         g = self.grid
         self.data = TandemCamContact(g.z_m, g.x0_m, g.step_m, self.tracks, cams, self.base_m,
-                                     *spring_of(params), slip.params, slip.state,
+                                     *spring_of(params), slip.law, slip.state,
                                      dt_s)  # fmt: skip
 
     def static_deflection_m(self, load_n: np.ndarray) -> np.ndarray:
@@ -483,7 +496,7 @@ class TandemCamContact(NamedTuple):
     radius_m: float
     stiffness_n_per_m: float
     damping_n_s_per_m: float
-    slip_params: np.ndarray
+    slip_law: SlipLaw
     slip_state: np.ndarray
     dt_s: float
 
@@ -519,7 +532,7 @@ def tandem_cam_contact(d, wheels, out):
             normal = max(k * deflection + c * (slope * vx - vz) / secant, 0.0)
         lever = r0 - max(deflection, 0.0)  # centre to the plane
         slip, fy = slip_force(i, vx, wheels[i, 4], wheels[i, WHEEL_SPIN] * lever, normal,
-                              d.slip_state, d.slip_params, d.dt_s)  # fmt: skip
+                              d.slip_state, d.slip_law, d.dt_s)  # fmt: skip
         along = slip / secant  # slip force along the plane, (1, slope)
         out[i, 0] = -normal * slope / secant + along
         out[i, 1] = fy
@@ -543,29 +556,32 @@ def _along(a: np.ndarray) -> np.ndarray:
 
 
 TireFactory = Callable[..., TireModel]
-"""Builds a tyre model from the shared tyre parameters, the terrain, the physics step (s), the
-track of each wheel (`Corners.side`), the nominal static load of one wheel (N) and, for a model
-that owns parameters (`params.MODEL_GROUPS["tire"]`), its own: each model class is one."""
+"""A tyre model class: built from the shared tyre parameters, the terrain, the physics step (s),
+the track of each wheel (`Corners.side`), the nominal static load of one wheel (N) and, for a
+model that owns parameters (`params.MODEL_GROUPS["tire"]`), its own; its `name` is its choice's."""
 
-TIRE_MODELS: dict[str, TireFactory] = {
-    "point": PointTire,
-    "enveloping": TandemCamTire,
-    "radial_springs": RadialSpringTire,
-}
+TIRE_MODELS: dict[str, TireFactory] = {t.name: t for t in (PointTire, TandemCamTire,
+                                                           RadialSpringTire)}  # fmt: skip
 """The tyre models by name: every choice of a tyre (command line, nodes, study configs) is one of
-these; a new model is a class with `forces` registered here. What each is: the first line of its
-class's docstring (`xt28_common.choices.choice_summaries`)."""
+these; a new model is a class with `forces` and its `name`, registered here. What each is: the
+first line of its class's docstring (`xt28_common.choices.choice_summaries`)."""
 
 
-def make_tire(
-    kind: str, params: MachineParams, terrain: Terrain, dt_s: float, nominal_load_n: float
-) -> TireModel:
-    """The tyre model named `kind` on each wheel of the machine, stepping every dt_s, with its
-    own parameters if it owns any (an error naming them if `params` has none)."""
-    if kind not in TIRE_MODELS:
-        raise InputError(f"unknown tyre model {kind!r} ({', '.join(TIRE_MODELS)})")
-    own = params.model("tire", kind)
-    model = TIRE_MODELS[kind]
+def tire_model(model: TireFactory | str) -> TireFactory:
+    """A tyre model class, or the one of that name."""
+    if not isinstance(model, str):
+        return model
+    if model not in TIRE_MODELS:
+        raise InputError(f"unknown tyre model {model!r} ({', '.join(TIRE_MODELS)})")
+    return TIRE_MODELS[model]
+
+
+def make_tire(model: TireFactory | str, params: MachineParams, terrain: Terrain, dt_s: float,
+              nominal_load_n: float) -> TireModel:  # fmt: skip
+    """The tyre model (a class, or its name) on each wheel of the machine, stepping every dt_s,
+    with its own parameters if it owns any (an error naming them if `params` has none)."""
+    model = tire_model(model)
+    own = params.model("tire", model.name)
     tracks = Corners.of(params.geometry).side
     if own is None:
         return model(params.tire, terrain, dt_s, tracks, nominal_load_n)

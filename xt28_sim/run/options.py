@@ -50,6 +50,8 @@ class OptionSpec:
     """The terrain that alone reads it ('' every run); other terrains refuse it."""
     condition: bool = False
     """A bag's run condition: `xt28 calibrate` takes it where the bag has no xt28 run record."""
+    kernels: bool = False
+    """Its value chooses compiled kernels: it is part of a kind of run (`kernel_kind`)."""
 
     def choice_names(self) -> tuple[str, ...] | None:
         return None if self.choices is None else tuple(self.choices())
@@ -110,11 +112,10 @@ class RunOptions:
                                     metavar="DEG")  # fmt: skip
     suspension: str = option("the suspension", "--suspension", PASSIVE.name,
                              choices=lambda: SUSPENSIONS, condition=True)  # fmt: skip
-    tire: str = option(
-        "the tyre model", "--tire", "point", choices=lambda: TIRE_MODELS, condition=True
-    )
+    tire: str = option("the tyre model", "--tire", "point", choices=lambda: TIRE_MODELS,
+                       condition=True, kernels=True)  # fmt: skip
     drive: str = option("what moves the machine", "--drive", DEFAULT_DRIVE,
-                        choices=lambda: DRIVES, condition=True)  # fmt: skip
+                        choices=lambda: DRIVES, condition=True, kernels=True)  # fmt: skip
     seat_signal: str = option("what the seat metrics weight", "--seat-signal",
                               DEFAULT_SEAT_SIGNAL, choices=lambda: SEAT_SIGNALS,
                               condition=True)  # fmt: skip
@@ -159,7 +160,7 @@ class RunOptions:
             speed_m_s=self.speed_m_s,
             duration_s=self.duration_s,
             suspension=self.suspension,
-            tire=self.tire,
+            tire=TIRE_MODELS[self.tire],
             drive=DRIVES[self.drive],
             seat_signal=self.seat_signal,
             exposure_hours=self.exposure_hours,
@@ -205,6 +206,11 @@ class RunOptions:
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
+
+    def kernel_kind(self) -> str:
+        """The values of the options that choose compiled kernels (their specs say which)."""
+        return ", ".join(str(getattr(self, f.name)) for f in dataclasses.fields(self)
+                         if option_spec(f).kernels)  # fmt: skip
 
     def checked(self) -> MachineParams:
         """The cheap checks, before a terrain or a plant is built: each option within its
@@ -294,7 +300,7 @@ def run_description(config: RunConfig, described: dict, controller: str) -> dict
         "speed_m_s": config.speed_m_s,
         "duration_s": config.duration_s,
         "suspension": config.suspension.name,
-        "tire": config.tire,
+        "tire": config.tire.name,
         "drive": config.drive.name,
         "seat_signal": config.seat_signal,
         "metrics_from_s": config.metrics_from_s(),

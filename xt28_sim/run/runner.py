@@ -52,6 +52,7 @@ from xt28_sim.physics.drives import DriveModel, SpeedHold
 from xt28_sim.physics.plant import XT28Plant
 from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
+from xt28_sim.physics.tires import PointTire, TireFactory, tire_model
 from xt28_sim.run.run_status import RunStatus
 from xt28_sim.terrain.surface import Terrain, ground_height_m
 
@@ -76,7 +77,8 @@ class RunConfig:
     duration_s: float
     suspension: SuspensionKind | str = PASSIVE
     """A kind, or its name (made the kind here)."""
-    tire: str = "point"
+    tire: TireFactory | str = PointTire
+    """A tyre model class (`physics.tires.TIRE_MODELS`), or its name (made the class here)."""
     drive: DriveModel = SpeedHold
     """What moves the machine (a class of `physics.drives`, built by the plant)."""
     seat_signal: str = DEFAULT_SEAT_SIGNAL
@@ -92,6 +94,7 @@ class RunConfig:
 
     def __post_init__(self) -> None:
         self.suspension = suspension_kind(self.suspension)
+        self.tire = tire_model(self.tire)
         if not callable(self.drive):
             raise TypeError(f"drive is a drive class (physics.drives.DRIVES), not {self.drive!r}")
 
