@@ -29,6 +29,7 @@ from xt28_sim.model.geometry import G_M_S2, Geometry  # noqa: E402
 from xt28_sim.model.params import load_params  # noqa: E402
 from xt28_sim.physics.tire_rig import effective_road, fixed_height_forces  # noqa: E402
 from xt28_sim.physics.tires import make_tire  # noqa: E402
+from xt28_sim.terrain.surface import LEFT  # noqa: E402
 
 MODELS = {"enveloping": "enveloping (tandem cam)", "radial_springs": "radial springs",
           "point": "point"}  # fmt: skip
@@ -52,7 +53,7 @@ def main() -> None:
                               cams.cam_shift, cams.cam_length_per_radius,
                               cams.cam_height_per_radius, cams.cam_order)  # fmt: skip
         top, bottom = axes[0, column], axes[1, column]
-        top.plot(x, profile.track_heights(x, 0), color="0.75", lw=3, label="profile")
+        top.plot(x, profile.along(x, LEFT)[0], color="0.75", lw=3, label="profile")
         top.plot(x, ref[0], color="k", lw=1, label="tandem cam (reference)")
         bottom.plot(x, ref[1], color="k", lw=1)
         deviations = []

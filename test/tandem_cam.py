@@ -25,7 +25,7 @@ def cam_lowest_point(profile: TerrainProfile, centre_x_m: float, a_m: float, b_m
                      order: float) -> float:  # fmt: skip
     u = np.arange(-a_m, a_m + GRID_M / 2, GRID_M)
     contour = b_m * (1.0 - np.clip(1.0 - np.abs(u / a_m) ** order, 0.0, 1.0) ** (1.0 / order))
-    return float(np.max(profile.track_heights(centre_x_m + u, 0) - contour))
+    return float(np.max(profile.along(centre_x_m + u, 0)[0] - contour))
 
 
 def tandem_cam_road(profile: TerrainProfile, x_m: np.ndarray, radius_m: float,

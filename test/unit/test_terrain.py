@@ -12,7 +12,7 @@ from xt28_sim.terrain.iso8608 import (
     psd_m3,
 )
 from xt28_sim.terrain.profile import TerrainProfile
-from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
+from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError, require_covers, slope_along_x
 from xt28_sim.terrain.test_track import build_test_track, load_test_track
 
 OCTAVES = [(0.05 * 2**k, 0.1 * 2**k) for k in range(7)]  # 0.05 to 6.4 cycles/m
@@ -115,15 +115,36 @@ def test_csv_round_trip_and_uneven_spacing(tmp_path):
     x = np.array([0.0, 0.01, 0.03, 0.04, 0.08])
     uneven = TerrainProfile.from_samples(x, x, -x)
     assert uneven.step_m == pytest.approx(0.01)
-    np.testing.assert_allclose(uneven.track_heights(np.array([0.02, 0.06]), LEFT), [0.02, 0.06])
+    np.testing.assert_allclose(uneven.height_m(np.array([0.02, 0.06]), 1.0), [0.02, 0.06])
 
 
-def test_heights_and_slopes_interpolate():
+def test_heights_and_normals_interpolate_under_each_side():
+    """A two-track profile at (x, y): the left track for y > 0, the right for y < 0, their mean
+    on the centreline; linear along x, held at its ends; normals from the slope along x."""
     p = TerrainProfile(0.0, 0.05, np.array([[0.0, 1.0], [0.1, 1.0], [0.3, 0.0]]))
-    np.testing.assert_allclose(p.track_heights(np.array([0.025, 0.075]), LEFT), [0.05, 0.2])
-    np.testing.assert_allclose(p.slopes(np.array([0.025, 0.075]), RIGHT), [0.0, -20.0])
-    assert p.height_slope(0.075, RIGHT) == pytest.approx((0.5, -20.0))
-    np.testing.assert_allclose(p.track_heights(np.array([-5.0, 9.0]), LEFT), [0.0, 0.3])
+    np.testing.assert_allclose(p.height_m(np.array([0.025, 0.075]), 1.15), [0.05, 0.2])
+    np.testing.assert_allclose(p.height_m(np.array([0.025, 0.075]), -0.3), [1.0, 0.5])
+    np.testing.assert_allclose(p.height_m(0.075, 0.0), 0.35)
+    np.testing.assert_allclose(p.height_m(np.array([-5.0, 9.0]), 2.0), [0.0, 0.3])
+    normal = p.normal(np.array([0.025, 0.075, 9.0]), -1.0)
+    steep = np.array([20.0, 0.0, 1.0]) / np.sqrt(401.0)  # the right track falls 1 m in 0.05 m
+    np.testing.assert_allclose(normal, [[0.0, 0.0, 1.0], steep, [0.0, 0.0, 1.0]])
+    np.testing.assert_allclose(slope_along_x(normal), [0.0, -20.0, 0.0])
+    np.testing.assert_allclose(np.linalg.norm(p.normal(np.linspace(-1, 1, 9), 0.5), axis=-1), 1.0)
+
+
+def test_the_seam_gives_what_the_compiled_tyres_read_to_the_bit():
+    """height_m at a wheel's side is the grid's `uniform_lookup` (the compiled tyres' ground),
+    bit for bit, on and between grid points and past both ends."""
+    from xt28_sim.model.compiled import uniform_lookup
+
+    track = build_test_track()
+    x = np.linspace(track.x0_m - 1.0, track.x_end_m + 1.0, 2001)
+    x = np.concatenate([x, track.x_m[:50]])
+    for y, side in ((1.15, LEFT), (-1.15, RIGHT)):
+        seam = track.height_m(x, y)
+        compiled = [uniform_lookup(track.z_m, track.x0_m, track.step_m, v, side)[0] for v in x]
+        assert seam.tolist() == compiled
 
 
 def write(tmp_path, text):
@@ -149,7 +170,7 @@ def test_malformed_profiles_are_clear_errors(tmp_path, text, message):
 
 def test_profile_too_short_for_run():
     with pytest.raises(TerrainError, match="too short for the run"):
-        build_test_track().require_covers(-1.0, 40.0)
+        require_covers(build_test_track(), -1.0, 40.0)
 
 
 def test_terrain_cli_writes_profiles_and_plots(tmp_path):
@@ -212,23 +233,24 @@ def test_an_inclined_terrain_builds_its_slopes_up_and_then_holds_them():
 
     from xt28_sim.terrain.inclined import Inclined
     from xt28_sim.terrain.profile import TerrainProfile
-    from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
+    from xt28_sim.terrain.surface import TerrainError
 
     flat = TerrainProfile(0.0, 0.05, np.zeros((800, 2)), "flat")
     t = Inclined(flat, math.radians(5.0), math.radians(10.0), 2.3, ramp_m=10.0)
     half = 1.15 * math.tan(math.radians(10.0))
-    assert t.height_slope(0.0, LEFT) == (0.0, 0.0)  # level where the run starts
+    assert t.height_m(0.0, 1.15) == 0.0 and t.height_m(0.0, -1.15) == 0.0  # level at the start
+    np.testing.assert_array_equal(t.normal(0.0, 1.15), [0.0, 0.0, 1.0])
     for x in (15.0, 30.0):  # past the ramp: the full grade, the full cross slope
-        left, right = t.height_slope(x, LEFT), t.height_slope(x, RIGHT)
-        assert left[0] - right[0] == pytest.approx(2 * half)
-        assert left[1] == pytest.approx(math.tan(math.radians(5.0)))
+        left, right = t.height_m(x, 1.15), t.height_m(x, -1.15)
+        assert left - right == pytest.approx(2 * half)
+        assert slope_along_x(t.normal(x, 1.15)) == pytest.approx(math.tan(math.radians(5.0)))
     x = np.linspace(0.3, 35.0, 400)
-    for track in (LEFT, RIGHT):  # scalar and vector paths agree; slopes are the heights' rate
-        assert [t.height_slope(v, track)[0] for v in x] == pytest.approx(t.track_heights(x, track))
+    for y in (1.15, -1.15):  # scalar and vector paths agree; slopes are the heights' rate
+        assert [float(t.height_m(v, y)) for v in x] == t.height_m(x, y).tolist()
         # Away from the grid's points (the slopes are added there), where the rate steps.
         inside = np.abs(x / 0.05 - np.round(x / 0.05)) > 1e-3
-        rate = (t.track_heights(x + 1e-6, track) - t.track_heights(x - 1e-6, track)) / 2e-6
-        assert rate[inside] == pytest.approx(t.slopes(x, track)[inside], abs=1e-6)
+        rate = (t.height_m(x + 1e-6, y) - t.height_m(x - 1e-6, y)) / 2e-6
+        assert rate[inside] == pytest.approx(slope_along_x(t.normal(x, y))[inside], abs=1e-6)
     with pytest.raises(TerrainError, match="within"):
         Inclined(flat, math.radians(40.0), 0.0, 2.3)
 

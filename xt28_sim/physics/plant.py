@@ -38,7 +38,7 @@ from xt28_sim.physics.plant_states import PlantStates, StateLog
 from xt28_sim.physics.stepping import CApiStepping, ControlLoop, Model, PythonApiStepping
 from xt28_sim.physics.suspension import SuspensionElement, make_element
 from xt28_sim.physics.tires import TireFactory, make_tire
-from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain, ground_height_m
+from xt28_sim.terrain.surface import Terrain, ground_height_m
 
 
 def arm_links(corners: int) -> list[int]:
@@ -325,13 +325,13 @@ class XT28Plant:
         return 0 if self.cylinders is None else self.cylinders.element.saturated_steps
 
     def _show_terrain(self, max_points: int = 4000) -> None:
-        """Both wheel tracks as visual strips for the viewer (no collision: the tyres are ours)."""
+        """The ground under each side's wheels as a visual strip for the viewer (no collision:
+        the tyres are ours)."""
         t = self.terrain
         x = np.linspace(t.x0_m, t.x_end_m, max_points)
         half = 0.5 * self.params.tire.width_m
-        for track, y in ((LEFT, 0.5), (RIGHT, -0.5)):
-            y_mid = y * self.params.geometry.track_width_m
-            z = t.track_heights(x, track)
+        for y_mid in sorted(set(self.corners.y_m.tolist())):
+            z = t.height_m(x, y_mid)
             vertices = [[xi, y_mid + side * half, zi] for xi, zi in zip(x, z, strict=True)
                         for side in (-1.0, 1.0)]  # fmt: skip
             indices = []

@@ -49,7 +49,7 @@ from xt28_sim.physics.kinematics import (
     WHEEL_SPIN,
     WHEEL_VELOCITY,
 )
-from xt28_sim.terrain.surface import LEFT, RIGHT, Terrain
+from xt28_sim.terrain.surface import Terrain, slope_along_x
 
 
 @dataclass
@@ -341,7 +341,6 @@ class RadialSpringTire(_Tire):
         half = springs.enveloping_half_angle_rad
         self.angles = np.linspace(-half, half, springs.enveloping_springs)
         self.sin, self.cos = np.sin(self.angles), np.cos(self.angles)
-        self._spring_tracks = np.repeat(self.tracks[:, None], self.angles.size, axis=1)
         r0, k = params.radius_m, params.vertical_stiffness_n_per_m
 
         def excess(height_m: float) -> float:  # load / tangent stiffness against its target
@@ -377,18 +376,14 @@ class RadialSpringTire(_Tire):
         r0 = self.p.radius_m
         centre, velocity = wheels[:, WHEEL_CENTRE], wheels[:, WHEEL_VELOCITY]
         spins = wheels[:, WHEEL_SPIN]
-        x, z = centre[:, :1], centre[:, 2:]
+        x, y, z = centre[:, :1], centre[:, 1:2], centre[:, 2:]
         n = self.tracks.size
         rho = np.full((n, self.angles.size), r0)
-        ground = np.empty_like(rho)
         for _ in range(self.ITERATIONS):
-            tips = x + rho * self.sin
-            for track in (LEFT, RIGHT):
-                on = self.tracks == track
-                ground[on] = self.terrain.track_heights(tips[on], track)
+            ground = self.terrain.height_m(x + rho * self.sin, y)
             rho = np.minimum((z - ground) / self.cos, r0)
         dx, dz = rho * self.sin, -rho * self.cos  # contact points from the centre
-        slope = self.terrain.slopes(x + dx, self._spring_tracks)
+        slope = slope_along_x(self.terrain.normal(x + dx, y))
         deflection, share = cell_deflection(r0 - (z - ground) / self.cos)
         rate = (slope * velocity[:, :1] - velocity[:, 2:]) / self.cos
         f = self.spring_n_per_m * deflection + self.damping_n_s_per_m * share * rate

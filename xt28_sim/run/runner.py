@@ -54,7 +54,7 @@ from xt28_sim.physics.sensors import SensorModel
 from xt28_sim.physics.stepping import ControlLoop
 from xt28_sim.physics.tires import PointTire, TireFactory, tire_model
 from xt28_sim.run.run_status import RunStatus
-from xt28_sim.terrain.surface import Terrain, ground_height_m
+from xt28_sim.terrain.surface import Terrain, ground_height_m, require_covers
 
 BLOCK_S = 1.0
 START_MARGIN_M = 0.04
@@ -102,7 +102,7 @@ class RunConfig:
         check_speed_and_duration(self.speed_m_s, self.duration_s)
         check_exposure_hours(self.exposure_hours)
         check_seat_signal(self.seat_signal)
-        self.terrain.require_covers(*self.x_span_m())
+        require_covers(self.terrain, *self.x_span_m())
         self._require_level_start()
         start = self.metrics_from_s()
         if self.duration_s - start < MIN_DURATION_S:
@@ -142,7 +142,7 @@ class RunConfig:
             x = centre + np.linspace(-radius, radius, 265)
             lift = np.sqrt(np.maximum(radius**2 - (x - centre) ** 2, 0.0))
             rim = ground + radius - sink[i] - lift  # the undeformed tyre's underside
-            z = self.terrain.track_heights(x, int(geometry.corners.side[i]))
+            z = self.terrain.height_m(x, geometry.corners.y_m[i])
             change = np.abs(np.maximum(z - rim, 0.0) - np.maximum(ground - rim, 0.0))
             if change.max() / sink[i] > worst:
                 k = int(np.argmax(change))

@@ -76,14 +76,8 @@ class Inclined:
         z = np.column_stack([base.z_m[:, k] + self._rise(x, k) for k in (LEFT, RIGHT)])
         return TerrainProfile(base.x0_m, base.step_m, z, self.name, self.base.stationary_from_m)
 
-    def height_slope(self, x_m: float, track: int) -> tuple[float, float]:
-        return self._gridded.height_slope(x_m, track)
+    def height_m(self, x_m, y_m) -> np.ndarray:
+        return self._gridded.height_m(x_m, y_m)
 
-    def track_heights(self, x_m: np.ndarray, track: int) -> np.ndarray:
-        return self._gridded.track_heights(x_m, track)
-
-    def slopes(self, x_m: np.ndarray, track: int | np.ndarray) -> np.ndarray:
-        return self._gridded.slopes(x_m, track)
-
-    def require_covers(self, x_from_m: float, x_to_m: float) -> None:
-        self.base.require_covers(x_from_m, x_to_m)
+    def normal(self, x_m, y_m) -> np.ndarray:
+        return self._gridded.normal(x_m, y_m)

@@ -3,7 +3,9 @@
 A profile is a CSV `x, z_left, z_right` in metres, x increasing (REP 103: x forward, z up).
 Internally it lives on a uniform grid so that a height look-up is one index computation; a
 measured profile with uneven spacing is resampled linearly onto its finest spacing. Every terrain
-gives its `grid()`, a profile: the compiled tyres read the ground through `uniform_lookup`.
+gives its `grid()`, a profile: the compiled tyres read the ground through `uniform_lookup`. As a
+`Terrain`, a profile is the ground under each side's wheels: the left track for y > 0, the right
+for y < 0.
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ import numpy as np
 
 from xt28_common.csv_table import read_columns
 from xt28_common.errors import CsvError
-from xt28_sim.model.compiled import uniform_lookup
 from xt28_sim.terrain.surface import LEFT, RIGHT, TerrainError
 
 MAX_STEP_M = 0.05
@@ -46,7 +47,6 @@ class TerrainProfile:
                 f"{self.name}: grid step {self.step_m:g} m, must be in (0, {MAX_STEP_M:g}] m"
             )
         object.__setattr__(self, "z_m", np.ascontiguousarray(self.z_m, dtype=float))
-        object.__setattr__(self, "_grid", self.x_m)
 
     @property
     def x_m(self) -> np.ndarray:
@@ -56,36 +56,39 @@ class TerrainProfile:
     def x_end_m(self) -> float:
         return self.x0_m + self.step_m * (self.z_m.shape[0] - 1)
 
-    def _cell(self, x_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Grid cell index and fraction along it of each x, clamped to the profile's ends."""
+    def along(self, x_m, track: int) -> tuple[np.ndarray, np.ndarray]:
+        """Height and slope dz/dx at x on one track: the linear interpolant of the grid, held
+        at its end values (zero slope) outside, as the compiled tyres read it
+        (`compiled.uniform_lookup`, the same arithmetic)."""
+        u = (np.asarray(x_m, dtype=float) - self.x0_m) / self.step_m
         last = self.z_m.shape[0] - 1
-        u = np.clip((np.asarray(x_m, dtype=float) - self.x0_m) / self.step_m, 0.0, last)
-        i = np.minimum(u.astype(np.intp), last - 1)
-        return i, u - i
+        i = np.clip(np.where(u > 0.0, u, 0.0), 0, last - 1).astype(np.intp)
+        v0, v1 = self.z_m[i, track], self.z_m[i + 1, track]
+        below, beyond = u <= 0.0, u >= last
+        inside = v0 + (u - i) * (v1 - v0)
+        height = np.where(below, self.z_m[0, track], np.where(beyond, self.z_m[-1, track], inside))
+        return height, np.where(below | beyond, 0.0, (v1 - v0) / self.step_m)
 
-    def track_heights(self, x_m: np.ndarray, track: int) -> np.ndarray:
-        """Heights at any array of x on one track (np.interp: the fast vector path)."""
-        return np.interp(x_m, self._grid, self.z_m[:, track])
+    def _under(self, x_m, y_m, which: int) -> np.ndarray:
+        """`along`'s height (which 0) or slope (1) under (x, y): the left track's for y > 0,
+        the right's for y < 0, their mean on the centreline (a two-track profile knows the
+        ground under each side's wheels, nothing between them)."""
+        left, right = self.along(x_m, LEFT)[which], self.along(x_m, RIGHT)[which]
+        y = np.asarray(y_m, dtype=float)
+        return np.where(y > 0.0, left, np.where(y < 0.0, right, 0.5 * left + 0.5 * right))
 
-    def slopes(self, x_m: np.ndarray, track: int | np.ndarray) -> np.ndarray:
-        """dz/dx of the linear interpolant at x on the given track(s)."""
-        i, _ = self._cell(x_m)
-        return (self.z_m[i + 1, track] - self.z_m[i, track]) / self.step_m
+    def height_m(self, x_m, y_m) -> np.ndarray:
+        return self._under(x_m, y_m, 0)
 
-    def height_slope(self, x_m: float, track: int) -> tuple[float, float]:
-        """Height and slope at one x on one track, as the tyres see them."""
-        return uniform_lookup(self.z_m, self.x0_m, self.step_m, float(x_m), int(track))
+    def normal(self, x_m, y_m) -> np.ndarray:
+        slope = self._under(x_m, y_m, 1)
+        return (
+            np.stack([-slope, np.zeros_like(slope), np.ones_like(slope)], axis=-1)
+            / np.sqrt(1.0 + slope * slope)[..., None]
+        )
 
     def grid(self) -> TerrainProfile:
         return self
-
-    def require_covers(self, x_from_m: float, x_to_m: float) -> None:
-        """Raise unless the profile spans [x_from_m, x_to_m] (a run must stay on it)."""
-        if x_from_m < self.x0_m - 1e-9 or x_to_m > self.x_end_m + 1e-9:
-            raise TerrainError(
-                f"{self.name}: spans x = {self.x0_m:g} to {self.x_end_m:g} m, but the run "
-                f"needs {x_from_m:g} to {x_to_m:g} m (profile too short for the run)"
-            )
 
     @classmethod
     def from_samples(

@@ -1,9 +1,11 @@
-"""The terrain seam: what tyres, the plant and the run loop ask of the ground under the machine.
+"""The terrain seam: the ground under the machine, as tyres, the plant and the run loop ask it.
 
-A terrain is two tracks (left and right wheel tracks, REP 103: x forward, z up) with a height
-and a slope at any x along them, over a known extent, and its uniform grid (`grid`). Any class
-with these members is a terrain (`TerrainProfile` is the gridded one); a run picks one by name
-from `run.options.TERRAIN_CHOICES`.
+A terrain gives its height and upward normal at any (x, y) (REP 103: x forward, y left, z up;
+Chrono's `ChTerrain`: `GetHeight`, `GetNormal`), over an extent along x, and the compiled grid
+the tyre kernels read (`Grid`: the ground under the left and right wheels on a uniform x grid).
+Any class with these members is a terrain: a two-track profile (`TerrainProfile`), any terrain
+on a slope (`Inclined`), and later a 3-D or a deformable ground; a run picks one by name from
+`run.options.TERRAIN_CHOICES`.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import numpy as np
 from xt28_common.errors import InputError
 
 LEFT, RIGHT = 0, 1
-"""The two tracks, as indices."""
+"""The grid's two tracks (columns): the ground under the left (y > 0) and the right wheels."""
 
 
 class TerrainError(InputError):
@@ -47,27 +49,33 @@ class Terrain(Protocol):
         """Where it ends."""
         ...
 
-    def height_slope(self, x_m: float, track: int) -> tuple[float, float]:
-        """Height (m) and slope dz/dx at one x on one track: the per-wheel path of the tyres."""
+    def height_m(self, x_m, y_m) -> np.ndarray:
+        """Ground height (m) at points (x, y): numbers or arrays, broadcast together."""
         ...
 
-    def track_heights(self, x_m: np.ndarray, track: int) -> np.ndarray:
-        """Heights at an array of x on one track: the vector path of the tyres."""
-        ...
-
-    def slopes(self, x_m: np.ndarray, track: int | np.ndarray) -> np.ndarray:
-        """dz/dx at an array of x on the given track(s)."""
-        ...
-
-    def require_covers(self, x_from_m: float, x_to_m: float) -> None:
-        """Raise `TerrainError` unless the terrain spans [x_from_m, x_to_m]."""
+    def normal(self, x_m, y_m) -> np.ndarray:
+        """The ground's upward unit normal at points (x, y): shape (..., 3)."""
         ...
 
     def grid(self) -> Grid:
-        """The terrain on its uniform grid (every look-up above agrees with it)."""
+        """The terrain on its uniform grid (heights and normals above agree with it)."""
         ...
 
 
+def require_covers(terrain: Terrain, x_from_m: float, x_to_m: float) -> None:
+    """Raise `TerrainError` unless the terrain spans [x_from_m, x_to_m] (a run stays on it)."""
+    if x_from_m < terrain.x0_m - 1e-9 or x_to_m > terrain.x_end_m + 1e-9:
+        raise TerrainError(
+            f"{terrain.name}: spans x = {terrain.x0_m:g} to {terrain.x_end_m:g} m, but the run "
+            f"needs {x_from_m:g} to {x_to_m:g} m (profile too short for the run)"
+        )
+
+
 def ground_height_m(terrain: Terrain, x_m: float) -> float:
-    """The ground's height at x, between the two tracks: where a machine standing there is."""
-    return 0.5 * sum(terrain.height_slope(x_m, track)[0] for track in (LEFT, RIGHT))
+    """The ground's height at x on the machine's centreline: where a machine standing there is."""
+    return float(terrain.height_m(x_m, 0.0))
+
+
+def slope_along_x(normal: np.ndarray) -> np.ndarray:
+    """dz/dx of the ground whose upward normals these are."""
+    return -normal[..., 0] / normal[..., 2]
