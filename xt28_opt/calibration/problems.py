@@ -114,7 +114,7 @@ class TargetsProblem(CalibrationProblem):
 
     def tick_label(self, residual: str) -> str:
         metric = residual.split(" ")[-1]
-        return f"{metric}, {METRICS[metric][2]}"
+        return f"{metric}, {METRICS[metric].unit}"
 
 
 @dataclass

@@ -19,26 +19,13 @@ from pathlib import Path
 from xt28_common.errors import InputError
 from xt28_common.yaml_file import mapping_of, read_mapping, typed
 from xt28_control.laws import STRATEGIES
-from xt28_metrics.report import METRIC_RANGES
+from xt28_opt.metric_columns import TARGET_METRICS
 from xt28_sim.run.options import RunOptions
 
-METRICS = {  # name: (key of a run's metrics report, factor to the name's unit, unit); the
-    # values a target may give are the key's METRIC_RANGES in that unit
-    "nt_kn": ("nt_n", 1e-3, "kN"),
-    "a_v": ("a_v", 1.0, "m/s²"),
-    "vdv": ("vdv_max_unfactored", 1.0, "m/s^1.75"),
-    "vdv_8h": ("vdv_exposure", 1.0, "m/s^1.75"),
-}
-"""The metrics a target may give: Nt, the seat's a_v, the paper's VDV (its eq. 4, the largest
-axis without factors) and the Directive's 8 h VDV."""
+METRICS = TARGET_METRICS
+"""The metrics a target may give (`metric_columns.TARGET_METRICS`): Nt, the seat's a_v, the
+paper's VDV and the Directive's 8 h VDV; the values it may give are their `bounds`."""
 CONTROLLERS = ("none", *STRATEGIES)
-
-
-def metric_of(report: dict, name: str) -> float | None:
-    """A metric (`METRICS`) of a run's metrics report, in its unit; None if the run has none."""
-    key, factor, _ = METRICS[name]
-    value = report.get(key)
-    return None if value is None else float(value) * factor
 
 
 @dataclass(frozen=True)
@@ -123,8 +110,8 @@ def _run(where: str, name: str, value) -> TargetRun:
     for metric, entry in metrics.items():
         entry = mapping_of(where, f"{what}: {metric}", entry, {"value", "tolerance"})
         target = typed(where, f"{what}: {metric}: value", entry.get("value"), "float")
-        key, factor, unit = METRICS[metric]
-        low, high = (bound * factor for bound in METRIC_RANGES[key])
+        unit = METRICS[metric].unit
+        low, high = METRICS[metric].bounds()
         if not low <= target <= high:
             span = f"at least {low:g}" if math.isinf(high) else f"in [{low:g}, {high:g}]"
             raise InputError(f"{where}: {what}: {metric}: value {target:g} {unit} is impossible: "

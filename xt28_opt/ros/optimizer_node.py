@@ -53,6 +53,8 @@ class OptimizerNode(Node):
         self.front = publisher(self, topics.OPTIMIZER_FRONT)
         self.done = publisher(self, topics.OPTIMIZER_DONE)
         self.bar = ProgressBar()
+        self.objectives: tuple[str, ...] = ()
+        """The study's objective columns: what the front's columns are."""
 
     def config(self) -> StudyConfig:
         name = self.get_parameter("config").value
@@ -69,9 +71,10 @@ class OptimizerNode(Node):
             values["hypervolume"] = f"{p.hypervolume:.6g}"
             rows = p.front.tolist() if p.front is not None else []
             message = Float64MultiArray(data=[v for row in rows for v in row])
+            k = len(self.objectives)
             message.layout.dim = [
-                MultiArrayDimension(label="designs", size=len(rows), stride=2 * len(rows)),
-                MultiArrayDimension(label="a_v_m_s2,nt_kn", size=2, stride=2),
+                MultiArrayDimension(label="designs", size=len(rows), stride=k * len(rows)),
+                MultiArrayDimension(label=",".join(self.objectives), size=k, stride=k),
             ]
             self.front.publish(message)
         status = DiagnosticStatus(
@@ -86,6 +89,7 @@ class OptimizerNode(Node):
 
     def run_study(self) -> Path:
         config = self.config()
+        self.objectives = config.objective_columns
         out = Path(self.get_parameter("out").value or f"bags/study_{config.name}")
         study = Study(config, out, progress=self.publish, note=self.bar.note)
         dask = self.get_parameter("dask").value or None

@@ -35,6 +35,7 @@ from xt28_common.ranges import check_fields, ranged
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import ControlGains
 from xt28_control.laws import LAWS
+from xt28_opt.metric_columns import STUDY_COLUMNS
 from xt28_opt.study.design_space import DesignSpace
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.model.params import LimitParams, MachineParams, load_params
@@ -45,10 +46,12 @@ from xt28_sim.run.run_status import RunStatus
 from xt28_sim.run.runner import RunConfig, RunResult, Simulator
 
 OBJECTIVES = ("a_v_m_s2", "nt_kn")
+"""The study's two objectives: columns of `STUDY_COLUMNS`."""
 TRAVEL = "stroke_used"
 """The optional third objective: the suspension's working space (share of the stroke used)."""
-OBJECTIVE_COLUMNS = {"a_v": "a_v_m_s2", "nt_n": "nt_kn", "travel": TRAVEL}
-"""What a study config's `objectives` may name, and the table column each is."""
+OBJECTIVE_COLUMNS = {STUDY_COLUMNS[c].key: c for c in OBJECTIVES} | {"travel": TRAVEL}
+"""What a study config's `objectives` may name (a run record's metric, or travel), and the
+table column each is."""
 CONSTRAINTS = ("tip", "wheel_load", "actuator", "payload", "side_slope")
 FAILED_OBJECTIVES = (1e3, 1e4)
 """Objectives given to a run without metrics (never compared: it is infeasible)."""
@@ -214,10 +217,8 @@ def scores(results: dict, machine_limits: LimitParams, limits: ConstraintLimits)
     return {
         "status": results["status"],
         "reason": reason,
-        **dict(zip(OBJECTIVES, (results["a_v"], results["nt_n"] / 1e3), strict=True)),
+        **{column: metric.of(results) for column, metric in STUDY_COLUMNS.items()},
         **dict(zip((f"g_{c}" for c in CONSTRAINTS), constraints, strict=True)),
-        "vdv_m_s175": results["vdv_max_unfactored"],
-        "stroke_used": results["stroke_used_fraction"],
     }
 
 
@@ -232,6 +233,5 @@ def failed(status: str, reason: str) -> dict:
         "reason": reason,
         **dict(zip(OBJECTIVES, FAILED_OBJECTIVES, strict=True)),
         **{f"g_{c}": 1.0 for c in CONSTRAINTS},
-        "vdv_m_s175": float("nan"),
-        "stroke_used": float("nan"),
+        **{column: float("nan") for column in STUDY_COLUMNS if column not in OBJECTIVES},
     }

@@ -30,6 +30,7 @@ from xt28_metrics.report import a_w_by_direction
 from xt28_metrics.vibration import MIN_DURATION_S
 from xt28_opt.calibration.targets import load_targets, shipped_targets
 from xt28_opt.evaluators import Evaluator
+from xt28_opt.metric_columns import TABLE1_METRICS, TARGET_METRICS
 from xt28_opt.optimizer import Optimization, OptimizationResult, Progress
 from xt28_opt.study import bag_budget
 from xt28_opt.study.config import SYSTEMS, StudyConfig
@@ -352,13 +353,11 @@ def table1(result: StudyResult) -> dict:
         out[terrain] = {}
         for system, v in systems.items():
             r = v.report
+            metrics = [(name, r.get(key)) for name, key in TABLE1_METRICS.items()]
             entry = {
-                "nt_n": r.get("nt_n"),
-                "a_v": r.get("a_v"),
+                **dict(metrics[:2]),  # Nt and a_v, then a_w by axis (the file's order)
                 "a_w": a_w_by_direction(r),
-                "vdv_max_unfactored": r.get("vdv_max_unfactored"),
-                "vdv_max_factored": r.get("vdv_max_factored"),
-                "vdv_8h": r.get("vdv_exposure"),
+                **dict(metrics[2:]),
                 "status": v.status,
                 "directive_2002_44": directive_status(r),
                 "parameters": v.values,
@@ -414,8 +413,8 @@ def front_constraints(result: StudyResult) -> dict:
     return out
 
 
-COMPARED = {"nt_kn": "nt_n", "a_v": "a_v", "vdv": "vdv_max_unfactored", "vdv_8h": "vdv_8h"}
-"""The paper's Table 1 columns (`targets.METRICS`) and Table 1's keys (Nt: ours in N)."""
+TABLE1_KEY = {key: name for name, key in TABLE1_METRICS.items()}
+"""A run record's metric -> its key in Table 1."""
 
 
 def paper_comparison(rows: dict) -> dict:
@@ -432,15 +431,15 @@ def paper_comparison(rows: dict) -> dict:
         return {}
 
     def value(system: str, column: str) -> float | None:
-        key = COMPARED[column]
-        v = ours[system].get(key)
-        return None if v is None else v / (1e3 if key == "nt_n" else 1.0)
+        metric = TARGET_METRICS[column]
+        v = ours[system].get(TABLE1_KEY[metric.key])
+        return None if v is None else v / metric.scale
 
     systems = [s for s in paper["systems"] if s in ours]
     out: dict = {"terrain": paper["terrain"], "systems": {}, "order": {}}
     for system in systems:
         entry: dict = {}
-        for column in COMPARED:
+        for column in TARGET_METRICS:
             mine, theirs = value(system, column), paper["systems"][system][column]
             entry[column] = {"ours": mine, "paper": theirs}
             if system != REFERENCE and column != "vdv_8h":
