@@ -1,6 +1,6 @@
 """The force-element seam: what acts about the machine's joints besides gravity and the tyres.
 
-An element adds a torque about each of the six arm pivots from their angles and rates (in the
+An element adds a torque about each arm pivot (one per corner) from their angles and rates (in the
 step's state row, `plant_states`) and the controller's held command, keeping whatever state its
 hardware has. Its per-step work is compiled: its arrays are its `data`, a NamedTuple whose class
 it registers with its kernel in `KERNELS`, and compiled code calls
