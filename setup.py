@@ -42,8 +42,15 @@ setup(
     ],
     extras_require={
         "ros": ROS_WHEELS,
-        # import-linter: the layer contracts (.importlinter)
-        "dev": ["pytest>=8", "pytest-xdist>=3.5", "ruff>=0.6", "import-linter>=2.17"],
+        # import-linter: the layer contracts (.importlinter); urdfdom-py: ROS's own URDF parser
+        # (urdf_parser_py), which checks the robot model `xt28 urdf` writes independently of it
+        "dev": [
+            "pytest>=8",
+            "pytest-xdist>=3.5",
+            "ruff>=0.6",
+            "import-linter>=2.17",
+            "urdfdom-py>=1.2",
+        ],
     },
     zip_safe=False,  # numba caches compiled code beside the sources
     maintainer="xt28 developers",

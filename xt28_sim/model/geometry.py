@@ -117,6 +117,19 @@ class Geometry:
         """The machine's weight shared equally by its wheels."""
         return self.total_mass_kg * G_M_S2 / self.corners.count
 
+    def arm_inertia_kg_m2(self) -> list[float]:
+        """An arm's principal moments about its centre of mass (arm frame x, y, z): a slender
+        bar of the arm's length, 0.15 m radius of gyration about its own axis."""
+        m, length = self.params.mass.arm_kg, self.params.geometry.arm_length_m
+        return [m * 0.15**2, m * length**2 / 12.0, m * length**2 / 12.0]
+
+    def wheel_inertia_kg_m2(self) -> list[float]:
+        """A wheel's principal moments (x, spin about y, z): its spin inertia, and about a
+        diameter half of it plus the tyre's width as a slab."""
+        m, spin = self.params.mass, self.params.mass.wheel_spin_inertia_kg_m2
+        tilt = 0.5 * spin + m.wheel_kg * self.params.tire.width_m**2 / 12.0
+        return [tilt, spin, tilt]
+
     def pivots_m(self) -> np.ndarray:
         """(corners, 3) the arm pivots, machine axes at the designed ride height."""
         height = np.full(self.corners.count, self.params.geometry.pivot_height_m)

@@ -201,15 +201,12 @@ class XT28Plant:
             linkJointAxis=link["axis"],
             physicsClientId=c,
         )
-        m = p.mass
-        arm_inertia = [m.arm_kg * 0.15**2, m.arm_kg * length**2 / 12.0, m.arm_kg * length**2 / 12.0]
-        spin = m.wheel_spin_inertia_kg_m2
-        tilt = 0.5 * spin + m.wheel_kg * p.tire.width_m**2 / 12.0
+        arm_inertia, wheel_inertia = g.arm_inertia_kg_m2(), g.wheel_inertia_kg_m2()
         # One setting per call: pybullet silently drops localInertiaDiagonal when it shares a
         # changeDynamics call with linearDamping, angularDamping or maxJointVelocity.
         settings = [(-1, {"localInertiaDiagonal": list(moments)})]
         for j in arms + wheels:
-            inertia = arm_inertia if j in arms else [tilt, spin, tilt]
+            inertia = arm_inertia if j in arms else wheel_inertia
             settings += [
                 (j, {"localInertiaDiagonal": inertia}),
                 (j, {"jointDamping": 0.0}),
@@ -279,8 +276,8 @@ class XT28Plant:
             pybullet.GEOM_BOX,
             halfExtents=[0.5 * p.geometry.arm_length_m, 0.1, 0.08],
             visualFramePosition=[0.5 * d[0], 0.0, 0.5 * d[1]],
-            visualFrameOrientation=pybullet.getQuaternionFromEuler(
-                [0, self.geometry.theta0_rad, 0]
+            visualFrameOrientation=pybullet.getQuaternionFromEuler(  # along the arm
+                [0, -self.geometry.theta0_rad, 0]
             ),
             rgbaColor=[0.3, 0.3, 0.35, 1],
             physicsClientId=c,
