@@ -23,7 +23,7 @@ from pathlib import Path
 import numba
 from numba.core import event
 from numba.core.errors import TypingError
-from numba.extending import overload
+from numba.extending import overload, register_jitable
 
 from xt28_sim.model.kernel_sources import kernel_digest
 
@@ -45,6 +45,10 @@ JIT_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 compiled = numba.njit(**JIT_OPTIONS)
 """Decorator of a per-step kernel: no Python objects, cached on disk, IEEE division (a zero
 divisor gives inf or NaN, as numpy does, and no check per division)."""
+jitable = register_jitable
+"""Decorator of a small helper that Python and kernels both call (the layouts' index
+arithmetic): plain Python from Python, so no cached kernel is loaded for it (some 0.2 s each on
+a process's first call), and compiled into each kernel that calls it."""
 
 
 def seam(verb, what: str) -> dict:

@@ -25,7 +25,7 @@ from pathlib import Path
 PACKAGES = ("xt28_sim", "xt28_control")
 """The packages that may hold kernels (their `ros` nodes aside, which never do)."""
 
-KERNEL_MARKERS = frozenset({"compiled", "seam"})
+KERNEL_MARKERS = frozenset({"compiled", "seam", "jitable"})
 """The names (of `xt28_sim.model.compiled`) that make a module a kernel module: used as a
 decorator or called."""
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_sim.model.compiled import compiled
+from xt28_sim.model.compiled import jitable
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,7 @@ then a block of one value per corner for each corner reading."""
 ARM_ANGLES, ARM_RATES = range(len(CORNER_READINGS))
 
 
-@compiled
+@jitable
 def reading_at(block: int, corners: int) -> int:
     """Where a corner reading's block starts in the readings of a machine of `corners` corners."""
     return IMU_SIZE + block * corners
@@ -108,7 +108,7 @@ def reading_size(corners: int) -> int:
     return IMU_SIZE + len(CORNER_READINGS) * corners
 
 
-@compiled
+@jitable
 def reading_corners(size: int) -> int:
     """The corners of a machine whose readings are `size` values long."""
     return (size - IMU_SIZE) // len(CORNER_READINGS)

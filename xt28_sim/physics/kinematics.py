@@ -17,7 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from xt28_sim.model.compiled import compiled
+from xt28_sim.model.compiled import compiled, jitable
 from xt28_sim.model.quaternion import rotation
 from xt28_sim.physics import plant_states as columns
 
@@ -33,13 +33,13 @@ NORMAL = FORCE_POINT.stop
 FORCE_COLUMNS = NORMAL + 1
 
 
-@compiled
+@jitable
 def hub_torque_at(corners):
     """Where the hub torques start in the load array: after a pivot torque per corner."""
     return corners
 
 
-@compiled
+@jitable
 def base_force_at(corners):
     """Where the base force starts in the load array: after a pivot and a hub torque per corner;
     the base torque follows it."""

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from xt28_sim.model.compiled import compiled
+from xt28_sim.model.compiled import jitable
 
 BASE_POSITION = slice(0, 3)
 """Centre of mass of the sprung body."""
@@ -34,7 +34,7 @@ ARM_ANGLE, ARM_RATE, WHEEL_SPEED, CYLINDER_FORCE, NORMAL_LOAD, COMMAND = range(l
 """The per-corner blocks, in row order (`corner_column` says where each starts)."""
 
 
-@compiled
+@jitable
 def corner_column(block: int, corners: int) -> int:
     """The first column of a per-corner block in the rows of a machine of `corners` corners."""
     return BASE_WIDTH + block * corners
