@@ -24,7 +24,11 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <exec_depend>python3-pybullet</exec_depend>
+  <exec_depend>python3-pybullet-pip</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- No rosdep key exists for mcap, pymoo, distributed (Dask), zstandard or lz4:
+       README.md, "On a machine with ROS 2 Jazzy from apt", says how to install them. -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>urdfdom_py</test_depend>

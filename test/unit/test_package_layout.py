@@ -8,10 +8,6 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-REQUIRED_EXEC_DEPENDS = {"lifecycle_msgs", "rcl_interfaces",
-    "rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "rosgraph_msgs", "std_srvs",
-    "diagnostic_msgs", "python3-numpy", "python3-scipy", "python3-yaml", "python3-pybullet",
-}  # fmt: skip
 
 
 def test_package_xml_is_format_3_ament_python():
@@ -19,7 +15,7 @@ def test_package_xml_is_format_3_ament_python():
     assert root.tag == "package" and root.get("format") == "3"
     assert root.findtext("name") == "xt28"
     assert root.find("export/build_type").text == "ament_python"
-    assert {e.text for e in root.findall("exec_depend")} >= REQUIRED_EXEC_DEPENDS
+    # Its dependencies against what the code imports: test_package_manifest.
 
 
 def test_scripts_install_under_lib_xt28_for_ros2_run():
