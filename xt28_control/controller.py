@@ -35,7 +35,7 @@ from xt28_control.laws import STRATEGIES, allocation_matrix, gain_vector, law, t
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.controller_interface import CONTROLLERS, Command, ControllerContext
 from xt28_sim.model.params import MachineParams
-from xt28_sim.model.signals import ARM_RATES, SensorReadings, reading_at
+from xt28_sim.model.signals import ARM_RATES, SensorReadings, corner_readings
 from xt28_sim.model.suspension_kinds import (
     ACTIVE,
     COMMANDED,
@@ -169,9 +169,8 @@ def control_step(d, values, command):
     e = d.estimator
     estimate(values, e)
     law(e.corners, e.chassis, d.gains, d.terms, d.share, d.vertical)
-    n = d.last.shape[0]
-    rates = reading_at(ARM_RATES, n)
-    realise(d.realisation, d.vertical, e.corners, values[rates : rates + n], d.last)
+    rates = corner_readings(values, ARM_RATES, d.last.shape[0])
+    realise(d.realisation, d.vertical, e.corners, rates, d.last)
     command[:] = d.last
     return True
 

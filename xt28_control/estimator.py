@@ -95,11 +95,8 @@ def estimate(values, d):
     table, dt, leak = d.table, d.dt, d.leak
     arm_length, arm_angle, corners, chassis = d.arm_length_m, d.arm_angle_rad, d.corners, d.chassis
     n = corners.shape[0]
-    at, rate_at = (
-        signals.reading_at(signals.ARM_ANGLES, n),
-        signals.reading_at(signals.ARM_RATES, n),
-    )
-    q, q_rate = values[at : at + n], values[rate_at : rate_at + n]
+    q = signals.corner_readings(values, signals.ARM_ANGLES, n)
+    q_rate = signals.corner_readings(values, signals.ARM_RATES, n)
     f, w = values[signals.SPECIFIC_FORCE], values[signals.ANGULAR_RATE]
     quat = values[signals.ORIENTATION]
     m = rotation(quat / math.sqrt(quat[0] ** 2 + quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2))

@@ -16,7 +16,7 @@ from xt28_control.controller import SuspensionController
 from xt28_control.gains import ControlGains
 from xt28_opt.calibration.features import features
 from xt28_opt.calibration.measurement import MeasurementObserver
-from xt28_opt.calibration.targets import METRICS
+from xt28_opt.metric_columns import TARGET_METRICS
 from xt28_sim.io.run_recorder import RunBagRecorder
 from xt28_sim.run.options import RunOptions, bag_set_up
 from xt28_sim.run.run_status import RunStatus
@@ -68,7 +68,7 @@ def evaluate(task: RunTask) -> dict:
     out = {
         "status": result.status,
         "error": result.record().get("error", ""),
-        "metrics": {name: metric.of(result.report) for name, metric in METRICS.items()},
+        "metrics": {name: metric.of(result.report) for name, metric in TARGET_METRICS.items()},
         "features": None,
     }
     if task.signals and result.status == RunStatus.FINISHED:

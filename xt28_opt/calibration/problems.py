@@ -15,7 +15,8 @@ import numpy as np
 from xt28_opt.calibration.evaluation import RunTask
 from xt28_opt.calibration.features import Features, residuals
 from xt28_opt.calibration.measurement import SIGNALS, Measurement
-from xt28_opt.calibration.targets import METRICS, TargetRun
+from xt28_opt.calibration.targets import TargetRun
+from xt28_opt.metric_columns import TARGET_METRICS
 from xt28_sim.run.run_status import RunStatus
 
 FAILED_RESIDUAL = 1e3
@@ -114,7 +115,7 @@ class TargetsProblem(CalibrationProblem):
 
     def tick_label(self, residual: str) -> str:
         metric = residual.split(" ")[-1]
-        return f"{metric}, {METRICS[metric].unit}"
+        return f"{metric}, {TARGET_METRICS[metric].unit}"
 
 
 @dataclass

@@ -22,9 +22,6 @@ from xt28_control.laws import STRATEGIES
 from xt28_opt.metric_columns import TARGET_METRICS
 from xt28_sim.run.options import RunOptions
 
-METRICS = TARGET_METRICS
-"""The metrics a target may give (`metric_columns.TARGET_METRICS`): Nt, the seat's a_v, the
-paper's VDV and the Directive's 8 h VDV; the values it may give are their `bounds`."""
 CONTROLLERS = ("none", *STRATEGIES)
 
 
@@ -103,15 +100,15 @@ def _run(where: str, name: str, value) -> TargetRun:
     controller = typed(where, f"{what}: controller", value.get("controller", "none"), "str")
     if controller not in CONTROLLERS:
         raise InputError(f"{where}: {what}: controller must be one of {', '.join(CONTROLLERS)}")
-    metrics = mapping_of(where, f"{what}: metrics", value.get("metrics") or {}, set(METRICS))
+    metrics = mapping_of(where, f"{what}: metrics", value.get("metrics") or {}, set(TARGET_METRICS))
     if not metrics:
-        raise InputError(f"{where}: {what}: no metrics (known: {', '.join(METRICS)})")
+        raise InputError(f"{where}: {what}: no metrics (known: {', '.join(TARGET_METRICS)})")
     targets = []
     for metric, entry in metrics.items():
         entry = mapping_of(where, f"{what}: {metric}", entry, {"value", "tolerance"})
         target = typed(where, f"{what}: {metric}: value", entry.get("value"), "float")
-        unit = METRICS[metric].unit
-        low, high = METRICS[metric].bounds()
+        unit = TARGET_METRICS[metric].unit
+        low, high = TARGET_METRICS[metric].bounds()
         if not low <= target <= high:
             span = f"at least {low:g}" if math.isinf(high) else f"in [{low:g}, {high:g}]"
             raise InputError(f"{where}: {what}: {metric}: value {target:g} {unit} is impossible: "

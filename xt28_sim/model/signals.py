@@ -104,6 +104,13 @@ def reading_at(block: int, corners: int) -> int:
     return IMU_SIZE + block * corners
 
 
+@jitable
+def corner_readings(values, block: int, corners: int):
+    """The view of a corner reading's block (`ARM_ANGLES`, `ARM_RATES`) in the readings."""
+    at = reading_at(block, corners)
+    return values[at : at + corners]
+
+
 def reading_size(corners: int) -> int:
     return IMU_SIZE + len(CORNER_READINGS) * corners
 

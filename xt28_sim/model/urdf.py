@@ -66,12 +66,11 @@ def _visual(link: ET.Element, shape: str, material: str, xyz=(0.0, 0.0, 0.0),
     ET.SubElement(visual, "material", name=material)
 
 
-def _joint(robot: ET.Element, name: str, kind: str, parent: str, child: str, xyz,
-           rpy=(0.0, 0.0, 0.0)) -> ET.Element:  # fmt: skip
+def _joint(robot: ET.Element, name: str, kind: str, parent: str, child: str, xyz) -> ET.Element:
     joint = ET.SubElement(robot, "joint", name=name, type=kind)
     ET.SubElement(joint, "parent", link=parent)
     ET.SubElement(joint, "child", link=child)
-    _origin(joint, xyz, rpy)
+    _origin(joint, xyz)
     return joint
 
 
@@ -96,8 +95,7 @@ def urdf(geometry: Geometry, name: str = "xt28") -> str:
     reach = length * geometry.arm_direction  # pivot -> wheel centre (x, z) at q = 0
     low, high = geometry.stroke_ends_q_rad()
     _, lever = geometry.cylinder(np.array([0.0]))
-    effort = cylinder_capacity_n(p.cylinder)[0] * abs(float(lever[0]))
-    """The arm's largest torque: the cylinder's push at its static lever."""
+    effort = cylinder_capacity_n(p.cylinder)[0] * abs(float(lever[0]))  # push x static lever
     arm_inertia = np.diag(geometry.arm_inertia_kg_m2())
     wheel_inertia = np.diag(geometry.wheel_inertia_kg_m2())
     # The pitch that lays a box's x axis along the arm: R_y(pitch) x = -arm_direction.

@@ -90,10 +90,8 @@ def controller_values(imu, rows, values):
     n = signals.reading_corners(values.shape[0])
     angles = columns.corner_column(columns.ARM_ANGLE, n)
     rates = columns.corner_column(columns.ARM_RATE, n)
-    at = signals.reading_at(signals.ARM_ANGLES, n)
-    values[at : at + n] = last[angles : angles + n]
-    at = signals.reading_at(signals.ARM_RATES, n)
-    values[at : at + n] = last[rates : rates + n]
+    signals.corner_readings(values, signals.ARM_ANGLES, n)[:] = last[angles : angles + n]
+    signals.corner_readings(values, signals.ARM_RATES, n)[:] = last[rates : rates + n]
     values[signals.SPECIFIC_FORCE] = specific[0, CHASSIS]
     values[signals.ANGULAR_RATE] = rate[0]
     values[signals.ORIENTATION] = quat[0]

@@ -56,8 +56,9 @@ class TerrainProfile:
     def x_end_m(self) -> float:
         return self.x0_m + self.step_m * (self.z_m.shape[0] - 1)
 
-    def along(self, x_m, track: int) -> tuple[np.ndarray, np.ndarray]:
-        """Height and slope dz/dx at x on one track: the linear interpolant of the grid, held
+    def along(self, x_m, track) -> tuple[np.ndarray, np.ndarray]:
+        """Height and slope dz/dx at x on a track (or an array of tracks, broadcast with x):
+        the linear interpolant of the grid, held
         at its end values (zero slope) outside, as the compiled tyres read it
         (`compiled.uniform_lookup`, the same arithmetic)."""
         u = (np.asarray(x_m, dtype=float) - self.x0_m) / self.step_m
@@ -73,9 +74,13 @@ class TerrainProfile:
         """`along`'s height (which 0) or slope (1) under (x, y): the left track's for y > 0,
         the right's for y < 0, their mean on the centreline (a two-track profile knows the
         ground under each side's wheels, nothing between them)."""
-        left, right = self.along(x_m, LEFT)[which], self.along(x_m, RIGHT)[which]
         y = np.asarray(y_m, dtype=float)
-        return np.where(y > 0.0, left, np.where(y < 0.0, right, 0.5 * left + 0.5 * right))
+        value = self.along(x_m, np.where(y > 0.0, LEFT, RIGHT))[which]
+        centre = y == 0.0
+        if not centre.any():
+            return value
+        left, right = self.along(x_m, LEFT)[which], self.along(x_m, RIGHT)[which]
+        return np.where(centre, 0.5 * left + 0.5 * right, value)
 
     def height_m(self, x_m, y_m) -> np.ndarray:
         return self._under(x_m, y_m, 0)
