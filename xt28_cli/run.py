@@ -79,6 +79,7 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
             "bag": str(args.out / "bag"),
             "suspension": options.suspension,
             "commanded": commanded,
+            "lockstep": args.mode == "lockstep",
             "custom_data": json.dumps(
                 {"controller_gains": dataclasses.asdict(DEFAULT_GAINS)} if commanded else {}
             ),

@@ -1,8 +1,9 @@
 """Controller regression: a fresh controller fed a run's recorded inputs must give its commands.
 
 The bag of a controlled run holds what the controller read (chassis/imu and arms/joint_states of
-the step before each control step), what it answered (cylinders/*_command, stamped with that
-step) and its set-up (strategy, gains, suspension, machine parameters) in the custom data.
+the step before each control step), what it answered (cylinders/*_commands, logged at that
+step's stamp, in corner order; contract 1's cylinders/*_command JointState too) and its set-up
+(strategy, gains, suspension, machine parameters) in the custom data.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from xt28_common.errors import BagError
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_sim.io.bag_reader import open_bag
-from xt28_sim.io.messages import read_imu, read_joint_state
+from xt28_sim.io.messages import read_float64_array, read_imu, read_joint_state
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
@@ -73,7 +74,10 @@ def check_controller(
     period = params.numerics.physics_step_s * params.numerics.control_steps
     controller.reset(ControllerContext(suspension, period, params, geometry,
                                        geometry.static_state()))  # fmt: skip
-    wanted = (topics.CHASSIS_IMU.name, topics.ARM_STATES.name, suspension.command_topic.name)
+    command = suspension.command_topic.name
+    if bag.resolve(command) is None and bag.resolve(topics.CONTRACT_1_NAMES[command]):
+        command = topics.CONTRACT_1_NAMES[command]  # a bag of contract 1
+    wanted = (topics.CHASSIS_IMU.name, topics.ARM_STATES.name, command)
     names = {bag.resolve(t): t for t in wanted}
     if None in names:
         missing = [t for t in wanted if not bag.resolve(t)]
@@ -85,6 +89,8 @@ def check_controller(
             imu[message.log_time_ns] = read_imu(message.data)
         elif kind == topics.ARM_STATES.name:
             arms[message.log_time_ns] = read_joint_state(message.data)
+        elif message.type == topics.FLOAT64_ARRAY:
+            commands[message.log_time_ns] = read_float64_array(message.data)[1]
         else:
             commands[message.log_time_ns] = read_joint_state(message.data).effort
     worst, compared = 0.0, 0
@@ -92,7 +98,7 @@ def check_controller(
         i, a = imu[t_ns], arms[t_ns]
         readings = machine_readings(
             t_ns * 1e-9, i.linear_acceleration, i.angular_velocity, i.orientation_xyzw,
-            a.position, a.velocity, a.effort,
+            a.position, a.velocity,
         )  # fmt: skip
         command = controller.step(readings).values
         if t_ns in commands:

@@ -272,26 +272,23 @@ def test_the_node_and_the_bag_check_read_the_machine_s_sensors_alike():
     arm_joints = joint_names("arm", ("fl", "fr", "ml", "mr", "rl", "rr"))
     from xt28_sim.model.signals import machine_readings
 
-    q, rate, force = (
-        [0.01 * k for k in range(6)],
-        [0.1 * k for k in range(6)],
-        [1e3 * k for k in range(6)],
-    )
+    q, rate = [0.01 * k for k in range(6)], [0.1 * k for k in range(6)]
     imu = Imu(orientation=Quaternion(x=0.0, y=0.1, z=0.0, w=0.995),
               angular_velocity=Vector3(x=0.1, y=0.2, z=0.3),
               linear_acceleration=Vector3(x=0.5, y=-0.2, z=9.8))  # fmt: skip
     order = [3, 0, 5, 1, 4, 2]
     arms = JointState(
         name=[arm_joints[i] for i in order], position=[q[i] for i in order],
-        velocity=[rate[i] for i in order], effort=[force[i] for i in order],
+        velocity=[rate[i] for i in order],
     )  # fmt: skip
     arms.header.stamp.sec, arms.header.stamp.nanosec = 12, 500_000_000
     node = readings_from(imu, arms, arm_joints)
     bag = machine_readings(12.5, [0.5, -0.2, 9.8], [0.1, 0.2, 0.3], [0.0, 0.1, 0.0, 0.995],
-                           q, rate, force)  # fmt: skip
+                           q, rate)  # fmt: skip
     for field in dataclasses.fields(SensorReadings):
         np.testing.assert_array_equal(getattr(node, field.name), getattr(bag, field.name))
     assert np.isnan(node.seat_specific_force_m_s2).all() and np.isnan(node.wheel_speed_rad_s).all()
+    assert np.isnan(node.cylinder_force_n).all()  # not the arms' (cylinders/joint_states)
     arms.name = [*arms.name[:5], "arm_xx"]
     assert np.isnan(readings_from(imu, arms, arm_joints).arm_angle_rad).all()
 

@@ -15,7 +15,7 @@ from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Bool
+from std_msgs.msg import Bool, Float64MultiArray
 from std_srvs.srv import Trigger
 
 from xt28_common import topics
@@ -38,9 +38,9 @@ def _stamp_s(header) -> float:
     return header.stamp.sec + header.stamp.nanosec * 1e-9
 
 
-def _safe(message: JointState) -> bool:
+def _safe(message: Float64MultiArray) -> bool:
     """The controller's safe command: mid damping on every cylinder."""
-    return list(message.effort) == [MID_DAMPING] * 6
+    return list(message.data) == [MID_DAMPING] * 6
 
 
 class Rig:
@@ -56,7 +56,7 @@ class Rig:
         self.arms_pub = h.create_publisher(JointState, "arms/joint_states", SENSOR_QOS)
         self.estop_pub = h.create_publisher(Bool, "estop", LATCHED_QOS)
         self.clock_pub = h.create_publisher(Clock, "/clock", 10)
-        self.commands: list[tuple[float, JointState]] = []
+        self.commands: list[tuple[float, Float64MultiArray]] = []
         self.arrivals: list[tuple[float, float, float]] = []  # arms/joint_states as received:
         # (monotonic s, wall s, its stamp s)
         self.diagnostics: list[str] = []
@@ -71,8 +71,8 @@ class Rig:
                 values = {v.key: v.value for v in status.values}
                 self.stamps_ahead += int(values.get("stamps_ahead", 0))
 
-        for topic in ("cylinders/damping_command", "cylinders/force_command"):
-            h.create_subscription(JointState, topic, on_command, SENSOR_QOS)
+        for topic in topics.COMMAND_TOPICS:
+            h.create_subscription(Float64MultiArray, topic.name, on_command, SENSOR_QOS)
         h.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, 10)
 
         def on_arms(message):
@@ -229,9 +229,7 @@ def test_watchdog_and_lockstep_on_sim_time(context):
         start(rig)
         t = rig.sim_steps(100.0, 10)
         answered = [m for _, m in rig.commands if not _safe(m)]
-        assert answered, "no lockstep answers"
-        stamp = answered[-1].header.stamp
-        assert stamp.sec + stamp.nanosec * 1e-9 == pytest.approx(t - 0.02)  # answers that step
+        assert len(answered) == 10, "not one lockstep answer per step"  # each step, once
         stop_sim = t
         for _ in range(10):  # the clock runs on, the sensors are silent
             rig.publish_clock(t)
@@ -318,7 +316,8 @@ def test_lockstep_pairs_the_arms_with_the_imu_sample_of_their_stamp(context):
         imu.header.stamp, imu.orientation.w, imu.linear_acceleration.z = stamp, 1.0, 9.81
         rig.imu_pub.publish(imu)
         assert rig.spin(1.0, until=lambda: len(rig.commands) > answered)
-        assert rig.commands[-1][1].header.stamp == stamp
+        rig.spin(0.1)
+        assert len(rig.commands) == answered + 1  # that step's answer, once
     finally:
         rig.close()
 
@@ -433,8 +432,8 @@ def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_s
     last_monotonic, last_wall, _ = rig.arrivals[-1]
     tripped = [(t, m) for t, m in rig.commands if t > last_monotonic and _safe(m)]
     assert tripped, "no safe command after the sensors stopped"
-    at, message = tripped[0]  # it carries the stamp of the data the controller held last
-    data_age_at_trip = last_wall + (at - last_monotonic) - _stamp_s(message.header)
+    at, _ = tripped[0]  # the age then of the data the controller held last: the last sent
+    data_age_at_trip = last_wall + (at - last_monotonic) - rig.arrivals[-1][2]
     assert data_age_at_trip <= watchdog + period + 0.01, data_age_at_trip
     periods = (time.monotonic() - began) / 1.0  # the diagnostics period set above
     diagnostics = rig.diagnostics  # every status message the node sent, start to end

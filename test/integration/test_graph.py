@@ -7,13 +7,14 @@ import time
 import numpy as np
 import pytest
 import rclpy
+from geometry_msgs.msg import WrenchStamped
 from mcap.reader import make_reader
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Float64MultiArray, String
 
 from xt28_cli.main import main
 from xt28_common.ros.contract import qos_profile
@@ -55,7 +56,7 @@ def test_lockstep_graph_matches_simulate_and_records_the_same_bag(tmp_path):
     for topic in ours:
         assert theirs[topic] == ours[topic], topic  # decoded values, stamps and log times
     assert len(theirs["/seat/imu"]) == 2 * SEAT_HZ
-    assert len(theirs["/cylinders/force_command"]) == round(2.0 / CONTROL_PERIOD_S) - 1
+    assert len(theirs["/cylinders/force_commands"]) == round(2.0 / CONTROL_PERIOD_S) - 1
     meta = read_metadata(tmp_path / "graph/bag")
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "l_egh"
@@ -103,11 +104,11 @@ def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
     assert result["wall_time_s"] >= 1.9
     bag = decode_run_bag(tmp_path / "bag")
     assert len(bag["/seat/imu"]) == 2 * SEAT_HZ
-    assert 200 <= len(bag["/cylinders/damping_command"]) <= 700  # its own timer, not lockstep
+    assert 200 <= len(bag["/cylinders/damping_commands"]) <= 700  # its own timer, not lockstep
     custom = read_metadata(tmp_path / "bag")["custom_data"]
     counts = result["commands"]  # every step's answer accounted for, in the result and the bag
     assert counts["answered_steps"] == round(2.0 / CONTROL_PERIOD_S) - 1
-    assert counts["on_time"] + counts["late"] + counts["missing"] == counts["answered_steps"]
+    assert counts["on_time"] + counts["missing"] == counts["answered_steps"]  # by arrival
     assert counts["on_time"] > 0.25 * counts["answered_steps"]
     assert json.loads(custom["commands"]) == counts
     # How many answers miss their step depends on how fast this machine runs the two nodes'
@@ -125,7 +126,7 @@ def test_faulty_sensors_reach_the_controller_and_the_run_goes_on(tmp_path):
     assert main(args) == 0
     assert json.loads((tmp_path / "metrics.json").read_text())["status"] == "finished"
     bag = decode_run_bag(tmp_path / "bag")
-    commands, imus = bag["/cylinders/force_command"], bag["/chassis/imu"]
+    commands, imus = bag["/cylinders/force_commands"], bag["/chassis/imu"]
     assert len(commands) == len(imus) and 300 < len(imus) < 450  # a fifth dropped
     assert len(bag["/seat/imu"]) == 2 * SEAT_HZ  # the metrics' sensors are not faulted
 
@@ -188,19 +189,17 @@ def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
         ok, message = rig.sim.reset()
         assert ok, message
         ok, message = rig.sim.start()
-        assert not ok and "no controller publishes on cylinders/force_command" in message
+        assert not ok and "no controller publishes on cylinders/force_commands" in message
         answered = []
-        commands = rig.harness.create_publisher(JointState, "cylinders/force_command", 10)
+        commands = rig.harness.create_publisher(Float64MultiArray, "cylinders/force_commands", 10)
 
         def answer(arms):  # answers ten steps, then falls silent
             if len(answered) < 10:
                 answered.append(arms.header.stamp)
-                commands.publish(JointState(header=arms.header, name=["c"] * 6,
-                                            position=[0.0] * 6, velocity=[0.0] * 6,
-                                            effort=[0.0] * 6))  # fmt: skip
+                commands.publish(Float64MultiArray(data=[0.0] * 6))
 
         rig.harness.create_subscription(JointState, "arms/joint_states", answer, 10)
-        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_command") > 0)
+        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_commands") > 0)
         assert rig.sim.start()[0]
         assert rig.spin(lambda: rig.results and rig.recorder.closed)
         result = json.loads(rig.results[-1].data)
@@ -209,35 +208,32 @@ def test_lockstep_without_commands_fails_clearly_and_keeps_the_bag(tmp_path):
         assert f"no command for the step at t = {stalled:.3f} s within 0.3 s" in result["failure"]
         meta = read_metadata(tmp_path / "bag")
         assert meta["custom_data"]["status"] == "failed"
-        assert (
-            decode_run_bag(tmp_path / "bag")["/cylinders/force_command"][9][1].effort == (0.0,) * 6
-        )
+        assert decode_run_bag(tmp_path / "bag")["/cylinders/force_commands"][9][1][1] == (0.0,) * 6
     finally:
         rig.close()
 
 
 def test_a_command_on_another_kind_s_topic_is_never_taken(tmp_path, capfd):
-    """An active run takes forces: damping commands (another unit), stamped right, are ignored
-    with a warning, and the lockstep run fails for want of a force command."""
+    """An active run takes forces: damping commands (another unit), sent as answers, are
+    ignored with a warning, and the lockstep run fails for want of a force command."""
     rig = SimRig(tmp_path)
     try:
         assert rig.sim.reset()[0]
-        damping = rig.harness.create_publisher(JointState, "cylinders/damping_command", 10)
-        rig.harness.create_publisher(JointState, "cylinders/force_command", 10)  # never sends
+        damping = rig.harness.create_publisher(Float64MultiArray, "cylinders/damping_commands", 10)
+        rig.harness.create_publisher(Float64MultiArray, "cylinders/force_commands", 10)  # silent
 
         def answer(arms):
-            damping.publish(JointState(header=arms.header, name=["c"] * 6, position=[0.0] * 6,
-                                       velocity=[0.0] * 6, effort=[3e4] * 6))  # fmt: skip
+            damping.publish(Float64MultiArray(data=[3e4] * 6))
 
         rig.harness.create_subscription(JointState, "arms/joint_states", answer, 10)
-        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_command") > 0)
+        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_commands") > 0)
         assert rig.sim.start()[0]
         assert rig.spin(lambda: rig.results and rig.recorder.closed)
         result = json.loads(rig.results[-1].data)
         assert result["status"] == "failed" and "no command for the step" in result["failure"]
-        assert result["published"]["cylinders/force_command"] == 0
+        assert result["published"]["cylinders/force_commands"] == 0
         err = capfd.readouterr().err
-        assert "cylinders/damping_command: command ignored: this run's active suspension" in err
+        assert "cylinders/damping_commands: command ignored: this run's active suspension" in err
     finally:
         rig.close()
 
@@ -247,18 +243,16 @@ def test_commands_not_finite_or_beyond_the_actuator_are_refused_limited_and_flag
     rig = SimRig(tmp_path)
     try:
         assert rig.sim.reset()[0]
-        commands = rig.harness.create_publisher(JointState, "cylinders/force_command", 10)
+        commands = rig.harness.create_publisher(Float64MultiArray, "cylinders/force_commands", 10)
         sent = []
 
         def answer(arms):  # NaN for five steps, then 1e12 N for five, then nothing asked
             value = float("nan") if len(sent) < 5 else (1e12 if len(sent) < 10 else 0.0)
             sent.append(value)
-            commands.publish(JointState(header=arms.header, name=["c"] * 6,
-                                        position=[0.0] * 6, velocity=[0.0] * 6,
-                                        effort=[value] * 6))  # fmt: skip
+            commands.publish(Float64MultiArray(data=[value] * 6))
 
         rig.harness.create_subscription(JointState, "arms/joint_states", answer, 10)
-        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_command") > 0)
+        assert rig.spin(lambda: rig.sim.count_publishers("cylinders/force_commands") > 0)
         assert rig.sim.start()[0]
         assert rig.spin(lambda: rig.results and rig.recorder.closed, seconds=60.0)
         result = json.loads(rig.results[-1].data)
@@ -326,8 +320,8 @@ def test_start_waits_until_the_simulator_and_the_recorder_see_each_other(tmp_pat
                                      Parameter("suspension", value="passive")])  # fmt: skip
         ready = rig.recorder._on_ready(request, Trigger.Response())
         assert ready.success, ready.message  # the simulator publishes all of a passive run's
-        extra = rig.harness.create_subscription(JointState, "truth/wheel_loads", lambda m: None,
-                                                qos_profile(topics.BLOCK_QOS))  # fmt: skip
+        extra = rig.harness.create_subscription(WrenchStamped, "truth/wheel_loads", lambda m: None,
+                                                qos_profile(topics.LOADS_QOS))  # fmt: skip
         started = [False]
 
         def start():

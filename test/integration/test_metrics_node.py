@@ -1,5 +1,5 @@
-"""The metrics node takes the wheels its messages name, any number of them, and leaves out a
-message it cannot use without stopping."""
+"""The metrics node takes the wheels its messages name (a WrenchStamped per wheel, by frame), any
+number of them, and leaves out a message it cannot use without stopping."""
 
 from __future__ import annotations
 
@@ -7,9 +7,10 @@ import math
 
 import pytest
 import rclpy
-from sensor_msgs.msg import Imu, JointState
+from geometry_msgs.msg import WrenchStamped
+from sensor_msgs.msg import Imu
 
-from xt28_common.topics import joint_names
+from xt28_common.topics import load_frame
 from xt28_metrics.ros.metrics_node import MetricsNode
 
 pytestmark = pytest.mark.live
@@ -33,8 +34,20 @@ def _stamped(m, t_s: float):
     return m
 
 
-def _loads(names, loads, t_s=0.0):
-    return _stamped(JointState(name=list(names), effort=[float(v) for v in loads]), t_s)
+def _load(frame, load, t_s=0.0):
+    m = _stamped(WrenchStamped(), t_s)
+    m.header.frame_id, m.wrench.force.z = frame, float(load)
+    return m
+
+
+def _loads(corners, loads, t_s=0.0):
+    """One instant's messages: a wheel each, in its load frame."""
+    return [_load(load_frame(c), v, t_s) for c, v in zip(corners, loads, strict=True)]
+
+
+def _send(handler, messages):
+    for m in messages:
+        handler(m)
 
 
 def _seat(t_s):
@@ -45,13 +58,13 @@ def _seat(t_s):
 
 
 def test_the_wheels_are_those_the_messages_name(node):
-    names = joint_names("wheel", WHEELS)
     static = [40e3 + 1e3 * j for j in range(len(WHEELS))]
-    node._on_static(_loads(names, static))
+    _send(node._on_static, _loads(WHEELS[::-1], static[::-1]))  # in any order: by frame
     for i in range(2 * FS_HZ):
         t = i / FS_HZ
         node._on_seat(_seat(t))
-        node._on_loads(_loads(names, [s + 500.0 * math.sin(t) for s in static], t))
+        _send(node._on_loads, _loads(WHEELS, [s + 500.0 * math.sin(t) for s in static], t))
+    node._stream(node._instants.flush())
     report = node._report()
     assert tuple(report["wheels"]) == WHEELS
     assert report["nt_reference"] == "static wheel loads"
@@ -59,18 +72,17 @@ def test_the_wheels_are_those_the_messages_name(node):
 
 
 @pytest.mark.parametrize(
-    "message",
+    "messages",
     [
-        _loads(joint_names("wheel", WHEELS[:6]), [40e3] * 6),  # other wheels than the first
-        _loads(joint_names("wheel", WHEELS), [40e3] * 7),  # a load short
-        _loads(["a1", "a2", "b1", "b2", "c1", "c2", "d1", "d2"], [40e3] * 8),  # not wheel_<corner>
+        _loads(WHEELS[:6], [40e3] * 6, 0.001),  # an instant of other wheels than the first's
+        [*_loads(WHEELS, [40e3] * 8, 0.001), _load(load_frame("a1"), 4e4, 0.001)],  # one twice
+        [_load("a1", 4e4, 0.001)],  # a frame that is not wheel_<corner>_load
     ],
 )
-def test_a_message_it_cannot_use_is_left_out_with_an_error(node, message, capfd):
-    names = joint_names("wheel", WHEELS)
-    node._on_loads(_loads(names, [40e3] * 8, 0.0))
-    node._on_loads(message)
-    node._on_loads(_loads(names, [40e3] * 8, 0.002))
-    assert node.live.wheel_samples == 2
+def test_a_message_it_cannot_use_is_left_out_with_an_error(node, messages, capfd):
+    _send(node._on_loads, _loads(WHEELS, [40e3] * 8, 0.0))
+    _send(node._on_loads, messages)
+    _send(node._on_loads, _loads(WHEELS, [40e3] * 8, 0.002))
+    assert node.live.wheel_samples == 2 + (len(messages) == 9)  # of the bad, the repeat alone
     assert node.live.wheel_names == WHEELS
     assert "truth/wheel_loads: message left out" in capfd.readouterr().err

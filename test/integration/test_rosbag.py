@@ -147,7 +147,14 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
     }
     # the controller reads the step before each control step: all but the first
     assert counts["/seat/imu"] == 6 * SEAT_HZ and counts["/arms/joint_states"] == 6 * CONTROL_HZ - 1
-    assert counts["/truth/chassis_pose"] == counts["/truth/wheel_loads"] == 6 * CONTROL_HZ
+    assert counts["/truth/odometry"] == counts["/joint_states"] == counts["/tf"] == 6 * CONTROL_HZ
+    assert counts["/truth/wheel_loads"] == 6 * 6 * CONTROL_HZ  # a message per wheel
+    assert (
+        counts["/cylinders/joint_states"]
+        == counts["/cylinders/damping_commands"]
+        == 6 * CONTROL_HZ - 1
+    )
+    assert meta["custom_data"]["contract"] == "2"
     assert meta["custom_data"]["status"] == "finished"
     assert json.loads(meta["custom_data"]["run"])["controller"] == "egh"
     store = get_typestore(Stores.ROS2_JAZZY)
@@ -158,8 +165,9 @@ def test_simulate_records_its_run_and_the_bag_gives_back_its_metrics(tmp_path, c
             decoded.setdefault(connection.topic, store.deserialize_cdr(raw, connection.msgtype))
     assert decoded["/seat/imu"].header.frame_id == "seat_imu"
     assert decoded["/seat/imu"].linear_acceleration.z == pytest.approx(9.81, rel=0.05)
-    assert decoded["/truth/wheel_loads"].name[0] == "wheel_fl"
-    assert decoded["/truth/wheel_loads"].effort[0] == pytest.approx(34050, rel=0.05)
+    assert decoded["/truth/wheel_loads"].header.frame_id == "wheel_fl_load"
+    assert decoded["/truth/wheel_loads"].wrench.force.z == pytest.approx(34050, rel=0.05)
+    assert min(decoded["/cylinders/damping_commands"].data) > 0.0
     assert main(["metrics", str(tmp_path / "nothing.mcap")]) == 2
 
 
@@ -232,7 +240,9 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path, capsys):
         time.sleep(0.5)  # discovery
         replay(player, out / "bag", rate=2.0)
         deadline = time.monotonic() + 10.0
-        while node.live.seat_samples < 3 * SEAT_HZ and time.monotonic() < deadline:
+        while (node.live.seat_samples, node.live.wheel_samples) != (3 * SEAT_HZ, 3 * CONTROL_HZ):
+            if time.monotonic() > deadline:
+                break
             time.sleep(0.05)
         assert (node.live.seat_samples, node.live.wheel_samples) == (3 * SEAT_HZ, 3 * CONTROL_HZ)
         assert client.wait_for_service(timeout_sec=5.0)

@@ -6,6 +6,7 @@ import pytest
 
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import load_params
+from xt28_sim.physics import plant_states
 from xt28_sim.physics.drives import DRIVES
 from xt28_sim.run.drop_test import drop_test, rig_params
 from xt28_sim.run.runner import RunConfig, Simulator
@@ -256,7 +257,7 @@ def test_the_compiled_c_api_loop_steps_as_the_python_api_does_to_the_bit(
             for plant in (c_api, python_api):
                 plant.advance(held, n)
         a, b = (plant.take_states().rows for plant in (c_api, python_api))
-        assert a.shape == (515, 49) and np.ptp(a[:, 2]) > 0.002
+        assert a.shape == (515, plant_states.width(6)) and np.ptp(a[:, 2]) > 0.002
         np.testing.assert_array_equal(a, b)
         assert c_api.bump_stop_contacts == python_api.bump_stop_contacts
     finally:

@@ -139,3 +139,49 @@ def test_a_block_of_messages_has_each_message_s_bytes():
         for i in range(n):
             one = layout.one(int(sec[i]), int(nanosec[i]), *(v[i].tolist() for v in values))
             assert block[i].tobytes() == one
+
+
+def test_the_contract_s_new_layouts_are_what_rclpy_reads_and_rosbags_writes():
+    """WrenchStamped, Odometry, Float64MultiArray and a JointState of chosen fields against
+    rclpy; TFMessage (not in the PyPI wheels) byte for byte against rosbags."""
+    import numpy as np
+    from geometry_msgs.msg import WrenchStamped
+    from nav_msgs.msg import Odometry
+    from std_msgs.msg import Float64MultiArray
+
+    wrench = cdr.wrench_stamped_layout("wheel_m1l_load").one(3, 4, (0.0, 0.0, 4e4, 0, 0, 0))
+    m = deserialize_message(wrench, WrenchStamped)
+    assert (m.header.frame_id, m.wrench.force.z, m.header.stamp.nanosec) == (
+        "wheel_m1l_load",
+        4e4,
+        4,
+    )
+    odometry = cdr.odometry_layout("world", "base_link").one(5, 6, range(7), (1, 2, 3, 4, 5, 6))
+    m = deserialize_message(odometry, Odometry)
+    assert (m.child_frame_id, m.pose.pose.orientation.w, m.twist.twist.angular.z) == (
+        "base_link", 6.0, 6.0)  # fmt: skip
+    assert list(m.pose.covariance) == [0.0] * 36
+    command = cdr.float64_array_layout("cylinders", 3).one(0, 0, (1.5, -2.0, 3.0))
+    m = deserialize_message(command, Float64MultiArray)
+    assert list(m.data) == [1.5, -2.0, 3.0] and m.layout.dim[0].label == "cylinders"
+    assert (m.layout.dim[0].size, m.layout.dim[0].stride) == (3, 3)
+    assert messages.read_float64_array(command) == (("cylinders",), (1.5, -2.0, 3.0))
+    for fields in (("position", "velocity"), ("effort",)):
+        raw = cdr.joint_state_layout("", ("a", "bcd"), fields).one(
+            1, 2, *([(1.0, 2.0)] * len(fields))
+        )
+        m = deserialize_message(raw, JointState)
+        for name in cdr.JOINT_FIELDS:
+            assert list(getattr(m, name)) == ([1.0, 2.0] if name in fields else []), name
+    frames = (("world", "base_link"), ("base_link", "arm_fl_link"))
+    layout = cdr.tf_layout(frames)
+    raw = layout.one(7, 8, range(7), range(10, 17))
+    store = messages.TYPESTORE
+    decoded = store.deserialize_cdr(raw, "tf2_msgs/msg/TFMessage")
+    assert bytes(store.serialize_cdr(decoded, "tf2_msgs/msg/TFMessage")) == raw
+    read = messages.read_tf(raw)
+    assert [(t.frame, t.child_frame, t.sec, t.nanosec) for t in read] == [
+        ("world", "base_link", 7, 8), ("base_link", "arm_fl_link", 7, 8)]  # fmt: skip
+    block = layout.many(np.array([7, 9]), np.array([8, 0]), np.tile(np.arange(7.0), (2, 1)),
+                        np.tile(np.arange(10.0, 17.0), (2, 1)))  # fmt: skip
+    assert block[0].tobytes() == raw and messages.read_tf(block[1].tobytes())[1].sec == 9

@@ -55,6 +55,17 @@ def test_interface_contract_describes_every_topic_with_its_type_and_qos():
             assert ("transient local" in row) == latched, (topic.name, row)
 
 
+def test_the_topic_table_is_the_one_the_contract_makes():
+    """docs/interfaces.md's topic table is `python -m xt28_common.contract_doc`'s, and it lists
+    every topic of the contract once."""
+    from xt28_common import contract_doc
+
+    grouped = [t for _, group in contract_doc.GROUPS for t in group]
+    assert sorted(t.name for t in grouped) == sorted(t.name for t in CONTRACT)
+    text = (ROOT / "docs" / "interfaces.md").read_text()
+    assert text == contract_doc.updated(text), "run python -m xt28_common.contract_doc"
+
+
 def test_the_sensor_noise_table_gives_what_calibrate_takes():
     from xt28_opt.calibration.measurement import MACHINE_NOISE
 

@@ -96,19 +96,20 @@ def test_command_check_refuses_limits_and_counts_late_and_missing_answers():
     push, pull = cylinder_capacity_n(params.cylinder)
     assert list(check.check([np.nan, 0, 0, 0, 0, 0])) == [0.0] * 6  # refused: the safe command
     assert list(check.check([1e12, -1e12, 5.0, 0, 0, 0]))[:3] == [push, -pull, 5.0]
+    check.answer()  # before any readings: answers nothing
     for k in range(20):  # readings of 20 steps; step k answered on time, late or never
         check.readings_sent(k)
         if k % 4 == 0:
-            check.answer(k)  # before the next step: on time
+            check.answer()  # before the next step's readings: on time
         elif k % 4 == 1:
-            check.answer(k - 1)  # a second answer to the step before: not counted again
-    check.answer(2)  # after later steps went out: late
+            check.answer()  # on time
+            check.answer()  # a second in the same step: a late answer to an earlier one
     counts = check.close()
-    assert (counts.received, counts.non_finite, counts.limited) == (2, 1, 1)
-    assert (counts.answered_steps, counts.on_time, counts.late, counts.missing) == (20, 5, 1, 14)
+    assert (counts.received, counts.non_finite, counts.limited) == (2, 1, 1)  # check() calls
+    assert (counts.answered_steps, counts.on_time, counts.late, counts.missing) == (20, 10, 5, 10)
     assert len(counts.reasons) == 3  # not finite, limited, too many late and missing
     clean = CommandCheck(SEMI_ACTIVE, params, 6, max_late_fraction=0.1)
     for k in range(10):
         clean.readings_sent(k)
-        clean.answer(k)
+        clean.answer()
     assert clean.close().reasons == []

@@ -24,8 +24,9 @@ and its counts, and at once when the e-stop or a fault latches. A lifecycle tran
 not one of the current state's is refused (logged with the reason) and the node stays up.
 
 Topics (created at configure): subscribes chassis/imu, arms/joint_states, estop (latched);
-publishes cylinders/damping_command (semi_active) or cylinders/force_command (active),
-/diagnostics. Service: ~/reset. Contract: docs/interfaces.md.
+publishes cylinders/damping_commands (semi_active) or cylinders/force_commands (active) as
+std_msgs/Float64MultiArray in the order of the `joints` parameter (as forward_command_controller
+takes them: no stamp), /diagnostics. Service: ~/reset. Contract: docs/interfaces.md.
 """
 
 from __future__ import annotations
@@ -39,9 +40,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import State, TransitionCallbackReturn
-from rclpy.time import Time
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Bool
+from std_msgs.msg import Bool, Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import Trigger
 
 from xt28_common import topics
@@ -91,7 +91,7 @@ def _stamp(header) -> tuple[int, int]:
 
 
 def readings_from(imu: Imu, arms: JointState, arm_joints: list[str]) -> SensorReadings:
-    """SensorReadings from the chassis IMU and the arm joint states (what the law uses), in the
+    """SensorReadings from the chassis IMU and the arm angle sensors (what the law uses), in the
     order of the machine's `arm_joints`."""
     order = [arms.name.index(n) if n in arms.name else -1 for n in arm_joints]
 
@@ -102,8 +102,8 @@ def readings_from(imu: Imu, arms: JointState, arm_joints: list[str]) -> SensorRe
 
     o, w, a = imu.orientation, imu.angular_velocity, imu.linear_acceleration
     return machine_readings(_seconds(arms.header.stamp), [a.x, a.y, a.z], [w.x, w.y, w.z],
-                            [o.x, o.y, o.z, o.w], pick(arms.position), pick(arms.velocity),
-                            pick(arms.effort))  # fmt: skip
+                            [o.x, o.y, o.z, o.w], pick(arms.position),
+                            pick(arms.velocity))  # fmt: skip
 
 
 class ControllerNode(GuardedLifecycleNode):
@@ -119,6 +119,8 @@ class ControllerNode(GuardedLifecycleNode):
         for name, span in WATCHDOG.items():
             declare(self, name, WATCHDOG_PERIODS / rate, span)
         declare(self, "machine_params", "", "machine YAML ('' = shipped)")
+        joints_doc = "the commands' cylinders in their order ('': cylinder_<corner>, corner order)"
+        declare(self, "joints", [""], joints_doc)
         declare(self, "overrides", [""], "machine parameter overrides KEY=VALUE")
         lockstep_doc = "answer each sensor step at once (co-simulation) instead of on the timer"
         declare(self, "lockstep", False, lockstep_doc)
@@ -142,7 +144,7 @@ class ControllerNode(GuardedLifecycleNode):
 
     def _settings(self, overrides: dict | None = None) -> dict:
         names = ["strategy", "suspension", "rate_hz", *WATCHDOG, "machine_params", "lockstep"]
-        names += ["overrides"]
+        names += ["overrides", "joints"]
         names += [f"gains.{n}" for n in GAIN_NAMES]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         gains = DEFAULT_GAINS.replace(**{n: float(values[f"gains.{n}"]) for n in GAIN_NAMES})
@@ -198,6 +200,10 @@ class ControllerNode(GuardedLifecycleNode):
         self.supervisor.latched = latched
         self.suspension = settings["suspension"]
         self.corners = geometry.corners
+        cylinders = self.corners.joints("cylinder")
+        joints = [j for j in settings["joints"] if j]
+        self.order = topics.command_order(joints, cylinders)
+        self.joints = joints or cylinders
 
     # -- lifecycle ----------------------------------------------------------------------------
 
@@ -322,16 +328,12 @@ class ControllerNode(GuardedLifecycleNode):
     def _publish(self, decision: Decision) -> None:
         if self.supervisor.controller.strategy == "passive" and decision.level == 0:
             return
-        joints = self.corners.joints("cylinder")
-        zeros = [0.0] * len(joints)  # unused, filled: some bag decoders need full arrays
-        command = JointState(
-            name=joints, position=zeros, velocity=zeros,
-            effort=[float(v) for v in decision.command],
-        )  # fmt: skip
-        if decision.stamp_s is not None:
-            command.header.stamp = Time(nanoseconds=round(decision.stamp_s * 1e9)).to_msg()
-        else:
-            command.header.stamp = self.get_clock().now().to_msg()
+        values = [0.0] * len(self.order)
+        for corner, at in enumerate(self.order):
+            values[at] = float(decision.command[corner])
+        n = len(values)
+        command = Float64MultiArray(data=values)
+        command.layout.dim = [MultiArrayDimension(label=topics.COMMAND_DIMENSION, size=n, stride=n)]
         self.command_pubs[self.suspension.command_topic.name].publish(command)
         self._counts["commands"] += 1
         self._counts["safe_commands"] += decision.level != 0

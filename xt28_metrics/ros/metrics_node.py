@@ -2,10 +2,12 @@
 
 Subscribes to `seat/imu` (sensor_msgs/Imu: specific force and orientation, weighted as the
 `seat_signal` parameter says, from the stamp `window_from_s` on),
-`truth/wheel_loads` (sensor_msgs/JointState, effort = tyre loads) and `truth/static_wheel_loads`
-(latched: the loads Nt is taken about, as `xt28 metrics` takes them from a bag); streams them
-into `StreamingMetrics`, the wheels named as the messages name them (`wheel_<corner>`), and
-leaves out, with an error in its log, a message it cannot use (other wheels, another count).
+`truth/wheel_loads` (geometry_msgs/WrenchStamped, a message per wheel: force.z = its tyre load
+in its frame `wheel_<corner>_load`) and `truth/static_wheel_loads` (the same, latched: the loads
+Nt is taken about, as `xt28 metrics` takes them from a bag); joins a step's wheels into one
+instant (`WheelLoadInstants`), streams them into `StreamingMetrics`, the wheels named by their
+frames, and leaves out, with an error in its log, a message it cannot use (another frame, a
+wheel twice).
 Publishes live values on /diagnostics every `diagnostics_period_s` and, on the `~/summary`
 service (std_srvs/Trigger), the end-of-run summary: the `xt28 metrics` JSON, in the response's
 message and on `metrics/summary` (std_msgs/String, latched). `~/reset` (Trigger) starts over
@@ -20,9 +22,10 @@ from __future__ import annotations
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -38,6 +41,7 @@ from xt28_metrics.streaming import (
     StreamingMetrics,
     check_seat_signal,
 )
+from xt28_metrics.wheel_load_instants import WheelLoadInstants
 
 
 class MetricsNode(Node):
@@ -47,7 +51,8 @@ class MetricsNode(Node):
         declare(self, "seat_rate_hz", 0.0, rate_doc)
         static_doc = (
             "the static loads Nt is taken about, one per wheel in the order of "
-            "truth/wheel_loads ([0.0]: from truth/static_wheel_loads, else each wheel's mean)"
+            "truth/wheel_loads' frames ([0.0]: from truth/static_wheel_loads, else each wheel's "
+            "mean)"
         )
         declare(self, "static_wheel_load_n", [0.0], static_doc)
         declare(self, "exposure_hours", 8.0, "daily exposure, h")
@@ -92,7 +97,8 @@ class MetricsNode(Node):
     def _reset(self) -> None:
         static = list(self.get_parameter("static_wheel_load_n").value)
         self._static_given = static != [0.0]
-        self._wheel_joints: tuple[str, ...] = ()
+        self._instants = WheelLoadInstants()
+        self._static: dict[str, float] = {}
         rate = float(self.get_parameter("seat_rate_hz").value)
         self.live = StreamingMetrics(
             (),
@@ -114,22 +120,32 @@ class MetricsNode(Node):
         orientation = None if unknown else (q.x, q.y, q.z, q.w)
         self.live.add_seat((a.x, a.y, a.z), _ns(stamp), orientation)
 
-    def _on_static(self, m: JointState) -> None:
+    def _on_static(self, m: WrenchStamped) -> None:
         try:
-            self.live.name_wheels(topics.corners_of("wheel", m.name))
-            if not self._static_given:  # a parameter given by hand wins
-                self.live.set_static_wheel_loads(list(m.effort))
+            self._static[topics.corner_of_load_frame(m.header.frame_id)] = m.wrench.force.z
+            self._take_static()
         except InputError as exc:
             self._refuse(topics.STATIC_WHEEL_LOADS.name, exc)
 
-    def _on_loads(self, m: JointState) -> None:
+    def _take_static(self) -> None:
+        """The static loads, once every wheel's is in (a parameter given by hand wins)."""
+        wheels = self.live.wheel_names
+        if not self._static_given and wheels and set(self._static) >= set(wheels):
+            self.live.set_static_wheel_loads([self._static[w] for w in wheels])
+            self._static_given = True
+
+    def _on_loads(self, m: WrenchStamped) -> None:
         try:
-            if tuple(m.name) != self._wheel_joints:
-                self.live.name_wheels(topics.corners_of("wheel", m.name))
-                self._wheel_joints = tuple(m.name)
-            self.live.add_wheel_loads(list(m.effort), _ns(m.header.stamp))
+            corner = topics.corner_of_load_frame(m.header.frame_id)
+            self._stream(self._instants.add(corner, m.wrench.force.z, _ns(m.header.stamp)))
         except InputError as exc:
             self._refuse(topics.WHEEL_LOADS.name, exc)
+
+    def _stream(self, instants) -> None:
+        for loads, stamp in instants:
+            self.live.name_wheels(self._instants.wheels)
+            self._take_static()
+            self.live.add_wheel_loads(loads, stamp)
 
     def _refuse(self, topic: str, exc: InputError) -> None:
         """A message the metrics cannot use: said, once a second at most, and left out."""
@@ -142,6 +158,10 @@ class MetricsNode(Node):
             return None  # less than a second of seat data yet
 
     def _on_summary(self, request, response):
+        try:
+            self._stream(self._instants.flush())  # the last instant: complete by now
+        except InputError as exc:
+            self._refuse(topics.WHEEL_LOADS.name, exc)
         report = self._report()
         response.success = report is not None
         response.message = json_file.dumps(report) if report else "less than 1 s of seat data"

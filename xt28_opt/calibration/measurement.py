@@ -22,7 +22,7 @@ from xt28_common.errors import InputError
 from xt28_common.topics import Topic, joint_names
 from xt28_metrics.streaming import RATE_SAMPLES, SEAT_SIGNALS, rate_from_stamps, stamp_ns
 from xt28_sim.io.bag_reader import Bag
-from xt28_sim.io.messages import read_imu, read_joint_state
+from xt28_sim.io.messages import read_imu, read_joint_state, read_wrench_stamped
 from xt28_sim.io.run_messages import control_rate_steps
 from xt28_sim.io.run_recorder import ControlReads
 from xt28_sim.model.corners import corner_names
@@ -108,6 +108,7 @@ def measurement_of_bag(
             f"{', '.join(bag.topics) or 'none'}"
         )
     samples: dict[str, list] = {name: [] for name in by_topic.values()}
+    wheel_loads: dict[int, dict[str, float]] = {}
     for message in bag.messages(set(by_topic)):
         name = by_topic[message.topic]
         if name in ("seat", "chassis_rate"):
@@ -118,12 +119,22 @@ def measurement_of_bag(
                 else (imu.angular_velocity)
             )
             samples[name].append((imu.sec * 1_000_000_000 + imu.nanosec, value))
-        else:
+        elif message.type == topics.WRENCH_STAMPED:  # a wheel's load: joined by stamp below
+            w = read_wrench_stamped(message.data)
+            corner = topics.corner_of_load_frame(w.frame)
+            wheel_loads.setdefault(w.sec * 1_000_000_000 + w.nanosec, {})[corner] = w.force[2]
+        else:  # the arm angles, or contract 1's wheel loads (a JointState's effort)
             joints = read_joint_state(message.data)
             value = joints.position if name == "arm_angle" else joints.effort
             order = _joint_order(bag.path, message.topic, joints.names, SIGNALS[name].columns)
             samples[name].append((joints.sec * 1_000_000_000 + joints.nanosec,
                                   [value[i] for i in order]))  # fmt: skip
+    for stamp, loads in sorted(wheel_loads.items()):
+        if set(loads) != set(XT28_CORNERS):
+            notes.append(f"{bag.path}: wheel loads at {stamp * 1e-9:.3f} s of {sorted(loads)} "
+                         f"only: left out")  # fmt: skip
+            continue
+        samples["wheel_load"].append((stamp, [loads[c] for c in XT28_CORNERS]))
     if bag.damage:
         notes.append(f"{bag.path}: {bag.damage}")
     starts = [min(s[0] for s in v) for v in samples.values() if v]

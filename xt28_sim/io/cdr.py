@@ -1,18 +1,21 @@
 """CDR encoders (little endian, XCDR1 as ROS 2 Jazzy's rmw writes it) for what a run records.
 
 Hand-written for speed (`bench/recording.py`: the rosbags typestore takes 12-17 us to encode one
-Imu or JointState): rosgraph_msgs/Clock, sensor_msgs/Imu, sensor_msgs/JointState and
-geometry_msgs/PoseStamped, and `stamp_ns`, which a recorder reads from each serialised message
-it gets. Layout as Fast-CDR 2 writes it: a 4-byte encapsulation header, then the fields with each
-primitive aligned to its size from the start of the payload, and sequences of float64 aligned to
-8 before their elements. Padding bytes are zero (rclpy leaves them uninitialised, so compare
-decoded values, not bytes). The test suite checks every encoder against rclpy's deserializer and
-against rosbags' serializer, byte for byte.
+Imu or JointState) for what goes out at the control or the physics rate: rosgraph_msgs/Clock,
+sensor_msgs/Imu, sensor_msgs/JointState, geometry_msgs/PoseStamped and WrenchStamped,
+nav_msgs/Odometry, tf2_msgs/TFMessage and std_msgs/Float64MultiArray; and `stamp_ns`, which a
+recorder reads from each serialised stamped message it gets. Messages sent once (a URDF, the
+terrain's marker) are the typestore's (`messages.encode`). Layout as Fast-CDR 2 writes it: a 4-byte
+encapsulation header, then the fields with each primitive aligned to its size from the start of the
+payload, and sequences of float64 aligned to 8 before their elements. Padding bytes are zero (rclpy
+leaves them uninitialised, so compare decoded values, not bytes). The test suite checks every
+encoder against rclpy's deserializer and against rosbags' serializer, byte for byte.
 
-A message of these types with a given frame (and joint names) always has the same length: only
-its stamp and its float64 values change. So each is a `Layout`, a template with the places of
-the stamp and of each float64 field, which encodes one message (`one`) or a block of them at once
-(`many`, numpy: a row of bytes per message). Decoding is `messages`' (rosbags).
+A message of these types with a given frame (and joint names) always has the same length: only its
+stamps and its float64 values change. So each is a `Layout`, a template with the places of its
+stamps (none, one, or one per transform of a TFMessage) and of each float64 field, which encodes one
+message (`one`) or a block of them at once (`many`, numpy: a row of bytes per message). Decoding is
+`messages`' (rosbags).
 """
 
 from __future__ import annotations
@@ -38,10 +41,12 @@ class Layout:
 
     template: bytes
     fields: tuple[tuple[int, int], ...]
+    stamps: tuple[int, ...] = (STAMP_AT,)
 
     def one(self, sec: int, nanosec: int, *values) -> bytes:
         out = bytearray(self.template)
-        _TIME.pack_into(out, STAMP_AT, sec, nanosec)
+        for at in self.stamps:
+            _TIME.pack_into(out, at, sec, nanosec)
         for (at, n), value in zip(self.fields, values, strict=True):
             struct.pack_into(f"<{n}d", out, at, *value)
         return bytes(out)
@@ -53,7 +58,8 @@ class Layout:
         stamp = np.empty((n, 2), dtype="<u4")
         stamp[:, 0] = np.asarray(sec, dtype="<i4").view("<u4")
         stamp[:, 1] = nanosec
-        out[:, STAMP_AT : STAMP_AT + 8] = stamp.view(np.uint8)
+        for at in self.stamps:
+            out[:, at : at + 8] = stamp.view(np.uint8)
         for (at, k), value in zip(self.fields, values, strict=True):
             block = np.ascontiguousarray(value, dtype="<f8").reshape(n, k)
             out[:, at : at + 8 * k] = block.view(np.uint8)
@@ -74,10 +80,19 @@ def _string(out: bytearray, text: str) -> None:
     out += _U32.pack(len(data)) + data
 
 
-def _header(frame: str) -> bytearray:
-    out = bytearray(ENCAPSULATION + _TIME.pack(0, 0))
+def _header(frame: str, out: bytearray | None = None) -> bytearray:
+    """A std_msgs/Header (zero stamp) appended to `out` (a new message when None)."""
+    out = bytearray(ENCAPSULATION) if out is None else out
+    _align(out, 4)
+    out += _TIME.pack(0, 0)
     _string(out, frame)
     return out
+
+
+def _count(out: bytearray, n: int) -> None:
+    """A sequence's length."""
+    _align(out, 4)
+    out += _U32.pack(n)
 
 
 def _doubles(out: bytearray, n: int) -> tuple[int, int]:
@@ -105,20 +120,27 @@ def imu_layout(frame: str) -> Layout:
     return Layout(bytes(out), tuple(fields))
 
 
+JOINT_FIELDS = ("position", "velocity", "effort")
+
+
 @cache
-def joint_state_layout(frame: str, names: tuple[str, ...]) -> Layout:
-    """sensor_msgs/JointState: position, velocity, effort of each named joint."""
+def joint_state_layout(frame: str, names: tuple[str, ...], fields=JOINT_FIELDS) -> Layout:
+    """sensor_msgs/JointState of the named joints with the given fields (the others empty, as
+    the message says of what is not measured): position, velocity, effort, in that order."""
+    unknown = set(fields) - set(JOINT_FIELDS)
+    if unknown:
+        raise ValueError(f"JointState has no field {sorted(unknown)}")
     out = _header(frame)
-    _align(out, 4)
-    out += _U32.pack(len(names))
+    _count(out, len(names))
     for name in names:
         _string(out, name)
-    fields = []
-    for _ in range(3):
-        _align(out, 4)
-        out += _U32.pack(len(names))
-        fields.append(_doubles(out, len(names)))
-    return Layout(bytes(out), tuple(fields))
+    places = []
+    for field in JOINT_FIELDS:
+        n = len(names) if field in fields else 0
+        _count(out, n)
+        if n:
+            places.append(_doubles(out, n))
+    return Layout(bytes(out), tuple(places))
 
 
 @cache
@@ -127,6 +149,60 @@ def pose_stamped_layout(frame: str) -> Layout:
     out = _header(frame)
     field = _doubles(out, 7)
     return Layout(bytes(out), (field,))
+
+
+@cache
+def wrench_stamped_layout(frame: str) -> Layout:
+    """geometry_msgs/WrenchStamped: force then torque, one field of 6 (N, N m, about the frame's
+    origin)."""
+    out = _header(frame)
+    field = _doubles(out, 6)
+    return Layout(bytes(out), (field,))
+
+
+@cache
+def odometry_layout(frame: str, child: str) -> Layout:
+    """nav_msgs/Odometry with zero (unknown) covariances: the pose (position, orientation [x, y,
+    z, w]) in `frame`, one field of 7, and the twist (linear, angular) in `child`'s axes, one of
+    6."""
+    out = _header(frame)
+    _string(out, child)
+    pose = _doubles(out, 7)
+    _doubles(out, 36)
+    twist = _doubles(out, 6)
+    _doubles(out, 36)
+    return Layout(bytes(out), (pose, twist))
+
+
+@cache
+def tf_layout(frames: tuple[tuple[str, str], ...]) -> Layout:
+    """tf2_msgs/TFMessage of (parent, child) transforms, all of one stamp: each a field of 7
+    (translation, rotation [x, y, z, w])."""
+    out = bytearray(ENCAPSULATION)
+    _count(out, len(frames))
+    stamps, fields = [], []
+    for parent, child in frames:
+        _align(out, 4)
+        stamps.append(len(out))
+        _header(parent, out)
+        _string(out, child)
+        fields.append(_doubles(out, 7))
+    return Layout(bytes(out), tuple(fields), tuple(stamps))
+
+
+@cache
+def float64_array_layout(label: str, n: int) -> Layout:
+    """std_msgs/Float64MultiArray of n values in one dimension named `label` (no stamp: the
+    message has none)."""
+    out = bytearray(ENCAPSULATION)
+    _count(out, 1)
+    _string(out, label)
+    _count(out, n)  # size
+    _count(out, n)  # stride
+    _count(out, 0)  # data_offset
+    _count(out, n)
+    field = _doubles(out, n)
+    return Layout(bytes(out), (field,), ())
 
 
 def clock(sec: int, nanosec: int) -> bytes:
@@ -151,6 +227,7 @@ def pose_stamped(sec: int, nanosec: int, frame: str, position, orientation_xyzw)
 
 
 def stamp_ns(data: bytes) -> int:
-    """The stamp of a message that starts with a header or a time (Clock), in ns."""
+    """The stamp of a message that starts with a header or a time (Clock), in ns (not of a
+    TFMessage or a Float64MultiArray)."""
     sec, nanosec = _TIME.unpack_from(data, STAMP_AT)
     return sec * 1_000_000_000 + nanosec

@@ -21,8 +21,12 @@ from typing import Any
 
 from rosbags.typesys import Stores, get_typestore
 
+from xt28_common import topics
 from xt28_common.errors import BagError
-from xt28_common.topics import CHASSIS_POSE, CLOCK, IMU, JOINT_STATE
+from xt28_common.topics import CLOCK, IMU, JOINT_STATE
+
+POSE_STAMPED = "geometry_msgs/msg/PoseStamped"
+"""The truth pose of contract version 1's bags."""
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 PRIMITIVES = {
@@ -70,9 +74,16 @@ def _dependencies(package: str, text: str) -> list[str]:
 
 @cache
 def message_definition(type_name: str) -> str:
-    """The ros2msg schema text of a type: its .msg and, after separators, every nested type's."""
+    """The ros2msg schema text of a type: its .msg and, after separators, every nested type's;
+    for a type not installed (tf2_msgs from PyPI), the definition rosbags generates (the same
+    fields, without the comments)."""
     package, _, _ = _split(type_name)
-    top = _msg_path(type_name).read_text()
+    try:
+        top = _msg_path(type_name).read_text()
+    except BagError:
+        if type_name not in TYPESTORE.types:
+            raise
+        return TYPESTORE.generate_msgdef(type_name, ros_version=2)[0]
     sections, seen, queue = [], {type_name}, _dependencies(package, top)
     while queue:
         dependency = queue.pop(0)
@@ -158,7 +169,7 @@ def read_joint_state(data: bytes) -> JointStateSample:
 
 
 def read_pose_stamped(data: bytes) -> PoseSample:
-    m = decode(data, CHASSIS_POSE.type)
+    m = decode(data, POSE_STAMPED)
     h = m.header
     return PoseSample(h.stamp.sec, h.stamp.nanosec, h.frame_id, _xyz(m.pose.position),
                       _xyzw(m.pose.orientation))  # fmt: skip
@@ -170,10 +181,89 @@ def read_clock(data: bytes) -> int:
     return t.sec * 1_000_000_000 + t.nanosec
 
 
+@dataclass(frozen=True)
+class WrenchSample(Stamped):
+    force: tuple[float, ...]
+    torque: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class OdometrySample(Stamped):
+    child_frame: str
+    position: tuple[float, ...]
+    orientation_xyzw: tuple[float, ...]
+    linear_velocity: tuple[float, ...]
+    angular_velocity: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class TransformSample(Stamped):
+    child_frame: str
+    translation: tuple[float, ...]
+    rotation_xyzw: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class MarkerSample(Stamped):
+    kind: int
+    points: tuple[tuple[float, ...], ...]
+
+
+def read_wrench_stamped(data: bytes) -> WrenchSample:
+    m = decode(data, topics.WRENCH_STAMPED)
+    h = m.header
+    return WrenchSample(h.stamp.sec, h.stamp.nanosec, h.frame_id, _xyz(m.wrench.force),
+                        _xyz(m.wrench.torque))  # fmt: skip
+
+
+def read_odometry(data: bytes) -> OdometrySample:
+    m = decode(data, topics.ODOMETRY.type)
+    h, pose, twist = m.header, m.pose.pose, m.twist.twist
+    return OdometrySample(h.stamp.sec, h.stamp.nanosec, h.frame_id, m.child_frame_id,
+                          _xyz(pose.position), _xyzw(pose.orientation), _xyz(twist.linear),
+                          _xyz(twist.angular))  # fmt: skip
+
+
+def read_tf(data: bytes) -> tuple[TransformSample, ...]:
+    m = decode(data, topics.TF_MESSAGE)
+    return tuple(TransformSample(t.header.stamp.sec, t.header.stamp.nanosec, t.header.frame_id,
+                                 t.child_frame_id, _xyz(t.transform.translation),
+                                 _xyzw(t.transform.rotation))
+                 for t in m.transforms)  # fmt: skip
+
+
+def read_float64_array(data: bytes) -> tuple[tuple[str, ...], tuple[float, ...]]:
+    """A Float64MultiArray's dimension labels and its values."""
+    m = decode(data, topics.FLOAT64_ARRAY)
+    return tuple(d.label for d in m.layout.dim), tuple(m.data.tolist())
+
+
+def read_string(data: bytes) -> str:
+    return decode(data, topics.STRING).data
+
+
+def read_marker(data: bytes) -> MarkerSample:
+    m = decode(data, topics.TERRAIN.type)
+    h = m.header
+    return MarkerSample(h.stamp.sec, h.stamp.nanosec, h.frame_id, m.type,
+                        tuple(_xyz(p) for p in m.points))  # fmt: skip
+
+
+def encode(message: Any) -> bytes:
+    """A rosbags message object as CDR (for what goes out once: a URDF, the terrain)."""
+    return bytes(TYPESTORE.serialize_cdr(message, message.__msgtype__))
+
+
 READERS = {
     CLOCK.type: read_clock,
     IMU: read_imu,
     JOINT_STATE: read_joint_state,
-    CHASSIS_POSE.type: read_pose_stamped,
+    POSE_STAMPED: read_pose_stamped,
+    topics.WRENCH_STAMPED: read_wrench_stamped,
+    topics.ODOMETRY.type: read_odometry,
+    topics.TF_MESSAGE: read_tf,
+    topics.FLOAT64_ARRAY: read_float64_array,
+    topics.STRING: read_string,
+    topics.TERRAIN.type: read_marker,
 }
-"""The types a run records, and their sample readers."""
+"""The types a run records (this contract's and version 1's), and their sample readers."""

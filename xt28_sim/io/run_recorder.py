@@ -59,12 +59,16 @@ class RunBagRecorder:
         self._reads = ControlReads()
 
     def start(self, session, commanded: bool) -> None:
-        self.command_topic = session.config.suspension.command_topic if commanded else None
+        kind = session.config.suspension
+        self.command_topic = kind.command_topic if commanded else None
         self.control_steps = session.control_steps
-        self.messages = RunMessages(session.corners)
-        custom = bag_custom_data(self.custom_data, session.plant.static.wheel_load_n)
-        self.writer = BagWriter(self.folder, topics.run_topics(self.command_topic), custom)
-        self.writer.write(*self.messages.static_loads_message(session.plant.static.wheel_load_n))
+        self.messages = RunMessages.of(session.plant.geometry, kind.suspended)
+        static = session.plant.static.wheel_load_n
+        custom = bag_custom_data(self.custom_data, static)
+        self.writer = BagWriter(self.folder, topics.run_topics(self.command_topic, kind.suspended),
+                                custom)  # fmt: skip
+        for message in self.messages.start_messages(static, *session.terrain_view()):
+            self.writer.write(*message)
 
     def on_block(self, block: Block) -> None:
         read = self._reads.of(block)
@@ -73,7 +77,8 @@ class RunBagRecorder:
         batches = m.reading_batches(t_s, *(read(p) for p in READINGS))
         if block.controls.commands is not None and len(t_s):
             batches.append(m.command_batch(self.command_topic, t_s, block.controls.commands))
-        self.writer.write_many(batches + m.block_batches(block, self.control_steps))
+        batches += m.block_batches(block, self.control_steps)
+        self.writer.write_many([*batches, m.block_tf(block, self.control_steps)])
 
     def close(self, status: str) -> None:
         if self.writer is not None:

@@ -42,6 +42,8 @@ class SensorBlock:
     arm_rate_rad_s: np.ndarray
     cylinder_force_n: np.ndarray
     wheel_speed_rad_s: np.ndarray
+    wheel_angle_rad: np.ndarray
+    """(n, corners) the hub encoders' angle, 0 at the run's start (the joint states' wheels)."""
 
     def latest(self) -> SensorReadings:
         """The last sample, as a controller receives it."""
@@ -137,11 +139,12 @@ def machine_readings(
     chassis_orientation_xyzw,
     arm_angle_rad,
     arm_rate_rad_s,
-    cylinder_force_n,
+    cylinder_force_n=None,
 ) -> SensorReadings:
-    """What the real machine's sensors give its controller: the chassis IMU and the arm joint
-    states (angles, rates and cylinder forces, in corner order). The seat IMU (for the metrics)
-    and the wheel speeds are not among them: NaN."""
+    """What the real machine's sensors give its controller: the chassis IMU and the arm angle
+    sensors (angles and rates, in corner order), and the cylinder forces where given (the laws
+    do not use them). The seat IMU (for the metrics) and the wheel speeds are not among them:
+    NaN."""
     nan3 = np.full(3, np.nan)
     return SensorReadings(
         t_s=float(t_s),
@@ -153,7 +156,9 @@ def machine_readings(
         chassis_orientation_xyzw=np.array(chassis_orientation_xyzw, dtype=float),
         arm_angle_rad=np.array(arm_angle_rad, dtype=float),
         arm_rate_rad_s=np.array(arm_rate_rad_s, dtype=float),
-        cylinder_force_n=np.array(cylinder_force_n, dtype=float),
+        cylinder_force_n=np.full(len(arm_angle_rad), np.nan)
+        if cylinder_force_n is None
+        else np.array(cylinder_force_n, dtype=float),
         wheel_speed_rad_s=np.full(len(arm_angle_rad), np.nan),
     )
 
@@ -167,6 +172,13 @@ class GroundTruthBlock:
     """Machine-frame origin (on the ground under the middle axle at static ride height)."""
     chassis_rpy_rad: np.ndarray
     chassis_velocity_m_s: np.ndarray
+    """Of the sprung centre of mass, world axes."""
+    chassis_orientation_xyzw: np.ndarray
+    """(n, 4) the machine frame (base_link) in the world."""
+    base_link_velocity_m_s: np.ndarray
+    """(n, 3) of the machine-frame origin, in base_link axes (an odometry's twist)."""
+    base_link_angular_velocity_rad_s: np.ndarray
+    """(n, 3) in base_link axes."""
 
 
 @dataclass(frozen=True)

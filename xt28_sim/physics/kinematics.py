@@ -124,6 +124,7 @@ def wheel_kinematics(base, q, qd, command, row, wheels, load, frame):
         columns.corner_column(columns.ARM_RATE, n),
     )
     hub_at = columns.corner_column(columns.WHEEL_SPEED, n)
+    hub_angle_at = columns.corner_column(columns.WHEEL_ANGLE, n)
     command_at = columns.corner_column(columns.COMMAND, n)
     load[:] = 0.0
     row[command_at : command_at + n] = command
@@ -146,6 +147,7 @@ def wheel_kinematics(base, q, qd, command, row, wheels, load, frame):
         rate = qd[i] if swinging else 0.0
         hub = qd[first_hub + i]
         row[arm + i], row[rate_at + i], row[hub_at + i] = angle, rate, hub
+        row[hub_angle_at + i] = q[first_hub + i]
         c, s = np.cos(angle), np.sin(angle)
         reach_x = arm_vector[0] * c + arm_vector[1] * s  # R_y(angle) (x, 0, z), chassis axes
         reach_z = arm_vector[1] * c - arm_vector[0] * s

@@ -26,11 +26,13 @@ CORNER_SIGNALS = (
     ("arm_angle", "arm angle q (rad)"),
     ("arm_rate", "arm rate (rad/s)"),
     ("wheel_speed", "hub speed relative to the arm, as the motor's encoder sees it (rad/s)"),
+    ("wheel_angle", "hub angle relative to the arm, the encoder's count (rad; 0 at the start)"),
     ("cylinder_force", "applied cylinder force, push > 0 (N; NaN: no cylinders)"),
     ("normal_load", "tyre normal load: the ground-truth wheel load of the metrics (N)"),
     ("command", "the controller's command held during the step (NaN: none)"),
 )
-ARM_ANGLE, ARM_RATE, WHEEL_SPEED, CYLINDER_FORCE, NORMAL_LOAD, COMMAND = range(len(CORNER_SIGNALS))
+(ARM_ANGLE, ARM_RATE, WHEEL_SPEED, WHEEL_ANGLE, CYLINDER_FORCE, NORMAL_LOAD,
+ COMMAND) = range(len(CORNER_SIGNALS))  # fmt: skip
 """The per-corner blocks, in row order (`corner_column` says where each starts)."""
 
 
@@ -85,6 +87,7 @@ class PlantStates:
     arm_q_rad = _corner_signal(ARM_ANGLE)
     arm_rate_rad_s = _corner_signal(ARM_RATE)
     wheel_speed_rad_s = _corner_signal(WHEEL_SPEED)
+    wheel_angle_rad = _corner_signal(WHEEL_ANGLE)
     cylinder_force_n = _corner_signal(CYLINDER_FORCE)
     normal_load_n = _corner_signal(NORMAL_LOAD)
     command = _corner_signal(COMMAND)

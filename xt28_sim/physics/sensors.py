@@ -153,15 +153,21 @@ class SensorModel:
             arm_rate_rad_s=states.arm_rate_rad_s,
             cylinder_force_n=states.cylinder_force_n,
             wheel_speed_rad_s=states.wheel_speed_rad_s,
+            wheel_angle_rad=states.wheel_angle_rad,
         )
         if not truth:
             return sensors, None
         position = states.base_position_m
+        lever = matrix @ self._origin  # centre of mass -> machine-frame origin, world axes
+        velocity = states.base_velocity_m_s + np.cross(states.base_angular_velocity_rad_s, lever)
         return sensors, GroundTruthBlock(
             wheel_load_n=states.normal_load_n,
-            chassis_position_m=position + matrix @ self._origin,
+            chassis_position_m=position + lever,
             chassis_rpy_rad=quaternion.roll_pitch_yaw(matrix),
-            chassis_velocity_m_s=block.base_velocity_m_s[skip:],
+            chassis_velocity_m_s=states.base_velocity_m_s,
+            chassis_orientation_xyzw=quat,
+            base_link_velocity_m_s=np.einsum("nji,nj->ni", matrix, velocity),
+            base_link_angular_velocity_rad_s=rate,
         )
 
     def latest(self, recent: PlantStates, step: int) -> SensorReadings:

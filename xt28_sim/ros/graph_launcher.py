@@ -279,7 +279,7 @@ class Launcher:
         subscribers to expect (the recorder's, the metrics node's, the controller's) and refuses
         to start until it sees them and the controller's publisher, the recorder says it is ready
         once it sees a publisher on each of the run's topics; both are asked again meanwhile."""
-        expected = dict.fromkeys((t.name for t in topics.RECORDED), 1)  # the recorder
+        expected = dict.fromkeys((t.name for t in topics.PUBLISHED), 1)  # the recorder
         if metrics:
             for topic in (topics.SEAT_IMU, topics.WHEEL_LOADS, topics.STATIC_WHEEL_LOADS):
                 expected[topic.name] += 1

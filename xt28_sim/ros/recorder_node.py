@@ -1,7 +1,13 @@
 """`recorder_node`: records a run in the node graph to a rosbag2 MCAP bag, as `xt28 simulate`.
 
 Subscribes to the run's topics serialised (the bytes as published, never decoded) and writes
-them with `BagWriter`, log time = the message's stamp (sim time), in arrival order. When
+them with `BagWriter`, log time = the message's stamp (sim time), in arrival order. /tf and
+/tf_static are computed from robot_description, joint_states and truth/odometry
+(`TfFromStates`), as in process, whether or not the simulator publishes them. A command has no
+stamp: it is logged at the stamp of the readings it answers. With `lockstep` (the simulator's
+mode) every arms/joint_states sample is answered once, in order, so the n-th command answers the
+n-th sample, whichever of the two comes in first (between processes either may); in real time a
+command answers the latest sample in, as rosbag2 would log it on arrival. When
 `sim/result` arrives, it waits until it holds every message the simulator says it published (and
 the commands the simulator accepted), then closes the bag with the run's custom data and status
 and announces the folder on `recorder/done` (latched). Messages still missing after
@@ -14,6 +20,7 @@ from __future__ import annotations
 import json
 import sys
 import time
+from collections import deque
 from pathlib import Path
 
 from rcl_interfaces.msg import SetParametersResult
@@ -30,6 +37,7 @@ from xt28_common.topics import absolute
 from xt28_sim.io import cdr
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.io.run_messages import bag_custom_data
+from xt28_sim.io.tf_from_states import TfFromStates
 from xt28_sim.model.suspension_kinds import KINDS, PASSIVE, suspension_kind
 
 
@@ -40,6 +48,7 @@ def default_bag_folder(suspension: str) -> str:
     )
 
 
+COMMANDS = {t.name for t in topics.COMMAND_TOPICS}
 RECORDER_DEPTH = 2000
 """Subscription queue, messages: a recorder that falls behind catches up instead of dropping."""
 
@@ -55,13 +64,20 @@ class RecorderNode(Node):
         declare(self, "custom_data", "{}", "JSON added to custom_data")
         declare(self, "compression", "zstd", "zstd, lz4 or none")
         declare(self, "drain_timeout_s", 10.0, "wait for stragglers")
+        declare(
+            self,
+            "lockstep",
+            True,
+            "the simulator's mode is lockstep (commands answer each sample in turn)",
+        )
         accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
         self._inputs = {
-            topic.name: subscription(self, topic,
-                                     lambda data, name=topic.name: self._on_message(name, data),
-                                     raw=True, depth=max(topic.qos.depth, RECORDER_DEPTH))
-            for topic in (*topics.RECORDED, *topics.COMMAND_TOPICS)
+            topic.name: subscription(
+                self, topic,
+                lambda data, name=topic.name: self._on_message(name, data),
+                raw=True, depth=max(topic.qos.depth, RECORDER_DEPTH))
+            for topic in (*topics.PUBLISHED, *topics.COMMAND_TOPICS)
         }  # fmt: skip
         subscription(self, topics.SIM_RESULT, self._on_result)
         self.create_service(Trigger, "~/ready", self._on_ready)
@@ -75,8 +91,16 @@ class RecorderNode(Node):
         """Ready for the next run's bag, from the current parameters (written once data comes)."""
         value = self.get_parameter
         kind = suspension_kind(value("suspension").value)
-        self.topics = topics.run_topics(kind.command_topic if value("commanded").value else None)
+        self.topics = topics.run_topics(kind.command_topic if value("commanded").value else None,
+                                        kind.suspended)  # fmt: skip
         self.names = {t.name for t in self.topics}
+        self.tf = TfFromStates()
+        self.latest_reading_ns: int | None = None
+        """The stamp of the latest arms/joint_states in: what a command answers in real time."""
+        self.unanswered: deque[int] = deque()
+        """Lockstep: the stamps of the samples not answered yet, oldest first."""
+        self.unpaired: deque[tuple[str, bytes]] = deque()
+        """Lockstep: commands in before their samples, oldest first."""
         self.extra = json.loads(value("custom_data").value)
         self.folder = value("bag").value or default_bag_folder(value("suspension").value)
         self.writer: BagWriter | None = None
@@ -91,7 +115,11 @@ class RecorderNode(Node):
 
     def _on_ready(self, request, response):
         """Success once every topic of the run has a publisher, as this node sees the graph."""
-        missing = [t.name for t in self.topics if self._inputs[t.name].get_publisher_count() == 0]
+        missing = [
+            t.name
+            for t in self.topics
+            if t.name in self._inputs and self._inputs[t.name].get_publisher_count() == 0
+        ]
         response.success = not missing
         response.message = (
             f"{topics.NOT_CONNECTED}: no publisher on {', '.join(missing)}" if missing else "ready"
@@ -114,10 +142,40 @@ class RecorderNode(Node):
             self._open()
 
     def _on_message(self, topic: str, data: bytes) -> None:
-        if not self.closed and topic in self.names:
-            self._bag().write(topic, data, cdr.stamp_ns(data))
-            if self.result is not None:
-                self._check()
+        if self.closed or topic not in self.names:
+            return
+        if topic in COMMANDS and self.get_parameter("lockstep").value:
+            self.unpaired.append((topic, data))
+            self._pair()
+        elif topic in COMMANDS:
+            if self.latest_reading_ns is None:
+                self.get_logger().warning(f"{topic}: a command before any readings left out")
+            else:
+                self._bag().write(topic, data, self.latest_reading_ns)
+        else:
+            stamp = cdr.stamp_ns(data) if topics.stamped(topic) else 0
+            self._bag().write(topic, data, stamp)
+            if topic == topics.ARM_STATES.name:
+                self.latest_reading_ns = stamp
+                self.unanswered.append(stamp)
+                self._pair()
+            if topic in TfFromStates.INPUTS:
+                for message in self.tf.add(topic, data):
+                    self._bag().write(*message)
+        if self.result is not None:
+            self._check()
+
+    def _pair(self) -> None:
+        """Lockstep: each command logged at the stamp of the sample it answers."""
+        while self.unpaired and self.unanswered:
+            topic, data = self.unpaired.popleft()
+            self._bag().write(topic, data, self.unanswered.popleft())
+
+    def _unpaired_out(self) -> None:
+        """At the end, commands no sample came for (none in a clean run) logged at the latest."""
+        while self.unpaired:
+            topic, data = self.unpaired.popleft()
+            self._bag().write(topic, data, self.latest_reading_ns or 0)
 
     def _on_result(self, message: String) -> None:
         self.result = json.loads(message.data)
@@ -126,7 +184,7 @@ class RecorderNode(Node):
 
     def missing(self) -> dict[str, int]:
         expected = (self.result or {}).get("published", {})
-        have = self._bag().counts  # by the names the bag records (absolute)
+        have = self._bag().counts
         return {t: n - have[absolute(t)] for t, n in expected.items() if have[absolute(t)] < n}
 
     def _check(self) -> None:
@@ -140,6 +198,7 @@ class RecorderNode(Node):
         if missing:
             self.get_logger().error(f"closing without {missing} messages")
             status = "incomplete"
+        self._unpaired_out()
         custom = self.result.get("custom_data", {}) | self.extra
         static = custom.pop("static_wheel_load_n", [])
         self._bag().custom_data |= bag_custom_data(custom, static)
@@ -149,6 +208,7 @@ class RecorderNode(Node):
 
     def destroy_node(self) -> None:
         if not self.closed and self.writer is not None:  # interrupted: keep what was recorded
+            self._unpaired_out()
             self.writer.close(status="interrupted")
             self.closed = True
         super().destroy_node()

@@ -1,17 +1,21 @@
 """`sim_node`: the XT28 simulator as a ROS 2 node, publishing what the machine's sensors would.
 
 A thin wrapper around `RunSession` (the same computation as `xt28 simulate`). Topics and their
-encoding are `run_messages`' (docs/interfaces.md): /clock, chassis/imu, arms/joint_states at the
-control rate; seat/imu and truth/* a block (1 s) at a time. Commands come in on
-cylinders/damping_command or cylinders/force_command.
+encoding are `run_messages`' (docs/interfaces.md): /clock, chassis/imu, arms/joint_states and
+cylinders/joint_states at the control rate; seat/imu, joint_states and truth/* a block (1 s) at
+a time; robot_description, the terrain and the static loads latched at the start; /tf and
+/tf_static too where tf2_msgs is installed (the PyPI wheels lack it: the recorder then computes
+them for the bag). Commands come in on cylinders/damping_commands or cylinders/force_commands
+(std_msgs/Float64MultiArray, in the order of the `joints` parameter, as forward_command_controller
+takes them).
 
-Modes: `lockstep` publishes each control step's readings and waits for the command stamped with
-them (no command within `command_timeout_s`: the run fails with a message saying so), then
-integrates: deterministic. `realtime` steps paced to the wall clock and applies whatever command
-came last, as on the machine. With `controller` 'none' nothing is waited for. Commands are
-checked on the way in (`command_check`): not finite is refused, beyond the actuator is limited,
-late and missing answers in real time are counted; such a run ends `degraded`, its counts in
-the result and the bag.
+Modes: `lockstep` publishes each control step's readings and waits for the command that answers
+them: the first to come in after they went out (no command within `command_timeout_s`: the run fails
+with a message saying so), then integrates: deterministic. `realtime` steps paced to the wall clock
+and applies whatever command came last, as on the machine. With `controller` 'none' nothing is
+waited for. Commands are checked on the way in (`command_check`): not finite is refused, beyond the
+actuator is limited, late and missing answers in real time are counted; such a run ends `degraded`,
+its counts in the result and the bag.
 
 Services: `~/reset` builds a new run from the current parameters (set them first through the
 standard parameter services), `~/start` runs it. At the end the node publishes `sim/result`
@@ -31,17 +35,16 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Float64MultiArray, String
 from std_srvs.srv import Trigger
 
 from xt28_common import json_file, topics
-from xt28_common.errors import InputError
+from xt28_common.errors import BagError, InputError
 from xt28_common.ranges import range_of
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
-from xt28_sim.io.run_messages import RunMessages
+from xt28_sim.io.run_messages import RunMessages, messages_of
 from xt28_sim.run.command_check import CommandCheck
 from xt28_sim.run.faults import FaultInjector, SensorFaults
 from xt28_sim.run.options import (
@@ -74,6 +77,8 @@ class SimNode(Node):
         declare(self, "timeseries_file", "", "write the run's time series here (.npz)")
         declare(self, "autostart", False, "start a run at once")
         declare(self, "gui", False, "show the run in pybullet's viewer")
+        joints_doc = "the commands' cylinders in their order ('': cylinder_<corner>, corner order)"
+        declare(self, "joints", [""], joints_doc)
         expected_doc = "~/start waits for these subscribers, TOPIC=COUNT entries ('' ignored)"
         declare(self, "expected_subscribers", [""], expected_doc)
         for f in dataclasses.fields(SensorFaults):
@@ -83,7 +88,12 @@ class SimNode(Node):
         self.session: RunSession | None = None
         self.result_pub = publisher(self, topics.SIM_RESULT)
         self.diagnostics_pub = publisher(self, topics.DIAGNOSTICS)
-        self._outputs = {topic.name: publisher(self, topic) for topic in topics.RECORDED}
+        self._outputs = {topic.name: publisher(self, topic) for topic in topics.PUBLISHED}
+        try:
+            self._outputs |= {topic.name: publisher(self, topic) for topic in topics.DERIVED}
+        except BagError:  # no tf2_msgs: the recorder computes /tf for the bag
+            self.get_logger().info("tf2_msgs is not installed: /tf and /tf_static only in bags")
+        self.publishes_tf = topics.TF.name in self._outputs
         self._commands = {
             topic.name: subscription(self, topic, lambda m, t=topic: self._on_command(t, m))
             for topic in topics.COMMAND_TOPICS
@@ -108,7 +118,7 @@ class SimNode(Node):
 
     def _settings(self, overrides: dict | None = None) -> dict:
         names = [*RUN_OPTIONS, "mode", "controller", "command_timeout_s", "timeseries_file"]
-        names += ["max_late_fraction"]
+        names += ["max_late_fraction", "joints"]
         names += [f"faults.{f.name}" for f in dataclasses.fields(SensorFaults)]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         options = RunOptions(**{n: values[n] for n in RUN_OPTIONS})
@@ -123,6 +133,7 @@ class SimNode(Node):
             raise InputError("command_timeout_s must be in (0, 600]")
         if not 0.0 <= float(values["max_late_fraction"]) <= 1.0:
             raise InputError("max_late_fraction must be in [0, 1]")
+        values["joints"] = [j for j in values["joints"] if j]
         return values | {"options": options, "faults": faults}
 
     def _check_parameters(self, parameters) -> SetParametersResult:
@@ -155,7 +166,9 @@ class SimNode(Node):
             )
             self.session = RunSession(config)
             self.injector = FaultInjector(settings["faults"], self.session.corners.names)
-            self.messages = RunMessages(self.session.corners)
+            self.messages = RunMessages.of(self.session.plant.geometry,
+                                           config.suspension.suspended)  # fmt: skip
+            self.order = topics.command_order(settings["joints"], self.messages.cylinder_joints)
         except InputError as exc:
             return False, f"reset refused: {exc}"
         self.settings, self.described = settings, described
@@ -177,6 +190,8 @@ class SimNode(Node):
         self.published: Counter[str] = Counter()
         self.accepted = 0
         self.waiting_ns: int | None = None
+        self.awaited_ns: int | None = None
+        """The stamp of readings queued for the controller: awaited once they are sent."""
         self.failure = ""
         self._diagnose(DiagnosticStatus.OK, "ready")
         return True, f"ready: {options.suspension} on {described}, {options.duration_s:g} s"
@@ -195,7 +210,8 @@ class SimNode(Node):
         self.running = True
         self.started_wall = time.monotonic()
         self._diagnose(DiagnosticStatus.OK, "running")
-        self._publish([self.messages.static_loads_message(self.session.plant.static.wheel_load_n)])
+        static = self.session.plant.static.wheel_load_n
+        self._publish(self.messages.start_messages(static, *self.session.terrain_view()))
         if self.settings["mode"] == "realtime":
             self._pacer = self.create_timer(self.session.context.control_period_s, self._pace)
         else:
@@ -236,7 +252,9 @@ class SimNode(Node):
         return response
 
     def _publish(self, messages) -> None:
-        """Lockstep: into the outbox, which `_drain` empties at the subscribers' pace."""
+        """Lockstep: into the outbox, which `_drain` empties at the subscribers' pace. Topics
+        without a publisher here (/tf without tf2_msgs) are left out."""
+        messages = [m for m in messages if m[0] in self._outputs]
         if self.settings["mode"] == "lockstep":
             self._outbox.extend((topic, data) for topic, data, _ in messages)
             return
@@ -245,14 +263,20 @@ class SimNode(Node):
 
     def _send(self, topic: str, data: bytes) -> None:
         self._outputs[topic].publish(data)
+        if topic == topics.ARM_STATES.name and self.awaited_ns is not None:
+            # out to the controller: what comes in from now answers them (a safe command sent
+            # before, while the controller heard nothing, came in before and was left out)
+            self.waiting_ns, self.awaited_ns = self.awaited_ns, None
+            self.waiting_since = time.monotonic()
         self.published[topic] += 1
 
     def _drain(self, everything: bool = False) -> bool:
         """Publish the outbox's next messages, at most one per topic (unless `everything`).
 
         An executor takes about one message per subscription per turn, so a burst (a block's
-        200 seat samples) would overflow the subscribers' queues; paced like this, a lockstep
-        run loses nothing on any executor. True while messages still wait.
+        500 seat samples, its 1 500 wheel loads) would outrun a subscriber on the same
+        single-threaded executor and overflow its queue; paced like this, a lockstep run loses
+        nothing on any executor. True while messages still wait.
         """
         sent: set[str] = set()
         while self._outbox and (everything or self._outbox[0][0] not in sent):
@@ -269,8 +293,7 @@ class SimNode(Node):
         readings = self.session.readings() if self.commanded else None
         delivered = None if readings is None else self._deliver(readings)
         if delivered is not None and self.settings["mode"] == "lockstep":
-            self.waiting_ns = round(delivered.t_s * 1e9)
-            self.waiting_since = time.monotonic()
+            self.awaited_ns = round(delivered.t_s * 1e9)
             return True
         return False
 
@@ -288,7 +311,10 @@ class SimNode(Node):
             if not self.commanded:
                 for readings in self.session.control_readings(block):
                     self._deliver(readings)
-            self._publish(self.messages.block_messages(block, self.session.control_steps))
+            steps = self.session.control_steps
+            self._publish(self.messages.block_messages(block, steps))
+            if self.publishes_tf:
+                self._publish(messages_of([self.messages.block_tf(block, steps)]))
 
     def _step(self) -> None:
         """Lockstep, one turn: publish what waits, else the next control step, until a command
@@ -318,7 +344,7 @@ class SimNode(Node):
             self._control_step()
             self._advance()
 
-    def _on_command(self, topic: topics.Topic, message: JointState) -> None:
+    def _on_command(self, topic: topics.Topic, message: Float64MultiArray) -> None:
         if not self.running:
             return
         expected = self.session.config.suspension.command_topic if self.commanded else None
@@ -329,18 +355,17 @@ class SimNode(Node):
                 throttle_duration_sec=1.0,
             )
             return
-        stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
-        if len(message.effort) != self.session.corners.count:
-            corners = self.session.corners.count
-            self.get_logger().warning(f"command with {len(message.effort)} values ignored: this "
-                                      f"machine has {corners} corners")  # fmt: skip
+        if len(message.data) != len(self.order):
+            self.get_logger().warning(f"command with {len(message.data)} values ignored: this "
+                                      f"machine has {len(self.order)} cylinders")  # fmt: skip
             return
+        values = np.asarray(message.data, dtype=float)[self.order]
         if self.settings["mode"] == "realtime":
-            self.command = self.checker.check(message.effort)
-            self.checker.answer(stamp)
+            self.command = self.checker.check(values)
+            self.checker.answer()
             self.accepted += 1
-        elif stamp == self.waiting_ns:
-            self.command = self.checker.check(message.effort)
+        elif self.waiting_ns is not None:
+            self.command = self.checker.check(values)
             self.accepted += 1
             self.waiting_ns = None
             self._advance()
@@ -361,7 +386,7 @@ class SimNode(Node):
 
     def _finish(self) -> None:
         self._drain(everything=True)
-        self.running, self.waiting_ns = False, None
+        self.running, self.waiting_ns, self.awaited_ns = False, None, None
         self._wake.cancel()
         if self._pacer is not None:
             self.destroy_timer(self._pacer)

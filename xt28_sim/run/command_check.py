@@ -5,6 +5,9 @@ A command with a value that is not finite is refused: the safe command of the su
 instead. A value beyond what the actuator can do (damping outside [c_min, c_max], a force past
 the cylinder's capacity) is limited to it. In real time each control step's readings should be
 answered before the next step: answers after that are late, steps never answered are missing.
+A command (std_msgs/Float64MultiArray, as forward_command_controller takes it) carries no stamp:
+it answers the latest readings sent when it comes in; a second command within one step is the
+late answer to an earlier step.
 A run with a refused or limited command, or with more late and missing answers than
 `max_late_fraction` of its steps, is marked degraded.
 """
@@ -66,15 +69,16 @@ class CommandCheck:
         self._latest = stamp_ns
         self.counts.answered_steps += 1
 
-    def answer(self, stamp_ns: int) -> None:
-        """A command answering the readings stamped `stamp_ns` came in (real time)."""
-        if stamp_ns not in self._sent or stamp_ns in self._answered:
+    def answer(self) -> None:
+        """A command came in (real time): the answer to the latest readings, or, if they have
+        one, a late answer to an earlier step."""
+        if self._latest is None:
             return
-        self._answered.add(stamp_ns)
-        if stamp_ns == self._latest:
-            self.counts.on_time += 1
-        else:
+        if self._latest in self._answered:
             self.counts.late += 1
+        else:
+            self._answered.add(self._latest)
+            self.counts.on_time += 1
 
     def close(self) -> CommandCounts:
         """The counts of the run, with why it is degraded (empty reasons: it is not)."""

@@ -298,6 +298,13 @@ class RunSession:
     def done(self) -> bool:
         return self.step_index >= self.n_steps or self.status != RunStatus.FINISHED
 
+    def terrain_view(self):
+        """What a view shows of the ground: the terrain, the stretch of x the run may reach and
+        the half width about the centreline its tyres cover."""
+        p = self.config.params
+        half_width = 0.5 * p.geometry.track_width_m + p.tire.width_m
+        return self.config.terrain, self.config.x_span_m(), half_width
+
     def readings(self) -> SensorReadings | None:
         """What the sensors show at this control step (the latest physics step); None at first."""
         recent = self.plant.log.latest(2)
