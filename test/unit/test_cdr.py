@@ -64,14 +64,13 @@ def test_clock():
 
 
 @pytest.mark.parametrize("frame", ["", "map", "odom_xyz"])
-def test_pose_stamped_both_ways(frame):
+def test_contract_1_s_pose_stamped_reads(frame):
     from geometry_msgs.msg import PoseStamped
 
-    raw = cdr.pose_stamped(3, 4, frame, (1.0, -2.0, 0.5), (0.0, 0.1, 0.0, 0.995))
-    m = deserialize_message(raw, PoseStamped)
-    assert (m.header.stamp.sec, m.header.frame_id, m.pose.position.y) == (3, frame, -2.0)
-    assert (m.pose.orientation.y, m.pose.orientation.w) == (0.1, 0.995)
-    assert len(raw) == len(serialize_message(m))
+    m = PoseStamped()
+    m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id = 3, 4, frame
+    m.pose.position.x, m.pose.position.y, m.pose.position.z = 1.0, -2.0, 0.5
+    m.pose.orientation.y, m.pose.orientation.w = 0.1, 0.995
     back = messages.read_pose_stamped(serialize_message(m))
     assert back == messages.PoseSample(3, 4, frame, (1.0, -2.0, 0.5), (0.0, 0.1, 0.0, 0.995))
 
@@ -88,8 +87,12 @@ ENCODED = {
     "sensor_msgs/msg/JointState": cdr.joint_state(7, 8, "base_link", ARM_JOINTS,
                                                   [0.1] * 6, [-1.0] * 6, [math.nan] * 6),
     "rosgraph_msgs/msg/Clock": cdr.clock(5, 6),
-    "geometry_msgs/msg/PoseStamped": cdr.pose_stamped(3, 4, "world", (1.0, -2.0, 0.5),
-                                                      (0.0, 0.1, 0.0, 0.995)),
+    "geometry_msgs/msg/WrenchStamped": cdr.wrench_stamped_layout("wheel_fl_load").one(
+        3, 4, (0.0, 0.0, 4e4, 0.0, 0.0, 0.0)),
+    "nav_msgs/msg/Odometry": cdr.odometry_layout("world", "base_link").one(
+        3, 4, (1.0, -2.0, 0.5, 0.0, 0.1, 0.0, 0.995), (1.0, 0.0, 0.0, 0.0, 0.1, 0.0)),
+    "std_msgs/msg/Float64MultiArray": cdr.float64_array_layout("cylinders", 6).one(
+        0, 0, [1e4] * 6),
 }  # fmt: skip
 
 
@@ -130,8 +133,13 @@ def test_a_block_of_messages_has_each_message_s_bytes():
     rng = np.random.default_rng(4)
     n = 7
     sec, nanosec = rng.integers(0, 2**31 - 1, n), rng.integers(0, 10**9, n)
-    layouts = ((cdr.imu_layout("seat_imu"), (4, 3, 3)), (cdr.pose_stamped_layout("world"), (7,)),
+    layouts = ((cdr.imu_layout("seat_imu"), (4, 3, 3)),
+               (cdr.odometry_layout("world", "base_link"), (7, 6)),
+               (cdr.wrench_stamped_layout("wheel_fl_load"), (6,)),
+               (cdr.float64_array_layout("cylinders", 6), (6,)),
+               (cdr.tf_layout((("world", "base_link"), ("base_link", "a"))), (7, 7)),
                (cdr.joint_state_layout("base_link", tuple(WHEEL_JOINTS)), (6, 6, 6)),
+               (cdr.joint_state_layout("", tuple(WHEEL_JOINTS), ("effort",)), (6,)),
                (cdr.clock_layout(), ()))  # fmt: skip
     for layout, sizes in layouts:
         values = [rng.normal(size=(n, k)) for k in sizes]

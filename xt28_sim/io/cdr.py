@@ -2,7 +2,7 @@
 
 Hand-written for speed (`bench/recording.py`: the rosbags typestore takes 12-17 us to encode one
 Imu or JointState) for what goes out at the control or the physics rate: rosgraph_msgs/Clock,
-sensor_msgs/Imu, sensor_msgs/JointState, geometry_msgs/PoseStamped and WrenchStamped,
+sensor_msgs/Imu, sensor_msgs/JointState, geometry_msgs/WrenchStamped,
 nav_msgs/Odometry, tf2_msgs/TFMessage and std_msgs/Float64MultiArray; and `stamp_ns`, which a
 recorder reads from each serialised stamped message it gets. Messages sent once (a URDF, the
 terrain's marker) are the typestore's (`messages.encode`). Layout as Fast-CDR 2 writes it: a 4-byte
@@ -144,14 +144,6 @@ def joint_state_layout(frame: str, names: tuple[str, ...], fields=JOINT_FIELDS) 
 
 
 @cache
-def pose_stamped_layout(frame: str) -> Layout:
-    """geometry_msgs/PoseStamped: position and orientation [x, y, z, w], one field of 7."""
-    out = _header(frame)
-    field = _doubles(out, 7)
-    return Layout(bytes(out), (field,))
-
-
-@cache
 def wrench_stamped_layout(frame: str) -> Layout:
     """geometry_msgs/WrenchStamped: force then torque, one field of 6 (N, N m, about the frame's
     origin)."""
@@ -220,10 +212,6 @@ def joint_state(sec: int, nanosec: int, frame: str, names, position, velocity, e
     if not len(position) == len(velocity) == len(effort) == n:
         raise ValueError("position, velocity and effort must each have one value per name")
     return joint_state_layout(frame, tuple(names)).one(sec, nanosec, position, velocity, effort)
-
-
-def pose_stamped(sec: int, nanosec: int, frame: str, position, orientation_xyzw) -> bytes:
-    return pose_stamped_layout(frame).one(sec, nanosec, (*position, *orientation_xyzw))
 
 
 def stamp_ns(data: bytes) -> int:
