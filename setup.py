@@ -1,5 +1,7 @@
 """ament_python package `xt28`: the XT28 suspension tool chain (see README.md)."""
 
+from pathlib import Path
+
 from setuptools import find_packages, setup
 
 PACKAGE = "xt28"
@@ -21,6 +23,8 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/launch", sorted(str(f) for f in Path("launch").glob("*.launch.py"))),
+        (f"share/{PACKAGE}/config", sorted(str(f) for f in Path("config").glob("*.yaml"))),
     ],
     python_requires=">=3.11",
     package_data={

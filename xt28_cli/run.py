@@ -16,20 +16,31 @@ import argparse
 import dataclasses
 import json
 import sys
+from pathlib import Path
 
 from xt28_cli import simulate
 from xt28_common import json_file
 from xt28_common.errors import InputError
+from xt28_common.params_files import node_parameters
 from xt28_control.gains import DEFAULT_GAINS
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.run.faults import SensorFaults
-from xt28_sim.run.options import PACINGS
+from xt28_sim.run.options import PACINGS, RunOptions
 from xt28_sim.run.run_status import RunStatus
+
+RUN_OPTIONS = {f.name for f in dataclasses.fields(RunOptions)}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    simulate.add_arguments(parser)
-    parser.add_argument("--mode", choices=PACINGS, default="lockstep")
+    simulate.add_arguments(parser, require=False)
+    parser.add_argument("--mode", choices=PACINGS, help="lockstep (the default) or realtime")
+    parser.add_argument(
+        "--params-file", action="append", default=[], type=Path, metavar="FILE",
+        dest="ros_params_files",
+        help="a ROS 2 params file, as the launch file passes (config/*.yaml; not the machine "
+        "file, --params): its values serve where no option is given (repeatable; later files "
+        "win)",
+    )  # fmt: skip
     parser.add_argument("--processes", action="store_true", help="one process per node")
     parser.add_argument("--command-timeout", type=float, default=2.0, metavar="S",
                         help="lockstep: longest wait for a command")  # fmt: skip
@@ -46,9 +57,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "outside, e.g. hardware in the loop)")  # fmt: skip
 
 
+LAUNCHER_OWNED = {
+    "xt28_sim": ("autostart", "expected_subscribers", "timeseries_file"),
+    "xt28_recorder": ("bag",),
+}
+"""What a params file sets that `xt28 run` does itself (it starts the run, --out names the bag)."""
+DERIVED = {
+    "xt28_recorder": ("suspension", "commanded", "lockstep"),
+    "xt28_metrics": ("window_from_s",),
+    "xt28_controller": ("strategy", "suspension", "params_file", "overrides", "use_sim_time",
+                        "lockstep", "rate_hz", "watchdog_s", "arrival_timeout_s"),
+}  # fmt: skip
+"""What follows from the run: a params file may set it only to the value the run gives it."""
+
+
 def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
-    """Every node's parameters for this run, by node name (sets `args.out` if not given)."""
-    options = simulate.options_of(args)
+    """Every node's parameters for this run, by node name (sets `args.out` if not given): the
+    options, over the params files' values, over the defaults."""
+    files = args.ros_params_files
+    sim_file = node_parameters(files, "xt28_sim")
+    base = {k: v for k, v in sim_file.items() if k in RUN_OPTIONS}
+    if "overrides" in base:  # a params file's [""] is none, as the nodes take it
+        base["overrides"] = [o for o in base["overrides"] if o]
+    options = simulate.options_of(args, base)
+    args.controller = (
+        sim_file.get("controller", "none") if args.controller == "none" else args.controller
+    )
+    args.mode = args.mode or sim_file.get("mode", "lockstep")
+    if args.mode not in PACINGS:
+        raise InputError(f"mode must be one of {PACINGS}, got {args.mode!r}")
     args.out = simulate.out_dir(args, options)
     config, _ = options.build()  # validates the run before anything starts
     commanded = args.controller != "none"
@@ -91,9 +128,23 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
         parameters["xt28_controller"] = {
             "strategy": args.controller,
             "suspension": options.suspension,
-            "machine_params": options.params_file,
+            "params_file": options.params_file,
             "overrides": options.overrides or [""],
         } | controller_clock(period, args.mode == "lockstep")
+    return with_params_files(parameters, files)
+
+
+def with_params_files(parameters: dict[str, dict], files: list[Path]) -> dict[str, dict]:
+    """The nodes' parameters with what the params files set for them: the run's own (the
+    options', over the files') stay; a derived value that the files set otherwise is refused."""
+    for node, values in parameters.items():
+        given = node_parameters(files, node)
+        for name in DERIVED.get(node, ()):
+            if name in given and name in values and given[name] != values[name]:
+                raise InputError(f"{node}.{name} is {given[name]!r} in the params files, but "
+                                 f"this run gives it {values[name]!r}")  # fmt: skip
+        owned = (*LAUNCHER_OWNED.get(node, ()), *DERIVED.get(node, ()))
+        parameters[node] = {k: v for k, v in given.items() if k not in owned} | values
     return parameters
 
 

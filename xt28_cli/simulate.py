@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from xt28_cli.run_options import add_run_options, given_options
+from xt28_cli.run_options import add_run_options, given_options, required, run_option_fields
 from xt28_common import json_file
 from xt28_common.errors import InputError
 from xt28_control.controller import SuspensionController
@@ -27,6 +27,7 @@ from xt28_sim.model.suspension_kinds import COMMANDED, suspension_kind
 from xt28_sim.run.options import (
     RunOptions,
     bag_set_up,
+    option_spec,
     results_json,
 )
 from xt28_sim.run.runner import Simulator
@@ -38,8 +39,18 @@ CONTROLLERS = {"none": NoOpController} | {
 """Controllers by name: none (no commands) and the xt28_control strategies with default gains."""
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_run_options(parser)
+REQUIRED = [f.name for f in run_option_fields() if required(f)]
+"""The run options without a default (speed and duration)."""
+
+
+def spec_flag(name: str) -> str:
+    return option_spec(next(f for f in run_option_fields() if f.name == name)).flag
+
+
+def add_arguments(parser: argparse.ArgumentParser, require: bool = True) -> None:
+    """`require`: the options without a default are required (`xt28 run` takes them from a
+    params file too)."""
+    add_run_options(parser, require=require)
     parser.add_argument(
         "--controller", choices=sorted(CONTROLLERS), default="none",
         help=f"the control law for a {' or '.join(COMMANDED)} suspension (default %(default)s: "
@@ -57,9 +68,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
 
 
-def options_of(args: argparse.Namespace) -> RunOptions:
-    """The run the command-line options describe; options it would ignore are refused."""
-    given = given_options(args)
+def options_of(args: argparse.Namespace, base: dict | None = None) -> RunOptions:
+    """The run the command-line options describe (over `base`, run options from elsewhere: a
+    params file); options it would ignore are refused."""
+    given = (base or {}) | given_options(args)
+    missing = [f"{spec_flag(name)} ({name})" for name in REQUIRED if name not in given]
+    if missing:
+        raise InputError(f"{' and '.join(missing)} must be given (an option or a params file)")
     options = RunOptions(**given)
     if args.controller != "none" and not suspension_kind(options.suspension).commanded:
         raise InputError(

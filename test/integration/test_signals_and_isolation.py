@@ -177,6 +177,7 @@ def test_every_console_script_answers_help_without_starting(tmp_path, script):
     [("controller_node", "rate_hz:=0.0", "out of range"),
      ("controller_node", "rate_hz:=fast", "expecting type 'DOUBLE'"),
      ("controller_node", "mode:=active", "'mode' is now 'suspension'"),
+     ("controller_node", "machine_params:=m.yaml", "'machine_params' is now 'params_file'"),
      ("sim_node", "faults.delay_steps:=5000", "out of range")],
 )  # fmt: skip
 def test_a_refused_start_up_parameter_is_an_error_not_a_traceback(tmp_path, script, parameter,

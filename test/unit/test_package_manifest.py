@@ -23,9 +23,10 @@ NO_KEY = ("mcap", "pymoo", "distributed", "zstandard", "lz4")
 
 
 def _imports() -> set[str]:
-    """Top-level modules the product code imports, the standard library and xt28 aside."""
+    """Top-level modules the product code (and the launch file) imports, the standard library
+    and xt28 aside."""
     found = set()
-    for path in ROOT.glob("xt28_*/**/*.py"):
+    for path in [*ROOT.glob("xt28_*/**/*.py"), *ROOT.glob("launch/*.py")]:
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if isinstance(node, ast.Import):
                 found |= {a.name.split(".")[0] for a in node.names}
@@ -57,9 +58,9 @@ def test_every_import_is_declared_or_installed_by_the_readme():
 
 
 def test_the_manifest_names_no_key_that_nothing_imports():
+    from xt28_common.topics import CONTRACT
+
     used = {KEYS.get(m, m) for m in _imports()}
-    ros_messages = {
-        "geometry_msgs",
-        "rosgraph_msgs",
-    }  # the topics' types, encoded by xt28_sim.io.cdr
+    ros_messages = {t.type.split("/")[0] for t in CONTRACT}  # the topics' types, by name
     assert _depends() - used <= ros_messages
+    assert ros_messages <= _depends(), "every type of the topic contract is a dependency"

@@ -62,6 +62,11 @@ from xt28_sim.model.signals import SensorReadings, machine_readings
 from xt28_sim.model.suspension_kinds import COMMANDED, SEMI_ACTIVE, suspension_kind
 
 GAIN_NAMES = [f.name for f in dataclasses.fields(ControlGains)]
+RENAMED = {
+    "mode": "'suspension' (the suspension it commands; renamed in 0.2)",
+    "machine_params": "'params_file' (the simulator's name for it; renamed with contract 2)",
+}
+"""Parameters the node had under another name: a params file that still sets one is refused."""
 RATE_HZ = Range(1.0, 2000.0, "control rate, Hz")
 WATCHDOG = {
     "watchdog_s": Range(1e-4, 10.0, "largest sensor age by its stamp on the node's clock before "
@@ -110,15 +115,16 @@ class ControllerNode(GuardedLifecycleNode):
     def __init__(self, **kwargs) -> None:
         super().__init__("xt28_controller", **kwargs)
         declare(self, "strategy", "l_egh", f"one of {STRATEGIES}")
-        if "mode" in self._parameter_overrides:  # its name before 0.2: refuse, never ignore
-            raise InputError("the controller node's parameter 'mode' is now 'suspension' (the "
-                             "suspension it commands): rename it in the params file")  # fmt: skip
+        for old, new in RENAMED.items():  # refused, never ignored
+            if old in self._parameter_overrides:
+                raise InputError(f"the controller node's parameter {old!r} is now {new}: "
+                                 "rename it in the params file")  # fmt: skip
         suspension_doc = f"the suspension it commands, one of {', '.join(COMMANDED)}"
         declare(self, "suspension", SEMI_ACTIVE.name, suspension_doc)
         rate = declare(self, "rate_hz", 250.0, RATE_HZ)
         for name, span in WATCHDOG.items():
             declare(self, name, WATCHDOG_PERIODS / rate, span)
-        declare(self, "machine_params", "", "machine YAML ('' = shipped)")
+        declare(self, "params_file", "", "machine YAML ('' = shipped)")
         joints_doc = "the commands' cylinders in their order ('': cylinder_<corner>, corner order)"
         declare(self, "joints", [""], joints_doc)
         declare(self, "overrides", [""], "machine parameter overrides KEY=VALUE")
@@ -143,7 +149,7 @@ class ControllerNode(GuardedLifecycleNode):
     # -- parameters ----------------------------------------------------------------------------
 
     def _settings(self, overrides: dict | None = None) -> dict:
-        names = ["strategy", "suspension", "rate_hz", *WATCHDOG, "machine_params", "lockstep"]
+        names = ["strategy", "suspension", "rate_hz", *WATCHDOG, "params_file", "lockstep"]
         names += ["overrides", "joints"]
         names += [f"gains.{n}" for n in GAIN_NAMES]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
@@ -168,7 +174,7 @@ class ControllerNode(GuardedLifecycleNode):
         try:
             settings = self._settings({p.name: p.value for p in parameters})
             if self.supervisor is not None and not self.active:
-                load_params(settings["machine_params"] or None,
+                load_params(settings["params_file"] or None,
                             [o for o in settings["overrides"] if o])  # fmt: skip
         except (InputError, TypeError, ValueError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
@@ -189,7 +195,7 @@ class ControllerNode(GuardedLifecycleNode):
 
     def _build(self, settings: dict) -> None:
         overrides = [o for o in settings["overrides"] if o]
-        params = load_params(settings["machine_params"] or None, overrides)
+        params = load_params(settings["params_file"] or None, overrides)
         geometry = Geometry(params)
         controller = SuspensionController(settings["strategy"], settings["gains"])
         period = 1.0 / float(settings["rate_hz"])

@@ -76,7 +76,7 @@ class GraphEvaluator(Evaluator):
                 {
                     "strategy": space.strategy,
                     "suspension": space.suspension,
-                    "machine_params": options.params_file,
+                    "params_file": options.params_file,
                     "overrides": overrides or [""],
                     **{f"gains.{k}": float(v) for k, v in dataclasses.asdict(gains).items()},
                 },

@@ -60,6 +60,8 @@ from xt28_sim.run.runner import RunSession
 FAULT_CHANNEL_DOC = "sensor fault: the sensor that freezes, chassis_imu or arm_<corner> ('' none)"
 """The one fault that is not a number (the numeric ones carry their ranges)."""
 RUN_OPTIONS = {f.name: f for f in dataclasses.fields(RunOptions)}
+AUTOSTART_PERIOD_S = 0.2
+"""How often `autostart` asks again while the subscribers it expects are not there yet."""
 """The run's options, one parameter each (named, typed and described by their specs)."""
 
 
@@ -75,7 +77,8 @@ class SimNode(Node):
         late_doc = "realtime: late and missing answers, as a share of the steps, that degrade a run"
         declare(self, "max_late_fraction", 0.25, late_doc)
         declare(self, "timeseries_file", "", "write the run's time series here (.npz)")
-        declare(self, "autostart", False, "start a run at once")
+        autostart_doc = "reset and start a run as soon as `expected_subscribers` are there"
+        declare(self, "autostart", False, autostart_doc)
         declare(self, "gui", False, "show the run in pybullet's viewer")
         joints_doc = "the commands' cylinders in their order ('': cylinder_<corner>, corner order)"
         declare(self, "joints", [""], joints_doc)
@@ -108,9 +111,18 @@ class SimNode(Node):
         self._watch = self.create_timer(0.05, self._check_timeout)
         self._pacer = None
         self.running = False
+        self._autostart = None
         if self.get_parameter("autostart").value:
             ok, message = self.reset()
-            ok = ok and self.start()[0]
+            if ok:  # started once the subscribers it expects are there (a launch starts them)
+                self._autostart = self.create_timer(AUTOSTART_PERIOD_S, self._try_start)
+            else:
+                self.get_logger().error(message)
+
+    def _try_start(self) -> None:
+        ok, message = self.start()
+        if ok or not message.startswith(topics.NOT_CONNECTED):
+            self.destroy_timer(self._autostart)
             if not ok:
                 self.get_logger().error(message)
 
