@@ -43,17 +43,20 @@ setup(
         "distributed>=2024.1",  # Dask clusters for parallel studies
         "rosbags>=0.11",  # message decoding and type hashes of bags, no ROS install needed
         "numba>=0.60",  # the compiled per-step models, cached on disk (xt28_sim.model.compiled)
+        "foxglove-sdk>=0.30",  # the live view (--foxglove): Foxglove's WebSocket server, no ROS
     ],
     extras_require={
         "ros": ROS_WHEELS,
         # import-linter: the layer contracts (.importlinter); urdfdom-py: ROS's own URDF parser
-        # (urdf_parser_py), which checks the robot model `xt28 urdf` writes independently of it
+        # (urdf_parser_py), which checks the robot model `xt28 urdf` writes independently of it;
+        # websockets: a WebSocket client, as Foxglove connects, for the live view's test
         "dev": [
             "pytest>=8",
             "pytest-xdist>=3.5",
             "ruff>=0.6",
             "import-linter>=2.17",
             "urdfdom-py>=1.2",
+            "websockets>=13",
         ],
     },
     zip_safe=False,  # numba caches compiled code beside the sources

@@ -1,5 +1,6 @@
-"""`xt28 replay BAG [--rate R] [--check-controller]`: publish a recorded run, or re-check its
-controller: a fresh controller fed the recorded inputs must give the recorded commands.
+"""`xt28 replay BAG [--rate R] [--foxglove [PORT]] [--check-controller]`: publish a recorded run
+(on ROS 2, or to Foxglove with `--foxglove`), or re-check its controller: a fresh controller fed
+the recorded inputs must give the recorded commands.
 
 Any rosbag2 bag (MCAP or sqlite3; xt28's, `ros2 bag record`'s, converted ones). What a bag from
 another tool does not record (the controller, the suspension, the machine) comes from the
@@ -12,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from xt28_cli.simulate import FOXGLOVE_PORT
 from xt28_common import json_file
 from xt28_sim.model.suspension_kinds import COMMANDED
 
@@ -21,6 +23,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--rate", type=float, default=1.0,
         help="speed against recorded time, > 0 (default 1; a fast replay is a large rate)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--foxglove", type=int, nargs="?", const=FOXGLOVE_PORT, metavar="PORT",
+        help="serve the bag to Foxglove instead of ROS (a WebSocket server on 127.0.0.1:PORT, "
+        f"default {FOXGLOVE_PORT}; /tf included), at its rate once a client connects",
     )  # fmt: skip
     parser.add_argument(
         "--check-controller",
@@ -50,9 +57,26 @@ def run(args: argparse.Namespace) -> int:
                                   warn=_warn)  # fmt: skip
         sys.stdout.write(json_file.dumps(result, indent=2) + "\n")
         return 0 if result["reproduced"] else 1
-    from xt28_sim.ros.bag_player import check_rate, replay_bag  # ROS: imported only to publish
+    from xt28_sim.io.bag_reader import check_rate
 
     check_rate(args.rate)
+    if args.foxglove is not None:
+        from xt28_sim.io.foxglove_view import serve_bag
+
+        count = serve_bag(args.bag, args.foxglove, args.rate, _waiting, _warn)
+        print(f"served {count} messages from {args.bag} to Foxglove", file=sys.stderr)
+        return 0
+    from xt28_sim.ros.bag_player import replay_bag  # ROS: imported only to publish
+
     count = replay_bag(args.bag, args.rate, warn=_warn)
     print(f"replayed {count} messages from {args.bag}", file=sys.stderr)
     return 0
+
+
+def _waiting(url: str) -> None:
+    print(
+        f"xt28 replay: Foxglove server on {url}: open it in Foxglove (layout "
+        "foxglove/xt28.json); the replay starts when it connects",
+        file=sys.stderr,
+        flush=True,
+    )

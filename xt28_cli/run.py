@@ -89,6 +89,9 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
     args.out = simulate.out_dir(args, options)
     config, _ = options.build()  # validates the run before anything starts
     commanded = args.controller != "none"
+    if args.rate != 1.0:
+        raise InputError("xt28 run: --rate paces `xt28 simulate`; a graph keeps its own pace "
+                         "(--mode realtime: the wall clock's)")  # fmt: skip
     if args.gui and args.processes:
         raise InputError("--gui needs the simulator in this process (no --processes)")
     numerics = config.params.numerics
@@ -117,6 +120,7 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
             "suspension": options.suspension,
             "commanded": commanded,
             "lockstep": args.mode == "lockstep",
+            "foxglove_port": -1 if args.foxglove is None else args.foxglove,
             "custom_data": json.dumps(
                 {"controller_gains": dataclasses.asdict(DEFAULT_GAINS)} if commanded else {}
             ),

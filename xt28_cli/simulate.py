@@ -30,7 +30,7 @@ from xt28_sim.run.options import (
     option_spec,
     results_json,
 )
-from xt28_sim.run.runner import Simulator
+from xt28_sim.run.runner import RunObservers, Simulator
 from xt28_sim.size_budget import DISK_BYTES_PER_SIM_SECOND, check_disk
 
 CONTROLLERS = {"none": NoOpController} | {
@@ -39,6 +39,8 @@ CONTROLLERS = {"none": NoOpController} | {
 """Controllers by name: none (no commands) and the xt28_control strategies with default gains."""
 
 
+FOXGLOVE_PORT = 8765
+"""Foxglove's usual WebSocket port."""
 REQUIRED = [f.name for f in run_option_fields() if required(f)]
 """The run options without a default (speed and duration)."""
 
@@ -57,6 +59,15 @@ def add_arguments(parser: argparse.ArgumentParser, require: bool = True) -> None
         "no commands)",
     )  # fmt: skip
     parser.add_argument("--gui", action="store_true", help="watch the run in pybullet's viewer")
+    parser.add_argument(
+        "--foxglove", type=int, nargs="?", const=FOXGLOVE_PORT, metavar="PORT",
+        help="watch the run in Foxglove: a WebSocket server on 127.0.0.1:PORT (default "
+        f"{FOXGLOVE_PORT}); the run starts when a client connects and is paced to the wall "
+        "clock (--rate)",
+    )  # fmt: skip
+    parser.add_argument("--rate", type=float, default=1.0,
+                        help="with --foxglove: simulated seconds per wall-clock second (default "
+                        "%(default)s)")  # fmt: skip
     parser.add_argument("--no-timeseries", action="store_true", help="no timeseries.npz")
     parser.add_argument("--no-bag", action="store_true", help="no rosbag2 MCAP bag (DIR/bag)")
     parser.add_argument(
@@ -113,12 +124,19 @@ def summary_line(results: dict, out: Path) -> str:
     )
 
 
+def _watching(url: str) -> None:
+    print(f"xt28: Foxglove server on {url}: open it in Foxglove (layout foxglove/xt28.json); "
+          "the run starts when it connects", file=sys.stderr, flush=True)  # fmt: skip
+
+
 def gains_of(controller) -> dict:
     gains = getattr(controller, "gains", None)
     return {} if gains is None else dataclasses.asdict(gains)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.rate != 1.0 and args.foxglove is None:
+        raise InputError("--rate paces a run shown in Foxglove: give --foxglove too")
     controller = CONTROLLERS[args.controller]()
     options = options_of(args)
     args.out = out_dir(args, options)
@@ -129,12 +147,17 @@ def run(args: argparse.Namespace) -> int:
     check_disk(0.5 * recorded * DISK_BYTES_PER_SIM_SECOND * options.duration_s, args.out,
                f"a run of {options.duration_s:g} s")  # fmt: skip
     with output_folder(args.out, overwrite=args.overwrite):
-        recorder = None
+        observers = []
         if not args.no_bag:
             set_up = bag_set_up(config, described, args.controller, gains_of(controller))
-            recorder = RunBagRecorder(args.out / "bag", set_up)
+            observers.append(RunBagRecorder(args.out / "bag", set_up))
+        if args.foxglove is not None:
+            from xt28_sim.io.bag_reader import check_rate
+            from xt28_sim.io.foxglove_view import RunFoxgloveView
+
+            observers.append(RunFoxgloveView(args.foxglove, check_rate(args.rate), _watching))
         try:
-            result = Simulator().run(config, recorder)
+            result = Simulator().run(config, RunObservers(*observers))
         except KeyboardInterrupt as exc:  # the bag is closed; the metrics so far, marked
             write_outputs(args.out, results_json(exc.result, config, described, args.controller),
                           exc.result.timeseries)  # fmt: skip

@@ -18,8 +18,10 @@ KEYS = {
     "rosbags": "python3-rosbags-pip",
 }
 """Each imported library's rosdep key (ros/rosdistro's rosdep/python.yaml)."""
-NO_KEY = ("mcap", "pymoo", "distributed", "zstandard", "lz4")
-"""Libraries rosdep has no key for: the README's apt section installs them with pip."""
+NO_KEY = {"mcap": "mcap", "pymoo": "pymoo", "distributed": "distributed",
+          "zstandard": "zstandard", "lz4": "lz4", "foxglove": "foxglove-sdk"}  # fmt: skip
+"""Libraries rosdep has no key for (module: PyPI name): the README's apt section installs them
+with pip."""
 
 
 def _imports() -> set[str]:
@@ -51,10 +53,10 @@ def test_every_import_is_declared_or_installed_by_the_readme():
     depends, apt = _depends(), _apt_section()
     for module in sorted(_imports()):
         if module in NO_KEY:
-            assert f"`{module}`" in apt, f"{module}: the README's apt section must name it"
+            assert f"`{NO_KEY[module]}`" in apt, f"{module}: the README's apt section must name it"
         else:  # a ROS package is its own key
             assert KEYS.get(module, module) in depends, f"{module}: not in package.xml"
-    assert f"pip install {' '.join(NO_KEY)}" in apt
+    assert f"pip install {' '.join(NO_KEY.values())}" in apt
 
 
 def test_the_manifest_names_no_key_that_nothing_imports():

@@ -17,9 +17,11 @@ came before is given, and `Bag.damage` says where and how far the reading got.
 from __future__ import annotations
 
 import contextlib
+import math
 import sqlite3
 import struct
-from collections.abc import Iterator
+import time
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -363,3 +365,25 @@ def _sqlite_messages(bag: Bag, topics: set[str] | None) -> Iterator[BagMessage]:
                     yield BagMessage(topic, kind, bytes(data), int(timestamp))
     except sqlite3.Error as exc:
         bag._damaged("the sqlite3 file", str(exc))
+
+
+def check_rate(rate: float) -> float:
+    if not (math.isfinite(rate) and rate > 0.0):
+        raise BagError(
+            f"--rate must be positive, got {rate:g} (as for ros2 bag play; replay fast with a "
+            "large rate, e.g. 20, and subscribers with queues deep enough for it)"
+        )
+    return rate
+
+
+def paced(messages: Iterable[BagMessage], rate: float) -> Iterator[BagMessage]:
+    """The messages as they come due at `rate` times their recorded pace (by log time, from the
+    first), on the monotonic clock: a replay's."""
+    start_wall, start_log = time.monotonic(), None
+    for message in messages:
+        if start_log is None:
+            start_log = message.log_time_ns
+        delay = start_wall + (message.log_time_ns - start_log) * 1e-9 / rate - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        yield message

@@ -13,7 +13,7 @@ import numpy as np
 
 from xt28_common import topics
 from xt28_sim.io.rosbag import BagWriter
-from xt28_sim.io.run_messages import RunMessages, bag_custom_data
+from xt28_sim.io.run_messages import Batch, Message, RunMessages, bag_custom_data
 from xt28_sim.model.signals import Block, SensorBlock
 
 READINGS = ("chassis_imu.orientation_xyzw", "chassis_imu.angular_rate_rad_s",
@@ -48,29 +48,26 @@ class ControlReads:
         return read
 
 
-class RunBagRecorder:
-    """Records a run in process, as it runs, to a bag folder (`Simulator.run`'s observer): each
-    block's messages (what the controller read and answered in it, then the block's own) are
-    encoded and written at once, in stamp order."""
+class RunStream:
+    """A run's messages as the machine would publish them, block after block: what a bag
+    records and a live view shows (the controller's reads and answers of each block, then the
+    block's own and its /tf)."""
 
-    def __init__(self, folder: Path, custom_data: dict[str, object]) -> None:
-        self.folder, self.custom_data = Path(folder), custom_data
-        self.writer: BagWriter | None = None
-        self._reads = ControlReads()
-
-    def start(self, session, commanded: bool) -> None:
+    def __init__(self, session, commanded: bool) -> None:
         kind = session.config.suspension
         self.command_topic = kind.command_topic if commanded else None
+        self.topics = topics.run_topics(self.command_topic, kind.suspended)
         self.control_steps = session.control_steps
         self.messages = RunMessages.of(session.plant.geometry, kind.suspended)
-        static = session.plant.static.wheel_load_n
-        custom = bag_custom_data(self.custom_data, static)
-        self.writer = BagWriter(self.folder, topics.run_topics(self.command_topic, kind.suspended),
-                                custom)  # fmt: skip
-        for message in self.messages.start_messages(static, *session.terrain_view()):
-            self.writer.write(*message)
+        self.static_wheel_load_n = session.plant.static.wheel_load_n
+        self._terrain = session.terrain_view()
+        self._reads = ControlReads()
 
-    def on_block(self, block: Block) -> None:
+    def start(self) -> list[Message]:
+        """What goes out at the run's start (latched)."""
+        return self.messages.start_messages(self.static_wheel_load_n, *self._terrain)
+
+    def batches(self, block: Block) -> list[Batch]:
         read = self._reads.of(block)
         t_s = read("t_s")
         m = self.messages
@@ -78,7 +75,26 @@ class RunBagRecorder:
         if block.controls.commands is not None and len(t_s):
             batches.append(m.command_batch(self.command_topic, t_s, block.controls.commands))
         batches += m.block_batches(block, self.control_steps)
-        self.writer.write_many([*batches, m.block_tf(block, self.control_steps)])
+        return [*batches, m.block_tf(block, self.control_steps)]
+
+
+class RunBagRecorder:
+    """Records a run in process, as it runs, to a bag folder (`Simulator.run`'s observer): each
+    block's messages (`RunStream`) are encoded and written at once, in stamp order."""
+
+    def __init__(self, folder: Path, custom_data: dict[str, object]) -> None:
+        self.folder, self.custom_data = Path(folder), custom_data
+        self.writer: BagWriter | None = None
+
+    def start(self, session, commanded: bool) -> None:
+        self.stream = RunStream(session, commanded)
+        custom = bag_custom_data(self.custom_data, self.stream.static_wheel_load_n)
+        self.writer = BagWriter(self.folder, self.stream.topics, custom)
+        for message in self.stream.start():
+            self.writer.write(*message)
+
+    def on_block(self, block: Block) -> None:
+        self.writer.write_many(self.stream.batches(block))
 
     def close(self, status: str) -> None:
         if self.writer is not None:

@@ -10,8 +10,6 @@ part way is replayed up to the damage, which is then reported.
 
 from __future__ import annotations
 
-import math
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -20,16 +18,7 @@ from rclpy.node import Node
 
 from xt28_common.errors import BagError
 from xt28_common.ros.contract import message_class, qos_profile
-from xt28_sim.io.bag_reader import open_bag
-
-
-def check_rate(rate: float) -> float:
-    if not (math.isfinite(rate) and rate > 0.0):
-        raise BagError(
-            f"--rate must be positive, got {rate:g} (as for ros2 bag play; replay fast with a "
-            "large rate, e.g. 20, and subscribers with queues deep enough for it)"
-        )
-    return rate
+from xt28_sim.io.bag_reader import check_rate, open_bag, paced
 
 
 def replay(node: Node, bag: str | Path, rate: float = 1.0,
@@ -49,14 +38,8 @@ def replay(node: Node, bag: str | Path, rate: float = 1.0,
         publishers[name] = node.create_publisher(kind, name, qos_profile(topic.qos))
     if skipped:
         warn(f"{opened.path}: not replayed, no message package for: {', '.join(skipped)}")
-    start_wall, start_log, count = time.monotonic(), None, 0
-    for message in opened.messages(set(publishers)):
-        if start_log is None:
-            start_log = message.log_time_ns
-        due = start_wall + (message.log_time_ns - start_log) * 1e-9 / rate
-        delay = due - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
+    count = 0
+    for message in paced(opened.messages(set(publishers)), rate):
         publishers[message.topic].publish(message.data)
         count += 1
     if opened.damage:

@@ -66,6 +66,13 @@ class RecorderNode(Node):
         declare(self, "drain_timeout_s", 10.0, "wait for stragglers")
         declare(
             self,
+            "foxglove_port",
+            -1,
+            "serve what is recorded to Foxglove too, a WebSocket "
+            "server on 127.0.0.1:PORT (0: any free port; -1: none)",
+        )
+        declare(
+            self,
             "lockstep",
             True,
             "the simulator's mode is lockstep (commands answer each sample in turn)",
@@ -84,8 +91,21 @@ class RecorderNode(Node):
         self.done_pub = publisher(self, topics.RECORDER_DONE)
         self.closed = True
         self._open()
+        self.view = self._view(self.get_parameter("foxglove_port").value)
         self.add_post_set_parameters_callback(self._on_parameters)
         self.create_timer(0.1, self._check)
+
+    def _view(self, port: int):
+        """The live view of every run this node records (None without a port)."""
+        if port < 0:
+            return None
+        from xt28_sim.io.foxglove_view import FoxgloveView, contract_topics  # the SDK if asked
+
+        view = FoxgloveView.serving(
+            port, contract_topics([*topics.RECORDED, *topics.COMMAND_TOPICS])
+        )
+        self.get_logger().info(f"Foxglove server on {view.url}: the run as it is recorded")
+        return view
 
     def _open(self) -> None:
         """Ready for the next run's bag, from the current parameters (written once data comes)."""
@@ -151,31 +171,36 @@ class RecorderNode(Node):
             if self.latest_reading_ns is None:
                 self.get_logger().warning(f"{topic}: a command before any readings left out")
             else:
-                self._bag().write(topic, data, self.latest_reading_ns)
+                self._write(topic, data, self.latest_reading_ns)
         else:
             stamp = cdr.stamp_ns(data) if topics.stamped(topic) else 0
-            self._bag().write(topic, data, stamp)
+            self._write(topic, data, stamp)
             if topic == topics.ARM_STATES.name:
                 self.latest_reading_ns = stamp
                 self.unanswered.append(stamp)
                 self._pair()
             if topic in TfFromStates.INPUTS:
                 for message in self.tf.add(topic, data):
-                    self._bag().write(*message)
+                    self._write(*message)
         if self.result is not None:
             self._check()
+
+    def _write(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        self._bag().write(topic, data, log_time_ns)
+        if self.view is not None:
+            self.view.log(absolute(topic), data, log_time_ns)
 
     def _pair(self) -> None:
         """Lockstep: each command logged at the stamp of the sample it answers."""
         while self.unpaired and self.unanswered:
             topic, data = self.unpaired.popleft()
-            self._bag().write(topic, data, self.unanswered.popleft())
+            self._write(topic, data, self.unanswered.popleft())
 
     def _unpaired_out(self) -> None:
         """At the end, commands no sample came for (none in a clean run) logged at the latest."""
         while self.unpaired:
             topic, data = self.unpaired.popleft()
-            self._bag().write(topic, data, self.latest_reading_ns or 0)
+            self._write(topic, data, self.latest_reading_ns or 0)
 
     def _on_result(self, message: String) -> None:
         self.result = json.loads(message.data)
@@ -211,6 +236,8 @@ class RecorderNode(Node):
             self._unpaired_out()
             self.writer.close(status="interrupted")
             self.closed = True
+        if self.view is not None:
+            self.view.close()
         super().destroy_node()
 
 

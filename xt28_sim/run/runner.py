@@ -443,6 +443,32 @@ class RunObserver(BlockObserver, Protocol):
     def close(self, status: str) -> None: ...
 
 
+class RunObservers:
+    """Several run observers as one (a bag and a live view), each told in turn; all are closed
+    even if one fails to."""
+
+    def __init__(self, *observers: RunObserver) -> None:
+        self.observers = observers
+
+    def start(self, session: RunSession, commanded: bool) -> None:
+        for observer in self.observers:
+            observer.start(session, commanded)
+
+    def on_block(self, block: Block) -> None:
+        for observer in self.observers:
+            observer.on_block(block)
+
+    def close(self, status: str) -> None:
+        errors = []
+        for observer in self.observers:
+            try:
+                observer.close(status)
+            except Exception as exc:  # the others still close (a bag keeps what it has)
+                errors.append(exc)
+        if errors:
+            raise errors[0]
+
+
 class Simulator:
     """Runs simulations one after another in the same process, rebuilding the plant each time."""
 
