@@ -90,7 +90,7 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
     config, _ = options.build()  # validates the run before anything starts
     commanded = args.controller != "none"
     if args.rate != 1.0:
-        raise InputError("xt28 run: --rate paces `xt28 simulate`; a graph keeps its own pace "
+        raise InputError("--rate paces `xt28 simulate`; a graph keeps its own pace "
                          "(--mode realtime: the wall clock's)")  # fmt: skip
     if args.gui and args.processes:
         raise InputError("--gui needs the simulator in this process (no --processes)")
