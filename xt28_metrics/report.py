@@ -46,6 +46,17 @@ def a_w_by_direction(report: dict[str, Any]) -> dict[str, float | None]:
     return {d: by.get(d) for d in ("x", "y", "z")}
 
 
+LIVE_METRICS = ("a_v", "vdv_max_unfactored", "a8", "nt_n")
+"""What a running view shows of a report (the metrics node's /diagnostics, the Foxglove view)."""
+
+
+def live_values(report: dict[str, Any] | None) -> list[tuple[str, str]]:
+    """A report's live metrics as /diagnostics key/value pairs (none before the first window)."""
+    if report is None:
+        return []
+    return [(k, f"{report[k]:.6g}") for k in LIVE_METRICS if report.get(k) is not None]
+
+
 REPORT_METRICS = ("a_v", "vdv_max_unfactored", "vdv_max_factored", "a8", "vdv_exposure")
 METRIC_RANGES = {  # key: (lowest, highest) value its definition allows, SI units
     **dict.fromkeys(REPORT_METRICS, (0.0, math.inf)),  # roots of means of squares and 4th powers

@@ -99,14 +99,19 @@ def test_a_foxglove_client_receives_tf_from_a_replay(tmp_path):
 def test_a_simulation_with_foxglove_streams_as_it_runs_paced_to_the_wall_clock(tmp_path):
     simulate = ["simulate", "--speed", "1", "--duration", "2", "--suspension", "active",
                 "--controller", "l_egh", "--rate", "2", "--out", str(tmp_path)]  # fmt: skip
-    topics = {"/tf", "/truth/wheel_loads", "/cylinders/force_commands"}
+    topics = {"/tf", "/truth/wheel_loads", "/cylinders/force_commands", "/diagnostics"}
     _, got, _, watched = _watched(simulate, topics, 400)
     assert watched >= 0.9  # 2 s of simulated time at twice the wall clock: about 1 s
     loads = [STORE.deserialize_cdr(d, "geometry_msgs/msg/WrenchStamped") for _, d in
              got["/truth/wheel_loads"]]  # fmt: skip
     assert {m.header.frame_id for m in loads} >= {"wheel_fl_load", "wheel_rr_load"}
     assert got["/cylinders/force_commands"], "the commands are shown too"
-    assert json.loads((tmp_path / "metrics.json").read_text())["status"] == "finished"
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["status"] == "finished"
+    (status,) = STORE.deserialize_cdr(got["/diagnostics"][-1][1],
+                                      "diagnostic_msgs/msg/DiagnosticArray").status  # fmt: skip
+    live = {v.key: float(v.value) for v in status.values}  # the running metrics, at 1 s
+    assert status.name == "xt28 metrics" and live["a_v"] > 0.0 and live["nt_n"] > 0.0
 
 
 @pytest.mark.live

@@ -35,6 +35,7 @@ from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
 from xt28_metrics.exposure import check_exposure_hours
+from xt28_metrics.report import live_values
 from xt28_metrics.streaming import (
     DEFAULT_SEAT_SIGNAL,
     SEAT_SIGNALS,
@@ -170,11 +171,7 @@ class MetricsNode(Node):
         return response
 
     def _diagnose(self) -> None:
-        report = self._report()
-        values = [] if report is None else [
-            KeyValue(key=k, value=f"{report[k]:.6g}")
-            for k in ("a_v", "vdv_max_unfactored", "a8", "nt_n") if report.get(k) is not None
-        ]  # fmt: skip
+        values = [KeyValue(key=k, value=v) for k, v in live_values(self._report())]
         status = DiagnosticStatus(level=DiagnosticStatus.OK, name="xt28 metrics",
                                   message="streaming" if values else "waiting for 1 s of data",
                                   values=values)  # fmt: skip

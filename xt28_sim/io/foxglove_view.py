@@ -16,11 +16,13 @@ from pathlib import Path
 import foxglove
 from foxglove.websocket import ChannelView, Client
 
+from xt28_common import topics
 from xt28_common.errors import BagError
 from xt28_common.topics import Qos, Topic, absolute
+from xt28_metrics.report import live_values
 from xt28_sim.io.bag_reader import open_bag, paced
 from xt28_sim.io.messages import TYPESTORE, message_definition
-from xt28_sim.io.run_messages import messages_of
+from xt28_sim.io.run_messages import diagnostics_message, messages_of
 from xt28_sim.io.run_recorder import RunStream
 from xt28_sim.model.signals import Block
 
@@ -126,15 +128,17 @@ class RunFoxgloveView:
     """A run shown live in Foxglove as it runs (`Simulator.run`'s observer, beside the bag):
     once a client watches, each block's messages (`RunStream`) go out as they come due at
     `rate` times the wall clock, the run waiting for them (the view runs a block, 1 s, behind
-    the physics)."""
+    the physics), and after each block the running a_v, VDV, A(8) and Nt on /diagnostics, as
+    the metrics node gives them in a graph."""
 
     def __init__(self, port: int, rate: float, ready: Callable[[str], None]) -> None:
         self.port, self.rate, self.ready = port, rate, ready
         self.view: FoxgloveView | None = None
 
     def start(self, session, commanded: bool) -> None:
-        self.stream = RunStream(session, commanded)
-        self.view = FoxgloveView.serving(self.port, contract_topics(self.stream.topics))
+        self.stream, self.session = RunStream(session, commanded), session
+        served = [*self.stream.topics, topics.DIAGNOSTICS]
+        self.view = FoxgloveView.serving(self.port, contract_topics(served))
         self.ready(self.view.url)
         self.view.watched.wait()
         for topic, data, log_time in self.stream.start():
@@ -142,11 +146,16 @@ class RunFoxgloveView:
         self._started = time.monotonic()
 
     def on_block(self, block: Block) -> None:
+        log_time = 0
         for topic, data, log_time in messages_of(self.stream.batches(block)):
             delay = self._started + log_time * 1e-9 / self.rate - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
             self.view.log(absolute(topic), data, log_time)
+        values = live_values(self.session.metrics_so_far())
+        status = "streaming" if values else "waiting for 1 s of data"
+        diagnostics = diagnostics_message(log_time, "xt28 metrics", status, values)
+        self.view.log(topics.DIAGNOSTICS.absolute, diagnostics, log_time)
 
     def close(self, status: str) -> None:
         if self.view is not None:

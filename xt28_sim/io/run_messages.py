@@ -245,6 +245,19 @@ def terrain_marker(heights_m, x_from_m: float, x_to_m: float, half_width_m: floa
     return messages.encode(marker)
 
 
+def diagnostics_message(t_ns: int, name: str, message: str,
+                        values: list[tuple[str, str]]) -> bytes:  # fmt: skip
+    """diagnostic_msgs/DiagnosticArray of one OK status with key/values, stamped t_ns."""
+    t = messages.TYPESTORE.types
+    sec, nanosec = divmod(int(t_ns), 1_000_000_000)
+    stamp = t["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
+    header = t["std_msgs/msg/Header"](stamp=stamp, frame_id="")
+    status = t["diagnostic_msgs/msg/DiagnosticStatus"](
+        level=0, name=name, message=message, hardware_id="xt28",
+        values=[t["diagnostic_msgs/msg/KeyValue"](key=k, value=v) for k, v in values])  # fmt: skip
+    return messages.encode(t[topics.DIAGNOSTICS.type](header=header, status=[status]))
+
+
 def string_message(text: str):
     """std_msgs/String as a rosbags message."""
     return messages.TYPESTORE.types[topics.STRING](data=text)
