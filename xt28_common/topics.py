@@ -343,9 +343,8 @@ UNSTAMPED = (STRING, FLOAT64_ARRAY)
 """Types without a header: logged at the run's start (latched) or at the readings they answer."""
 
 
-def stamped(name: str) -> bool:
-    """Whether the contract topic `name`'s messages carry a stamp first (a header or a time)."""
-    return next(t for t in CONTRACT if t.name == name).type not in (*UNSTAMPED, TF_MESSAGE)
+STAMPED = frozenset(t.name for t in CONTRACT if t.type not in (*UNSTAMPED, TF_MESSAGE))
+"""The contract topics whose messages carry a stamp first (a header or a time)."""
 
 
 def run_topics(command: Topic | None, cylinders: bool) -> list[Topic]:

@@ -173,12 +173,13 @@ class RecorderNode(Node):
             else:
                 self._write(topic, data, self.latest_reading_ns)
         else:
-            stamp = cdr.stamp_ns(data) if topics.stamped(topic) else 0
+            stamp = cdr.stamp_ns(data) if topic in topics.STAMPED else 0
             self._write(topic, data, stamp)
             if topic == topics.ARM_STATES.name:
                 self.latest_reading_ns = stamp
-                self.unanswered.append(stamp)
-                self._pair()
+                if self.get_parameter("lockstep").value:  # in real time the latest answers
+                    self.unanswered.append(stamp)
+                    self._pair()
             if topic in TfFromStates.INPUTS:
                 for message in self.tf.add(topic, data):
                     self._write(*message)
