@@ -63,7 +63,7 @@ LAUNCHER_OWNED = {
 }
 """What a params file sets that `xt28 run` does itself (it starts the run, --out names the bag)."""
 DERIVED = {
-    "xt28_recorder": ("suspension", "commanded", "lockstep"),
+    "xt28_recorder": ("suspension", "commanded", "lockstep", "window_from_s"),
     "xt28_metrics": ("window_from_s",),
     "xt28_controller": ("strategy", "suspension", "params_file", "overrides", "use_sim_time",
                         "lockstep", "rate_hz", "watchdog_s", "arrival_timeout_s"),
@@ -108,14 +108,16 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
         }
         | fault_parameters(args.fault)
     )
+    metrics = {
+        "exposure_hours": options.exposure_hours,
+        "seat_signal": options.seat_signal,
+        "window_from_s": config.metrics_from_s(),
+    }
     parameters = {
         "xt28_sim": sim,
-        "xt28_metrics": {
-            "exposure_hours": options.exposure_hours,
-            "seat_signal": options.seat_signal,
-            "window_from_s": config.metrics_from_s(),
-        },
+        "xt28_metrics": metrics,
         "xt28_recorder": {
+            **metrics,
             "bag": str(args.out / "bag"),
             "suspension": options.suspension,
             "commanded": commanded,

@@ -23,6 +23,7 @@ GROUPS = (
     ("Safety and results",
      (topics.ESTOP, topics.DIAGNOSTICS, topics.SIM_RESULT, topics.RECORDER_DONE,
       topics.METRICS_SUMMARY, topics.OPTIMIZER_FRONT, topics.OPTIMIZER_DONE)),
+    ("What a live view adds (`--foxglove`)", (topics.SEAT_WEIGHTED,)),
 )  # fmt: skip
 
 

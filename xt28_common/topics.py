@@ -295,8 +295,19 @@ DIAGNOSTICS = Topic(
     "diagnostic_msgs/msg/DiagnosticArray",
     Qos(depth=10),
     "",
-    "each node's status (below, per node)",
+    "each node's status (below, per node); a live view's `xt28 metrics`: the running a_v, VDV, "
+    "A(8) and Nt of what it has served",
     "on change, and periodically",
+)
+SEAT_WEIGHTED = Topic(
+    "metrics/seat_weighted_acceleration",
+    "geometry_msgs/msg/Vector3Stamped",
+    BLOCK_QOS,
+    SEAT_IMU_FRAME,
+    "a live view's: the seat signal a_v and VDV are made of, frequency-weighted by ISO 2631-1 "
+    "(`vector.x`, `y` by Wd, `z` by Wk), m/s², before the multiplying factors; from the "
+    "metrics window's start, at the seat IMU's stamps",
+    "with `seat/imu`, 0.4 s at a time",
 )
 
 PUBLISHED = (CLOCK, CHASSIS_IMU, ARM_STATES, CYLINDER_STATES, SEAT_IMU, JOINT_STATES, ODOMETRY,
@@ -307,8 +318,11 @@ DERIVED = (TF, TF_STATIC)
 RECORDED = (*PUBLISHED, *DERIVED)
 """What every run's bag holds, besides the command topic of a commanded run (and the cylinders'
 states only where there are cylinders)."""
+VIEWED = (SEAT_WEIGHTED, DIAGNOSTICS)
+"""What a live view (`--foxglove`) serves besides a run's bag topics: derived from them as it
+serves them."""
 CONTRACT = (*RECORDED, *COMMAND_TOPICS, ESTOP, SIM_RESULT, RECORDER_DONE, METRICS_SUMMARY,
-            OPTIMIZER_FRONT, OPTIMIZER_DONE, DIAGNOSTICS)  # fmt: skip
+            OPTIMIZER_FRONT, OPTIMIZER_DONE, DIAGNOSTICS, SEAT_WEIGHTED)  # fmt: skip
 
 NOT_CONNECTED = "not connected yet"
 """How the simulator's `~/start` refuses while the subscribers or the controller it expects are not

@@ -10,7 +10,8 @@ its first samples (`RATE_SAMPLES` of them, the median interval). The metrics may
 stamp (`window_from_s`: a run's stationary part), samples before it are counted but not
 weighted. Nt is taken about the run's static wheel loads where they are known (given, or set
 later by `set_static_wheel_loads`), else about each wheel's mean over the run: `nt_reference`
-says which.
+says which. With `keep_weighted`, the weighted seat samples the metrics are made of can be taken
+as they are streamed (`take_weighted`: a live view plots them).
 """
 
 from __future__ import annotations
@@ -85,6 +86,7 @@ class StreamingMetrics:
         exposure_hours: float = 8.0,
         seat_signal: str = DEFAULT_SEAT_SIGNAL,
         window_from_s: float = 0.0,
+        keep_weighted: bool = False,
     ) -> None:
         self.exposure_hours = exposure_hours
         self.signal = SEAT_SIGNALS[check_seat_signal(seat_signal)]
@@ -111,6 +113,8 @@ class StreamingMetrics:
         self._seat: list[Sequence[float]] = []
         self._orientation: list[Sequence[float] | None] = []
         self._stamps: list[int] = []
+        self._seat_stamps: list[int | None] = []
+        self._weighted: list[tuple[np.ndarray, np.ndarray]] | None = [] if keep_weighted else None
         self._loads: list[Sequence[float]] = []
         self.seat_samples = 0
 
@@ -158,6 +162,7 @@ class StreamingMetrics:
             return
         self._seat.append(specific_force_m_s2)
         self._orientation.append(orientation_xyzw)
+        self._seat_stamps.append(stamp_ns)
         if self.seat is not None and len(self._seat) >= CHUNK:
             self._flush_seat()
 
@@ -193,13 +198,30 @@ class StreamingMetrics:
         if self._seat and self.seat is not None:
             given = all(o is not None for o in self._orientation)
             orientation = np.array(self._orientation, dtype=float) if given else None
-            self.seat.update(self.signal(np.array(self._seat, dtype=float), orientation))
-            self._seat, self._orientation = [], []
+            weighted = self.seat.update(self.signal(np.array(self._seat, dtype=float), orientation))
+            if self._weighted is not None:
+                if None in self._seat_stamps:
+                    raise SignalError("the weighted seat samples are kept by their stamps")
+                self._weighted.append((np.array(self._seat_stamps, dtype=np.int64), weighted))
+            self._seat, self._orientation, self._seat_stamps = [], [], []
 
     def _flush_loads(self) -> None:
         if self._loads:
             self.wheels.update(np.array(self._loads, dtype=float))
             self._loads = []
+
+    def take_weighted(self, flush: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """The weighted seat samples streamed since the last call: their stamps (ns) and (n, 3)
+        values (m/s², unfactored: x, y by Wd, z by Wk), from the window on. They come `CHUNK` at
+        a time, the rest with `flush` (or at `report`); none before the rate is known."""
+        if self._weighted is None:
+            raise SignalError("the weighted seat samples are kept only with keep_weighted")
+        if flush:
+            self._flush_seat()
+        taken, self._weighted = self._weighted, []
+        if not taken:
+            return np.empty(0, dtype=np.int64), np.empty((0, len(SEAT_AXES)))
+        return np.concatenate([t for t, _ in taken]), np.concatenate([w for _, w in taken])
 
     def report(self) -> dict:
         """The xt28_metrics report of everything so far (raises before 1 s of seat data)."""

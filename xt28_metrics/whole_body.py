@@ -135,9 +135,10 @@ class WholeBodyVibration:
         self.factors = factor_set(factors)
         self._stream = VibrationStream([a.weighting for a in self.axes], self.fs_hz)
 
-    def update(self, accel_m_s2: np.ndarray) -> None:
-        """Feed samples of shape (n, n_axes), columns in the order of `axes`."""
-        self._stream.update(accel_m_s2)
+    def update(self, accel_m_s2: np.ndarray) -> np.ndarray:
+        """Feed samples of shape (n, n_axes), columns in the order of `axes`; returns them
+        weighted (m/s², unfactored)."""
+        return self._stream.update(accel_m_s2)
 
     def result(self) -> WholeBodyResult:
         return WholeBodyResult(self.axes, self._stream.results(), self.factors)

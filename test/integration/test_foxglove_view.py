@@ -28,7 +28,7 @@ def _free_port() -> int:
 
 async def _watch(url: str, topics: set[str], wanted: int) -> tuple[dict, dict[str, list]]:
     """Connect (retrying while the server comes up), subscribe to `topics`, and collect the
-    messages' payloads until `wanted` of /tf have come."""
+    messages' payloads until `wanted` of /tf and one of each other topic have come."""
     for _ in range(200):
         try:
             connection = await websockets.connect(url, subprotocols=SUBPROTOCOLS)
@@ -50,7 +50,7 @@ async def _watch(url: str, topics: set[str], wanted: int) -> tuple[dict, dict[st
         await connection.send(json.dumps({"op": "subscribe", "subscriptions": [
             {"id": k, "channelId": channels[t]["id"]} for k, t in ids.items()]}))  # fmt: skip
         got: dict[str, list] = {t: [] for t in topics}
-        while len(got["/tf"]) < wanted:
+        while len(got["/tf"]) < wanted or not all(got.values()):
             frame = await asyncio.wait_for(connection.recv(), timeout=30)
             if isinstance(frame, bytes) and frame[0] == 0x01:  # message data
                 subscription, log_time = struct.unpack_from("<IQ", frame, 1)
@@ -80,7 +80,8 @@ def _watched(arguments: list[str], topics: set[str], wanted: int) -> tuple[dict,
 def test_a_foxglove_client_receives_tf_from_a_replay(tmp_path):
     assert main(["simulate", "--speed", "1", "--duration", "2", "--out", str(tmp_path)]) == 0
     replay = ["replay", str(tmp_path / "bag"), "--rate", "2"]
-    info, got, err, _ = _watched(replay, {"/tf", "/robot_description"}, 50)
+    shown = {"/tf", "/robot_description", "/metrics/seat_weighted_acceleration", "/diagnostics"}
+    info, got, err, _ = _watched(replay, shown, 50)
     assert "served" in err, err
     tf = info["channels"]["/tf"]
     assert (tf["encoding"], tf["schemaName"], tf["schemaEncoding"]) == (
@@ -93,13 +94,20 @@ def test_a_foxglove_client_receives_tf_from_a_replay(tmp_path):
         STORE.deserialize_cdr(d, "std_msgs/msg/String").data for _, d in got["/robot_description"]
     }
     assert urdf.startswith("<?xml") and "wheel_rr" in urdf
+    weighted = [STORE.deserialize_cdr(d, "geometry_msgs/msg/Vector3Stamped")
+                for _, d in got["/metrics/seat_weighted_acceleration"]]  # fmt: skip
+    assert weighted[0].header.frame_id == "seat_imu" and any(m.vector.z != 0 for m in weighted)
+    (status,) = STORE.deserialize_cdr(got["/diagnostics"][0][1],
+                                      "diagnostic_msgs/msg/DiagnosticArray").status  # fmt: skip
+    assert status.name == "xt28 metrics"
 
 
 @pytest.mark.slow
 def test_a_simulation_with_foxglove_streams_as_it_runs_paced_to_the_wall_clock(tmp_path):
     simulate = ["simulate", "--speed", "1", "--duration", "2", "--suspension", "active",
                 "--controller", "l_egh", "--rate", "2", "--out", str(tmp_path)]  # fmt: skip
-    topics = {"/tf", "/truth/wheel_loads", "/cylinders/force_commands", "/diagnostics"}
+    topics = {"/tf", "/truth/wheel_loads", "/cylinders/force_commands", "/diagnostics",
+              "/metrics/seat_weighted_acceleration"}  # fmt: skip
     _, got, _, watched = _watched(simulate, topics, 400)
     assert watched >= 0.9  # 2 s of simulated time at twice the wall clock: about 1 s
     loads = [STORE.deserialize_cdr(d, "geometry_msgs/msg/WrenchStamped") for _, d in
@@ -117,10 +125,14 @@ def test_a_simulation_with_foxglove_streams_as_it_runs_paced_to_the_wall_clock(t
 @pytest.mark.live
 def test_the_graph_s_recorder_serves_foxglove_what_it_records(tmp_path):
     run = ["run", "--speed", "1", "--duration", "3", "--out", str(tmp_path)]
-    _, got, _, _ = _watched(run, {"/tf", "/robot_description"}, 20)
+    shown = {"/tf", "/robot_description", "/metrics/seat_weighted_acceleration"}
+    _, got, _, _ = _watched(run, shown, 20)
     first = STORE.deserialize_cdr(got["/tf"][0][1], "tf2_msgs/msg/TFMessage").transforms[0]
     assert first.child_frame_id == "base_link"  # /tf made by the recorder, served live
     assert got["/robot_description"], "a client that came late gets the latched URDF"
+    weighted = STORE.deserialize_cdr(got["/metrics/seat_weighted_acceleration"][0][1],
+                                     "geometry_msgs/msg/Vector3Stamped")  # fmt: skip
+    assert weighted.header.frame_id == "seat_imu"
 
 
 def test_the_layout_shows_topics_of_the_contract():
@@ -139,6 +151,7 @@ def test_the_layout_shows_topics_of_the_contract():
         }
         shown |= set(config.get("topics", {})) | {config.get("topicToRender")} - {None}
     assert shown <= names, shown - names
-    assert {"/robot_description", "/truth/wheel_loads", "/seat/imu", "/diagnostics"} <= shown
+    assert {"/robot_description", "/truth/wheel_loads", "/seat/imu", "/diagnostics",
+            "/metrics/seat_weighted_acceleration"} <= shown  # fmt: skip
     panels = json.dumps(layout["layout"])
     assert all(panel in panels for panel in layout["configById"])

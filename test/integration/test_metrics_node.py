@@ -64,8 +64,8 @@ def test_the_wheels_are_those_the_messages_name(node):
         t = i / FS_HZ
         node._on_seat(_seat(t))
         _send(node._on_loads, _loads(WHEELS, [s + 500.0 * math.sin(t) for s in static], t))
-    node._stream(node._instants.flush())
-    report = node._report()
+    node.feed.flush()
+    report = node.feed.report()
     assert tuple(report["wheels"]) == WHEELS
     assert report["nt_reference"] == "static wheel loads"
     assert report["wheels"]["d2"]["mean_n"] == pytest.approx(static[-1], abs=500.0)
@@ -83,6 +83,6 @@ def test_a_message_it_cannot_use_is_left_out_with_an_error(node, messages, capfd
     _send(node._on_loads, _loads(WHEELS, [40e3] * 8, 0.0))
     _send(node._on_loads, messages)
     _send(node._on_loads, _loads(WHEELS, [40e3] * 8, 0.002))
-    assert node.live.wheel_samples == 2 + (len(messages) == 9)  # of the bad, the repeat alone
-    assert node.live.wheel_names == WHEELS
+    assert node.feed.live.wheel_samples == 2 + (len(messages) == 9)  # of the bad, the repeat alone
+    assert node.feed.live.wheel_names == WHEELS
     assert "truth/wheel_loads: message left out" in capfd.readouterr().err

@@ -240,11 +240,12 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path, capsys):
         time.sleep(0.5)  # discovery
         replay(player, out / "bag", rate=2.0)
         deadline = time.monotonic() + 10.0
-        while (node.live.seat_samples, node.live.wheel_samples) != (3 * SEAT_HZ, 3 * CONTROL_HZ):
+        live = node.feed.live
+        while (live.seat_samples, live.wheel_samples) != (3 * SEAT_HZ, 3 * CONTROL_HZ):
             if time.monotonic() > deadline:
                 break
             time.sleep(0.05)
-        assert (node.live.seat_samples, node.live.wheel_samples) == (3 * SEAT_HZ, 3 * CONTROL_HZ)
+        assert (live.seat_samples, live.wheel_samples) == (3 * SEAT_HZ, 3 * CONTROL_HZ)
         assert client.wait_for_service(timeout_sec=5.0)
         future = client.call_async(Trigger.Request())
         caller = SingleThreadedExecutor(context=context)
@@ -259,7 +260,8 @@ def test_metrics_node_on_a_replayed_run_matches_the_run(tmp_path, capsys):
         caller.shutdown()
         executor.shutdown()
         summary = json.loads(future.result().message)
-        assert cleared.result().success and node.live.seat_samples == 0  # ready for the next run
+        assert cleared.result().success
+        assert node.feed.live.seat_samples == 0  # ready for the next run
     finally:
         rclpy.shutdown(context=context)
     for key in ("a_v", "vdv_max_unfactored", "nt_n"):

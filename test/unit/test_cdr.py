@@ -89,6 +89,8 @@ ENCODED = {
     "rosgraph_msgs/msg/Clock": cdr.clock(5, 6),
     "geometry_msgs/msg/WrenchStamped": cdr.wrench_stamped_layout("wheel_fl_load").one(
         3, 4, (0.0, 0.0, 4e4, 0.0, 0.0, 0.0)),
+    "geometry_msgs/msg/Vector3Stamped": cdr.vector3_stamped_layout("seat_imu").one(
+        3, 4, (0.25, -0.5, 1.75)),
     "nav_msgs/msg/Odometry": cdr.odometry_layout("world", "base_link").one(
         3, 4, (1.0, -2.0, 0.5, 0.0, 0.1, 0.0, 0.995), (1.0, 0.0, 0.0, 0.0, 0.1, 0.0)),
     "std_msgs/msg/Float64MultiArray": cdr.float64_array_layout("cylinders", 6).one(
@@ -136,6 +138,7 @@ def test_a_block_of_messages_has_each_message_s_bytes():
     layouts = ((cdr.imu_layout("seat_imu"), (4, 3, 3)),
                (cdr.odometry_layout("world", "base_link"), (7, 6)),
                (cdr.wrench_stamped_layout("wheel_fl_load"), (6,)),
+               (cdr.vector3_stamped_layout("seat_imu"), (3,)),
                (cdr.float64_array_layout("cylinders", 6), (6,)),
                (cdr.tf_layout((("world", "base_link"), ("base_link", "a"))), (7, 7)),
                (cdr.joint_state_layout("base_link", tuple(WHEEL_JOINTS)), (6, 6, 6)),
@@ -150,10 +153,10 @@ def test_a_block_of_messages_has_each_message_s_bytes():
 
 
 def test_the_contract_s_new_layouts_are_what_rclpy_reads_and_rosbags_writes():
-    """WrenchStamped, Odometry, Float64MultiArray and a JointState of chosen fields against
-    rclpy; TFMessage (not in the PyPI wheels) byte for byte against rosbags."""
+    """WrenchStamped, Vector3Stamped, Odometry, Float64MultiArray and a JointState of chosen
+    fields against rclpy; TFMessage (not in the PyPI wheels) byte for byte against rosbags."""
     import numpy as np
-    from geometry_msgs.msg import WrenchStamped
+    from geometry_msgs.msg import Vector3Stamped, WrenchStamped
     from nav_msgs.msg import Odometry
     from std_msgs.msg import Float64MultiArray
 
@@ -164,6 +167,10 @@ def test_the_contract_s_new_layouts_are_what_rclpy_reads_and_rosbags_writes():
         4e4,
         4,
     )
+    m = deserialize_message(cdr.vector3_stamped_layout("seat_imu").one(1, 2, (0.5, -1, 2)),
+                            Vector3Stamped)  # fmt: skip
+    assert (m.header.frame_id, m.header.stamp.sec, m.vector.y, m.vector.z) == (
+        "seat_imu", 1, -1.0, 2.0)  # fmt: skip
     odometry = cdr.odometry_layout("world", "base_link").one(5, 6, range(7), (1, 2, 3, 4, 5, 6))
     m = deserialize_message(odometry, Odometry)
     assert (m.child_frame_id, m.pose.pose.orientation.w, m.twist.twist.angular.z) == (

@@ -121,3 +121,37 @@ def test_a_window_weights_only_the_samples_from_its_start():
     assert a["duration_s"] == b["duration_s"] == pytest.approx((n - start) / fs)
     for key in ("a_v", "vdv_max_unfactored", "nt_n"):
         assert a[key] == b[key], key
+
+
+def test_the_weighted_seat_samples_are_the_signal_weighted_at_once():
+    """`take_weighted` gives, at their stamps, the samples from the window's start weighted as
+    one batch by ISO 2631-1's weightings (x, y Wd, z Wk): taken piecemeal as they stream, and
+    whether the rate is given or found from the stamps."""
+    from xt28_common.gravity import G_M_S2
+    from xt28_metrics import WeightingFilter
+    from xt28_metrics.errors import SignalError
+    from xt28_metrics.streaming import StreamingMetrics
+
+    rng = np.random.default_rng(5)
+    fs, n, start = 500.0, 3001, 250
+    force = rng.standard_normal((n, 3)) + np.array([0.0, 0.0, G_M_S2])
+    stamps = np.round(np.arange(1, n + 1) / fs * 1e9).astype(np.int64)
+    expected = np.stack([WeightingFilter(w, fs).process(force[start:, j] - [0, 0, G_M_S2][j])
+                         for j, w in enumerate(("Wd", "Wd", "Wk"))], 1)  # fmt: skip
+    for rate in (fs, None):
+        live = StreamingMetrics((), rate, window_from_s=float(stamps[start]) * 1e-9,
+                                keep_weighted=True)  # fmt: skip
+        taken_stamps, taken = [], []
+        for i in range(n):
+            live.add_seat(force[i], int(stamps[i]))
+            if i % 97 == 0:
+                t, w = live.take_weighted()
+                assert len(t) % 200 == 0  # a chunk at a time
+                taken_stamps.append(t), taken.append(w)
+        t, w = live.take_weighted(flush=True)
+        taken_stamps.append(t), taken.append(w)
+        np.testing.assert_array_equal(np.concatenate(taken_stamps), stamps[start:])
+        np.testing.assert_allclose(np.concatenate(taken), expected, rtol=1e-12, atol=1e-12)
+        assert live.take_weighted(flush=True)[0].size == 0
+    with pytest.raises(SignalError, match="only with keep_weighted"):
+        StreamingMetrics((), fs).take_weighted()

@@ -5,7 +5,7 @@ Subscribes to `seat/imu` (sensor_msgs/Imu: specific force and orientation, weigh
 `truth/wheel_loads` (geometry_msgs/WrenchStamped, a message per wheel: force.z = its tyre load
 in its frame `wheel_<corner>_load`) and `truth/static_wheel_loads` (the same, latched: the loads
 Nt is taken about, as `xt28 metrics` takes them from a bag); joins a step's wheels into one
-instant (`WheelLoadInstants`), streams them into `StreamingMetrics`, the wheels named by their
+instant and streams them into `StreamingMetrics` (`MessageFeed`), the wheels named by their
 frames, and leaves out, with an error in its log, a message it cannot use (another frame, a
 wheel twice).
 Publishes live values on /diagnostics every `diagnostics_period_s` and, on the `~/summary`
@@ -34,15 +34,14 @@ from xt28_common.errors import InputError
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
-from xt28_metrics.exposure import check_exposure_hours
+from xt28_metrics.message_feed import MessageFeed
 from xt28_metrics.report import live_values
-from xt28_metrics.streaming import (
-    DEFAULT_SEAT_SIGNAL,
-    SEAT_SIGNALS,
-    StreamingMetrics,
-    check_seat_signal,
+from xt28_metrics.ros.metrics_settings import (
+    check_metrics_settings,
+    declare_metrics_settings,
+    metrics_settings,
 )
-from xt28_metrics.wheel_load_instants import WheelLoadInstants
+from xt28_metrics.streaming import StreamingMetrics
 
 
 class MetricsNode(Node):
@@ -56,10 +55,7 @@ class MetricsNode(Node):
             "mean)"
         )
         declare(self, "static_wheel_load_n", [0.0], static_doc)
-        declare(self, "exposure_hours", 8.0, "daily exposure, h")
-        signal_doc = f"what the metrics weight, one of {', '.join(SEAT_SIGNALS)}"
-        declare(self, "seat_signal", DEFAULT_SEAT_SIGNAL, signal_doc)
-        declare(self, "window_from_s", 0.0, "the stamp the metrics start at, s (the run's)")
+        declare_metrics_settings(self)
         declare(self, "queue_depth", 10000, "subscription depth")
         declare(self, "diagnostics_period_s", 1.0, "live values")
         accept_integers_for_doubles(self)
@@ -78,8 +74,7 @@ class MetricsNode(Node):
     def _check_parameters(self, parameters) -> SetParametersResult:
         values = {p.name: p.value for p in parameters}
         try:
-            if "exposure_hours" in values:
-                check_exposure_hours(values["exposure_hours"])
+            check_metrics_settings(values)
             if values.get("seat_rate_hz", 0.0) < 0.0:
                 raise InputError("seat_rate_hz must be 0 (from the stamps) or a rate in Hz")
             static = list(values.get("static_wheel_load_n", [0.0]))
@@ -87,28 +82,18 @@ class MetricsNode(Node):
                 raise InputError("static_wheel_load_n must be positive loads, or [0.0]")
             if values.get("diagnostics_period_s", 1.0) <= 0.0:
                 raise InputError("diagnostics_period_s must be positive")
-            if "seat_signal" in values:
-                check_seat_signal(values["seat_signal"])
-            if not values.get("window_from_s", 0.0) >= 0.0:
-                raise InputError("window_from_s must be a time >= 0 s")
         except InputError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
 
     def _reset(self) -> None:
         static = list(self.get_parameter("static_wheel_load_n").value)
-        self._static_given = static != [0.0]
-        self._instants = WheelLoadInstants()
-        self._static: dict[str, float] = {}
         rate = float(self.get_parameter("seat_rate_hz").value)
-        self.live = StreamingMetrics(
-            (),
-            rate if rate > 0.0 else None,
-            static if self._static_given else None,
-            self.get_parameter("exposure_hours").value,
-            self.get_parameter("seat_signal").value,
-            self.get_parameter("window_from_s").value,
-        )
+        seat_signal, window_from_s, exposure_hours = metrics_settings(self)
+        live = StreamingMetrics((), rate if rate > 0.0 else None,
+                                static if static != [0.0] else None,
+                                exposure_hours, seat_signal, window_from_s)  # fmt: skip
+        self.feed = MessageFeed(live)
 
     def _on_reset(self, request, response):
         self._reset()
@@ -119,51 +104,32 @@ class MetricsNode(Node):
         a, q, stamp = m.linear_acceleration, m.orientation, m.header.stamp
         unknown = m.orientation_covariance[0] == -1.0  # REP 145: no orientation
         orientation = None if unknown else (q.x, q.y, q.z, q.w)
-        self.live.add_seat((a.x, a.y, a.z), _ns(stamp), orientation)
+        self.feed.seat((a.x, a.y, a.z), _ns(stamp), orientation)
 
     def _on_static(self, m: WrenchStamped) -> None:
         try:
-            self._static[topics.corner_of_load_frame(m.header.frame_id)] = m.wrench.force.z
-            self._take_static()
+            corner = topics.corner_of_load_frame(m.header.frame_id)
+            self.feed.static_load(corner, m.wrench.force.z)
         except InputError as exc:
             self._refuse(topics.STATIC_WHEEL_LOADS.name, exc)
-
-    def _take_static(self) -> None:
-        """The static loads, once every wheel's is in (a parameter given by hand wins)."""
-        wheels = self.live.wheel_names
-        if not self._static_given and wheels and set(self._static) >= set(wheels):
-            self.live.set_static_wheel_loads([self._static[w] for w in wheels])
-            self._static_given = True
 
     def _on_loads(self, m: WrenchStamped) -> None:
         try:
             corner = topics.corner_of_load_frame(m.header.frame_id)
-            self._stream(self._instants.add(corner, m.wrench.force.z, _ns(m.header.stamp)))
+            self.feed.wheel_load(corner, m.wrench.force.z, _ns(m.header.stamp))
         except InputError as exc:
             self._refuse(topics.WHEEL_LOADS.name, exc)
-
-    def _stream(self, instants) -> None:
-        for loads, stamp in instants:
-            self.live.name_wheels(self._instants.wheels)
-            self._take_static()
-            self.live.add_wheel_loads(loads, stamp)
 
     def _refuse(self, topic: str, exc: InputError) -> None:
         """A message the metrics cannot use: said, once a second at most, and left out."""
         self.get_logger().error(f"{topic}: message left out: {exc}", throttle_duration_sec=1.0)
 
-    def _report(self) -> dict | None:
-        try:
-            return self.live.report()
-        except InputError:
-            return None  # less than a second of seat data yet
-
     def _on_summary(self, request, response):
         try:
-            self._stream(self._instants.flush())  # the last instant: complete by now
+            self.feed.flush()  # the last instant: complete by now
         except InputError as exc:
             self._refuse(topics.WHEEL_LOADS.name, exc)
-        report = self._report()
+        report = self.feed.report()
         response.success = report is not None
         response.message = json_file.dumps(report) if report else "less than 1 s of seat data"
         if report is not None:
@@ -171,7 +137,7 @@ class MetricsNode(Node):
         return response
 
     def _diagnose(self) -> None:
-        values = [KeyValue(key=k, value=v) for k, v in live_values(self._report())]
+        values = [KeyValue(key=k, value=v) for k, v in live_values(self.feed.report())]
         status = DiagnosticStatus(level=DiagnosticStatus.OK, name="xt28 metrics",
                                   message="streaming" if values else "waiting for 1 s of data",
                                   values=values)  # fmt: skip

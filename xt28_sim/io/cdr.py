@@ -3,9 +3,10 @@
 Hand-written for speed (`bench/recording.py`: the rosbags typestore takes 12-17 us to encode one
 Imu or JointState) for what goes out at the control or the physics rate: rosgraph_msgs/Clock,
 sensor_msgs/Imu, sensor_msgs/JointState, geometry_msgs/WrenchStamped,
-nav_msgs/Odometry, tf2_msgs/TFMessage and std_msgs/Float64MultiArray; and `stamp_ns`, which a
-recorder reads from each serialised stamped message it gets. Messages sent once (a URDF, the
-terrain's marker) are the typestore's (`messages.encode`). Layout as Fast-CDR 2 writes it: a 4-byte
+geometry_msgs/Vector3Stamped, nav_msgs/Odometry, tf2_msgs/TFMessage and
+std_msgs/Float64MultiArray; and `stamp_ns`, which a recorder reads from each serialised stamped
+message it gets. Messages sent once (a URDF, the terrain's marker) are the typestore's
+(`messages.encode`). Layout as Fast-CDR 2 writes it: a 4-byte
 encapsulation header, then the fields with each primitive aligned to its size from the start of the
 payload, and sequences of float64 aligned to 8 before their elements. Padding bytes are zero (rclpy
 leaves them uninitialised, so compare decoded values, not bytes). The test suite checks every
@@ -149,6 +150,14 @@ def wrench_stamped_layout(frame: str) -> Layout:
     origin)."""
     out = _header(frame)
     field = _doubles(out, 6)
+    return Layout(bytes(out), (field,))
+
+
+@cache
+def vector3_stamped_layout(frame: str) -> Layout:
+    """geometry_msgs/Vector3Stamped: one field of 3 (x, y, z in the frame's axes)."""
+    out = _header(frame)
+    field = _doubles(out, 3)
     return Layout(bytes(out), (field,))
 
 

@@ -3,7 +3,9 @@ run's messages as its bag holds them (ROS 2 CDR, with their ros2msg schemas), /t
 that Foxglove's 3-D panel, plots and layout (foxglove/xt28.json) show a bag and a live run alike.
 
 A latched topic's last message (the URDF, /tf_static, the terrain, the static loads) goes out
-again whenever a client subscribes to it: a client that comes late still gets the robot.
+again whenever a client subscribes to it: a client that comes late still gets the robot. Each
+view adds what it derives from the run as it serves it (`ViewMetrics`: the seat's weighted
+accelerations, the running metrics on /diagnostics).
 """
 
 from __future__ import annotations
@@ -16,14 +18,14 @@ from pathlib import Path
 import foxglove
 from foxglove.websocket import ChannelView, Client
 
-from xt28_common import topics
 from xt28_common.errors import BagError
 from xt28_common.topics import Qos, Topic, absolute
-from xt28_metrics.report import live_values
 from xt28_sim.io.bag_reader import open_bag, paced
 from xt28_sim.io.messages import TYPESTORE, message_definition
-from xt28_sim.io.run_messages import diagnostics_message, messages_of
+from xt28_sim.io.recorded_run import run_record
+from xt28_sim.io.run_messages import messages_of
 from xt28_sim.io.run_recorder import RunStream
+from xt28_sim.io.view_metrics import ViewMetrics
 from xt28_sim.model.signals import Block
 
 
@@ -37,10 +39,14 @@ class _Subscriptions(foxglove.ServerListener):
 
 class FoxgloveView:
     """A Foxglove WebSocket server on `port` (0: any free one) with a channel per topic (bag
-    name -> ROS type); `latched` names the topics whose last message a late client gets."""
+    name -> ROS type) and for what `metrics` derives; `latched` names the topics whose last
+    message a late client gets."""
 
-    def __init__(self, port: int, topics: dict[str, str], latched: set[str]) -> None:
+    def __init__(self, port: int, topics: dict[str, str], latched: set[str],
+                 metrics: ViewMetrics) -> None:  # fmt: skip
         self.context = foxglove.Context()
+        self.metrics = metrics
+        topics = topics | {t.absolute: t.type for t in metrics.SERVED}
         self.latched = set(latched)
         self._last: dict[str, tuple[bytes, int]] = {}
         self._lock = threading.Lock()
@@ -57,11 +63,12 @@ class FoxgloveView:
                                             server_listener=_Subscriptions(self))  # fmt: skip
 
     @classmethod
-    def serving(cls, port: int, served: Iterable[tuple[str, str, Qos]]) -> FoxgloveView:
+    def serving(cls, port: int, served: Iterable[tuple[str, str, Qos]],
+                metrics: ViewMetrics) -> FoxgloveView:  # fmt: skip
         """A view of topics given as (name, type, QoS): the transient-local ones latched."""
         served = list(served)
         latched = {name for name, _, qos in served if qos.durability == "transient_local"}
-        return cls(port, {name: kind for name, kind, _ in served}, latched)
+        return cls(port, {name: kind for name, kind, _ in served}, latched, metrics)
 
     @property
     def port(self) -> int:
@@ -72,11 +79,21 @@ class FoxgloveView:
         return f"ws://127.0.0.1:{self.port}"
 
     def log(self, topic: str, data: bytes, log_time_ns: int) -> None:
-        """One message (its CDR bytes) of a topic the view serves, at its log time."""
+        """One message (its CDR bytes) of a topic the view serves, at its log time; then what
+        the view derives from it."""
         if topic in self.latched:
             with self._lock:
                 self._last[topic] = (data, log_time_ns)
         self.channels[topic].log(data, log_time=log_time_ns)
+        self._log_derived(self.metrics.add(topic, data))
+
+    def end_run(self) -> None:
+        """The run it serves ended: what the view still derives from it (the final metrics)."""
+        self._log_derived(self.metrics.end())
+
+    def _log_derived(self, messages) -> None:
+        for topic, data, log_time in messages:
+            self.channels[topic].log(data, log_time=log_time)
 
     def subscribed(self, topic: str) -> None:
         """A client subscribed: it gets the latched topic's last message (everyone again)."""
@@ -104,7 +121,8 @@ def serve_bag(bag: str | Path, port: int, rate: float, ready: Callable[[str], No
     if len(known) < len(opened.topics):
         left = sorted(f"{n} ({t.type})" for n, t in opened.topics.items() if n not in known)
         warn(f"{opened.path}: not served, types unknown: {', '.join(left)}")
-    view = FoxgloveView.serving(port, ((n, t.type, t.qos) for n, t in known.items()))
+    served = ((n, t.type, t.qos) for n, t in known.items())
+    view = FoxgloveView.serving(port, served, ViewMetrics.of_run(run_record(opened)))
     count = 0
     try:
         ready(view.url)
@@ -112,8 +130,11 @@ def serve_bag(bag: str | Path, port: int, rate: float, ready: Callable[[str], No
         for message in paced(opened.messages(set(known)), rate):
             view.log(message.topic, message.data, message.log_time_ns)
             count += 1
+        view.end_run()
     finally:
         view.close()
+    for refused in view.metrics.refused[:3]:
+        warn(f"{opened.path}: left out of the running metrics: {refused}")
     if opened.damage:
         raise BagError(f"{opened.file}: {opened.damage}; {count} messages were served")
     return count
@@ -128,17 +149,17 @@ class RunFoxgloveView:
     """A run shown live in Foxglove as it runs (`Simulator.run`'s observer, beside the bag):
     once a client watches, each block's messages (`RunStream`) go out as they come due at
     `rate` times the wall clock, the run waiting for them (the view runs a block, 1 s, behind
-    the physics), and after each block the running a_v, VDV, A(8) and Nt on /diagnostics, as
-    the metrics node gives them in a graph."""
+    the physics)."""
 
     def __init__(self, port: int, rate: float, ready: Callable[[str], None]) -> None:
         self.port, self.rate, self.ready = port, rate, ready
         self.view: FoxgloveView | None = None
 
     def start(self, session, commanded: bool) -> None:
-        self.stream, self.session = RunStream(session, commanded), session
-        served = [*self.stream.topics, topics.DIAGNOSTICS]
-        self.view = FoxgloveView.serving(self.port, contract_topics(served))
+        self.stream = RunStream(session, commanded)
+        config = session.config
+        metrics = ViewMetrics(config.seat_signal, config.metrics_from_s(), config.exposure_hours)
+        self.view = FoxgloveView.serving(self.port, contract_topics(self.stream.topics), metrics)
         self.ready(self.view.url)
         self.view.watched.wait()
         for topic, data, log_time in self.stream.start():
@@ -146,17 +167,13 @@ class RunFoxgloveView:
         self._started = time.monotonic()
 
     def on_block(self, block: Block) -> None:
-        log_time = 0
         for topic, data, log_time in messages_of(self.stream.batches(block)):
             delay = self._started + log_time * 1e-9 / self.rate - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
             self.view.log(absolute(topic), data, log_time)
-        values = live_values(self.session.metrics_so_far())
-        status = "streaming" if values else "waiting for 1 s of data"
-        diagnostics = diagnostics_message(log_time, "xt28 metrics", status, values)
-        self.view.log(topics.DIAGNOSTICS.absolute, diagnostics, log_time)
 
     def close(self, status: str) -> None:
         if self.view is not None:
+            self.view.end_run()
             self.view.close()

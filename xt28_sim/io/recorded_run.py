@@ -84,7 +84,7 @@ def metrics_from_bag(
             "no static wheel loads in the bag (truth/static_wheel_loads or its custom data) "
             "nor given (--static-loads): Nt is taken about each wheel's mean"
         )
-    run = _recorded_run(bag)
+    run = run_record(bag)
     signal = seat_signal or run.get("seat_signal", DEFAULT_SEAT_SIGNAL)
     window = run.get("metrics_from_s", 0.0) if window_from_s is None else window_from_s
     instants = WheelLoadInstants()
@@ -118,7 +118,7 @@ def _per_wheel(corners, loads, stamp_ns: int) -> list[tuple[str, float, int]]:
     return [(c, v, stamp_ns) for c, v in zip(corners, loads, strict=True)]
 
 
-def _recorded_run(bag) -> dict:
+def run_record(bag) -> dict:
     """The run description an xt28 bag records (custom data `run`), else nothing."""
     try:
         run = json.loads(bag.custom_data.get("run", "{}"))

@@ -13,6 +13,9 @@ the commands the simulator accepted), then closes the bag with the run's custom 
 and announces the folder on `recorder/done` (latched). Messages still missing after
 `drain_timeout_s` are named in the log and the bag is closed with status `incomplete`. Setting
 `bag` (and `suspension`, `commanded`, `custom_data` with it) after that opens the next run's bag.
+With `foxglove_port`, what it records is served live to Foxglove too, with the seat's weighted
+accelerations and the running metrics made by the metrics node's settings (`seat_signal`,
+`window_from_s`, `exposure_hours`; `xt28 run` gives both nodes the same).
 """
 
 from __future__ import annotations
@@ -34,10 +37,16 @@ from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
 from xt28_common.ros.parameters import accept_integers_for_doubles, declare
 from xt28_common.topics import absolute
+from xt28_metrics.ros.metrics_settings import (
+    check_metrics_settings,
+    declare_metrics_settings,
+    metrics_settings,
+)
 from xt28_sim.io import cdr
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.io.run_messages import bag_custom_data
 from xt28_sim.io.tf_from_states import TfFromStates
+from xt28_sim.io.view_metrics import ViewMetrics
 from xt28_sim.model.suspension_kinds import KINDS, PASSIVE, suspension_kind
 
 
@@ -77,6 +86,7 @@ class RecorderNode(Node):
             True,
             "the simulator's mode is lockstep (commands answer each sample in turn)",
         )
+        declare_metrics_settings(self)  # the view's running metrics are the metrics node's
         accept_integers_for_doubles(self)
         self.add_on_set_parameters_callback(self._check_parameters)
         self._inputs = {
@@ -90,8 +100,8 @@ class RecorderNode(Node):
         self.create_service(Trigger, "~/ready", self._on_ready)
         self.done_pub = publisher(self, topics.RECORDER_DONE)
         self.closed = True
-        self._open()
         self.view = self._view(self.get_parameter("foxglove_port").value)
+        self._open()
         self.add_post_set_parameters_callback(self._on_parameters)
         self.create_timer(0.1, self._check)
 
@@ -101,9 +111,8 @@ class RecorderNode(Node):
             return None
         from xt28_sim.io.foxglove_view import FoxgloveView, contract_topics  # the SDK if asked
 
-        view = FoxgloveView.serving(
-            port, contract_topics([*topics.RECORDED, *topics.COMMAND_TOPICS])
-        )
+        served = contract_topics([*topics.RECORDED, *topics.COMMAND_TOPICS])
+        view = FoxgloveView.serving(port, served, ViewMetrics(*metrics_settings(self)))
         self.get_logger().info(f"Foxglove server on {view.url}: the run as it is recorded")
         return view
 
@@ -123,6 +132,8 @@ class RecorderNode(Node):
         """Lockstep: commands in before their samples, oldest first."""
         self.extra = json.loads(value("custom_data").value)
         self.folder = value("bag").value or default_bag_folder(value("suspension").value)
+        if self.view is not None:  # the next run's metrics start afresh
+            self.view.metrics = ViewMetrics(*metrics_settings(self))
         self.writer: BagWriter | None = None
         self.result: dict | None = None
         self.closed = False
@@ -151,6 +162,7 @@ class RecorderNode(Node):
             for p in parameters:
                 if p.name == "suspension":
                     suspension_kind(p.value)
+            check_metrics_settings({p.name: p.value for p in parameters})
         except InputError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
@@ -229,6 +241,8 @@ class RecorderNode(Node):
         static = custom.pop("static_wheel_load_n", [])
         self._bag().custom_data |= bag_custom_data(custom, static)
         self._bag().close(status=status)
+        if self.view is not None:
+            self.view.end_run()
         self.closed = True
         self.done_pub.publish(String(data=json.dumps({"bag": self.folder, "status": status})))
 

@@ -298,12 +298,6 @@ class RunSession:
     def done(self) -> bool:
         return self.step_index >= self.n_steps or self.status != RunStatus.FINISHED
 
-    def metrics_so_far(self) -> dict | None:
-        """The metrics report of the run up to now (None before its first r.m.s. window)."""
-        report = self._metrics.report(self.config.exposure_hours, self.step_index * self.dt,
-                                      "running")  # fmt: skip
-        return report if report.get("a_v") is not None else None
-
     def terrain_view(self):
         """What a view shows of the ground: the terrain, the stretch of x the run may reach and
         the half width about the centreline its tyres cover."""
