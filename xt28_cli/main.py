@@ -24,6 +24,10 @@ SUBCOMMANDS = {  # name: (module with add_arguments and run, summary)
     "calibrate": ("xt28_cli.calibrate", "fit the model's parameters to targets or to a bag"),
     "compile": ("xt28_cli.compile", "compile the kernels of the first runs and the quick study"),
     "urdf": ("xt28_cli.urdf", "the machine's robot model (URDF) from its parameter file"),
+    "timing": (
+        "xt28_cli.timing",
+        "the controller node's real-time loop, timed as ros2_control does",
+    ),
 }
 """A subcommand's module is imported only when it is the one asked for: `xt28 --help` loads
 none of them (nor scipy, pybullet or rclpy)."""

@@ -54,6 +54,7 @@ from xt28_common.ros.parameters import accept_integers_for_doubles, declare
 from xt28_control.controller import SuspensionController
 from xt28_control.gains import DEFAULT_GAINS, ControlGains
 from xt28_control.laws import STRATEGIES
+from xt28_control.loop_timing import LoopTiming
 from xt28_control.supervisor import Decision, Supervisor
 from xt28_sim.model.controller_interface import ControllerContext
 from xt28_sim.model.geometry import Geometry
@@ -131,6 +132,11 @@ class ControllerNode(GuardedLifecycleNode):
         lockstep_doc = "answer each sensor step at once (co-simulation) instead of on the timer"
         declare(self, "lockstep", False, lockstep_doc)
         declare(self, "diagnostics_period_s", 1.0, DIAGNOSTICS_PERIOD_S)
+        timing_doc = (
+            "save the loop's timing (each update's start, execution time and sensor "
+            "age) to this .npz when deactivated or shut down ('': not timed)"
+        )
+        declare(self, "timing_file", "", timing_doc)
         for f in dataclasses.fields(ControlGains):
             declare(self, f"gains.{f.name}", float(getattr(DEFAULT_GAINS, f.name)), range_of(f))
         accept_integers_for_doubles(self)
@@ -150,7 +156,7 @@ class ControllerNode(GuardedLifecycleNode):
 
     def _settings(self, overrides: dict | None = None) -> dict:
         names = ["strategy", "suspension", "rate_hz", *WATCHDOG, "params_file", "lockstep"]
-        names += ["overrides", "joints"]
+        names += ["overrides", "joints", "timing_file"]
         names += [f"gains.{n}" for n in GAIN_NAMES]
         values = {n: self.get_parameter(n).value for n in names} | (overrides or {})
         gains = DEFAULT_GAINS.replace(**{n: float(values[f"gains.{n}"]) for n in GAIN_NAMES})
@@ -210,6 +216,7 @@ class ControllerNode(GuardedLifecycleNode):
         joints = [j for j in settings["joints"] if j]
         self.order = topics.command_order(joints, cylinders)
         self.joints = joints or cylinders
+        self.timing = LoopTiming() if settings["timing_file"] else None
 
     # -- lifecycle ----------------------------------------------------------------------------
 
@@ -245,11 +252,14 @@ class ControllerNode(GuardedLifecycleNode):
         return super().on_deactivate(state)
 
     def _stop_commanding(self) -> None:
-        """The safe command, then silence (deactivation, or shutdown while active)."""
+        """The safe command, then silence (deactivation, or shutdown while active); the loop's
+        timing saved where asked."""
         self.destroy_timer(self.timer)
         self.timer = None
         self._publish(Decision(self.supervisor.controller.safe_command(), 0, "deactivated", None))
         self.active = False
+        if self.timing is not None:
+            self.timing.save(self.get_parameter("timing_file").value)
 
     def on_cleanup(self, state: State) -> TransitionCallbackReturn:
         self._teardown()
@@ -311,7 +321,7 @@ class ControllerNode(GuardedLifecycleNode):
             readings_from(self.imu, arms, self.corners.joints("arm")), self._now_s(), arrived_s
         )
         if self.active and self.get_parameter("lockstep").value:
-            self._publish(self._decide())  # answer this step
+            self._update()  # answer this step
 
     def _on_estop(self, message: Bool) -> None:
         self.supervisor.estop(bool(message.data))
@@ -326,10 +336,25 @@ class ControllerNode(GuardedLifecycleNode):
         """On the machine, every tick commands. In lockstep the answers go out with the
         sensors (`_use`): a tick sends only the safe command a watchdog or a latch calls for,
         once the co-simulation has begun (before its first sample there is nothing to guard)."""
+        if not self.get_parameter("lockstep").value:
+            self._update()
+            return
         decision = self._decide()
-        begun = self.supervisor.heard or self.supervisor.latched
-        if not self.get_parameter("lockstep").value or (decision.level != 0 and begun):
+        if decision.level != 0 and (self.supervisor.heard or self.supervisor.latched):
             self._publish(decision)
+
+    def _update(self) -> None:
+        """One update of the loop: decide, command; timed where asked (`LoopTiming`)."""
+        timing = self.timing
+        if timing is None:
+            self._publish(self._decide())
+            return
+        timing.started()
+        decision = self._decide()
+        timing.decided()
+        self._publish(decision)
+        stamp = None if decision.stamp_s is None else round(decision.stamp_s * 1e9)
+        timing.done(self.get_clock().now().nanoseconds, stamp)
 
     def _publish(self, decision: Decision) -> None:
         if self.supervisor.controller.strategy == "passive" and decision.level == 0:

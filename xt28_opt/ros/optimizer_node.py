@@ -114,20 +114,16 @@ class _Graph:
     """The simulator, controller and recorder nodes of graph mode, with their executor."""
 
     def __init__(self, optimizer: OptimizerNode) -> None:
+        from xt28_common.ros.executors import make_executor
         from xt28_opt.ros.graph_evaluator import GraphEvaluator, initial_parameters
         from xt28_sim.model.params import load_params
-        from xt28_sim.ros.graph_launcher import (
-            Launcher,
-            make_executor,
-            make_nodes,
-            unique_namespace,
-        )
+        from xt28_sim.ros.graph_launcher import Launcher, make_nodes, unique_namespace
 
         numerics = load_params().numerics
         parameters = initial_parameters(numerics.physics_step_s * numerics.control_steps)
         namespace = unique_namespace()  # its own: other graphs on the domain do not interfere
         self.nodes = make_nodes(parameters, optimizer.context, namespace)
-        self.executor = make_executor(optimizer.context, "events")
+        self.executor = make_executor("events", optimizer.context)
         for node in [optimizer, *self.nodes]:
             self.executor.add_node(node)
         launcher = Launcher(optimizer, self.executor, parameters, namespace)

@@ -21,6 +21,8 @@ import subprocess
 import sys
 import time
 import uuid
+from collections.abc import Mapping
+from dataclasses import dataclass
 from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 
@@ -30,7 +32,6 @@ from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from rcl_interfaces.srv import SetParametersAtomically
 from rclpy.exceptions import InvalidNamespaceException
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.validate_namespace import validate_namespace
 from std_msgs.msg import String
@@ -40,6 +41,7 @@ from xt28_common import topics
 from xt28_common.errors import InputError
 from xt28_common.interrupts import deferred
 from xt28_common.ros.contract import qos_profile
+from xt28_common.ros.executors import make_executor
 
 NODE_GROUP = "xt28.nodes"
 """The entry-point group of the nodes a graph may hold (node name = module:class)."""
@@ -95,7 +97,7 @@ def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_
             children = start_processes(parameters, out / "graph_params.yaml", namespace)
         else:
             nodes += make_nodes(parameters, context, namespace)
-        executor = make_executor(context, executor_kind if not processes else "single")
+        executor = make_executor(executor_kind if not processes else "single", context)
         for node in nodes:
             executor.add_node(node)
         return Launcher(launcher, executor, parameters, namespace, children).run(lockstep)
@@ -140,17 +142,6 @@ def make_nodes(parameters: dict[str, dict], context, namespace: str) -> list:
     return nodes
 
 
-def make_executor(context, kind: str):
-    if kind == "events":
-        try:
-            from rclpy.experimental import EventsExecutor
-
-            return EventsExecutor(context=context)
-        except (ImportError, RuntimeError):
-            pass
-    return SingleThreadedExecutor(context=context)
-
-
 class _PlainDumper(yaml.SafeDumper):
     """No YAML anchors and aliases: rcl's parameter-file parser refuses them."""
 
@@ -158,26 +149,43 @@ class _PlainDumper(yaml.SafeDumper):
         return True
 
 
+@dataclass(frozen=True)
+class ProcessOptions:
+    """How a node's process runs: its executor, the CPUs it may use (empty: any) and a
+    SCHED_FIFO priority (0: the default scheduler), as a real-time target would run it."""
+
+    executor: str = "single"
+    cpus: frozenset[int] = frozenset()
+    fifo_priority: int = 0
+
+
 def start_processes(
-    parameters: dict[str, dict], params_file: Path, namespace: str
-) -> dict[str, subprocess.Popen]:
+    parameters: dict[str, dict], params_file: Path, namespace: str,
+    options: Mapping[str, ProcessOptions] | None = None,
+) -> dict[str, subprocess.Popen]:  # fmt: skip
     document = {f"{namespace}/{name}": {"ros__parameters": v} for name, v in parameters.items()}
     params_file.write_text(yaml.dump(document, Dumper=_PlainDumper))
     arguments = ["--ros-args", *remappings(namespace), "--params-file", str(params_file)]
-    return {
-        name: subprocess.Popen(
-            [sys.executable, "-m", graph_node(name).module, *arguments],
-            env=os.environ.copy(),
-            preexec_fn=_die_with_parent,
-        )
-        for name in parameters
-    }
+    options = options or {}
+    started = {}
+    for name in parameters:
+        how = options.get(name, ProcessOptions())
+        executor = ["--executor", how.executor] if how.executor != "single" else []
+        started[name] = subprocess.Popen(
+            [sys.executable, "-m", graph_node(name).module, *executor, *arguments],
+            env=os.environ.copy(), preexec_fn=lambda how=how: _in_child(how))  # fmt: skip
+    return started
 
 
-def _die_with_parent() -> None:
-    """In a node process before it starts: SIGTERM when the launcher ends (Linux)."""
+def _in_child(how: ProcessOptions) -> None:
+    """In a node process before it starts: SIGTERM when the launcher ends (Linux), and the
+    CPUs and scheduling asked for."""
     if sys.platform.startswith("linux"):
         ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    if how.cpus:
+        os.sched_setaffinity(0, how.cpus)
+    if how.fifo_priority:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(how.fifo_priority))
 
 
 def stop_processes(processes: dict[str, subprocess.Popen]) -> None:

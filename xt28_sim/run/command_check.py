@@ -4,10 +4,8 @@ checked as a valve driver would before passing them on, and counted.
 A command with a value that is not finite is refused: the safe command of the suspension holds
 instead. A value beyond what the actuator can do (damping outside [c_min, c_max], a force past
 the cylinder's capacity) is limited to it. In real time each control step's readings should be
-answered before the next step: answers after that are late, steps never answered are missing.
-A command (std_msgs/Float64MultiArray, as forward_command_controller takes it) carries no stamp:
-it answers the latest readings sent when it comes in; a second command within one step is the
-late answer to an earlier step.
+answered before the next step: answers after that are late, steps never answered are missing
+(`AnswerCount`, by arrival: a command carries no stamp).
 A run with a refused or limited command, or with more late and missing answers than
 `max_late_fraction` of its steps, is marked degraded.
 """
@@ -18,6 +16,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from xt28_common.answer_count import AnswerCount
 from xt28_sim.model.params import MachineParams
 from xt28_sim.model.suspension_kinds import SuspensionKind
 
@@ -47,9 +46,7 @@ class CommandCheck:
         self.safe = np.full(corners, suspension.safe_command(params.suspension, params.cylinder))
         self.max_late_fraction = max_late_fraction
         self.counts = CommandCounts()
-        self._sent: set[int] = set()
-        self._answered: set[int] = set()
-        self._latest: int | None = None
+        self.answers = AnswerCount()
 
     def check(self, values) -> np.ndarray:
         """The command to apply for received values (one per corner)."""
@@ -65,25 +62,16 @@ class CommandCheck:
 
     def readings_sent(self, stamp_ns: int) -> None:
         """Readings of a control step went out: their answer is due before the next step's."""
-        self._sent.add(stamp_ns)
-        self._latest = stamp_ns
-        self.counts.answered_steps += 1
+        self.answers.readings_sent(stamp_ns)
 
     def answer(self) -> None:
-        """A command came in (real time): the answer to the latest readings, or, if they have
-        one, a late answer to an earlier step."""
-        if self._latest is None:
-            return
-        if self._latest in self._answered:
-            self.counts.late += 1
-        else:
-            self._answered.add(self._latest)
-            self.counts.on_time += 1
+        """A command came in (real time)."""
+        self.answers.answer()
 
     def close(self) -> CommandCounts:
         """The counts of the run, with why it is degraded (empty reasons: it is not)."""
-        c = self.counts
-        c.missing = len(self._sent) - len(self._answered) if self._sent else 0
+        c, a = self.counts, self.answers
+        c.answered_steps, c.on_time, c.late, c.missing = a.steps, a.on_time, a.late, a.missing
         if c.non_finite:
             c.reasons.append(f"{c.non_finite} commands not finite (the safe command held)")
         if c.limited:
