@@ -524,9 +524,33 @@ def calibrated_study() -> list[tuple[str, str]]:
     return out
 
 
+GOAL_NAMES = {"execution_mean_s": "execution mean", "execution_std_s": "execution spread",
+              "late_fraction": "late", "watchdog_reaction_s": "reaction"}  # fmt: skip
+
+
+def timing_row(case: str, figures: dict) -> str:
+    """A row of docs/hil.md's table: one `xt28 timing` case of bench/timing.py."""
+    us, ms = 1e6, 1e3
+    f = figures
+    failed = [GOAL_NAMES[g] for g, met in f["goals"].items() if not met]
+    return (f"| {case} | `{f['options'] or 'defaults'}` | {f['execution_mean_s'] * us:.0f}, "
+            f"{f['execution_std_s'] * us:.0f}, {thousands(f['execution_p999_s'] * us)} | "
+            f"{f['decision_mean_s'] * us:.0f} | {f['rate_mean_error_hz']:.1f}, "
+            f"{f['rate_std_hz']:.1f} | {100 * f['late_fraction']:.2f} % | "
+            f"{f['sensor_age_mean_s'] * ms:.2f} | {f['watchdog_reaction_s'] * ms:.1f} | "
+            f"{'all met' if not failed else 'not met: ' + ', '.join(failed)} |")  # fmt: skip
+
+
+def hil() -> list[tuple[str, str]]:
+    timing = measured("timing")
+    rows = [("docs/hil.md", timing_row(case, figures))
+            for case, figures in timing["results"].items() if case != "duration_s"]  # fmt: skip
+    return [*rows, ("docs/hil.md", f"({timing['date']}, `python bench/timing.py`)")]
+
+
 QUOTES = [*readme(), *usage(), *performance(), *calibration_docs(), *validation(),
           *verification(), *passive_sweep(), *enveloping(), *paper_calibrations(),
-          *calibrated_study()]  # fmt: skip
+          *calibrated_study(), *hil()]  # fmt: skip
 
 
 @pytest.mark.parametrize(("doc", "quote"), QUOTES, ids=[f"{d}: {q[:60]}" for d, q in QUOTES])

@@ -164,8 +164,9 @@ def time_controller(samples: Sequence[tuple[bytes, bytes]], controller: dict,
     rig = TimingRig(samples, command_topic, safe, rate_hz, context=context, namespace=namespace)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(rig)
+    cpus = os.sched_getaffinity(0)
     if how.cpus:
-        os.sched_setaffinity(0, os.sched_getaffinity(0) - how.cpus)
+        os.sched_setaffinity(0, cpus - how.cpus)
     processes = {}
     try:
         parameters = {CONTROLLER: controller}
@@ -202,4 +203,5 @@ def time_controller(samples: Sequence[tuple[bytes, bytes]], controller: dict,
         rig.destroy_node()
         stop_processes(processes)
         rclpy.try_shutdown(context=context)
+        os.sched_setaffinity(0, cpus)
     return steady, reactions
