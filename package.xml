@@ -33,7 +33,8 @@
   <exec_depend>python3-pybullet-pip</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
-  <!-- No rosdep key exists for mcap, pymoo, distributed (Dask), zstandard or lz4:
+  <!-- No rosdep key exists for mcap, pymoo, distributed (Dask), zstandard, lz4, foxglove-sdk or
+       cantools, and Debian's python3-can (4.1) is older than the python-can 4.6 needed:
        README.md, "On a machine with ROS 2 Jazzy from apt", says how to install them. -->
 
   <test_depend>python3-pytest</test_depend>

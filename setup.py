@@ -31,6 +31,7 @@ setup(
         "xt28_sim": ["data/*.csv", "data/*.md", "data/*.yaml"],
         "xt28_opt.study": ["data/*.yaml"],
         "xt28_opt": ["targets/*.yaml"],
+        "xt28_common.can": ["*.dbc"],
     },
     install_requires=[
         "numpy>=1.26",
@@ -44,6 +45,8 @@ setup(
         "rosbags>=0.11",  # message decoding and type hashes of bags, no ROS install needed
         "numba>=0.60",  # the compiled per-step models, cached on disk (xt28_sim.model.compiled)
         "foxglove-sdk>=0.30",  # the live view (--foxglove): Foxglove's WebSocket server, no ROS
+        "python-can>=4.6",  # the machine's CAN bus (virtual, socketcan, ...): the CAN bridge
+        "cantools>=45",  # the bus's database (xt28_common/can/xt28.dbc): frames from signals
     ],
     extras_require={
         "ros": ROS_WHEELS,
@@ -72,6 +75,8 @@ setup(
             "sim_node = xt28_sim.ros.sim_node:main",
             "recorder_node = xt28_sim.ros.recorder_node:main",
             "optimizer_node = xt28_opt.ros.optimizer_node:main",
+            "can_bridge_node = xt28_control.ros.can_bridge_node:main",
+            "can_plant_node = xt28_sim.ros.can_plant_node:main",
         ],
         # The nodes a run's graph is composed of, by node name: the launcher finds their classes
         # (in-process composition) and modules (one process each) here, as rclcpp_components
@@ -81,6 +86,8 @@ setup(
             "xt28_controller = xt28_control.ros.controller_node:ControllerNode",
             "xt28_metrics = xt28_metrics.ros.metrics_node:MetricsNode",
             "xt28_recorder = xt28_sim.ros.recorder_node:RecorderNode",
+            "xt28_can_plant = xt28_sim.ros.can_plant_node:CanPlantNode",
+            "xt28_can_bridge = xt28_control.ros.can_bridge_node:CanBridgeNode",
         ],
     },
 )

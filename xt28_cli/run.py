@@ -51,11 +51,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a fault of the controller's sensors (faults.py)")  # fmt: skip
     parser.add_argument("--executor", choices=("events", "single"), default="events",
                         help="one process: the executor (events falls back to single)")  # fmt: skip
+    parser.add_argument("--can", choices=CAN_INTERFACES, metavar="INTERFACE",
+                        help="run the controller behind the machine's CAN bus: the simulator's "
+                        "side puts the sensors on it and takes the commands off it "
+                        "(can_plant_node), the controller's side bridges it to the controller "
+                        "(can_bridge_node), over python-can's virtual bus (the graph in one "
+                        "process)")  # fmt: skip
     parser.add_argument("--namespace", metavar="NS",
                         help="the graph's ROS namespace (default: a fresh /xt28_<hex>, so that "
                         "graphs on one domain stay apart; choose one to reach the graph from "
                         "outside, e.g. hardware in the loop)")  # fmt: skip
 
+
+CAN_INTERFACES = ("virtual",)
+"""The buses a graph can run through: python-can's virtual bus, the graph in one process on the
+EventsExecutor. The bridge stamps a step by its clock as the step's frames complete; only there
+has the simulator's /clock for that step surely come in first. On the SingleThreadedExecutor,
+or between processes (udp_multicast), the two race in lockstep: measured once (2026-12-23), a
+3 s semi-active run came out 7 % and 23 % off the direct graph's a_v."""
+
+
+MACHINE_SIDE = "machine"
+"""The namespace, inside the graph's, of the nodes behind the bus: the controller and its
+bridge reach the rest only over the bus."""
+CAN_REACTION_S = 0.012
+"""The CAN bridge's and the valve controller's own watchdogs in real time: three periods."""
 
 LAUNCHER_OWNED = {
     "xt28_sim": ("autostart", "expected_subscribers", "timeseries_file"),
@@ -71,7 +91,7 @@ DERIVED = {
 """What follows from the run: a params file may set it only to the value the run gives it."""
 
 
-def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
+def graph_parameters(args: argparse.Namespace, namespace: str) -> dict[str, dict]:
     """Every node's parameters for this run, by node name (sets `args.out` if not given): the
     options, over the params files' values, over the defaults."""
     files = args.ros_params_files
@@ -94,6 +114,12 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
                          "(--mode realtime: the wall clock's)")  # fmt: skip
     if args.gui and args.processes:
         raise InputError("--gui needs the simulator in this process (no --processes)")
+    if args.can and not commanded:
+        raise InputError("--can puts a controller behind the bus: give --controller too")
+    if args.can and (args.processes or args.executor != "events"):
+        raise InputError("--can virtual needs the graph in one process on the events executor "
+                         "(no --processes, no --executor single): the bridge's stamps race "
+                         "/clock otherwise")  # fmt: skip
     numerics = config.params.numerics
     period = numerics.physics_step_s * numerics.control_steps
     sim = (
@@ -137,7 +163,26 @@ def graph_parameters(args: argparse.Namespace) -> dict[str, dict]:
             "params_file": options.params_file,
             "overrides": options.overrides or [""],
         } | controller_clock(period, args.mode == "lockstep")
+    if args.can:
+        parameters |= can_parameters(args, options, parameters["xt28_controller"], namespace)
     return with_params_files(parameters, files)
+
+
+def can_parameters(args: argparse.Namespace, options: RunOptions, controller: dict,
+                   namespace: str) -> dict:  # fmt: skip
+    """The two ends of the bus: the simulator's (the machine's sensors and valve controller)
+    and the controller's (its bridge, on the controller's clock and, in lockstep, with the
+    controller's own patience, since the simulator pauses between steps)."""
+    lockstep = args.mode == "lockstep"
+    bus = {"interface": args.can, "channel": namespace,  # graphs in one process stay apart
+           "suspension": options.suspension, "params_file": options.params_file,
+           "overrides": options.overrides or [""]}  # fmt: skip
+    timeout = controller["arrival_timeout_s"] if lockstep else CAN_REACTION_S
+    bridge = bus | {"timeout_s": timeout, "use_sim_time": True}
+    return {
+        "xt28_can_plant": bus | {"valve_timeout_s": 0.0 if lockstep else CAN_REACTION_S},
+        "xt28_can_bridge": bridge,
+    }
 
 
 def with_params_files(parameters: dict[str, dict], files: list[Path]) -> dict[str, dict]:
@@ -173,7 +218,6 @@ def fault_parameters(settings: list[str]) -> dict[str, object]:
 
 
 def run(args: argparse.Namespace) -> int:
-    parameters = graph_parameters(args)
     from xt28_sim.ros.graph_launcher import (  # rclpy only
         checked_namespace,
         run_graph,
@@ -181,10 +225,13 @@ def run(args: argparse.Namespace) -> int:
     )
 
     namespace = checked_namespace(args.namespace) if args.namespace else unique_namespace()
+    parameters = graph_parameters(args, namespace)
     with output_folder(args.out, overwrite=args.overwrite):
         print(f"xt28 run: graph in namespace {namespace}", file=sys.stderr)
+        inner = dict.fromkeys(("xt28_controller", "xt28_can_bridge"), MACHINE_SIDE)
         results = run_graph(parameters, args.out, args.processes, args.executor,
-                            args.mode == "lockstep", namespace)  # fmt: skip
+                            args.mode == "lockstep", namespace,
+                            inner if args.can else None)  # fmt: skip
         metrics_node = results.pop("metrics_node", None)
         (args.out / "metrics_node.json").write_text(json_file.dumps(metrics_node, indent=2) + "\n")
         if results.get("failure") is None:

@@ -26,6 +26,7 @@ from xt28_sim.model.params import load_params
 from xt28_sim.model.suspension_kinds import SEMI_ACTIVE
 
 pytestmark = [pytest.mark.ros, pytest.mark.live]
+DISCOVERY_S = 30.0
 
 SENSOR_QOS = qos_profile(topics.CONTROL_QOS)
 LATCHED_QOS = qos_profile(topics.LATCHED_QOS)
@@ -120,8 +121,10 @@ class Rig:
         return t_s
 
     def call(self, client, request):
-        """The answer to a request (the nodes spun meanwhile, the node under test included)."""
-        assert self.spin(10.0, until=client.service_is_ready), "no such service"
+        """The answer to a request (the nodes spun meanwhile, the node under test included).
+        Discovery may take long just after a node of the same name went (the parametrised
+        tests make one a test): once in about five full suites it took over 10 s, so 30."""
+        assert self.spin(DISCOVERY_S, until=client.service_is_ready), "no such service"
         future = client.call_async(request)
         assert self.spin(5.0, until=future.done), "no answer"
         return future.result()

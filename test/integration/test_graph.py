@@ -370,3 +370,26 @@ def test_a_repeatable_call_unanswered_is_sent_again(monkeypatch):
         node.destroy_node()
     finally:
         rclpy.shutdown(context=context)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("suspension", ["semi_active", "active"])
+def test_a_graph_through_the_can_bus_agrees_with_the_direct_one(tmp_path, suspension, capfd):
+    """`xt28 run --can virtual`: the controller behind its bridge, the simulator behind its
+    plant adapter, python-can's virtual bus between them. The only difference from the direct
+    graph is the bus's quantisation (docs/hil.md): the metrics within 2 %, every command
+    through."""
+    common = ["--speed", "1", "--duration", "3", "--suspension", suspension,
+              "--controller", "l_egh"]  # fmt: skip
+    assert main(["run", *common, "--out", str(tmp_path / "direct")]) == 0
+    assert main(["run", *common, "--can", "virtual", "--out", str(tmp_path / "can")]) == 0
+    direct, can = (json.loads((tmp_path / d / "metrics.json").read_text())
+                   for d in ("direct", "can"))  # fmt: skip
+    for key in METRICS:
+        assert can[key] == pytest.approx(direct[key], rel=0.02), key
+        assert can[key] != direct[key], f"{key}: the bus changed nothing: was it in the loop?"
+    assert can["commands"]["received"] == direct["commands"]["received"]
+    assert can["status"] == "finished"
+    assert main(["run", *common, "--can", "virtual", "--processes",
+                 "--out", str(tmp_path / "bad")]) == 2  # fmt: skip
+    assert "--can virtual needs the graph in one process" in capfd.readouterr().err

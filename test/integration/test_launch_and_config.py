@@ -21,6 +21,8 @@ LAUNCH = ROOT / "launch" / "xt28.launch.py"
 CONFIG = ROOT / "config"
 SCRIPTS = {e.name for e in entry_points(group="console_scripts")}
 GRAPH_NODES = {e.name: e for e in entry_points(group="xt28.nodes")}
+CAN_NODES = {"xt28_can_plant", "xt28_can_bridge"}
+"""The bus's two ends, which `xt28 run --can` adds: the launch file runs the graph without one."""
 
 
 def _constants(tree) -> dict:
@@ -55,7 +57,8 @@ def test_the_launch_file_names_what_exists():
     for name in names:
         assert (CONFIG / f"{name}.yaml").is_file(), name
     launched = _launched()
-    assert {n["name"] for n in launched} == set(GRAPH_NODES)  # each node of a graph, once
+    assert set(GRAPH_NODES) >= CAN_NODES
+    assert {n["name"] for n in launched} == set(GRAPH_NODES) - CAN_NODES  # each node, once
     for node in launched:
         assert node["executable"] in SCRIPTS, node
         assert node["package"] == "xt28"

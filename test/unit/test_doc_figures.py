@@ -542,10 +542,34 @@ def timing_row(case: str, figures: dict) -> str:
 
 
 def hil() -> list[tuple[str, str]]:
-    timing = measured("timing")
+    timing, bus = measured("timing"), measured("can_bus")
     rows = [("docs/hil.md", timing_row(case, figures))
             for case, figures in timing["results"].items() if case != "duration_s"]  # fmt: skip
-    return [*rows, ("docs/hil.md", f"({timing['date']}, `python bench/timing.py`)")]
+    for suspension in ("semi_active", "active"):
+        r = bus["results"][suspension]
+        d = [f"{100 * r['difference'][k]:+.3f} %" for k in ("a_v", "vdv_max_unfactored", "a8",
+                                                           "nt_n")]  # fmt: skip
+        through, sent = r["commands"][1], r["commands"][0]
+        rows.append(
+            (
+                "docs/hil.md",
+                f"| {suspension} | {' | '.join(d)} | {thousands(through)} "
+                f"of {thousands(sent)} | {r['direct_rtf']:.2f} / {r['can_rtf']:.2f} |",
+            )
+        )
+    worst = [f["watchdog_reaction_s"] * 1e3 for c, f in timing["results"].items()
+             if c != "duration_s"]  # fmt: skip
+    limit = timing["results"]["sensors"]["watchdog_reaction_limit_s"] * 1e3
+    safety = (
+        f"{span(min(worst), max(worst), '.1f')} ms, the worst of three cases in each of "
+        f"the {len(worst)} configurations of docs/hil.md (limit {limit:.1f} ms)"
+    )
+    return [
+        *rows,
+        ("docs/hil.md", f"({timing['date']}, `python bench/timing.py`)"),
+        ("docs/hil.md", f"({bus['date']}, `python bench/can_bus.py`)"),
+        ("docs/safety.md", safety),
+    ]
 
 
 QUOTES = [*readme(), *usage(), *performance(), *calibration_docs(), *validation(),

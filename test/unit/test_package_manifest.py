@@ -19,9 +19,10 @@ KEYS = {
 }
 """Each imported library's rosdep key (ros/rosdistro's rosdep/python.yaml)."""
 NO_KEY = {"mcap": "mcap", "pymoo": "pymoo", "distributed": "distributed",
-          "zstandard": "zstandard", "lz4": "lz4", "foxglove": "foxglove-sdk"}  # fmt: skip
-"""Libraries rosdep has no key for (module: PyPI name): the README's apt section installs them
-with pip."""
+          "zstandard": "zstandard", "lz4": "lz4", "foxglove": "foxglove-sdk",
+          "can": "python-can", "cantools": "cantools"}  # fmt: skip
+"""Libraries rosdep has no key for, or none new enough (module: PyPI name): the README's apt
+section installs them with pip."""
 
 
 def _imports() -> set[str]:

@@ -78,14 +78,24 @@ def checked_namespace(namespace: str) -> str:
     return absolute
 
 
-def remappings(namespace: str) -> list[str]:
-    """ROS arguments that put a node and its /clock into `namespace`."""
-    return ["-r", f"__ns:={namespace}", "-r", f"/clock:={namespace}/clock"]
+def remappings(namespace: str, inner: str = "") -> list[str]:
+    """ROS arguments that put a node into `namespace` (or its `inner` namespace: the nodes
+    behind a CAN bus) and its /clock into `namespace`."""
+    return ["-r", f"__ns:={node_namespace(namespace, inner)}", "-r",
+            f"/clock:={namespace}/clock"]  # fmt: skip
+
+
+def node_namespace(namespace: str, inner: str = "") -> str:
+    return f"{namespace}/{inner}" if inner else namespace
 
 
 def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_kind: str,
-              lockstep: bool, namespace: str) -> dict:  # fmt: skip
-    """Run the graph once; the simulator's results with the metrics node's summary."""
+              lockstep: bool, namespace: str,
+              inner: Mapping[str, str] | None = None) -> dict:  # fmt: skip
+    """Run the graph once; the simulator's results with the metrics node's summary. `inner`
+    puts nodes (by name) into a namespace inside the graph's (`xt28 run --can`: the controller
+    and its bridge, which reach the rest only over the bus)."""
+    inner = dict(inner or {})
     context = rclpy.Context()
     rclpy.init(context=context, args=[])
     children: dict[str, subprocess.Popen] = {}
@@ -94,13 +104,14 @@ def run_graph(parameters: dict[str, dict], out: Path, processes: bool, executor_
     executor = None
     try:
         if processes:
-            children = start_processes(parameters, out / "graph_params.yaml", namespace)
+            children = start_processes(parameters, out / "graph_params.yaml", namespace,
+                                       inner=inner)  # fmt: skip
         else:
-            nodes += make_nodes(parameters, context, namespace)
+            nodes += make_nodes(parameters, context, namespace, inner)
         executor = make_executor(executor_kind if not processes else "single", context)
         for node in nodes:
             executor.add_node(node)
-        return Launcher(launcher, executor, parameters, namespace, children).run(lockstep)
+        return Launcher(launcher, executor, parameters, namespace, children, inner).run(lockstep)
     finally:
         if executor is not None:
             executor.shutdown()  # it holds the nodes: without this they outlive the run in DDS
@@ -132,13 +143,15 @@ def graph_node(name: str) -> EntryPoint:
     return next(iter(found))
 
 
-def make_nodes(parameters: dict[str, dict], context, namespace: str) -> list:
+def make_nodes(parameters: dict[str, dict], context, namespace: str,
+               inner: Mapping[str, str] | None = None) -> list:  # fmt: skip
+    inner = inner or {}
     nodes = []
     for name, values in parameters.items():
         overrides = [Parameter(k, value=v) for k, v in values.items()]
         nodes.append(graph_node(name).load()(
             context=context, parameter_overrides=overrides,
-            cli_args=["--ros-args", *remappings(namespace)]))  # fmt: skip
+            cli_args=["--ros-args", *remappings(namespace, inner.get(name, ""))]))  # fmt: skip
     return nodes
 
 
@@ -161,16 +174,18 @@ class ProcessOptions:
 
 def start_processes(
     parameters: dict[str, dict], params_file: Path, namespace: str,
-    options: Mapping[str, ProcessOptions] | None = None,
+    options: Mapping[str, ProcessOptions] | None = None, inner: Mapping[str, str] | None = None,
 ) -> dict[str, subprocess.Popen]:  # fmt: skip
-    document = {f"{namespace}/{name}": {"ros__parameters": v} for name, v in parameters.items()}
+    options, inner = options or {}, inner or {}
+    document = {f"{node_namespace(namespace, inner.get(name, ''))}/{name}": {"ros__parameters": v}
+                for name, v in parameters.items()}  # fmt: skip
     params_file.write_text(yaml.dump(document, Dumper=_PlainDumper))
-    arguments = ["--ros-args", *remappings(namespace), "--params-file", str(params_file)]
-    options = options or {}
     started = {}
     for name in parameters:
         how = options.get(name, ProcessOptions())
         executor = ["--executor", how.executor] if how.executor != "single" else []
+        arguments = ["--ros-args", *remappings(namespace, inner.get(name, "")), "--params-file",
+                     str(params_file)]  # fmt: skip
         started[name] = subprocess.Popen(
             [sys.executable, "-m", graph_node(name).module, *executor, *arguments],
             env=os.environ.copy(), preexec_fn=lambda how=how: _in_child(how))  # fmt: skip
@@ -203,9 +218,11 @@ class Launcher:
     """Brings the graph up through its ROS interfaces, starts the run, collects the results."""
 
     def __init__(self, node, executor, parameters: dict[str, dict], namespace: str,
-                 processes: dict[str, subprocess.Popen] | None = None) -> None:  # fmt: skip
+                 processes: dict[str, subprocess.Popen] | None = None,
+                 inner: Mapping[str, str] | None = None) -> None:  # fmt: skip
         self.node, self.executor, self.parameters = node, executor, parameters
         self.namespace = namespace
+        self.inner = dict(inner or {})
         self.processes = processes or {}
         self._clients: dict[str, object] = {}
         self.latest: dict[str, dict] = {}
@@ -215,8 +232,10 @@ class Launcher:
                                      qos_profile(topic.qos))  # fmt: skip
 
     def name(self, relative: str) -> str:
-        """The graph's absolute name of a topic, a node or a service."""
-        return f"{self.namespace}/{relative}"
+        """The graph's absolute name of a topic, a node or a service (a node's, or its
+        service's, in the node's inner namespace where it has one)."""
+        inner = self.inner.get(relative.split("/", 1)[0], "")
+        return f"{node_namespace(self.namespace, inner)}/{relative}"
 
     def _got(self, topic: str, message: String) -> None:
         self.latest[topic] = json.loads(message.data)
@@ -308,6 +327,9 @@ class Launcher:
                 self.spin_until(lambda p=pause: time.monotonic() > p, 1.0, "a pause")
 
     def run(self, lockstep: bool) -> dict:
+        if "xt28_can_bridge" in self.parameters:  # the bus first: the controller's sensors
+            self.transition("xt28_can_bridge", Transition.TRANSITION_CONFIGURE,
+                            Transition.TRANSITION_ACTIVATE)  # fmt: skip
         if "xt28_controller" in self.parameters:
             self.transition("xt28_controller", Transition.TRANSITION_CONFIGURE,
                             Transition.TRANSITION_ACTIVATE)  # fmt: skip
