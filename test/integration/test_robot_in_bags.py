@@ -134,8 +134,9 @@ def test_a_simulate_bag_opens_with_the_robot_and_the_ground(tmp_path):
 
 
 def test_tf_from_the_published_states_is_the_in_process_tf(tmp_path):
-    """The graph's recorder computes /tf from robot_description, joint_states and odometry one
-    step at a time; in process it comes a block at a time: the same bits."""
+    """The graph's recorder computes /tf from robot_description, joint_states and odometry as
+    they come, a batch of steps at a time, the rest at the end; in process it comes a block at a
+    time: the same bits."""
     from xt28_sim.io import messages
     from xt28_sim.io.bag_reader import read_messages
     from xt28_sim.io.recorded_run import decode_run_bag
@@ -147,6 +148,7 @@ def test_tf_from_the_published_states_is_the_in_process_tf(tmp_path):
     for m in read_messages(tmp_path / "bag"):
         if m.topic in inputs:
             made += states.add(inputs[m.topic], m.data)
+    made += states.flush()
     recorded = decode_run_bag(tmp_path / "bag")
     tf = [messages.read_tf(data) for topic, data, _ in made if topic == topics.TF.name]
     assert tf == [m for _, m in recorded["/tf"]]

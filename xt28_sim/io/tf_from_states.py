@@ -20,10 +20,16 @@ from xt28_sim.io.run_messages import (
 )
 from xt28_sim.model.robot_frames import RobotFrames
 
+BATCH = 50
+"""Steps whose /tf is computed at once: one by one, the transforms cost the graph's recorder a
+third of its run (measured with py-spy); in batches the arithmetic is the same, elementwise, bit
+for bit. A live view of the recorder shows /tf up to a batch (0.2 s) late."""
+
 
 class TfFromStates:
     """Fed the serialised messages of robot_description, joint_states and truth/odometry (in
-    any order between topics), gives the /tf and /tf_static messages they make."""
+    any order between topics), gives the /tf and /tf_static messages they make: /tf a `BATCH`
+    of steps at a time, the rest at `flush`."""
 
     INPUTS = (topics.ROBOT_DESCRIPTION.name, topics.JOINT_STATES.name, topics.ODOMETRY.name)
 
@@ -45,9 +51,13 @@ class TfFromStates:
             self._poses[o.sec * 1_000_000_000 + o.nanosec] = o
         else:
             raise BagError(f"/tf is made of {', '.join(self.INPUTS)}, not {topic}")
-        return self._ready()
+        return self._ready(BATCH)
 
-    def _ready(self) -> list[Message]:
+    def flush(self) -> list[Message]:
+        """The /tf of every step whose states are all in (a run's end)."""
+        return self._ready(1)
+
+    def _ready(self, at_least: int) -> list[Message]:
         out: list[Message] = []
         if self._urdf is None or not self._joints:
             return out
@@ -56,10 +66,11 @@ class TfFromStates:
             corners = topics.corners_of("wheel", names[len(names) // 2 :])
             self._robot = machine_frames(self._urdf, corners)
             out.append(tf_static_message(self._robot))
-        for stamp in sorted(set(self._joints) & set(self._poses)):
-            _, positions = self._joints.pop(stamp)
-            pose = self._poses.pop(stamp)
-            out += messages_of([tf_batch(self._robot, [stamp], np.array([pose.position]),
-                                         np.array([pose.orientation_xyzw]),
-                                         np.array([positions]))])  # fmt: skip
-        return out
+        stamps = sorted(set(self._joints) & set(self._poses))
+        if len(stamps) < at_least:
+            return out
+        positions = [self._joints.pop(s)[1] for s in stamps]
+        poses = [self._poses.pop(s) for s in stamps]
+        return out + messages_of([tf_batch(
+            self._robot, stamps, np.array([p.position for p in poses]),
+            np.array([p.orientation_xyzw for p in poses]), np.array(positions))])  # fmt: skip

@@ -209,8 +209,11 @@ class RecorderNode(Node):
             topic, data = self.unpaired.popleft()
             self._write(topic, data, self.unanswered.popleft())
 
-    def _unpaired_out(self) -> None:
-        """At the end, commands no sample came for (none in a clean run) logged at the latest."""
+    def _held_out(self) -> None:
+        """At the end, what is still held: the last steps' /tf, and commands no sample came for
+        (none in a clean run) logged at the latest."""
+        for message in self.tf.flush():
+            self._write(*message)
         while self.unpaired:
             topic, data = self.unpaired.popleft()
             self._write(topic, data, self.latest_reading_ns or 0)
@@ -236,7 +239,7 @@ class RecorderNode(Node):
         if missing:
             self.get_logger().error(f"closing without {missing} messages")
             status = "incomplete"
-        self._unpaired_out()
+        self._held_out()
         custom = self.result.get("custom_data", {}) | self.extra
         static = custom.pop("static_wheel_load_n", [])
         self._bag().custom_data |= bag_custom_data(custom, static)
@@ -248,7 +251,7 @@ class RecorderNode(Node):
 
     def destroy_node(self) -> None:
         if not self.closed and self.writer is not None:  # interrupted: keep what was recorded
-            self._unpaired_out()
+            self._held_out()
             self.writer.close(status="interrupted")
             self.closed = True
         if self.view is not None:
