@@ -114,6 +114,7 @@ class StreamingMetrics:
         self._orientation: list[Sequence[float] | None] = []
         self._stamps: list[int] = []
         self._seat_stamps: list[int | None] = []
+        """The stamps of the samples in `_seat`, kept with `keep_weighted` only."""
         self._weighted: list[tuple[np.ndarray, np.ndarray]] | None = [] if keep_weighted else None
         self._loads: list[Sequence[float]] = []
         self.seat_samples = 0
@@ -162,7 +163,8 @@ class StreamingMetrics:
             return
         self._seat.append(specific_force_m_s2)
         self._orientation.append(orientation_xyzw)
-        self._seat_stamps.append(stamp_ns)
+        if self._weighted is not None:  # kept only for whoever takes the weighted samples
+            self._seat_stamps.append(stamp_ns)
         if self.seat is not None and len(self._seat) >= CHUNK:
             self._flush_seat()
 

@@ -67,7 +67,7 @@ class CanBridgeNode(GuardedLifecycleNode):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.port: BusPort | None = None
         self.timer = self.diagnostics_timer = None
-        self.counts = {"sensor_steps": 0, "commands": 0, "safe_commands": 0, "dropped_steps": 0}
+        self.counts = {"sensor_steps": 0, "commands": 0, "safe_commands": 0}
 
     def on_configure(self, state: State) -> TransitionCallbackReturn:
         value = self.get_parameter
@@ -86,11 +86,12 @@ class CanBridgeNode(GuardedLifecycleNode):
             return TransitionCallbackReturn.FAILURE
         self.quantity = KIND_QUANTITY[kind.name]
         self.safe = [kind.safe_command(params.suspension, params.cylinder)] * len(cylinders)
-        self.piston_area_m2 = np.pi * (params.cylinder.bore_m / 2.0) ** 2
+        self.piston_area_m2 = params.cylinder.piston_area_m2
         self.arm_names = geometry.corners.joints("arm")
         self.cylinder_names = cylinders
         self.sensors = FrameSet(self.frames.sensor_messages)
         self.pressures = FrameSet(self.frames.pressure_messages)
+        self.wanted = self.sensors.names | self.pressures.names
         self.imu_pub = lifecycle_publisher(self, topics.CHASSIS_IMU)
         self.arms_pub = lifecycle_publisher(self, topics.ARM_STATES)
         self.cylinders_pub = lifecycle_publisher(self, topics.CYLINDER_STATES)
@@ -144,7 +145,7 @@ class CanBridgeNode(GuardedLifecycleNode):
         """A frame from the bus (python-can's notifier thread)."""
         with self._lock:
             frame, _ = self.monitor.received(self.frames.codec, frame_id, data, arrived_s,
-                                             self.sensors.names | self.pressures.names)  # fmt: skip
+                                             self.wanted)  # fmt: skip
             if frame is None:
                 return
             step = self.sensors.add(frame)
@@ -199,7 +200,6 @@ class CanBridgeNode(GuardedLifecycleNode):
         """The bridge's own watchdog: in a fault, the safe command onto the bus."""
         with self._lock:
             healthy = self.monitor.healthy(time.monotonic())
-            self.counts["dropped_steps"] = self.sensors.dropped
         begun = self.monitor.heard  # before the bus's first frame there is nothing to guard
         if (
             begun
@@ -212,10 +212,11 @@ class CanBridgeNode(GuardedLifecycleNode):
         with self._lock:
             healthy = self.monitor.healthy(time.monotonic())
             faults, last = dict(self.monitor.counts), self.monitor.last_fault
+            dropped = self.sensors.dropped
         bus_off = self.port is None or self.port.bus is None
         level = 2 if bus_off else (0 if healthy else 1)
         message = "bus-off" if bus_off else ("forwarding" if healthy else last)
-        values = {**{k: str(v) for k, v in self.counts.items()},
+        values = {**{k: str(v) for k, v in self.counts.items()}, "dropped_steps": str(dropped),
                   **{f"faults.{k}": str(v) for k, v in faults.items()}}  # fmt: skip
         report = DiagnosticArray()
         report.header.stamp = self.get_clock().now().to_msg()

@@ -12,7 +12,6 @@ wrong) the time to the first safe command can be read (`reaction_s`).
 from __future__ import annotations
 
 import os
-import struct
 import threading
 import time
 from collections.abc import Sequence
@@ -29,6 +28,7 @@ from std_msgs.msg import Float64MultiArray
 from xt28_common import topics
 from xt28_common.answer_count import AnswerCount
 from xt28_common.ros.contract import publisher, subscription
+from xt28_sim.io.cdr import restamped
 from xt28_sim.ros.graph_launcher import (
     Launcher,
     ProcessOptions,
@@ -46,16 +46,6 @@ LEAD_WITHIN = 0.8
 LEAD_BEYOND = 4.0
 """The stamps' leads of the two stamp cases, in stamp-lead tolerances: accepted, and refused."""
 CONTROLLER = "xt28_controller"
-_STAMP = struct.Struct("<iI")
-STAMP_AT = 4
-"""A stamped message's stamp, after the CDR encapsulation: sec (int32), nanosec (uint32)."""
-
-
-def restamped(data: bytes, stamp_ns: int) -> bytes:
-    """A serialised stamped message with its header's stamp replaced."""
-    out = bytearray(data)
-    _STAMP.pack_into(out, STAMP_AT, *divmod(stamp_ns, 1_000_000_000))
-    return bytes(out)
 
 
 @dataclass

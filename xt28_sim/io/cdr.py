@@ -223,6 +223,13 @@ def joint_state(sec: int, nanosec: int, frame: str, names, position, velocity, e
     return joint_state_layout(frame, tuple(names)).one(sec, nanosec, position, velocity, effort)
 
 
+def restamped(data: bytes, stamp_ns: int) -> bytes:
+    """A serialised message that starts with a header or a time, with that stamp replaced (ns)."""
+    out = bytearray(data)
+    _TIME.pack_into(out, STAMP_AT, *divmod(stamp_ns, 1_000_000_000))
+    return bytes(out)
+
+
 def stamp_ns(data: bytes) -> int:
     """The stamp of a message that starts with a header or a time (Clock), in ns (not of a
     TFMessage or a Float64MultiArray)."""

@@ -99,6 +99,11 @@ class CylinderParams:
     rod_m: float = ranged(0.01, 0.4)
     pressure_max_pa: float = ranged(1e6, 1e8)
 
+    @property
+    def piston_area_m2(self) -> float:
+        """The bore's area: what the pressure on the full piston side pushes on."""
+        return math.pi / 4.0 * self.bore_m**2
+
 
 @dataclass(frozen=True)
 class TireParams:

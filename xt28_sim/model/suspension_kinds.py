@@ -22,7 +22,7 @@ from xt28_sim.model.params import CylinderParams, SuspensionParams
 
 def cylinder_capacity_n(cylinder: CylinderParams) -> tuple[float, float]:
     """Largest push and pull force of the cylinder at its maximum pressure."""
-    bore = math.pi / 4.0 * cylinder.bore_m**2
+    bore = cylinder.piston_area_m2
     annulus = bore - math.pi / 4.0 * cylinder.rod_m**2
     return cylinder.pressure_max_pa * bore, cylinder.pressure_max_pa * annulus
 

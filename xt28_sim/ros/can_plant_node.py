@@ -57,7 +57,7 @@ class CanPlantNode(Node):
         self.quantity = KIND_QUANTITY[kind.name]
         safe = kind.safe_command(params.suspension, params.cylinder)
         self.safe = [safe] * geometry.corners.count
-        self.piston_area_m2 = np.pi * (params.cylinder.bore_m / 2.0) ** 2
+        self.piston_area_m2 = params.cylinder.piston_area_m2
         self.commands = FrameSet(self.frames.command_messages(self.quantity))
         # without a valve watchdog (lockstep) the monitor still checks counters and checksums
         self.monitor = BusMonitor(self.commands.names, self.valve_timeout_s or 1.0,
