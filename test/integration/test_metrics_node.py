@@ -8,6 +8,7 @@ import math
 import pytest
 import rclpy
 from geometry_msgs.msg import WrenchStamped
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import Imu
 
 from xt28_common.topics import load_frame
@@ -46,8 +47,10 @@ def _loads(corners, loads, t_s=0.0):
 
 
 def _send(handler, messages):
+    """As the graph delivers them: the seat and the wheel loads serialised (read in place)."""
     for m in messages:
-        handler(m)
+        raw = handler.__name__ != "_on_static" and not isinstance(m, bytes)
+        handler(serialize_message(m) if raw else m)
 
 
 def _seat(t_s):
@@ -62,7 +65,7 @@ def test_the_wheels_are_those_the_messages_name(node):
     _send(node._on_static, _loads(WHEELS[::-1], static[::-1]))  # in any order: by frame
     for i in range(2 * FS_HZ):
         t = i / FS_HZ
-        node._on_seat(_seat(t))
+        _send(node._on_seat, [_seat(t)])
         _send(node._on_loads, _loads(WHEELS, [s + 500.0 * math.sin(t) for s in static], t))
     node.feed.flush()
     report = node.feed.report()
@@ -77,6 +80,7 @@ def test_the_wheels_are_those_the_messages_name(node):
         _loads(WHEELS[:6], [40e3] * 6, 0.001),  # an instant of other wheels than the first's
         [*_loads(WHEELS, [40e3] * 8, 0.001), _load(load_frame("a1"), 4e4, 0.001)],  # one twice
         [_load("a1", 4e4, 0.001)],  # a frame that is not wheel_<corner>_load
+        [b"\x00\x01\x00\x00" + bytes(9)],  # bytes that are no WrenchStamped
     ],
 )
 def test_a_message_it_cannot_use_is_left_out_with_an_error(node, messages, capfd):

@@ -9,10 +9,9 @@ import numpy as np
 import pytest
 
 from xt28_cli.main import main
-from xt28_common import topics
+from xt28_common import cdr, topics
 from xt28_common.gravity import G_M_S2
 from xt28_metrics import WeightingFilter
-from xt28_sim.io import cdr
 from xt28_sim.io.bag_reader import open_bag, read_messages
 from xt28_sim.io.messages import decode, read_imu
 from xt28_sim.io.recorded_run import run_record

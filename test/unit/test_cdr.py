@@ -5,12 +5,14 @@ import math
 
 import pytest
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
+from xt28_common import cdr
 from xt28_common.errors import BagError
-from xt28_sim.io import cdr, messages
+from xt28_sim.io import messages
 from xt28_sim.model.corners import Corners
 from xt28_sim.model.params import load_params
 
@@ -96,6 +98,40 @@ ENCODED = {
     "std_msgs/msg/Float64MultiArray": cdr.float64_array_layout("cylinders", 6).one(
         0, 0, [1e4] * 6),
 }  # fmt: skip
+
+
+@pytest.mark.parametrize("frame", ["", "seat_imu", "abc", "wheel_front_left_load"])
+def test_a_header_and_its_values_are_read_in_place_as_rclpy_wrote_them(frame):
+    """Every frame length (padding 0-7 before the values) and the REP 145 'no orientation'."""
+    imu = Imu()
+    imu.header.stamp, imu.header.frame_id = Time(sec=7, nanosec=250_000_000), frame
+    imu.orientation.x, imu.orientation.w = 0.5, 0.75
+    imu.orientation_covariance[0] = -1.0
+    imu.linear_acceleration.x, imu.linear_acceleration.z = 0.25, 9.80665
+    stamp, read_frame, values = cdr.stamped_values(serialize_message(imu), cdr.IMU_VALUES)
+    assert (stamp, read_frame) == (7_250_000_000, frame)
+    assert values[cdr.IMU_ORIENTATION] == (0.5, 0.0, 0.0, 0.75)
+    assert values[cdr.IMU_ORIENTATION_COVARIANCE_0] == -1.0
+    assert values[cdr.IMU_LINEAR_ACCELERATION] == (0.25, 0.0, 9.80665)
+    wrench = WrenchStamped()
+    wrench.header.stamp, wrench.header.frame_id = Time(sec=3, nanosec=4), frame
+    wrench.wrench.force.z, wrench.wrench.torque.x = 41_000.5, 2.0
+    data = serialize_message(wrench)
+    assert cdr.stamped_values(data, cdr.WRENCH_FORCE_VALUES) == (3_000_000_004, frame,
+                                                                 (0.0, 0.0, 41_000.5))  # fmt: skip
+    assert cdr.stamped_values(data, 6)[2][3] == 2.0
+    assert cdr.stamped_values(cdr.wrench_stamped_layout(frame).one(3, 4, (1, 2, 3, 4, 5, 6)),
+                              6) == (3_000_000_004, frame, (1, 2, 3, 4, 5, 6))  # fmt: skip
+
+
+def test_bytes_that_are_no_stamped_values_name_the_problem():
+    data = serialize_message(WrenchStamped())
+    with pytest.raises(ValueError, match="bytes are not a header and 6 float64"):
+        cdr.stamped_values(data[:-8], 6)
+    with pytest.raises(ValueError, match="not little-endian CDR"):
+        cdr.stamped_values(b"\x00\x00" + data[2:], 6)
+    with pytest.raises(ValueError, match="bytes are not a header"):
+        cdr.stamped_values(data[:10], 3)
 
 
 @pytest.mark.parametrize("type_name", sorted(ENCODED))

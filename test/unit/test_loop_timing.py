@@ -76,8 +76,8 @@ def test_a_timing_file_reads_back_and_bad_ones_are_named(tmp_path):
 
 
 def test_the_rig_restamps_a_serialised_sample():
-    from xt28_sim.io import cdr
-    from xt28_sim.io.cdr import restamped
+    from xt28_common import cdr
+    from xt28_common.cdr import restamped
     from xt28_sim.io.messages import read_imu
 
     data = cdr.imu(1, 2, "chassis_imu", (0, 0, 0, 1), (0.1, 0.2, 0.3), (0.0, 0.0, 9.81))

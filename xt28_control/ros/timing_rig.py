@@ -27,8 +27,8 @@ from std_msgs.msg import Float64MultiArray
 
 from xt28_common import topics
 from xt28_common.answer_count import AnswerCount
+from xt28_common.cdr import restamped
 from xt28_common.ros.contract import publisher, subscription
-from xt28_sim.io.cdr import restamped
 from xt28_sim.ros.graph_launcher import (
     Launcher,
     ProcessOptions,

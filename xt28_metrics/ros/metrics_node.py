@@ -25,11 +25,10 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from xt28_common import json_file, topics
+from xt28_common import cdr, json_file, topics
 from xt28_common.errors import InputError
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
@@ -62,8 +61,9 @@ class MetricsNode(Node):
         self.add_on_set_parameters_callback(self._check_parameters)
         self._reset()
         depth = int(self.get_parameter("queue_depth").value)
-        subscription(self, topics.SEAT_IMU, self._on_seat, depth=depth)
-        subscription(self, topics.WHEEL_LOADS, self._on_loads, depth=depth)
+        # serialised: the two topics of the physics rate are read in place (`cdr.stamped_values`)
+        subscription(self, topics.SEAT_IMU, self._on_seat, depth=depth, raw=True)
+        subscription(self, topics.WHEEL_LOADS, self._on_loads, depth=depth, raw=True)
         subscription(self, topics.STATIC_WHEEL_LOADS, self._on_static)
         self.create_service(Trigger, "~/summary", self._on_summary)
         self.create_service(Trigger, "~/reset", self._on_reset)
@@ -100,11 +100,15 @@ class MetricsNode(Node):
         response.success, response.message = True, "metrics cleared for the next run"
         return response
 
-    def _on_seat(self, m: Imu) -> None:
-        a, q, stamp = m.linear_acceleration, m.orientation, m.header.stamp
-        unknown = m.orientation_covariance[0] == -1.0  # REP 145: no orientation
-        orientation = None if unknown else (q.x, q.y, q.z, q.w)
-        self.feed.seat((a.x, a.y, a.z), _ns(stamp), orientation)
+    def _on_seat(self, data: bytes) -> None:
+        try:
+            stamp, _, values = cdr.stamped_values(data, cdr.IMU_VALUES)
+        except ValueError as exc:
+            self._refuse(topics.SEAT_IMU.name, exc)
+            return
+        unknown = values[cdr.IMU_ORIENTATION_COVARIANCE_0] == -1.0  # REP 145: no orientation
+        orientation = None if unknown else values[cdr.IMU_ORIENTATION]
+        self.feed.seat(values[cdr.IMU_LINEAR_ACCELERATION], stamp, orientation)
 
     def _on_static(self, m: WrenchStamped) -> None:
         try:
@@ -113,14 +117,14 @@ class MetricsNode(Node):
         except InputError as exc:
             self._refuse(topics.STATIC_WHEEL_LOADS.name, exc)
 
-    def _on_loads(self, m: WrenchStamped) -> None:
+    def _on_loads(self, data: bytes) -> None:
         try:
-            corner = topics.corner_of_load_frame(m.header.frame_id)
-            self.feed.wheel_load(corner, m.wrench.force.z, _ns(m.header.stamp))
-        except InputError as exc:
+            stamp, frame, force = cdr.stamped_values(data, cdr.WRENCH_FORCE_VALUES)
+            self.feed.wheel_load(topics.corner_of_load_frame(frame), force[2], stamp)
+        except (InputError, ValueError) as exc:
             self._refuse(topics.WHEEL_LOADS.name, exc)
 
-    def _refuse(self, topic: str, exc: InputError) -> None:
+    def _refuse(self, topic: str, exc: Exception) -> None:
         """A message the metrics cannot use: said, once a second at most, and left out."""
         self.get_logger().error(f"{topic}: message left out: {exc}", throttle_duration_sec=1.0)
 
@@ -144,10 +148,6 @@ class MetricsNode(Node):
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self.diagnostics_pub.publish(array)
-
-
-def _ns(stamp) -> int:
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def main(args: list[str] | None = None) -> int:

@@ -21,8 +21,8 @@ from importlib import metadata
 
 import numpy as np
 
-from xt28_common import topics
-from xt28_sim.io import cdr, messages
+from xt28_common import cdr, topics
+from xt28_sim.io import messages
 from xt28_sim.model.corners import Corners
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.robot_frames import RobotFrames

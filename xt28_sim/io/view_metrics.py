@@ -8,12 +8,11 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from xt28_common import topics
+from xt28_common import cdr, topics
 from xt28_common.errors import InputError
 from xt28_metrics.message_feed import MessageFeed
 from xt28_metrics.report import live_values
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL, StreamingMetrics
-from xt28_sim.io import cdr
 from xt28_sim.io.messages import read_imu, read_wrench_stamped
 from xt28_sim.io.run_messages import Message, diagnostics_message
 

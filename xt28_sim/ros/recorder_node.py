@@ -31,7 +31,7 @@ from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from xt28_common import topics
+from xt28_common import cdr, topics
 from xt28_common.errors import InputError
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
@@ -42,7 +42,6 @@ from xt28_metrics.ros.metrics_settings import (
     declare_metrics_settings,
     metrics_settings,
 )
-from xt28_sim.io import cdr
 from xt28_sim.io.rosbag import BagWriter
 from xt28_sim.io.run_messages import bag_custom_data
 from xt28_sim.io.tf_from_states import TfFromStates

@@ -16,7 +16,8 @@ A message of these types with a given frame (and joint names) always has the sam
 stamps and its float64 values change. So each is a `Layout`, a template with the places of its
 stamps (none, one, or one per transform of a TFMessage) and of each float64 field, which encodes one
 message (`one`) or a block of them at once (`many`, numpy: a row of bytes per message). Decoding is
-`messages`' (rosbags).
+`messages`' (rosbags), but for `stamped_values`: a header and the float64 values after it, read
+in place (a subscriber at the control or the physics rate, as the metrics node, reads no more).
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ import numpy as np
 ENCAPSULATION = b"\x00\x01\x00\x00"
 _TIME = struct.Struct("<iI")
 _U32 = struct.Struct("<I")
+_STAMP_AND_LENGTH = struct.Struct("<iII")
+"""A header's stamp and the length of its frame (with its terminating zero)."""
 STAMP_AT = 4
 """Every message here starts with its stamp (a header's, or Clock's time) after the
 encapsulation."""
@@ -228,6 +231,35 @@ def restamped(data: bytes, stamp_ns: int) -> bytes:
     out = bytearray(data)
     _TIME.pack_into(out, STAMP_AT, *divmod(stamp_ns, 1_000_000_000))
     return bytes(out)
+
+
+IMU_VALUES = 28
+"""sensor_msgs/Imu's float64 values after its header: orientation [x, y, z, w] (0-3), its
+covariance (4-12), angular velocity (13-15), its covariance, linear acceleration (25-27)."""
+IMU_ORIENTATION = slice(0, 4)
+IMU_ORIENTATION_COVARIANCE_0 = 4
+"""REP 145: -1 here means the IMU gives no orientation."""
+IMU_LINEAR_ACCELERATION = slice(25, 28)
+WRENCH_FORCE_VALUES = 3
+"""geometry_msgs/WrenchStamped's first float64 values: the force (x, y, z); the torque follows."""
+
+
+def stamped_values(data: bytes, n: int) -> tuple[int, str, tuple[float, ...]]:
+    """Of a serialised message that is a header followed by float64 values only (Imu,
+    WrenchStamped, Vector3Stamped): its stamp (ns), its frame and its first `n` values.
+    ValueError, naming what is wrong, for bytes that cannot be such a message."""
+    if data[:2] != ENCAPSULATION[:2]:
+        raise ValueError(f"not little-endian CDR (encapsulation {bytes(data[:2]).hex()})")
+    try:
+        sec, nanosec, length = _STAMP_AND_LENGTH.unpack_from(data, STAMP_AT)
+        at = STAMP_AT + _STAMP_AND_LENGTH.size + length
+        values = struct.unpack_from(f"<{n}d", data, at + _pad(at - 4, 8))
+        frame = bytes(data[at - length : at - 1]).decode()
+    except (struct.error, UnicodeDecodeError) as exc:
+        raise ValueError(
+            f"{len(data)} bytes are not a header and {n} float64 values: {exc}"
+        ) from None
+    return sec * 1_000_000_000 + nanosec, frame, values
 
 
 def stamp_ns(data: bytes) -> int:
