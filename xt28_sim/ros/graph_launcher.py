@@ -33,6 +33,7 @@ from lifecycle_msgs.srv import ChangeState, GetState
 from rcl_interfaces.srv import SetParametersAtomically
 from rclpy.exceptions import InvalidNamespaceException
 from rclpy.parameter import Parameter
+from rclpy.task import Future
 from rclpy.validate_namespace import validate_namespace
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -52,6 +53,9 @@ RESEND_S = 5.0
 response is lost when its response writer has not yet discovered the client's reader (the
 request path can match first; Fast DDS waits 100 ms, then drops the response: "failed to send
 response (timeout)", ros2/ros2#1253)."""
+SLICE_S = 0.01
+"""The launcher spins the graph in slices this long, the executor's own loop in each (each
+event handed back to Python cost about 10 µs more: bench/messages.py), and checks between."""
 LOCKSTEP_ARRIVAL_TIMEOUT_S = 10.0
 """The controller's arrival watchdog in lockstep co-simulation: the simulator pauses between
 steps as long as its work takes (a block's messages, a slow machine), which is no fault."""
@@ -224,6 +228,8 @@ class Launcher:
         self.namespace = namespace
         self.inner = dict(inner or {})
         self.processes = processes or {}
+        self._never = Future()
+        """What a slice of spinning waits on when nothing completes it early."""
         self._clients: dict[str, object] = {}
         self.latest: dict[str, dict] = {}
         for topic in (topics.SIM_RESULT, topics.RECORDER_DONE):
@@ -240,7 +246,9 @@ class Launcher:
     def _got(self, topic: str, message: String) -> None:
         self.latest[topic] = json.loads(message.data)
 
-    def spin_until(self, done, timeout_s: float, what: str) -> None:
+    def spin_until(self, done, timeout_s: float, what: str, future: Future | None = None) -> None:
+        """Spin until `done()` (checked every `SLICE_S`, and at once when `future`, if given,
+        completes)."""
         end = time.monotonic() + timeout_s
         while not done():
             if time.monotonic() > end:
@@ -249,8 +257,9 @@ class Launcher:
                 if process.poll() is not None:
                     raise GraphError(f"the {name} process exited ({process.returncode}) while "
                                      f"waiting for {what}; its error is above")  # fmt: skip
-            with deferred():  # a stop signal lands between callbacks, never inside one
-                self.executor.spin_once(timeout_sec=0.05)
+            with deferred():  # a stop signal lands between slices, never inside a callback
+                self.executor.spin_until_future_complete(future or self._never,
+                                                         timeout_sec=SLICE_S)  # fmt: skip
 
     def call(self, service_type, relative: str, request, timeout_s: float = 30.0,
              idempotent: bool = False):  # fmt: skip
@@ -267,7 +276,7 @@ class Launcher:
             resend = min(end, time.monotonic() + RESEND_S) if idempotent else end
             left = end - time.monotonic()
             self.spin_until(lambda f=future, r=resend: f.done() or time.monotonic() > r, left,
-                            f"an answer from {name}")  # fmt: skip
+                            f"an answer from {name}", future)  # fmt: skip
             if future.done():
                 return future.result()
             client.remove_pending_request(future)
