@@ -4,7 +4,12 @@ The test track at 0.5 m/s for 30 s (point tyre), recorded to a bag either way: p
 controller, and active with the L-EGH controller node in the loop. Each case is run through
 `xt28 simulate` (in process) and `xt28 run` (all nodes in one process, EventsExecutor), and the
 real-time factor is simulated time over the run's own wall time (set-up and discovery, about a
-second, reported apart). Goal (issue 5): graph RTF >= 20 and at least a quarter of simulate's.
+second, reported apart). Goals: issue 5, graph RTF >= 20 and at least a quarter of simulate's;
+issue 26, RTF >= 10 passive and >= 5 with the controller node.
+Then the real-time mode (`--mode realtime`, 10 s, active L-EGH), the controller node on its
+timer and on each sample (`--trigger sensors`), three runs each: the share of control steps
+whose command came late or never (issue 26's goal: under 1 %). The lockstep cases run on one
+core, the real-time ones on both.
 Run: `python bench/graph.py` (the ROS domain is private to the benchmark).
 """
 
@@ -16,6 +21,8 @@ import os
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 os.environ.setdefault("ROS_DOMAIN_ID", str(100 + os.getpid() % 100))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -31,33 +38,65 @@ CASES = {
     "passive, no controller": ["--suspension", "passive"],
     "active, L-EGH controller": ["--suspension", "active", "--controller", "l_egh"],
 }
+REALTIME_S = 10.0
+REALTIME = ["--mode", "realtime", *CASES["active, L-EGH controller"]]
+TRIGGERS = ("timer", "sensors")
+REALTIME_REPEATS = 3
+"""Real-time runs per trigger (the machine is noisy: each run's figures, and their median)."""
 
 
-def timed(command: str, options: list[str], out: Path) -> tuple[float, float]:
-    """(the run's own wall time, wall time of the whole command)."""
+def timed(command: str, options: list[str], out: Path,
+          duration_s: float = DURATION_S) -> tuple[dict, float]:  # fmt: skip
+    """(the run's metrics.json, wall time of the whole command)."""
     start = time.perf_counter()
-    args = [command, "--speed", "0.5", "--duration", str(DURATION_S), *options, "--out", str(out)]
+    args = [command, "--speed", "0.5", "--duration", str(duration_s), *options, "--out", str(out)]
     assert xt28([*args, "--no-timeseries"]) == 0
     total = time.perf_counter() - start
-    return json.loads((out / "metrics.json").read_text())["wall_time_s"], total
+    return json.loads((out / "metrics.json").read_text()), total
+
+
+def realtime(out: Path, trigger: str) -> dict:
+    """The real-time graph's command figures (metrics.json's `commands`) and its late share."""
+    metrics, _ = timed("run", [*REALTIME, "--trigger", trigger], out, REALTIME_S)
+    commands = metrics["commands"]
+    late = (commands["late"] + commands["missing"]) / commands["answered_steps"]
+    counts = {k: commands[k] for k in ("answered_steps", "on_time", "late", "missing")}
+    return {"status": metrics["status"], "late_or_missing_fraction": late, **counts}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_record_option(parser)
     args = parser.parse_args()
-    if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    cores = os.sched_getaffinity(0) if hasattr(os, "sched_setaffinity") else None
+    if cores:
+        os.sched_setaffinity(0, {min(cores)})
     results = {"duration_s": DURATION_S}
     with tempfile.TemporaryDirectory() as tmp:
         for i, (name, options) in enumerate(CASES.items()):
             simulate, _ = timed("simulate", options, Path(tmp) / f"simulate_{i}")
             graph, total = timed("run", options, Path(tmp) / f"run_{i}")
-            print(f"{name}: simulate RTF {DURATION_S / simulate:.1f}, graph RTF "
-                  f"{DURATION_S / graph:.1f} (ratio {simulate / graph:.2f}; set-up "
-                  f"{total - graph:.1f} s)")  # fmt: skip
-            results[name] = {"simulate_rtf": DURATION_S / simulate, "graph_rtf": DURATION_S / graph,
-                             "ratio": simulate / graph, "set_up_s": total - graph}  # fmt: skip
+            simulate_s, graph_s = simulate["wall_time_s"], graph["wall_time_s"]
+            print(f"{name}: simulate RTF {DURATION_S / simulate_s:.1f}, graph RTF "
+                  f"{DURATION_S / graph_s:.1f} (ratio {simulate_s / graph_s:.2f}; set-up "
+                  f"{total - graph_s:.1f} s)")  # fmt: skip
+            results[name] = {"simulate_rtf": DURATION_S / simulate_s,
+                             "graph_rtf": DURATION_S / graph_s, "ratio": simulate_s / graph_s,
+                             "set_up_s": total - graph_s}  # fmt: skip
+        if cores:
+            os.sched_setaffinity(0, cores)
+        results["realtime_s"] = REALTIME_S
+        for trigger in TRIGGERS:
+            runs = [realtime(Path(tmp) / f"realtime_{trigger}_{i}", trigger)
+                    for i in range(REALTIME_REPEATS)]  # fmt: skip
+            shares = [run["late_or_missing_fraction"] for run in runs]
+            results[f"realtime, controller on the {trigger}"] = {
+                "runs": runs,
+                "median_late_or_missing_fraction": float(np.median(shares)),
+            }
+            print(f"real time, controller on the {trigger}: late or missing "
+                  + ", ".join(f"{100 * f:.2f} %" for f in shares)
+                  + f" of {runs[0]['answered_steps']} steps")  # fmt: skip
     if args.record:
         record("graph", results)
 

@@ -23,6 +23,7 @@ from xt28_common import json_file
 from xt28_common.errors import InputError
 from xt28_common.params_files import node_parameters
 from xt28_control.gains import DEFAULT_GAINS
+from xt28_control.triggers import TRIGGERS, answers_each_sample
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.run.faults import SensorFaults
 from xt28_sim.run.options import PACINGS, RunOptions
@@ -41,6 +42,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "file, --params): its values serve where no option is given (repeatable; later files "
         "win)",
     )  # fmt: skip
+    parser.add_argument("--trigger", choices=TRIGGERS,
+                        help="realtime: what starts the controller's update: " + "; ".join(
+                            f"{k}: {v}" for k, v in TRIGGERS.items()) + " (default timer; in "
+                        "lockstep each sample is answered at once)")  # fmt: skip
     parser.add_argument("--processes", action="store_true", help="one process per node")
     parser.add_argument("--command-timeout", type=float, default=2.0, metavar="S",
                         help="lockstep: longest wait for a command")  # fmt: skip
@@ -114,6 +119,9 @@ def graph_parameters(args: argparse.Namespace, namespace: str) -> dict[str, dict
                          "(--mode realtime: the wall clock's)")  # fmt: skip
     if args.gui and args.processes:
         raise InputError("--gui needs the simulator in this process (no --processes)")
+    if args.trigger and (args.mode == "lockstep" or not commanded):
+        raise InputError("--trigger is the controller's in real time: give --mode realtime "
+                         "and --controller")  # fmt: skip
     if args.can and not commanded:
         raise InputError("--can puts a controller behind the bus: give --controller too")
     if args.can and (args.processes or args.executor != "events"):
@@ -163,6 +171,10 @@ def graph_parameters(args: argparse.Namespace, namespace: str) -> dict[str, dict
             "params_file": options.params_file,
             "overrides": options.overrides or [""],
         } | controller_clock(period, args.mode == "lockstep")
+        # in real time the controller's own timer starts its updates, or each sample (--trigger)
+        parameters["xt28_controller"]["lockstep"] = args.mode == "lockstep" or answers_each_sample(
+            args.trigger or "timer"
+        )
     if args.can:
         parameters |= can_parameters(args, options, parameters["xt28_controller"], namespace)
     return with_params_files(parameters, files)

@@ -28,6 +28,7 @@ from xt28_common import json_file
 from xt28_common.errors import InputError
 from xt28_common.ros.executors import EXECUTORS
 from xt28_control.loop_timing import VERDICT_LIMITS, load_timing, timing_figures, verdicts
+from xt28_control.triggers import TRIGGERS, answers_each_sample
 from xt28_sim.io.output_folder import output_folder
 from xt28_sim.model.suspension_kinds import COMMANDED, suspension_kind
 
@@ -37,7 +38,6 @@ SAMPLE_RUN_S = 4.0
 """The simulated run whose sensor samples the rig plays (in turn, again and again)."""
 REACTION_MARGIN_S = 0.010
 """docs/hil.md's goal: the safe command within the watchdog, one period and this."""
-TRIGGERS = ("sensors", "timer")
 GOALS = {"execution_mean_s": 1e-3, "execution_std_s": 1e-4, "late_fraction": 0.01}
 """The quiet-machine goals of issue 26 (docs/hil.md), beside the reaction's."""
 
@@ -54,10 +54,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="the suspension the controller commands (default semi_active)",
     )
     parser.add_argument("--trigger", choices=TRIGGERS, default="sensors",
-                        help="what starts an update: each sensor sample as it arrives (sensors: "
-                        "the node's lockstep mode, answering each sample at once) or the node's "
-                        "own timer at the rate, free-running against the sensors (timer); "
-                        "default sensors")  # fmt: skip
+                        help="what starts an update: " + "; ".join(f"{k}: {v}" for k, v in
+                                                                 TRIGGERS.items())
+                        + " (default sensors)")  # fmt: skip
     parser.add_argument(
         "--executor",
         choices=EXECUTORS,
@@ -147,7 +146,7 @@ def measure(args: argparse.Namespace, samples: list[tuple[bytes, bytes]]) -> dic
     period_s = 1.0 / args.rate_hz
     watchdog_s = tolerance_s = WATCHDOG_PERIODS * period_s
     controller = {"strategy": args.controller, "suspension": kind.name, "rate_hz": args.rate_hz,
-                  "lockstep": args.trigger == "sensors",
+                  "lockstep": answers_each_sample(args.trigger),
                   "timing_file": str(args.out / "loop_timing.npz")}  # fmt: skip
     pinned = frozenset() if args.cpu is None else frozenset({args.cpu})
     print(f"xt28 timing: {args.duration:g} s at {args.rate_hz:g} Hz ...", file=sys.stderr)

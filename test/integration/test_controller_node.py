@@ -3,6 +3,7 @@ and sim time, NaN refusal, e-stop latch and reset."""
 
 import itertools
 import time
+import uuid
 
 import pytest
 import rclpy
@@ -50,8 +51,12 @@ class Rig:
     def __init__(self, context, **parameters):
         parameters = {"diagnostics_period_s": 0.1} | parameters
         overrides = [Parameter(k, value=v) for k, v in parameters.items()]
-        self.node = ControllerNode(context=context, parameter_overrides=overrides)
-        self.harness = rclpy.create_node("harness", context=context)
+        # a namespace of its own: the rigs of earlier tests (the same names, in contexts gone)
+        # linger in discovery, and a client of this one lost its match to them mid-test
+        # (once in a few suites, for 30 s)
+        self.namespace = ns = f"/rig_{uuid.uuid4().hex[:8]}"
+        self.node = ControllerNode(context=context, parameter_overrides=overrides, namespace=ns)
+        self.harness = rclpy.create_node("harness", context=context, namespace=ns)
         h = self.harness
         self.imu_pub = h.create_publisher(Imu, "chassis/imu", SENSOR_QOS)
         self.arms_pub = h.create_publisher(JointState, "arms/joint_states", SENSOR_QOS)
@@ -80,9 +85,9 @@ class Rig:
             self.arrivals.append((time.monotonic(), time.time(), _stamp_s(message.header)))
 
         h.create_subscription(JointState, "arms/joint_states", on_arms, SENSOR_QOS)
-        self.reset_client = h.create_client(Trigger, "/xt28_controller/reset")
-        self.change_state = h.create_client(ChangeState, "/xt28_controller/change_state")
-        self.get_state = h.create_client(GetState, "/xt28_controller/get_state")
+        self.reset_client = h.create_client(Trigger, f"{ns}/xt28_controller/reset")
+        self.change_state = h.create_client(ChangeState, f"{ns}/xt28_controller/change_state")
+        self.get_state = h.create_client(GetState, f"{ns}/xt28_controller/get_state")
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
         self.executor.add_node(self.harness)
@@ -122,8 +127,7 @@ class Rig:
 
     def call(self, client, request):
         """The answer to a request (the nodes spun meanwhile, the node under test included).
-        Discovery may take long just after a node of the same name went (the parametrised
-        tests make one a test): once in about five full suites it took over 10 s, so 30."""
+        Discovery may take long on a loaded machine (once it took over 10 s), so 30."""
         assert self.spin(DISCOVERY_S, until=client.service_is_ready), "no such service"
         future = client.call_async(request)
         assert self.spin(5.0, until=future.done), "no answer"
@@ -404,7 +408,8 @@ def test_default_watchdog_rides_out_sensor_jitter_and_still_trips_when_sensors_s
     start(rig)
     began = time.monotonic()
     sensors = subprocess.Popen(
-        [sys.executable, "-c", SENSOR_PROCESS, "220", "12.0", *map(str, STATIC_Q)],
+        [sys.executable, "-c", SENSOR_PROCESS, "220", "12.0", *map(str, STATIC_Q),
+         "--ros-args", "-r", f"__ns:={rig.namespace}"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     try:

@@ -119,6 +119,23 @@ def test_realtime_mode_is_paced_to_the_wall_clock(tmp_path):
     assert bool(counts["reasons"]) == degraded
 
 
+def test_realtime_answers_each_sample_with_the_sensor_trigger(tmp_path, capfd):
+    """The controller answers every sample it gets (one command each, none on a timer of its
+    own), and the messages the simulator spreads over each block's steps all reach the bag."""
+    args = ["run", "--speed", "0.5", "--duration", "2", "--suspension", "active",
+            "--controller", "l_egh", "--mode", "realtime", "--trigger", "sensors"]  # fmt: skip
+    assert main([*args, "--out", str(tmp_path / "run")]) == 0
+    result = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    counts = result["commands"]
+    assert counts["received"] == counts["answered_steps"] == round(2.0 / CONTROL_PERIOD_S) - 1
+    bag = decode_run_bag(tmp_path / "run" / "bag")
+    assert len(bag["/seat/imu"]) == 2 * SEAT_HZ
+    assert len(bag["/truth/wheel_loads"]) == 6 * round(2.0 / CONTROL_PERIOD_S)
+    assert read_metadata(tmp_path / "run" / "bag")["custom_data"]["status"] == result["status"]
+    assert main([*args[:-4], "--trigger", "sensors", "--out", str(tmp_path / "bad")]) == 2
+    assert "--trigger is the controller's in real time" in capfd.readouterr().err
+
+
 def test_faulty_sensors_reach_the_controller_and_the_run_goes_on(tmp_path):
     args = ["run", "--speed", "0.5", "--duration", "2", "--suspension", "active",
             "--controller", "l_egh", "--fault", "dropout_probability=0.2", "--fault",

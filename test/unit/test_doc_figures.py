@@ -572,9 +572,51 @@ def hil() -> list[tuple[str, str]]:
     ]
 
 
+def graph_traffic() -> list[tuple[str, str]]:
+    """docs/performance.md's figures of `python bench/messages.py` and of the real-time graph
+    (`python bench/graph.py`)."""
+    doc, messages, graph = "docs/performance.md", results("messages"), results("graph")
+    burst, turn, trip = messages["burst_us"], messages["callback_us"], messages["round_trip_us"]
+
+    def us(value: float) -> str:
+        return f"{value:.1f} µs" if value < 100 else f"{thousands(value)} µs"
+
+    out = []
+    for label, executor, spin in (
+        ("EventsExecutor, spun in C++ (`spin_until_future_complete`)", "events", "spin"),
+        ("EventsExecutor, `spin_once` from Python each event", "events", "spin_once"),
+        ("SingleThreadedExecutor", "single", "spin_once"),
+        ("MultiThreadedExecutor (2 threads)", "multi", "spin_once"),
+    ):
+        one, two = (burst[f"{executor}, reliable, {n} subscriber(s), {spin}"] for n in (1, 2))
+        out.append((doc, f"| {label} | {us(turn[executor])} | {us(one)} | {us(two)} |"))
+    best_effort = [burst[f"events, best_effort, {n} subscriber(s), spin"] for n in (1, 2)]
+    out.append((doc, f"best effort saves 3-4 µs a message: {best_effort[0]:.1f} and "
+                     f"{best_effort[1]:.1f} µs). At the best of these and nothing else, 3 500 "
+                     f"messages a simulated second bound the graph at RTF "
+                     f"{messages['rtf_bound']['passive']:.1f} passive"))  # fmt: skip
+    default, shm, udp = (trip[f"2 process(es), {t}"] for t in ("DEFAULT", "SHM", "UDPv4"))
+    out.append((doc, f"(FASTDDS_BUILTIN_TRANSPORTS: default {default:.0f}, shared memory only "
+                     f"{shm:.0f}, UDP only {udp:.0f}), against "
+                     f"{trip['1 process(es), DEFAULT']:.0f} µs in one process"))  # fmt: skip
+    shares = {}
+    for trigger in ("timer", "sensors"):
+        case = graph[f"realtime, controller on the {trigger}"]
+        runs = [r["late_or_missing_fraction"] for r in case["runs"]]
+        shares[trigger] = (f"{100 * case['median_late_or_missing_fraction']:.2f} %",
+                           f"{100 * min(runs):.2f}-{100 * max(runs):.2f} %")  # fmt: skip
+    (timer, timer_span), (sensors, sensors_span) = shares["timer"], shares["sensors"]
+    out.append((doc, f"After: late or missing {timer} (median; {timer_span}) with the controller "
+                     f"on its timer and {sensors} ({sensors_span}) with the controller answering "
+                     f"each sample"))  # fmt: skip
+    out.append((doc, f"(`python bench/messages.py`, {measured('messages')['date']}, the best of "
+                     f"three runs)"))  # fmt: skip
+    return out
+
+
 QUOTES = [*readme(), *usage(), *performance(), *calibration_docs(), *validation(),
           *verification(), *passive_sweep(), *enveloping(), *paper_calibrations(),
-          *calibrated_study(), *hil()]  # fmt: skip
+          *calibrated_study(), *hil(), *graph_traffic()]  # fmt: skip
 
 
 @pytest.mark.parametrize(("doc", "quote"), QUOTES, ids=[f"{d}: {q[:60]}" for d, q in QUOTES])

@@ -26,6 +26,7 @@ messages went out per topic, so a recorder knows when it has them all.
 from __future__ import annotations
 
 import dataclasses
+import gc
 import math
 import sys
 import time
@@ -55,11 +56,13 @@ from xt28_sim.run.options import (
     results_json,
 )
 from xt28_sim.run.run_status import RunStatus
-from xt28_sim.run.runner import RunSession
+from xt28_sim.run.runner import BLOCK_S, RunSession
 
 FAULT_CHANNEL_DOC = "sensor fault: the sensor that freezes, chassis_imu or arm_<corner> ('' none)"
 """The one fault that is not a number (the numeric ones carry their ranges)."""
 RUN_OPTIONS = {f.name: f for f in dataclasses.fields(RunOptions)}
+REALTIME_BLOCK_S = 0.1
+"""Real time: the session's blocks, 25 control periods (in lockstep `BLOCK_S`, as in process)."""
 AUTOSTART_PERIOD_S = 0.2
 """How often `autostart` asks again while the subscribers it expects are not there yet."""
 """The run's options, one parameter each (named, typed and described by their specs)."""
@@ -176,7 +179,8 @@ class SimNode(Node):
             config, described = options.build(
                 record=bool(settings["timeseries_file"]), gui=self.get_parameter("gui").value
             )
-            self.session = RunSession(config)
+            realtime = settings["mode"] == "realtime"
+            self.session = RunSession(config, REALTIME_BLOCK_S if realtime else BLOCK_S)
             self.injector = FaultInjector(settings["faults"], self.session.corners.names)
             self.messages = RunMessages.of(self.session.plant.geometry,
                                            config.suspension.suspended)  # fmt: skip
@@ -199,6 +203,8 @@ class SimNode(Node):
         )
         self.command = np.full(self.session.corners.count, np.nan)
         self._outbox: deque[tuple[str, bytes]] = deque()
+        self._share = 0
+        """Real time: how many of the outbox's messages each control step sends."""
         self.published: Counter[str] = Counter()
         self.accepted = 0
         self.waiting_ns: int | None = None
@@ -225,6 +231,13 @@ class SimNode(Node):
         static = self.session.plant.static.wheel_load_n
         self._publish(self.messages.start_messages(static, *self.session.terrain_view()))
         if self.settings["mode"] == "realtime":
+            # the first step loads the compiled kernels (0.3-0.5 s from numba's cache): made
+            # before the wall clock starts, it costs the run no steps; from then on the set-up's
+            # objects are out of the collector (a full pass over them took 60-66 ms)
+            self._pace_step()
+            gc.collect()
+            gc.freeze()  # until the run ends (`_finish`): frozen, nothing is ever collected
+            self.started_wall = time.monotonic()
             self._pacer = self.create_timer(self.session.context.control_period_s, self._pace)
         else:
             self._wake.reset()
@@ -263,12 +276,16 @@ class SimNode(Node):
         response.success, response.message = self.start()
         return response
 
-    def _publish(self, messages) -> None:
-        """Lockstep: into the outbox, which `_drain` empties at the subscribers' pace. Topics
-        without a publisher here (/tf without tf2_msgs) are left out."""
+    def _publish(self, messages, block_steps: int = 0) -> None:
+        """Lockstep: into the outbox, which `_drain` empties at the subscribers' pace. Real time:
+        at once, but for a block's messages (of `block_steps` control steps): into the outbox,
+        of which each control step sends an equal share (`_pace`), so that a block's seat and
+        truth messages never stand between the controller and its readings.
+        Topics without a publisher here (/tf without tf2_msgs) are left out."""
         messages = [m for m in messages if m[0] in self._outputs]
-        if self.settings["mode"] == "lockstep":
+        if self.settings["mode"] == "lockstep" or block_steps:
             self._outbox.extend((topic, data) for topic, data, _ in messages)
+            self._share = -(-len(self._outbox) // max(1, block_steps))
             return
         for topic, data, _ in messages:
             self._send(topic, data)
@@ -324,9 +341,10 @@ class SimNode(Node):
                 for readings in self.session.control_readings(block):
                     self._deliver(readings)
             steps = self.session.control_steps
-            self._publish(self.messages.block_messages(block, steps))
+            spread = len(block.sensors.t_s) // steps if self.settings["mode"] == "realtime" else 0
+            self._publish(self.messages.block_messages(block, steps), spread)
             if self.publishes_tf:
-                self._publish(messages_of([self.messages.block_tf(block, steps)]))
+                self._publish(messages_of([self.messages.block_tf(block, steps)]), spread)
 
     def _step(self) -> None:
         """Lockstep, one turn: publish what waits, else the next control step, until a command
@@ -353,8 +371,14 @@ class SimNode(Node):
             if self.session.done:
                 self._finish()
                 return
-            self._control_step()
-            self._advance()
+            self._pace_step()
+
+    def _pace_step(self) -> None:
+        """Realtime: one control step, and its share of the blocks' messages."""
+        self._control_step()
+        self._advance()
+        for _ in range(min(self._share, len(self._outbox))):
+            self._send(*self._outbox.popleft())
 
     def _on_command(self, topic: topics.Topic, message: Float64MultiArray) -> None:
         if not self.running:
@@ -403,6 +427,7 @@ class SimNode(Node):
         if self._pacer is not None:
             self.destroy_timer(self._pacer)
             self._pacer = None
+            gc.unfreeze()
         session, settings = self.session, self.settings
         result = session.result()
         counts = self.checker.close() if self.checker is not None else None

@@ -57,6 +57,7 @@ from xt28_sim.run.run_status import RunStatus
 from xt28_sim.terrain.surface import Terrain, ground_height_m, require_covers
 
 BLOCK_S = 1.0
+"""A session's steps are checked, measured and handed out in blocks this long (`RunSession`)."""
 START_MARGIN_M = 0.04
 """The rear tyres start this far inside the profile's first point."""
 LEVEL_START_SHARE = 0.05
@@ -237,7 +238,9 @@ class RunSession:
     the node graph and in one process are the same computation.
     """
 
-    def __init__(self, config: RunConfig) -> None:
+    def __init__(self, config: RunConfig, block_s: float = BLOCK_S) -> None:
+        """`block_s`: how much simulated time a block holds (shorter in real time, so that
+        closing one, about 10 ms a second's, never holds up a control period)."""
         config.validate()
         self.config = config
         self.started = time.perf_counter()
@@ -281,7 +284,7 @@ class RunSession:
         if config.gui:
             self._observers.append(_Viewer(self.plant, self.dt, self.started))
         self.n_steps = round(config.duration_s / self.dt)
-        self._block = self.control_steps * max(1, round(BLOCK_S / (self.dt * self.control_steps)))
+        self._block = self.control_steps * max(1, round(block_s / (self.dt * self.control_steps)))
         self.step_index = 0
         """Physics steps done; the next control step's readings are of step `step_index - 1`."""
         self.status = RunStatus.FINISHED
