@@ -329,6 +329,31 @@ def test_lockstep_pairs_the_arms_with_the_imu_sample_of_their_stamp(context):
         rig.close()
 
 
+def test_each_arms_sample_finds_its_imu_sample_after_the_next_one_came(context):
+    """Two steps' samples in the order a simulator making up steps can give them (both IMU
+    samples first): each step is answered once, with its own IMU sample."""
+    rig = Rig(context, rate_hz=50.0, watchdog_s=1.0, arrival_timeout_s=1.0, use_sim_time=True,
+              lockstep=True)  # fmt: skip
+    try:
+        start(rig)
+        rig.publish_clock(7.02)
+        stamps = [TimeMsg(sec=7, nanosec=0), TimeMsg(sec=7, nanosec=20_000_000)]
+        for stamp in stamps:
+            imu = Imu()
+            imu.header.stamp, imu.orientation.w, imu.linear_acceleration.z = stamp, 1.0, 9.81
+            rig.imu_pub.publish(imu)
+        rig.spin(0.2)  # both IMU samples in before either arms sample
+        for stamp in stamps:
+            arms = JointState(name=ARM_JOINTS, position=STATIC_Q, velocity=[0.0] * 6)
+            arms.header.stamp = stamp
+            rig.arms_pub.publish(arms)
+        assert rig.spin(1.0, until=lambda: len(rig.commands) >= 2)
+        rig.spin(0.1)
+        assert len(rig.commands) == 2  # each step answered, once
+    finally:
+        rig.close()
+
+
 SENSOR_PROCESS = """
 import sys, time, rclpy
 from rclpy.executors import SingleThreadedExecutor

@@ -83,6 +83,10 @@ WATCHDOG = {
 LIVE = {*WATCHDOG, *(f"gains.{n}" for n in GAIN_NAMES if n != "highpass_hz")}
 """What may change while active (the estimator's high-pass is built at configure)."""
 DIAGNOSTICS_PERIOD_S = Range(0.01, 60.0, "/diagnostics period, s")
+PAIRING_DEPTH = 8
+"""Answering each sample: the latest IMU samples kept (by stamp) to pair an arms sample with.
+Between processes, or when the simulator makes up steps in real time, a step's arms sample can
+come in after the next step's IMU sample; with only the latest IMU it would wait for ever."""
 WATCHDOG_PERIODS = 5.0
 """The watchdog settings' default in control periods: sensor jitter between processes stays far
 below."""
@@ -144,6 +148,8 @@ class ControllerNode(GuardedLifecycleNode):
         self.add_post_set_parameters_callback(self._apply_parameters)
         self.supervisor: Supervisor | None = None
         self.imu: Imu | None = None
+        self._recent_imu: dict[tuple[int, int], Imu] = {}
+        """The latest `PAIRING_DEPTH` IMU samples by stamp, oldest first."""
         self._waiting_arms: JointState | None = None
         self.active = False
         self._period_worst: Decision | None = None
@@ -300,25 +306,33 @@ class ControllerNode(GuardedLifecycleNode):
 
     def _on_imu(self, message: Imu) -> None:
         self.imu = message
+        stamp, recent = _stamp(message.header), self._recent_imu
+        recent[stamp] = message
+        if len(recent) > PAIRING_DEPTH:
+            del recent[next(iter(recent))]
         waiting = self._waiting_arms
-        if waiting is not None and _stamp(waiting.header) == _stamp(message.header):
+        if waiting is not None and _stamp(waiting.header) == stamp:
             self._waiting_arms = None
-            self._use(waiting)
+            self._use(waiting, message)
 
     def _on_arms(self, message: JointState) -> None:
-        """Lockstep pairs the arms with the IMU sample of the same stamp (the two topics may
-        arrive in either order between processes); on the timer the latest IMU serves."""
-        lockstep = self.get_parameter("lockstep").value
-        if lockstep and (self.imu is None or _stamp(self.imu.header) != _stamp(message.header)):
-            self._waiting_arms = message  # its IMU sample is still on the way
+        """Answering each sample (`lockstep`), the arms are paired with the IMU sample of the
+        same stamp (the two topics may arrive in either order between processes); on the
+        timer the latest IMU serves."""
+        if not self.get_parameter("lockstep").value:
+            if self.imu is not None:
+                self._use(message, self.imu)
             return
-        if self.imu is not None:
-            self._use(message)
+        imu = self._recent_imu.get(_stamp(message.header))
+        if imu is None:
+            self._waiting_arms = message  # its IMU sample is still on the way
+        else:
+            self._use(message, imu)
 
-    def _use(self, arms: JointState) -> None:
+    def _use(self, arms: JointState, imu: Imu) -> None:
         arrived_s = self._steady.now().nanoseconds * 1e-9
         self.supervisor.sensors(
-            readings_from(self.imu, arms, self.corners.joints("arm")), self._now_s(), arrived_s
+            readings_from(imu, arms, self.corners.joints("arm")), self._now_s(), arrived_s
         )
         if self.active and self.get_parameter("lockstep").value:
             self._update()  # answer this step
