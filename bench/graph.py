@@ -8,7 +8,8 @@ second, reported apart). Goals: issue 5, graph RTF >= 20 and at least a quarter 
 issue 26, RTF >= 10 passive and >= 5 with the controller node.
 Then the real-time mode (`--mode realtime`, 10 s, active L-EGH), the controller node on its
 timer and on each sample (`--trigger sensors`), three runs each: the share of control steps
-whose command came late or never (issue 26's goal: under 1 %). The lockstep cases run on one
+whose command came late or never, i.e. not before the next step's readings (issue 26's goal:
+under 1 %). The lockstep cases run on one
 core, the real-time ones on both.
 Run: `python bench/graph.py` (the ROS domain is private to the benchmark).
 """
@@ -56,12 +57,14 @@ def timed(command: str, options: list[str], out: Path,
 
 
 def realtime(out: Path, trigger: str) -> dict:
-    """The real-time graph's command figures (metrics.json's `commands`) and its late share."""
+    """The real-time graph's command counts (metrics.json's `commands`) and its late share: the
+    steps whose command did not come in before the next step's readings went out (`missing`;
+    an answer that came after them is `late` as well, so the two are not added)."""
     metrics, _ = timed("run", [*REALTIME, "--trigger", trigger], out, REALTIME_S)
     commands = metrics["commands"]
-    late = (commands["late"] + commands["missing"]) / commands["answered_steps"]
-    counts = {k: commands[k] for k in ("answered_steps", "on_time", "late", "missing")}
-    return {"status": metrics["status"], "late_or_missing_fraction": late, **counts}
+    counts = {k: commands[k] for k in ("answered_steps", "received", "on_time", "late", "missing")}
+    late = commands["missing"] / commands["answered_steps"]
+    return {"status": metrics["status"], "late_fraction": late, **counts}
 
 
 def main() -> None:
@@ -89,12 +92,12 @@ def main() -> None:
         for trigger in TRIGGERS:
             runs = [realtime(Path(tmp) / f"realtime_{trigger}_{i}", trigger)
                     for i in range(REALTIME_REPEATS)]  # fmt: skip
-            shares = [run["late_or_missing_fraction"] for run in runs]
+            shares = [run["late_fraction"] for run in runs]
             results[f"realtime, controller on the {trigger}"] = {
                 "runs": runs,
-                "median_late_or_missing_fraction": float(np.median(shares)),
+                "median_late_fraction": float(np.median(shares)),
             }
-            print(f"real time, controller on the {trigger}: late or missing "
+            print(f"real time, controller on the {trigger}: steps answered late "
                   + ", ".join(f"{100 * f:.2f} %" for f in shares)
                   + f" of {runs[0]['answered_steps']} steps")  # fmt: skip
     if args.record:

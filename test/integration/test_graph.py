@@ -127,7 +127,9 @@ def test_realtime_answers_each_sample_with_the_sensor_trigger(tmp_path, capfd):
     assert main([*args, "--out", str(tmp_path / "run")]) == 0
     result = json.loads((tmp_path / "run" / "metrics.json").read_text())
     counts = result["commands"]
-    assert counts["received"] == counts["answered_steps"] == round(2.0 / CONTROL_PERIOD_S) - 1
+    assert counts["answered_steps"] == round(2.0 / CONTROL_PERIOD_S) - 1
+    # every sample answered, the last perhaps after the run's end (real time does not wait)
+    assert counts["answered_steps"] - 1 <= counts["received"] <= counts["answered_steps"]
     bag = decode_run_bag(tmp_path / "run" / "bag")
     assert len(bag["/seat/imu"]) == 2 * SEAT_HZ
     assert len(bag["/truth/wheel_loads"]) == 6 * round(2.0 / CONTROL_PERIOD_S)

@@ -602,13 +602,18 @@ def graph_traffic() -> list[tuple[str, str]]:
     shares = {}
     for trigger in ("timer", "sensors"):
         case = graph[f"realtime, controller on the {trigger}"]
-        runs = [r["late_or_missing_fraction"] for r in case["runs"]]
-        shares[trigger] = (f"{100 * case['median_late_or_missing_fraction']:.2f} %",
-                           f"{100 * min(runs):.2f}-{100 * max(runs):.2f} %")  # fmt: skip
+        runs = [r["late_fraction"] for r in case["runs"]]
+        shares[trigger] = (f"{100 * case['median_late_fraction']:.1f} %",
+                           f"{100 * min(runs):.1f}-{100 * max(runs):.1f} %")  # fmt: skip
     (timer, timer_span), (sensors, sensors_span) = shares["timer"], shares["sensors"]
-    out.append((doc, f"After: late or missing {timer} (median; {timer_span}) with the controller "
-                     f"on its timer and {sensors} ({sensors_span}) with the controller answering "
-                     f"each sample"))  # fmt: skip
+    received = [r["received"] for r in graph["realtime, controller on the sensors"]["runs"]]
+    steps = graph["realtime, controller on the sensors"]["runs"][0]["answered_steps"]
+    answered = "-".join(sorted({thousands(min(received)), thousands(max(received))}))
+    out.append((doc, f"After: {timer} of the steps late (the median of three; {timer_span}) with "
+                     f"the controller on its timer, {sensors} ({sensors_span}) with the "
+                     f"controller answering each sample (`--trigger sensors`), which then "
+                     f"answered {answered} of the "
+                     f"{thousands(steps)} steps"))  # fmt: skip
     out.append((doc, f"(`python bench/messages.py`, {measured('messages')['date']}, the best of "
                      f"three runs)"))  # fmt: skip
     return out
