@@ -6,11 +6,12 @@ docs/interfaces.md. Lifecycle: `configure` reads the parameters and creates the 
 `activate` starts commanding, `deactivate` sends the safe command and stops, an error latches
 the safe state (cleared by `~/reset`).
 
-Time: by default the node commands from its own timer at `rate_hz` on its monotonic clock, as
-on the machine. With `lockstep` it answers each sensor step at once (co-simulation with the
-simulator node) and its timer only sends the safe command when the watchdog or a latch calls
-for it. Stamps are read against the node's clock (the wall clock, or /clock with
-`use_sim_time`): data older than `watchdog_s` by its stamp, or arrived longer than
+Time: by default the node commands from its own timer at `rate_hz` on its monotonic clock, as on
+the machine. With `lockstep` it answers each sensor step at once, its arms sample paired with
+the IMU sample of the same stamp (co-simulation with the simulator node, or real time started by
+the sensors: `xt28_control.triggers`), and its timer only sends the safe command when the
+watchdog or a latch calls for it. Stamps are read against the node's clock (the wall clock, or
+/clock with `use_sim_time`): data older than `watchdog_s` by its stamp, or arrived longer than
 `arrival_timeout_s` ago by the monotonic clock, gets the safe command; a sample stamped ahead of
 the node's clock by more than `stamp_lead_tolerance_s` is refused and counted, and the safe
 command follows when such stamps persist. The defaults, five control periods, ride out the
