@@ -43,6 +43,11 @@ DISTRO = "jazzy"
 METADATA_VERSION = 9
 RECORDING = "recording"
 """A bag's status while it is written (and forever, if its writer was killed)."""
+PENDING_MESSAGES = 256
+"""Messages `write` holds (a quarter chunk at most) before it lays them out at once, by
+`write_many`'s path: one at a time each took 20 µs of the node graph's recorder (timed in a 10 s
+graph), a block's messages 1.6 µs (bench/recording.py). `close` writes what is held; a kill
+loses it with the unfinished chunk."""
 METADATA_PERIOD_S = 1.0
 """While recording, metadata.yaml is rewritten after a chunk at most this often (wall time)."""
 DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -133,18 +138,41 @@ class BagWriter:
         self.last_ns = 0
         self._on_disk = self._stream.tell()
         self._closed = False
+        self._pending: list[tuple[int, int, bytes]] = []
+        """`write`'s messages not laid out yet: (channel, log time ns, data)."""
+        self._pending_bytes = 0
+        self._hold_bytes = chunk_size_bytes // 4
+        """At most this much is held, so that chunks stay about their size."""
         self._next_metadata = time.monotonic() + METADATA_PERIOD_S
         self._write_metadata(RECORDING)
         self._disk_counts = Counter(self.counts)
         """The counts of the messages in chunks already on disk (what a failed bag holds)."""
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
-        """One serialised message."""
+        """One serialised message: held with the next ones (`PENDING_MESSAGES`) and laid out
+        with them, in log-time order; counted at once."""
         name, channel = self._channel(topic)
+        self._pending.append((channel, log_time_ns, data))
+        self._pending_bytes += len(data)
+        self._count(name, 1, log_time_ns, log_time_ns)
+        if len(self._pending) >= PENDING_MESSAGES or self._pending_bytes >= self._hold_bytes:
+            self._write_pending()
+
+    def _write_pending(self) -> None:
+        """The held messages, as batches of one channel and one size each."""
+        groups: dict[tuple[int, int], list[tuple[int, bytes]]] = {}
+        for channel, log_time_ns, data in self._pending:
+            groups.setdefault((channel, len(data)), []).append((log_time_ns, data))
+        self._pending, self._pending_bytes = [], 0
+        batches = [(channel, np.array([t for t, _ in group], dtype=np.int64),
+                    np.frombuffer(b"".join(d for _, d in group), dtype=np.uint8).reshape(
+                        len(group), size))
+                   for (channel, size), group in groups.items()]  # fmt: skip
+        if not batches:
+            return
         with deferred():  # a stop signal lands between records, never inside one
             try:
-                self._writer.add_message(channel, log_time_ns, data)
-                self._count(name, 1, log_time_ns, log_time_ns)
+                self._writer.add_messages(batches)
                 self._after_write()
             except OSError as exc:
                 self._fail(exc)
@@ -156,6 +184,7 @@ class BagWriter:
                  for topic, payloads, times in batches if len(times)]  # fmt: skip
         if not named:
             return
+        self._write_pending()
         with deferred():
             try:
                 self._writer.add_messages([(c, t, p) for _, c, p, t in named])
@@ -206,6 +235,7 @@ class BagWriter:
         """Finish the bag; extra custom data (the run's `status`) is added first."""
         if self._closed:
             return self.folder
+        self._write_pending()
         self.custom_data |= {k: str(v) for k, v in custom_data.items()}
         with deferred():
             try:
