@@ -161,18 +161,28 @@ class McapFile:
                 np.column_stack([times[mine].astype(np.uint64), offsets[mine]]))  # fmt: skip
         self._extend(int(times.min()), int(times.max()))
 
-    def add_message(self, channel: int, log_time_ns: int, data: bytes) -> None:
-        """One message (any payload size)."""
-        head = _MESSAGE_HEAD.pack(Opcode.MESSAGE, _MESSAGE_HEAD.size - 9 + len(data), channel,
-                                  self.counts[channel], log_time_ns, log_time_ns)  # fmt: skip
-        entry = np.array([[log_time_ns, self._size]], dtype=np.uint64)
-        self._index.setdefault(channel, []).append(entry)
-        record = head + data
-        self._reserve(len(record))
-        self._buffer[self._size : self._size + len(record)] = np.frombuffer(record, np.uint8)
-        self._size += len(record)
-        self.counts[channel] += 1
-        self._extend(log_time_ns, log_time_ns)
+    def add_listed(self, messages: list[tuple[int, int, bytes]]) -> None:
+        """Messages of any channels and sizes, each (channel, log time ns, data), in the order
+        given: packed one by one, no compiled kernel (numba would compile one for each count
+        of channel batches a call brings)."""
+        if not messages:
+            return
+        parts, entries, at = [], {}, self._size
+        for channel, log_time_ns, data in messages:
+            head = _MESSAGE_HEAD.pack(Opcode.MESSAGE, _MESSAGE_HEAD.size - 9 + len(data), channel,
+                                      self.counts[channel], log_time_ns, log_time_ns)  # fmt: skip
+            self.counts[channel] += 1
+            entries.setdefault(channel, []).append((log_time_ns, at))
+            parts += (head, data)
+            at += len(head) + len(data)
+        records = b"".join(parts)
+        self._reserve(len(records))
+        self._buffer[self._size : self._size + len(records)] = np.frombuffer(records, np.uint8)
+        self._size += len(records)
+        for channel, entry in entries.items():
+            self._index.setdefault(channel, []).append(np.array(entry, dtype=np.uint64))
+        times = [t for _, t, _ in messages]
+        self._extend(min(times), max(times))
 
     def _reserve(self, n: int) -> None:
         """Room in the chunk buffer for n more bytes."""

@@ -44,10 +44,9 @@ METADATA_VERSION = 9
 RECORDING = "recording"
 """A bag's status while it is written (and forever, if its writer was killed)."""
 PENDING_MESSAGES = 256
-"""Messages `write` holds (a quarter chunk at most) before it lays them out at once, by
-`write_many`'s path: one at a time each took 20 µs of the node graph's recorder (timed in a 10 s
-graph), a block's messages 1.6 µs (bench/recording.py). `close` writes what is held; a kill
-loses it with the unfinished chunk."""
+"""Messages `write` holds (a quarter chunk at most) before it lays them out at once
+(`McapFile.add_listed`): one at a time each took 20 µs of the node graph's recorder (timed in a
+10 s graph). `close` writes what is held; a kill loses it with the unfinished chunk."""
 METADATA_PERIOD_S = 1.0
 """While recording, metadata.yaml is rewritten after a chunk at most this often (wall time)."""
 DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -150,7 +149,7 @@ class BagWriter:
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
         """One serialised message: held with the next ones (`PENDING_MESSAGES`) and laid out
-        with them, in log-time order; counted at once."""
+        with them; counted at once."""
         name, channel = self._channel(topic)
         self._pending.append((channel, log_time_ns, data))
         self._pending_bytes += len(data)
@@ -159,20 +158,13 @@ class BagWriter:
             self._write_pending()
 
     def _write_pending(self) -> None:
-        """The held messages, as batches of one channel and one size each."""
-        groups: dict[tuple[int, int], list[tuple[int, bytes]]] = {}
-        for channel, log_time_ns, data in self._pending:
-            groups.setdefault((channel, len(data)), []).append((log_time_ns, data))
-        self._pending, self._pending_bytes = [], 0
-        batches = [(channel, np.array([t for t, _ in group], dtype=np.int64),
-                    np.frombuffer(b"".join(d for _, d in group), dtype=np.uint8).reshape(
-                        len(group), size))
-                   for (channel, size), group in groups.items()]  # fmt: skip
-        if not batches:
+        """The held messages, laid out at once in the order they came."""
+        if not self._pending:
             return
+        pending, self._pending, self._pending_bytes = self._pending, [], 0
         with deferred():  # a stop signal lands between records, never inside one
             try:
-                self._writer.add_messages(batches)
+                self._writer.add_listed(pending)
                 self._after_write()
             except OSError as exc:
                 self._fail(exc)
