@@ -1,11 +1,14 @@
 """A run's metrics fed as its topics carry it, a message at a time: a seat sample, one wheel's load
 (a message per wheel: joined into instants by `WheelLoadInstants`), one wheel's static load. The
-metrics node and a live view (`--foxglove`) take the same messages the same way through this."""
+metrics node and a live view (`--foxglove`) take the same messages the same way through this:
+serialised, read in place (`seat_message`, `load_message`), or as their values."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
+from xt28_common import cdr, topics
+from xt28_common.errors import InputError
 from xt28_metrics.errors import SignalError
 from xt28_metrics.streaming import StreamingMetrics
 from xt28_metrics.wheel_load_instants import WheelLoadInstants
@@ -26,6 +29,27 @@ class MessageFeed:
              orientation_xyzw: Sequence[float] | None) -> None:  # fmt: skip
         """One seat IMU sample (orientation None where the IMU gives none)."""
         self.live.add_seat(specific_force_m_s2, stamp_ns, orientation_xyzw)
+
+    def seat_message(self, data: bytes) -> int:
+        """A serialised seat sample (sensor_msgs/Imu), read in place; its stamp (ns). No
+        orientation where REP 145 says so (covariance -1) or the quaternion is all zeros.
+        InputError for bytes that are no such message."""
+        stamp, _, values = _stamped_values(data, cdr.IMU_VALUES)
+        orientation = values[cdr.IMU_ORIENTATION]
+        unknown = values[cdr.IMU_ORIENTATION_COVARIANCE_0] == -1.0 or not any(orientation)
+        self.seat(values[cdr.IMU_LINEAR_ACCELERATION], stamp, None if unknown else orientation)
+        return stamp
+
+    def load_message(self, data: bytes, static: bool = False) -> None:
+        """A serialised wheel load (geometry_msgs/WrenchStamped in its wheel's load frame), or
+        with `static` a static one, read in place. InputError for bytes that are no such
+        message, or another frame."""
+        stamp, frame, force = _stamped_values(data, cdr.WRENCH_FORCE_VALUES)
+        corner = topics.corner_of_load_frame(frame)
+        if static:
+            self.static_load(corner, force[2])
+        else:
+            self.wheel_load(corner, force[2], stamp)
 
     def wheel_load(self, wheel: str, load_n: float, stamp_ns: int) -> None:
         """One wheel's load (N); refused (SignalError) and left out: a wheel twice at a stamp,
@@ -58,3 +82,10 @@ class MessageFeed:
         if not self._static_given and wheels and set(self._static) >= set(wheels):
             self.live.set_static_wheel_loads([self._static[w] for w in wheels])
             self._static_given = True
+
+
+def _stamped_values(data: bytes, n: int) -> tuple[int, str, tuple[float, ...]]:
+    try:
+        return cdr.stamped_values(data, n)
+    except ValueError as exc:
+        raise InputError(f"cannot be decoded: {exc}") from None

@@ -47,10 +47,9 @@ def _loads(corners, loads, t_s=0.0):
 
 
 def _send(handler, messages):
-    """As the graph delivers them: the seat and the wheel loads serialised (read in place)."""
+    """As the graph delivers them: serialised (read in place)."""
     for m in messages:
-        raw = handler.__name__ != "_on_static" and not isinstance(m, bytes)
-        handler(serialize_message(m) if raw else m)
+        handler(m if isinstance(m, bytes) else serialize_message(m))
 
 
 def _seat(t_s):

@@ -22,13 +22,12 @@ from __future__ import annotations
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from xt28_common import cdr, json_file, topics
+from xt28_common import json_file, topics
 from xt28_common.errors import InputError
 from xt28_common.ros.contract import publisher, subscription
 from xt28_common.ros.node_main import run_node
@@ -61,10 +60,10 @@ class MetricsNode(Node):
         self.add_on_set_parameters_callback(self._check_parameters)
         self._reset()
         depth = int(self.get_parameter("queue_depth").value)
-        # serialised: the two topics of the physics rate are read in place (`cdr.stamped_values`)
+        # serialised, read in place (`MessageFeed`): two of the topics come at the physics rate
         subscription(self, topics.SEAT_IMU, self._on_seat, depth=depth, raw=True)
         subscription(self, topics.WHEEL_LOADS, self._on_loads, depth=depth, raw=True)
-        subscription(self, topics.STATIC_WHEEL_LOADS, self._on_static)
+        subscription(self, topics.STATIC_WHEEL_LOADS, self._on_static, raw=True)
         self.create_service(Trigger, "~/summary", self._on_summary)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.summary_pub = publisher(self, topics.METRICS_SUMMARY)
@@ -102,29 +101,23 @@ class MetricsNode(Node):
 
     def _on_seat(self, data: bytes) -> None:
         try:
-            stamp, _, values = cdr.stamped_values(data, cdr.IMU_VALUES)
-        except ValueError as exc:
+            self.feed.seat_message(data)
+        except InputError as exc:
             self._refuse(topics.SEAT_IMU.name, exc)
-            return
-        unknown = values[cdr.IMU_ORIENTATION_COVARIANCE_0] == -1.0  # REP 145: no orientation
-        orientation = None if unknown else values[cdr.IMU_ORIENTATION]
-        self.feed.seat(values[cdr.IMU_LINEAR_ACCELERATION], stamp, orientation)
 
-    def _on_static(self, m: WrenchStamped) -> None:
+    def _on_static(self, data: bytes) -> None:
         try:
-            corner = topics.corner_of_load_frame(m.header.frame_id)
-            self.feed.static_load(corner, m.wrench.force.z)
+            self.feed.load_message(data, static=True)
         except InputError as exc:
             self._refuse(topics.STATIC_WHEEL_LOADS.name, exc)
 
     def _on_loads(self, data: bytes) -> None:
         try:
-            stamp, frame, force = cdr.stamped_values(data, cdr.WRENCH_FORCE_VALUES)
-            self.feed.wheel_load(topics.corner_of_load_frame(frame), force[2], stamp)
-        except (InputError, ValueError) as exc:
+            self.feed.load_message(data)
+        except InputError as exc:
             self._refuse(topics.WHEEL_LOADS.name, exc)
 
-    def _refuse(self, topic: str, exc: Exception) -> None:
+    def _refuse(self, topic: str, exc: InputError) -> None:
         """A message the metrics cannot use: said, once a second at most, and left out."""
         self.get_logger().error(f"{topic}: message left out: {exc}", throttle_duration_sec=1.0)
 

@@ -66,6 +66,8 @@ class TfFromStates:
             corners = topics.corners_of("wheel", names[len(names) // 2 :])
             self._robot = machine_frames(self._urdf, corners)
             out.append(tf_static_message(self._robot))
+        if min(len(self._joints), len(self._poses)) < at_least:
+            return out  # too few of either to make a batch (no sets built per message)
         stamps = sorted(set(self._joints) & set(self._poses))
         if len(stamps) < at_least:
             return out

@@ -13,7 +13,6 @@ from xt28_common.errors import InputError
 from xt28_metrics.message_feed import MessageFeed
 from xt28_metrics.report import live_values
 from xt28_metrics.streaming import DEFAULT_SEAT_SIGNAL, StreamingMetrics
-from xt28_sim.io.messages import read_imu, read_wrench_stamped
 from xt28_sim.io.run_messages import Message, diagnostics_message
 
 DIAGNOSTICS_PERIOD_NS = 1_000_000_000
@@ -59,17 +58,8 @@ class ViewMetrics:
 
     def _add(self, topic: str, data: bytes) -> list[Message]:
         if topic == topics.SEAT_IMU.absolute:
-            imu = read_imu(data)
-            stamp = imu.sec * 1_000_000_000 + imu.nanosec
-            orientation = imu.orientation_xyzw if any(imu.orientation_xyzw) else None
-            self.feed.seat(imu.linear_acceleration, stamp, orientation)
-            return self._derived(stamp)
-        w = read_wrench_stamped(data)
-        corner = topics.corner_of_load_frame(w.frame)
-        if topic == topics.STATIC_WHEEL_LOADS.absolute:
-            self.feed.static_load(corner, w.force[2])
-        else:
-            self.feed.wheel_load(corner, w.force[2], w.sec * 1_000_000_000 + w.nanosec)
+            return self._derived(self.feed.seat_message(data))
+        self.feed.load_message(data, static=topic == topics.STATIC_WHEEL_LOADS.absolute)
         return []
 
     def end(self) -> list[Message]:

@@ -285,7 +285,8 @@ class SimNode(Node):
         messages = [m for m in messages if m[0] in self._outputs]
         if self.settings["mode"] == "lockstep" or block_steps:
             self._outbox.extend((topic, data) for topic, data, _ in messages)
-            self._share = -(-len(self._outbox) // max(1, block_steps))
+            if block_steps:
+                self._share = -(-len(self._outbox) // block_steps)
             return
         for topic, data, _ in messages:
             self._send(topic, data)
