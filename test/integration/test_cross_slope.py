@@ -12,7 +12,7 @@ from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.suspension_kinds import suspension_kind
 from xt28_sim.physics.frames import RigidFrame
-from xt28_sim.physics.suspension import make_element
+from xt28_sim.physics.suspension import static_stiffness_n_per_m
 from xt28_sim.run.runner import START_MARGIN_M, RunConfig, Simulator
 from xt28_sim.terrain.inclined import Inclined
 from xt28_sim.terrain.profile import TerrainProfile
@@ -28,9 +28,8 @@ def hand_lean_rad(params) -> float:
     weight's own overturning as the body leans."""
     geometry = Geometry(params)
     static = geometry.static_state()
-    element = make_element(suspension_kind("passive"), params.suspension, params.cylinder,
-                           static.cylinder_length_m, static.cylinder_force_n, 1.0)  # fmt: skip
-    wheel = geometry.wheel_rate_n_per_m(element.k, static)
+    spring = static_stiffness_n_per_m(suspension_kind("passive"), params, static)
+    wheel = geometry.wheel_rate_n_per_m(spring, static)
     tyre = params.tire.vertical_stiffness_n_per_m
     roll_stiffness = (
         np.sum(wheel * tyre / (wheel + tyre)) * (0.5 * params.geometry.track_width_m) ** 2

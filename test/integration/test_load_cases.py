@@ -14,6 +14,7 @@ from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import load_params
 from xt28_sim.model.suspension_kinds import (
     ACTIVE,
+    HYDROPNEUMATIC,
     PASSIVE,
     UNSUSPENDED,
     cylinder_capacity_n,
@@ -63,6 +64,34 @@ def test_a_small_payload_change_moves_each_arm_by_the_load_over_its_wheel_rate(s
     dz_dq = (z1 - z0) / 1e-6  # wheel height per arm angle
     expected = lever * (loads - static.wheel_load_n) / rate / dz_dq  # the wheel rises by dW/rate
     np.testing.assert_allclose(lengths - static.cylinder_length_m, expected, rtol=0.02)
+
+
+@pytest.mark.parametrize("payload_kg", [0.0, 14000.0])
+def test_a_hydropneumatic_machine_sags_as_its_gas_law_says(payload_kg):
+    """Charged at the design payload, empty or full each corner settles where its gas, at the
+    volume its stroke gives, holds the new load: the hand solution inverts the polytropic law,
+    V = V_s (p_s / p)^(1/n), at the force the arm needs, and iterates the arm's angle; a corner
+    whose accumulator runs out of oil first rests where it does. Within 0.05 mm."""
+    geometry = Geometry(PARAMS)
+    static = geometry.static_state()
+    h, area = PARAMS.model("suspension", "hydropneumatic"), PARAMS.cylinder.piston_area_m2
+    n, full = h.polytropic_index, h.accumulator_volume_m3
+    gas0 = full * h.precharge_ratio ** (1.0 / n)
+    loads = payload_loads_n(PARAMS, payload_kg)
+    q = static.arm_q_rad.copy()
+    for _ in range(50):
+        pressure = geometry.holding_force_n(loads, q) / area
+        gas = np.minimum(gas0 * (static.cylinder_force_n / area / pressure) ** (1.0 / n), full)
+        length = static.cylinder_length_m + (gas - gas0) / area
+        for _ in range(3):  # the arm angle of that length (Newton on L(q))
+            now, lever = geometry.cylinder(q)
+            q = q + (length - now) / lever
+    expected = geometry.cylinder(q)[0]
+    lengths = rest_lengths_m(PARAMS, HYDROPNEUMATIC, loads)
+    np.testing.assert_allclose(lengths, expected, atol=5e-5)
+    assert np.any(gas == full) == (payload_kg == 0.0)  # empty, the rear runs out of oil
+    moved = lengths - static.cylinder_length_m
+    assert np.all(moved[2:] > 0.005) if payload_kg == 0.0 else np.all(moved[2:] < -0.005)
 
 
 def test_the_payload_margin_grows_as_the_spring_softens_and_levelling_is_about_force():

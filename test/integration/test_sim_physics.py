@@ -6,6 +6,7 @@ import pytest
 
 from xt28_sim.model.geometry import G_M_S2, Geometry
 from xt28_sim.model.params import load_params
+from xt28_sim.model.suspension_kinds import HYDROPNEUMATIC
 from xt28_sim.physics import plant_states
 from xt28_sim.physics.drives import DRIVES
 from xt28_sim.physics.frames import FRAMES, FreeRoll, LockedRoll, RigidFrame, TorsionRoll
@@ -80,6 +81,19 @@ def test_heave_and_pitch_modes_match_the_analytic_estimate():
     assert 0.9 < frequencies[1] < 1.3  # the body bounce of a ~200 kN/m wheel rate
     for mode in (0, 1):
         measured, analytic = drop_test(mode, rig)
+        assert measured == pytest.approx(analytic, rel=0.05), mode
+
+
+@pytest.mark.slow
+def test_a_hydropneumatic_machines_heave_and_pitch_modes_match_the_linearised_estimate():
+    """The same drop on the gas springs, linearised about the static state (stiffer where the
+    load is: the pitch mode a near-pure pitch, the heave one nearly pure heave); 2 mm of heave
+    in the pitch mode's shape is 15 mrad of pitch, small enough that the gas spring stays
+    linear (the same frequency at 0.5 mm). The heave mode rings within 0.1 %, the pitch mode
+    4.6 % low: the estimate's error on a pure pitch, which the passive machine shows too where
+    its pitch mode is near-pure (2.6 % low at 4 t of payload), not the gas spring's."""
+    for mode, drop_m in ((0, 0.002), (1, 0.02)):
+        measured, analytic = drop_test(mode, rig_params(), drop_m, suspension=HYDROPNEUMATIC)
         assert measured == pytest.approx(analytic, rel=0.05), mode
 
 

@@ -6,7 +6,8 @@
 #   dellamico = Dell'Amico et al., six-wheel pendulum arm forwarder (KTH MSc MMK 2015:49)
 # The tyre group holds every tyre's entries, then each model's own (cam_*: the enveloping tyre;
 # enveloping_*: the radial-spring tyre), which only a run on that model needs; the frame group
-# likewise holds the sectioned frames' entries (a run on the rigid frame needs none).
+# likewise holds the sectioned frames' entries (a run on the rigid frame needs none), and the
+# suspension group the hydro-pneumatic kind's after the linear kinds' (only its runs need them).
 schema_version: 2
 
 chassis:
@@ -74,6 +75,14 @@ suspension:
   actuator_rate_limit_n_per_s: {value: 2.0e+6, status: assumed, source: "pump and valve flow"}
   active_spring_stiffness_n_per_m: {value: 0.5e+6, status: assumed, source: "parallel spring (accumulator), half the passive"}
   active_damping_n_s_per_m: {value: 20.0e+3, status: assumed, source: "parallel damping"}
+  accumulator_volume_m3: {value: 2.3e-3, status: assumed, source: "hydropneumatic: sized so that the gas spring at the middle corners, linearised at 10 t, is 0.98 MN/m, the passive spring's 1 MN/m"}
+  precharge_ratio: {value: 0.5, status: assumed, source: "hydropneumatic: the static pressure at twice the precharge, within a bladder accumulator's rules (precharge at most 0.9 of the lowest working pressure, highest working pressure at most 4 x precharge: HYDAC's sizing rules, hydrospeichertechnik.de), leaving twice the static pressure for the peaks"}
+  polytropic_index: {value: 1.4, status: sourced, source: "hydropneumatic: nitrogen's adiabatic exponent, up to 200 bar (hydrospeichertechnik.de); a ride's motions are faster than the gas's heat exchange"}
+  orifice_diameter_m: {value: 8.5e-3, status: assumed, source: "hydropneumatic: with the line, the passive damper's force at 0.1 m/s of cylinder speed (8.0 kN)"}
+  discharge_coefficient: {value: 0.61, status: sourced, source: "hydropneumatic: a sharp-edged orifice in turbulent flow, pi / (pi + 2) (von Mises; Merritt 1967, Hydraulic Control Systems)"}
+  oil_density_kg_per_m3: {value: 870.0, status: assumed, source: "hydropneumatic: a mineral hydraulic oil of ISO VG 46"}
+  line_resistance_pa_s_per_m3: {value: 9.4e+7, status: assumed, source: "hydropneumatic: Hagen-Poiseuille, 128 mu l / (pi d^4), of a 1.5 m hose of 12.7 mm bore, ISO VG 46 at 40 C (mu 0.040 Pa s)"}
+  relief_pressure_pa: {value: 25.0e+6, status: assumed, source: "hydropneumatic: under the cylinder's 28 MPa; twice the static pressure at 14 t (10.8 MPa at the rear)"}
 
 bump_stop:
   stiffness_n_m_per_rad: {value: 5.0e+6, status: assumed, source: "rubber stop, about 5 MN/m at the wheel"}

@@ -195,6 +195,28 @@ class SuspensionParams:
 
 
 @dataclass(frozen=True)
+class HydropneumaticParams:
+    """The `hydropneumatic` suspension's own parameters: each cylinder's full-piston chamber
+    open through a line and an orifice to a gas accumulator, its annulus to tank (pressures
+    above tank's)."""
+
+    accumulator_volume_m3: float = ranged(1e-4, 0.1)
+    """The gas volume at precharge (the accumulator empty of oil)."""
+    precharge_ratio: float = ranged(0.05, 0.95)
+    """Each corner's precharge pressure as a share of its static pressure at the payload its
+    oil is charged for (the run's)."""
+    polytropic_index: float = ranged(1.0, 1.7)
+    """1 isothermal, 1.4 adiabatic for nitrogen."""
+    orifice_diameter_m: float = ranged(5e-4, 0.05)
+    discharge_coefficient: float = ranged(0.3, 1.0)
+    oil_density_kg_per_m3: float = ranged(700.0, 1100.0)
+    line_resistance_pa_s_per_m3: float = ranged(0.0, 1e10)
+    """The line's laminar pressure drop per flow, beside the orifice's quadratic one."""
+    relief_pressure_pa: float = ranged(1e6, 1e8)
+    """Where the cylinder's relief valve opens to tank."""
+
+
+@dataclass(frozen=True)
 class BumpStopParams:
     stiffness_n_m_per_rad: float = ranged(1e3, 1e10)
     damping_n_m_s_per_rad: float = ranged(0.0, 1e8)
@@ -402,6 +424,7 @@ MODEL_GROUPS: dict[str, dict[str, type]] = {
     "drive": {"hydrostatic": HydrostaticDriveParams},
     "cab": {"mounted": MountedCabParams},
     "seat": {"suspended": SuspendedSeatParams},
+    "suspension": {"hydropneumatic": HydropneumaticParams},
 }
 """The parameters a model owns (group -> model name -> its dataclass): in the file among its
 group's entries (`tire.cam_shift`), all or none of them, needed only by a run that chooses the

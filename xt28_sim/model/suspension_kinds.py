@@ -80,6 +80,15 @@ class Passive(SuspensionKind):
     name, label = "passive", "Passive"
 
 
+class Hydropneumatic(SuspensionKind):
+    """A gas spring and an orifice damper in each cylinder: its oil through a line and an
+    orifice to a gas accumulator, with a relief valve (the machine file's `suspension` group has
+    its own entries). Charged and precharged at rest for the run's payload, it does not level:
+    the machine sags empty or full."""
+
+    name, label = "hydropneumatic", "Hydro-pneumatic"
+
+
 class SemiActive(SuspensionKind):
     """A spring and a damper whose coefficient is commanded (N s/m, in [c_min, c_max]).
 
@@ -115,8 +124,9 @@ class Active(SuspensionKind):
 
 
 UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE = Unsuspended(), Passive(), SemiActive(), Active()
+HYDROPNEUMATIC = Hydropneumatic()
 SUSPENSIONS: dict[str, SuspensionKind] = {
-    k.name: k for k in (UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE)
+    k.name: k for k in (UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE, HYDROPNEUMATIC)
 }
 KINDS = tuple(SUSPENSIONS)
 """Every kind's name (command-line choices)."""

@@ -23,7 +23,7 @@ from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import MachineParams
 from xt28_sim.model.suspension_kinds import SuspensionKind, cylinder_capacity_n
 from xt28_sim.physics.frames import DEFAULT_FRAME, FRAMES, FrameModel, lateral_roll
-from xt28_sim.physics.suspension import make_element
+from xt28_sim.physics.suspension import make_element, static_stiffness_n_per_m
 
 BISECTIONS = 60
 
@@ -39,8 +39,8 @@ def rest_lengths_m(
     """Cylinder lengths at which the design's preloaded springs carry these wheel loads."""
     geometry = Geometry(params)
     static = geometry.static_state()
-    element = make_element(suspension, params.suspension, params.cylinder,
-                           static.cylinder_length_m, static.cylinder_force_n, 1.0)  # fmt: skip
+    element = make_element(suspension, params, static.cylinder_length_m,
+                           static.cylinder_force_n, 1.0)  # fmt: skip
     low, high = geometry.stroke_ends_q_rad()
     low, high = np.full(loads_n.shape, low - 0.5), np.full(loads_n.shape, high + 0.5)
     for _ in range(BISECTIONS):  # the load an arm holds grows as it swings up (bump)
@@ -88,8 +88,7 @@ def side_slope_roll_rad(
     static = geometry.static_state()
     rate = None
     if suspension.suspended:
-        element = make_element(suspension, params.suspension, params.cylinder,
-                               static.cylinder_length_m, static.cylinder_force_n, 1.0)  # fmt: skip
-        rate = geometry.wheel_rate_n_per_m(element.k, static)
+        spring = static_stiffness_n_per_m(suspension, params, static)
+        rate = geometry.wheel_rate_n_per_m(spring, static)
     model = lateral_roll(frame, geometry, static, rate)
     return slope_rad + model.lean_rad(slope_rad, levelling_n_m_per_rad)

@@ -104,8 +104,7 @@ class XT28Plant:
         """At rest on level ground on this tyre model: its own equilibrium."""
         element: SuspensionElement | None = make_element(
             suspension,
-            params.suspension,
-            params.cylinder,
+            params,
             self.static.cylinder_length_m,
             self.static.cylinder_force_n,
             self.dt,

@@ -1,5 +1,5 @@
 """Suspension elements in the pendulum-arm cylinders (one per corner): unsuspended, passive,
-semi-active, active.
+semi-active, active, hydro-pneumatic.
 
 Each element turns cylinder length L, rate dL/dt and the controller's command into the force it
 really applies along the cylinder (push > 0, which lowers the wheel), keeping whatever internal
@@ -14,6 +14,10 @@ height: F_spring = F0 + k (L0 - L), with L0, F0 of the static state.
 - `active`: actuator force following the command with a first-order lag and a rate limit, in
   parallel with a spring (whose preload carries the static load) and a damper; the total stays
   within the cylinder's push and pull capacity. Command: actuator force, N (NaN keeps the last).
+- `hydropneumatic`: the piston chamber through a line and an orifice to a gas accumulator, the
+  annulus to tank: the gas's polytropic pressure plus the line's laminar and the orifice's
+  quadratic drop at the chamber's flow, capped by a relief valve (its oil lost to tank), none
+  where the chamber cavitates. Command ignored.
 
 Each element's law is a compiled kernel (`xt28_sim.model.compiled`) on its `data` (a `LawData`
 of the element's own class, registered in `LAWS`), called from compiled code as
@@ -30,9 +34,11 @@ import numpy as np
 
 from xt28_common.errors import InputError
 from xt28_sim.model.compiled import compiled, seam
-from xt28_sim.model.params import CylinderParams, SuspensionParams
+from xt28_sim.model.geometry import StaticState
+from xt28_sim.model.params import HydropneumaticParams, MachineParams, SuspensionParams
 from xt28_sim.model.suspension_kinds import (
     ACTIVE,
+    HYDROPNEUMATIC,
     PASSIVE,
     SEMI_ACTIVE,
     SuspensionKind,
@@ -91,10 +97,10 @@ class SuspensionElement:
         """Force of the dissipative part in the last step (for energy checks)."""
 
     @classmethod
-    def build(cls, params: SuspensionParams, cylinder: CylinderParams, static_length_m,
-              static_force_n, dt_s: float) -> SuspensionElement:  # fmt: skip
-        """The element of a run: the suspension's parameters, in the machine's cylinders."""
-        return cls(params, static_length_m, static_force_n, dt_s)
+    def build(cls, params: MachineParams, static_length_m, static_force_n,
+              dt_s: float) -> SuspensionElement:  # fmt: skip
+        """The element of a run: the machine's suspension parameters, in its cylinders."""
+        return cls(params.suspension, static_length_m, static_force_n, dt_s)
 
     @property
     def saturated_steps(self) -> int:
@@ -218,9 +224,80 @@ def active_law(d, length, rate, command, force):
     d.saturated[0] += saturated
 
 
+class HydropneumaticParamsOfLaw(NamedTuple):
+    stiffness_n_per_m: np.ndarray
+    """Each corner's gas spring linearised at its static state, n p A^2 / V."""
+    area_m2: float
+    """The full piston's."""
+    static_gas_m3: float
+    """The gas volume at the static state (the same at every corner: each is precharged to the
+    same share of its static pressure)."""
+    accumulator_volume_m3: float
+    precharge_pa: np.ndarray
+    polytropic_index: float
+    line_pa_s_per_m3: float
+    orifice_pa_s2_per_m6: float
+    """The orifice's pressure drop per flow squared: rho / (2 (Cd A)^2)."""
+    relief_pa: float
+    dt_s: float
+
+
+class HydropneumaticLaw(LawData):
+    __slots__ = ()
+
+
+VENTED, VOID = 0, 1
+"""The hydro-pneumatic state's rows: the oil each corner's relief valve let out to tank so far,
+and the vapour in its chamber (m^3)."""
+
+
+@compiled
+def _line_flow(drop, line, orifice):
+    """The flow (m^3/s) through the line and orifice under this pressure drop: the root of
+    line q + orifice q |q| = drop."""
+    size = abs(drop)
+    flow = 2.0 * size / (line + math.sqrt(line * line + 4.0 * orifice * size))
+    return flow if drop >= 0.0 else -flow
+
+
+@compiled
+def hydropneumatic_law(d, length, rate, command, force):
+    """The piston chamber's pressure on the full piston. Its oil is the accumulator's
+    complement: the gas volume follows the stroke, the oil vented and the chamber's vapour.
+    The pressure is the gas's plus the line's and orifice's drop at the chamber's flow, capped by
+    the relief valve (the oil it lets out is lost); where it would fall below tank's, or the
+    accumulator is empty, the chamber cavitates: no pressure, its vapour filled by the
+    accumulator's oil and collapsed as the cylinder closes."""
+    p, state = d.params, d.state
+    area, full, line, orifice = (p.area_m2, p.accumulator_volume_m3, p.line_pa_s_per_m3,
+                                 p.orifice_pa_s2_per_m6)  # fmt: skip
+    relieved = 0
+    for i in range(force.shape[0]):
+        gas = p.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i] - state[VOID, i]
+        if gas > full:  # the accumulator has emptied: the chamber's oil parts
+            state[VOID, i] += gas - full
+            gas = full
+        gas_pa = p.precharge_pa[i] * (full / max(gas, 1e-6 * full)) ** p.polytropic_index
+        flow = -area * rate[i]  # out of the chamber
+        chamber = gas_pa + line * flow + orifice * flow * abs(flow)
+        if state[VOID, i] > 0.0 or chamber < 0.0:
+            through = _line_flow(-gas_pa, line, orifice) if gas < full else 0.0
+            state[VOID, i] = max(state[VOID, i] + (through - flow) * p.dt_s, 0.0)
+            chamber = 0.0
+        elif chamber > p.relief_pa:
+            chamber = p.relief_pa
+            through = _line_flow(chamber - gas_pa, line, orifice)
+            state[VENTED, i] += (flow - through) * p.dt_s
+            relieved += 1
+        force[i] = area * chamber
+        d.damper[i] = area * (chamber - gas_pa)
+    d.saturated[0] += relieved
+
+
 LAWS[PassiveLaw] = passive_law
 LAWS[SemiActiveLaw] = semi_active_law
 LAWS[ActiveLaw] = active_law
+LAWS[HydropneumaticLaw] = hydropneumatic_law
 
 
 class Passive(SuspensionElement):
@@ -269,8 +346,9 @@ class Active(SuspensionElement):
         super().__init__(p, static_length_m, static_force_n, law, 2)
 
     @classmethod
-    def build(cls, params, cylinder, static_length_m, static_force_n, dt_s) -> Active:
-        return cls(params, static_length_m, static_force_n, dt_s, cylinder_capacity_n(cylinder))
+    def build(cls, params, static_length_m, static_force_n, dt_s) -> Active:
+        return cls(params.suspension, static_length_m, static_force_n, dt_s,
+                   cylinder_capacity_n(params.cylinder))  # fmt: skip
 
     @property
     def actuator_n(self) -> np.ndarray:
@@ -278,21 +356,86 @@ class Active(SuspensionElement):
         return self.state[0]
 
 
+class Hydropneumatic(SuspensionElement):
+    """Each corner's oil charged so that it stands at its static length (its gas at the static
+    pressure F0 / A), its accumulator precharged to a share of that pressure."""
+
+    kind = HYDROPNEUMATIC
+    Data = HydropneumaticLaw
+
+    def __init__(self, params: HydropneumaticParams, area_m2: float, static_length_m,
+                 static_force_n, dt_s: float) -> None:  # fmt: skip
+        p = params
+        static_pa = np.asarray(static_force_n, dtype=float) / area_m2
+        if np.any(static_pa <= 0.0):
+            raise InputError("a hydro-pneumatic cylinder cannot pull: a static force is not a push")
+        if p.relief_pressure_pa <= static_pa.max():
+            raise InputError(
+                f"suspension.relief_pressure_pa {p.relief_pressure_pa:.4g} Pa is not above the "
+                f"static pressure {static_pa.max():.4g} Pa"
+            )
+        n = p.polytropic_index
+        gas = p.accumulator_volume_m3 * p.precharge_ratio ** (1.0 / n)
+        orifice_m2 = p.discharge_coefficient * math.pi / 4.0 * p.orifice_diameter_m**2
+        law = HydropneumaticParamsOfLaw(
+            n * static_pa * area_m2**2 / gas, float(area_m2), float(gas),
+            float(p.accumulator_volume_m3), p.precharge_ratio * static_pa, float(n),
+            float(p.line_resistance_pa_s_per_m3), p.oil_density_kg_per_m3 / (2.0 * orifice_m2**2),
+            float(p.relief_pressure_pa), float(dt_s))  # fmt: skip
+        super().__init__(p, static_length_m, static_force_n, law, 2)
+
+    @classmethod
+    def build(cls, params, static_length_m, static_force_n, dt_s) -> Hydropneumatic:
+        return cls(params.model("suspension", cls.kind.name), params.cylinder.piston_area_m2,
+                   static_length_m, static_force_n, dt_s)  # fmt: skip
+
+    @property
+    def k(self) -> np.ndarray:
+        """Each corner's gas spring linearised at its static state (N/m)."""
+        return self.params.stiffness_n_per_m
+
+    @property
+    def vented_m3(self) -> np.ndarray:
+        """The oil each corner's relief valve has let out to tank."""
+        return self.state[VENTED]
+
+    def springs(self, length_m) -> np.ndarray:
+        """The gas's force at rest at these lengths with the oil the corners hold now (none
+        where the accumulator is empty)."""
+        p = self.params
+        gas = p.static_gas_m3 + p.area_m2 * (np.asarray(length_m, dtype=float) - self.l0)
+        gas = gas + self.state[VENTED]
+        held = gas < p.accumulator_volume_m3
+        gas = np.clip(gas, 1e-6 * p.accumulator_volume_m3, p.accumulator_volume_m3)
+        pressure = p.precharge_pa * (p.accumulator_volume_m3 / gas) ** p.polytropic_index
+        return np.where(held, p.area_m2 * pressure, 0.0)
+
+
 ELEMENTS: dict[SuspensionKind, type[SuspensionElement]] = {
-    e.kind: e for e in (Passive, SemiActive, Active)
+    e.kind: e for e in (Passive, SemiActive, Active, Hydropneumatic)
 }
 """The element of each suspended kind."""
 
 
 def make_element(
     kind: SuspensionKind,
-    params: SuspensionParams,
-    cylinder: CylinderParams,
+    params: MachineParams,
     static_length_m: Sequence[float],
     static_force_n: Sequence[float],
     dt_s: float,
 ) -> SuspensionElement | None:
-    """The element of `kind` (None for a kind whose arms are fixed)."""
+    """The element of `kind` in this machine's cylinders, preloaded for this static state (None
+    for a kind whose arms are fixed)."""
     if not kind.suspended:
         return None
-    return ELEMENTS[kind].build(params, cylinder, static_length_m, static_force_n, dt_s)
+    return ELEMENTS[kind].build(params, static_length_m, static_force_n, dt_s)
+
+
+def static_stiffness_n_per_m(kind: SuspensionKind, params: MachineParams, static: StaticState):
+    """Each cylinder's spring about this static state (N/m): a linear kind's spring, a
+    hydro-pneumatic one's gas spring linearised (one value per corner)."""
+    element = make_element(kind, params, static.cylinder_length_m, static.cylinder_force_n,
+                           params.numerics.physics_step_s)  # fmt: skip
+    if element is None:
+        raise InputError(f"a {kind.name} machine has no cylinder springs")
+    return element.k

@@ -15,13 +15,17 @@ from scipy.spatial.transform import Rotation
 
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import MachineParams, load_params
+from xt28_sim.model.suspension_kinds import PASSIVE, UNSUSPENDED, SuspensionKind
 from xt28_sim.physics.drives import FreeRolling
 from xt28_sim.physics.frames import DEFAULT_FRAME, FRAMES, FrameModel, lateral_roll
+from xt28_sim.physics.suspension import static_stiffness_n_per_m
 from xt28_sim.run.runner import RunConfig, Simulator
 from xt28_sim.terrain.profile import TerrainProfile
 
 RIG = [
     "suspension.damping_n_s_per_m=4000",
+    "suspension.orifice_diameter_m=0.05",
+    "suspension.line_resistance_pa_s_per_m3=2.7e7",  # 4000 N s/m through the full piston
     "tire.vertical_damping_n_s_per_m=500",
     "frame.joint_roll_damping_n_m_s_per_rad=2000",
     "frame.torsional_damping_n_m_s_per_rad=2000",
@@ -34,16 +38,25 @@ def rig_params() -> MachineParams:
 
 
 def drop_test(mode: int, params: MachineParams | None = None, drop_m: float = 0.02,
-              duration_s: float = 20.0) -> tuple[float, float]:  # fmt: skip
-    """(measured, analytic) frequency in Hz of body mode `mode` (0: heave-pitch, 1: bounce)."""
+              duration_s: float = 20.0, suspension: SuspensionKind = PASSIVE,
+              ) -> tuple[float, float]:  # fmt: skip
+    """(measured, analytic) frequency in Hz of body mode `mode` (0: the lower, 1: the upper
+    of heave and pitch) on this suspension (its springs linearised about the static state):
+    the peak of the body's pitch where the mode pitches more than it heaves (the wheels' travel
+    at half the wheelbase against the heave; the centre of mass's height then rings at twice
+    the pitch frequency too), else of its centre of mass's height."""
     params = params or rig_params()
     geometry = Geometry(params)
-    frequencies, shapes = geometry.ride_modes(params.suspension.spring_stiffness_n_per_m)
+    spring = static_stiffness_n_per_m(suspension, params, geometry.static_state())
+    frequencies, shapes = geometry.ride_modes(spring)
     heave, pitch = shapes[:, mode] / shapes[0, mode] * drop_m
-    ts = _free_response(params, (heave, pitch, 0.0), duration_s)
-    rotation = Rotation.from_quat(ts["chassis_orientation_xyzw"]).as_matrix()
-    z = ts["truth_chassis_position_m"][:, 2] + (rotation @ geometry.sprung.com_m)[:, 2]
-    return _peak_hz(z, ts["t_s"], 0.3, 5.0), float(frequencies[mode])
+    ts = _free_response(params, (heave, pitch, 0.0), duration_s, suspension)
+    if abs(pitch) * 0.5 * np.ptp(geometry.corners.wheel_x_m) > abs(heave):
+        signal = ts["truth_chassis_rpy_rad"][:, 1]
+    else:
+        rotation = Rotation.from_quat(ts["chassis_orientation_xyzw"]).as_matrix()
+        signal = ts["truth_chassis_position_m"][:, 2] + (rotation @ geometry.sprung.com_m)[:, 2]
+    return _peak_hz(signal, ts["t_s"], 0.3, 5.0), float(frequencies[mode])
 
 
 def roll_drop_test(params: MachineParams | None = None, suspended: bool = True,
@@ -58,17 +71,17 @@ def roll_drop_test(params: MachineParams | None = None, suspended: bool = True,
     params = params or rig_params()
     geometry = Geometry(params)
     static = geometry.static_state()
-    rate = geometry.wheel_rate_n_per_m(params.suspension.spring_stiffness_n_per_m, static)
+    rate = geometry.wheel_rate_n_per_m(static_stiffness_n_per_m(PASSIVE, params, static), static)
     model = lateral_roll(frame, geometry, static, rate if suspended else None)
     ts = _free_response(params, (0.0, 0.0, roll_rad), duration_s,
-                        "passive" if suspended else "unsuspended", frame)  # fmt: skip
+                        PASSIVE if suspended else UNSUSPENDED, frame)  # fmt: skip
     rate = np.gradient(ts["truth_chassis_rpy_rad"][:, 0], ts["t_s"])
     peaks = _peaks_hz(rate, ts["t_s"], 0.3, 6.0)
     return [(float(peaks[np.argmin(np.abs(peaks - hz))]), hz) for hz, _ in model.roll_modes()]
 
 
 def _free_response(params: MachineParams, start_offset: tuple[float, float, float],
-                   duration_s: float, suspension: str = "passive",
+                   duration_s: float, suspension: SuspensionKind = PASSIVE,
                    frame: type[FrameModel] = FRAMES[DEFAULT_FRAME]) -> dict:  # fmt: skip
     config = RunConfig(params, FLAT, 0.0, duration_s, suspension, drive=FreeRolling, record=True,
                        start_offset=start_offset, frame=frame)  # fmt: skip

@@ -1,0 +1,141 @@
+"""The hydro-pneumatic suspension element against the hand formulas of its parts: the gas
+spring (polytropic, n p A^2 / V), the line and orifice (laminar plus quadratic pressure drop),
+the relief valve and the chamber's cavitation, each written here from the parameters, not taken
+from the element."""
+
+import math
+
+import numpy as np
+import pytest
+
+from xt28_sim.model.geometry import Geometry
+from xt28_sim.model.params import load_params
+from xt28_sim.model.suspension_kinds import HYDROPNEUMATIC
+from xt28_sim.physics.suspension import make_element
+
+DT = 0.002
+HOLD = np.full(6, np.nan)
+
+
+def element_at(payload_kg: float | None = None, overrides: tuple[str, ...] = ()):
+    extra = () if payload_kg is None else (f"payload.mass_kg={payload_kg}",)
+    params = load_params(overrides=[*overrides, *extra])
+    static = Geometry(params).static_state()
+    element = make_element(HYDROPNEUMATIC, params, static.cylinder_length_m,
+                           static.cylinder_force_n, DT)  # fmt: skip
+    return params, static, element
+
+
+def own(params):
+    return params.model("suspension", "hydropneumatic")
+
+
+def forces(element, length, rate):
+    n = element.l0.size
+    return np.array(element.force(np.broadcast_to(length, n), np.broadcast_to(rate, n), HOLD))
+
+
+def static_gas_m3(params) -> float:
+    """p0 V0^n = p V^n with p0 = r p: V = V0 r^(1/n), the same at every corner."""
+    h = own(params)
+    return h.accumulator_volume_m3 * h.precharge_ratio ** (1.0 / h.polytropic_index)
+
+
+@pytest.mark.parametrize("payload_kg", [0.0, 10000.0, 14000.0])
+def test_the_gas_springs_linearised_stiffness_is_the_simulated_forces_slope(payload_kg):
+    """n p A^2 / V at the static state of each payload, within 1 % of the central difference of
+    the force the element applies (+-1 mm of stroke); standing still it holds the static force."""
+    params, static, element = element_at(payload_kg)
+    h, area = own(params), params.cylinder.piston_area_m2
+    pressure = static.cylinder_force_n / area
+    expected = h.polytropic_index * pressure * area**2 / static_gas_m3(params)
+    assert element.k == pytest.approx(expected, rel=1e-12)
+    step = 1e-3
+    slope = (forces(element, static.cylinder_length_m - step, 0.0)
+             - forces(element, static.cylinder_length_m + step, 0.0)) / (2 * step)  # fmt: skip
+    assert slope == pytest.approx(expected, rel=0.01)
+    assert forces(element, static.cylinder_length_m, 0.0) == pytest.approx(
+        static.cylinder_force_n, rel=1e-12
+    )
+
+
+def test_the_gas_spring_stiffens_with_the_load_it_carries():
+    """Each corner precharged to the same share of its static pressure: its stiffness is in
+    proportion to its load (equal gas volumes), so the heavier rear corners are stiffer and a
+    fuller machine stiffer."""
+    _, static, element = element_at(10000.0)
+    ratio = element.k / static.cylinder_force_n
+    assert ratio == pytest.approx(np.full(6, ratio[0]), rel=1e-12)
+    _, _, full = element_at(14000.0)
+    assert np.all(full.k[2:] > element.k[2:])
+
+
+def test_the_line_and_orifice_drop_the_pressure_with_the_flow():
+    """Moving at the static length, the force is the gas's plus A (R Q + K Q |Q|), Q = -A dL/dt,
+    K = rho / (2 (Cd pi d^2 / 4)^2): the same size either way until the chamber cavitates."""
+    params, static, element = element_at()
+    h, area = own(params), params.cylinder.piston_area_m2
+    orifice = h.oil_density_kg_per_m3 / (2 * (h.discharge_coefficient * math.pi / 4
+                                              * h.orifice_diameter_m**2) ** 2)  # fmt: skip
+    for rate in (-0.2, -0.05, 0.05, 0.1):
+        flow = -area * rate
+        drop = h.line_resistance_pa_s_per_m3 * flow + orifice * flow * abs(flow)
+        assert forces(element, static.cylinder_length_m, rate) - static.cylinder_force_n == (
+            pytest.approx(np.full(6, area * drop), rel=1e-9)
+        )
+        assert np.all(element.damper_force_n * rate < 0.0)  # the drop opposes the motion
+
+
+def test_the_relief_valve_caps_the_pressure_and_the_oil_it_lets_out_is_lost():
+    """Closing fast, the chamber stands at the relief pressure; the oil the relief lets out,
+    the chamber's flow less what the line takes at relief minus gas pressure, is gone: at rest
+    again, the machine stands lower (its gas at a larger volume, less force)."""
+    params, static, element = element_at()
+    h, area = own(params), params.cylinder.piston_area_m2
+    length = static.cylinder_length_m
+    gas_pa = static.cylinder_force_n / area
+    rate = -1.5
+    pushed = forces(element, length, rate)
+    assert pushed == pytest.approx(np.full(6, area * h.relief_pressure_pa), rel=1e-12)
+    assert element.saturated_steps == 6
+    orifice = h.oil_density_kg_per_m3 / (2 * (h.discharge_coefficient * math.pi / 4
+                                              * h.orifice_diameter_m**2) ** 2)  # fmt: skip
+    line, size = h.line_resistance_pa_s_per_m3, h.relief_pressure_pa - gas_pa
+    through = (-line + np.sqrt(line**2 + 4 * orifice * size)) / (2 * orifice)
+    assert element.vented_m3 == pytest.approx((-area * rate - through) * DT, rel=1e-9)
+    rest = forces(element, length, 0.0)
+    lost = element.vented_m3
+    n = h.polytropic_index
+    gas = static_gas_m3(params)
+    assert rest == pytest.approx(area * gas_pa * (gas / (gas + lost)) ** n, rel=1e-9)
+    assert np.all(rest < static.cylinder_force_n)
+
+
+def test_the_chamber_cavitates_when_the_accumulator_cannot_follow_and_recovers_without_gain():
+    """Opening faster than the accumulator can refill through the orifice, or past the point
+    where its oil runs out, the chamber carries no pressure; closed again slowly to the static
+    length, the vapour has collapsed and the corner holds its static force: no oil gained or
+    lost."""
+    params, static, element = element_at()
+    area = params.cylinder.piston_area_m2
+    length = static.cylinder_length_m.copy()
+    rate = 1.0
+    for _ in range(25):  # 50 mm out at 1 m/s
+        length += rate * DT
+        assert np.all(forces(element, length, rate) == 0.0)
+    back = 0.05  # slowly (closing at 1 m/s would open the relief)
+    for _ in range(round(25 * rate / back)):
+        length -= back * DT
+        forces(element, length, -back)
+    assert length == pytest.approx(static.cylinder_length_m, abs=1e-9)
+    assert forces(element, length, 0.0) == pytest.approx(static.cylinder_force_n, rel=1e-9)
+    assert np.all(element.vented_m3 == 0.0)
+    h = own(params)
+    empty = static.cylinder_length_m + (h.accumulator_volume_m3 - static_gas_m3(params)) / area
+    assert np.all(forces(element_at()[2], empty + 0.01, 0.0) == 0.0)  # past empty: nothing holds
+    assert np.all(forces(element_at()[2], empty - 0.01, 0.0) > 0.0)
+
+
+def test_a_relief_set_under_the_static_pressure_is_refused():
+    with pytest.raises(Exception, match="relief_pressure_pa"):
+        element_at(overrides=("suspension.relief_pressure_pa=5e6",))
