@@ -68,7 +68,9 @@ class StiffElement(suspension.Passive):
     @classmethod
     def build(cls, params, static_length_m, static_force_n, dt_s):
         own = params.suspension
-        stiffer = dataclasses.replace(own, spring_stiffness_n_per_m=2 * own.spring_stiffness_n_per_m)
+        stiffer = dataclasses.replace(
+            own, spring_stiffness_n_per_m=2 * own.spring_stiffness_n_per_m
+        )
         return cls(stiffer, static_length_m, static_force_n, dt_s)
 
 

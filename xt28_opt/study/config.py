@@ -18,14 +18,17 @@ from xt28_opt.optimizer import NsgaSettings
 from xt28_opt.study.evaluation import OBJECTIVE_COLUMNS, ConstraintLimits
 from xt28_sim.run.options import TIRES, RunOptions
 
-PROBLEMS = ("passive", "semi_active_egh", "semi_active_l_egh", "active_egh", "active_l_egh")
+PROBLEMS = ("passive", "semi_active_egh", "semi_active_l_egh", "active_egh", "active_l_egh",
+            "hydropneumatic")  # fmt: skip
 OBJECTIVE_SETS = (("a_v", "nt_n"), ("a_v", "nt_n", "travel"))
 """The objectives a study may minimise: the paper's two, and the suspension's working space."""
-SYSTEMS = {  # the paper's Table 1: a system, the fronts it is verified from (first present)
+SYSTEMS = {  # Table 1: a system, the fronts it is verified from (first present)
     "passive": ("passive",),
     "semi_active": ("semi_active_l_egh", "semi_active_egh"),
     "active": ("active_l_egh", "active_egh"),
+    "hydropneumatic": ("hydropneumatic",),
 }
+"""The seed paper's three systems, and the hydraulic ones beside them."""
 
 
 @dataclass(frozen=True)

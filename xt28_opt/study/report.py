@@ -28,6 +28,7 @@ LABELS = {
     "semi_active_l_egh": "semi-active L-EGH",
     "active_egh": "active EGH",
     "active_l_egh": "active L-EGH",
+    "hydropneumatic": "hydro-pneumatic",
 }
 FIGURE4 = ("passive", "semi_active_l_egh", "active_l_egh")
 SYSTEM_LABELS = {name: kind.label for name, kind in SUSPENSIONS.items()}
@@ -78,13 +79,11 @@ def write_report(result: StudyResult, out: Path | None = None) -> Path:
         )
         if "travel" in result.config.objectives:
             figures.append(_fronts_3d(plt, out / f"fronts3d_{terrain}.png", terrain, fronts))
-        pairs = [
-            p
-            for p in (("semi_active_egh", "semi_active_l_egh"), ("active_egh", "active_l_egh"))
-            if set(p) <= set(fronts)
-        ]
-        if pairs:
-            figures.append(_egh(plt, out / f"egh_vs_legh_{terrain}.png", terrain, fronts, pairs))
+        for name, caption, candidates in PAIRED_FRONTS:
+            pairs = [p for p in candidates if set(p) <= set(fronts)]
+            if pairs:
+                path = out / f"{name}_{terrain}.png"
+                figures.append(_pairs(plt, path, terrain, fronts, pairs, caption))
         figures.append(
             _series(plt, out / f"timeseries_{terrain}.png", terrain, result.verified[terrain])
         )
@@ -222,7 +221,16 @@ def _fronts_3d(plt, path, terrain, fronts):
     return path.name, f"{terrain}: Pareto fronts in a_v, Nt and the stroke used"
 
 
-def _egh(plt, path, terrain, fronts, pairs):
+PAIRED_FRONTS = (
+    ("egh_vs_legh", "EGH against L-EGH (Figure 5)",
+     (("semi_active_egh", "semi_active_l_egh"), ("active_egh", "active_l_egh"))),
+    ("hydraulic_vs_linear", "the hydro-pneumatic suspension against the linear passive one",
+     (("passive", "hydropneumatic"),)),
+)  # fmt: skip
+"""Fronts drawn in pairs: the file's name, its caption, the pairs (each where both ran)."""
+
+
+def _pairs(plt, path, terrain, fronts, pairs, caption):
     fig, axes = plt.subplots(1, len(pairs), figsize=(6 * len(pairs), 4.5), squeeze=False)
     for ax, pair in zip(axes[0], pairs, strict=True):
         for i, name in enumerate(pair):
@@ -231,7 +239,7 @@ def _egh(plt, path, terrain, fronts, pairs):
         ax.grid(alpha=0.3)
         ax.legend()
     _save(plt, fig, path)
-    return path.name, f"{terrain}: EGH against L-EGH (Figure 5)"
+    return path.name, f"{terrain}: {caption}"
 
 
 def _series(plt, path, terrain, verified):

@@ -1,6 +1,7 @@
 # Design variables of the suspensions the study optimises (the seed paper's §2: spring and damper
 # of the passive system; spring, damping range and controller gains of the semi-active one;
-# controller gains, level-controller gains and the parallel spring and damper of the active one).
+# controller gains, level-controller gains and the parallel spring and damper of the active one),
+# and the hydro-pneumatic system of issue 28 (accumulator, precharge, orifice).
 # One value serves all six corners (shared, as the machine's arms are alike).
 #
 # `target` is a machine parameter of xt28_sim/data/xt28.yaml (group.name) or a controller gain
@@ -13,6 +14,14 @@ passive:
   variables:
     - {target: suspension.spring_stiffness_n_per_m, low: 3.0e+5, high: 3.0e+6, scale: log}
     - {target: suspension.damping_n_s_per_m, low: 1.0e+4, high: 3.0e+5, scale: log}
+
+hydropneumatic:
+  suspension: hydropneumatic
+  strategy: none
+  variables:
+    - {target: suspension.accumulator_volume_m3, low: 5.0e-4, high: 1.0e-2, scale: log}
+    - {target: suspension.precharge_ratio, low: 0.25, high: 0.9}
+    - {target: suspension.orifice_diameter_m, low: 4.0e-3, high: 2.0e-2, scale: log}
 
 semi_active_egh:
   suspension: semi_active
