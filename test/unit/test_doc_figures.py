@@ -674,9 +674,40 @@ def ablation() -> list[tuple[str, str]]:
     return out
 
 
+def hydraulic_kinds() -> list[tuple[str, str]]:
+    """docs/validation.md's hydro-pneumatic suspension: its checks and its ride beside the
+    passive one (`bench/hydraulic_kinds.py`)."""
+    doc, figures = "docs/validation.md", results("hydraulic_kinds")
+    statics = figures["statics"]
+
+    def axles(values, fmt: str) -> str:
+        return " / ".join(format(v, fmt) for v in values[::2])
+
+    out = [(doc, f"| {payload} | {axles([k / 1e6 for k in c['stiffness_n_per_m']], '.3f')} | "
+                 f"{100 * c['largest_difference']:.3f} % |")
+           for payload, c in statics["stiffness"].items()]  # fmt: skip
+    for kind, label in (("passive", "passive"), ("hydropneumatic", "hydro-pneumatic")):
+        k = statics[kind]
+        modes = " | ".join(f"{m['measured']:.3f} / {m['analytic']:.3f}" for m in k["modes_hz"])
+        out.append((doc, f"| {label} | {axles(k['sag_mm']['0 t'], '.1f')} | "
+                         f"{axles(k['sag_mm']['14 t'], '.1f')} | {k['payload_margin']:.2f} | "
+                         f"{k['side_slope_roll_deg']:.2f}° | {modes} |"))  # fmt: skip
+    for name, r in figures["ride"].items():
+        terrain, kind = name.split(", ")
+        label = {"track": "test track", "iso8608_F": "class F"}[terrain]
+        out.append((doc, f"| {label}, {kind.replace('hydropneumatic', 'hydro-pneumatic')} | "
+                         f"{r['nt_kn']:.1f} | {r['a_v']:.3f} | {r['a_wx']:.3f} | "
+                         f"{r['a_wy']:.3f} | {r['a_wz']:.3f} | {r['vdv']:.2f} | "
+                         f"{100 * r['actuator_saturation']:.2f} % | "
+                         f"{r['stroke_used_fraction']:.2f} |"))  # fmt: skip
+    out.append((doc, f"(`python bench/hydraulic_kinds.py`, {measured('hydraulic_kinds')['date']})"))
+    return out
+
+
 QUOTES = [*readme(), *usage(), *performance(), *calibration_docs(), *validation(),
           *verification(), *passive_sweep(), *enveloping(), *paper_calibrations(),
-          *calibrated_study(), *hil(), *graph_traffic(), *ablation()]  # fmt: skip
+          *calibrated_study(), *hil(), *graph_traffic(), *ablation(),
+          *hydraulic_kinds()]  # fmt: skip
 
 
 @pytest.mark.parametrize(("doc", "quote"), QUOTES, ids=[f"{d}: {q[:60]}" for d, q in QUOTES])
