@@ -40,6 +40,7 @@ from xt28_sim.model.suspension_kinds import (
     ACTIVE,
     COMMANDED,
     SEMI_ACTIVE,
+    SEMI_ACTIVE_HYDRAULIC,
     SuspensionKind,
     cylinder_capacity_n,
 )
@@ -124,6 +125,12 @@ class SemiActiveRealiser(Realiser):
         return gains.damping_rate_limit_n_s_per_m_per_s
 
 
+class SemiActiveHydraulicRealiser(SemiActiveRealiser):
+    """The damping command as the linear semi-active's: its valve realises it (the plant)."""
+
+    kind = SEMI_ACTIVE_HYDRAULIC
+
+
 class ActiveRealiser(Realiser):
     kind = ACTIVE
 
@@ -136,7 +143,7 @@ class ActiveRealiser(Realiser):
 
 
 REALISERS: dict[SuspensionKind, Realiser] = {
-    r.kind: r for r in (SemiActiveRealiser(), ActiveRealiser())
+    r.kind: r for r in (SemiActiveRealiser(), SemiActiveHydraulicRealiser(), ActiveRealiser())
 }
 """The realiser of each kind that takes commands."""
 

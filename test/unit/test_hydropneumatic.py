@@ -10,7 +10,7 @@ import pytest
 
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
-from xt28_sim.model.suspension_kinds import HYDROPNEUMATIC
+from xt28_sim.model.suspension_kinds import HYDROPNEUMATIC, SEMI_ACTIVE_HYDRAULIC
 from xt28_sim.physics.suspension import make_element
 
 DT = 0.002
@@ -139,3 +139,97 @@ def test_the_chamber_cavitates_when_the_accumulator_cannot_follow_and_recovers_w
 def test_a_relief_set_under_the_static_pressure_is_refused():
     with pytest.raises(Exception, match="relief_pressure_pa"):
         element_at(overrides=("suspension.relief_pressure_pa=5e6",))
+
+
+def test_the_heat_is_the_drop_times_the_flow_and_the_relief_adds_its_own():
+    """Moving steadily, the line and orifice turn (p_chamber - p_gas) Q into heat each step;
+    through the relief, the oil it vents also drops the whole relief pressure to tank."""
+    params, static, element = element_at()
+    area = params.cylinder.piston_area_m2
+    rate = -0.05
+    for _ in range(100):
+        pushed = forces(element, static.cylinder_length_m, rate)
+    heat = np.sum((pushed - static.cylinder_force_n) / area * (-area * rate)) * DT * 100
+    assert element.dissipated_j == pytest.approx(heat, rel=1e-9)
+    before = element.dissipated_j
+    forces(element, static.cylinder_length_m, -1.5)
+    h = own(params)
+    gas_pa = static.cylinder_force_n / area  # nothing vented before this step
+    vented = element.vented_m3
+    through = -area * -1.5 - vented / DT
+    expected = np.sum((h.relief_pressure_pa - gas_pa) * through
+                      + h.relief_pressure_pa * vented / DT) * DT  # fmt: skip
+    assert element.dissipated_j - before == pytest.approx(expected, rel=1e-9)
+
+
+def semi_active_at(overrides: tuple[str, ...] = ()):
+    params = load_params(overrides=list(overrides))
+    static = Geometry(params).static_state()
+    element = make_element(SEMI_ACTIVE_HYDRAULIC, params, static.cylinder_length_m,
+                           static.cylinder_force_n, DT)  # fmt: skip
+    return params, static, element
+
+
+def closed_and_open_damping(params, rate: float) -> tuple[float, float]:
+    """The damping coefficient (N s/m) the circuit gives at this rate with its valve closed
+    (the fixed orifice alone) and fully open: A^2 (R + rho / (2 a^2) |Q|)."""
+    h, v = own(params), params.model("suspension", "semi_active_hydraulic")
+    area = params.cylinder.piston_area_m2
+
+    def a(d):
+        return h.discharge_coefficient * math.pi / 4 * d**2
+
+    def damping(effective):
+        drop = h.oil_density_kg_per_m3 / (2 * effective**2) * abs(area * rate)
+        return area**2 * (h.line_resistance_pa_s_per_m3 + drop)
+
+    fixed = a(h.orifice_diameter_m)
+    return damping(fixed), damping(fixed + a(v.valve_diameter_m))
+
+
+@pytest.mark.parametrize(
+    ("wanted", "gets"),
+    [(50e3, "wanted"), (300e3, "closed"), (5e3, "open")],
+)
+def test_the_valve_gives_the_commanded_damping_as_far_as_its_travel_reaches(wanted, gets):
+    """Moving steadily at 0.1 m/s, the valve settles where the circuit's damping is the command
+    (22-81 kN s/m reach at this flow); above, it closes (the orifice alone), below, it opens."""
+    params, static, element = semi_active_at()
+    rate = -0.1
+    for _ in range(500):
+        forces_ = np.array(element.force(static.cylinder_length_m, np.full(6, rate),
+                                         np.full(6, wanted)))  # fmt: skip
+    closed, opened = closed_and_open_damping(params, rate)
+    assert opened < 50e3 < closed
+    expected = {"wanted": wanted, "closed": closed, "open": opened}[gets]
+    damping = (forces_ - static.cylinder_force_n) / -rate
+    assert damping == pytest.approx(np.full(6, expected), rel=1e-6)
+    if gets != "wanted":
+        assert element.opening == pytest.approx(np.full(6, float(gets == "open")), abs=1e-9)
+
+
+def test_the_valve_follows_with_its_lag_and_rate_limit():
+    """From closed, commanded open: each step moves the opening by the lag's share of the way,
+    never faster than the valve's rate; it gets there."""
+    params, static, element = semi_active_at(("suspension.damper_time_constant_s=0.005",))
+    element.state[2] = 0.0  # the opening row: closed
+    s, v = params.suspension, params.model("suspension", "semi_active_hydraulic")
+    blend = 1 - math.exp(-DT / s.damper_time_constant_s)
+    openings = []
+    for _ in range(100):
+        element.force(static.cylinder_length_m, np.full(6, -0.1), np.full(6, 1.0))
+        openings.append(element.opening[0])
+    steps = np.diff([0.0, *openings])
+    assert steps[0] == pytest.approx(min(blend, v.valve_rate_per_s * DT))
+    assert np.max(steps) <= v.valve_rate_per_s * DT * (1 + 1e-12)
+    assert openings[-1] == pytest.approx(1.0)
+
+
+def test_no_command_keeps_the_last_and_no_flow_keeps_the_opening():
+    _, static, element = semi_active_at()
+    element.force(static.cylinder_length_m, np.full(6, -0.1), np.full(6, 40e3))
+    element.force(static.cylinder_length_m, np.full(6, -0.1), np.full(6, np.nan))
+    assert np.all(element.state[3] == 40e3)
+    opening = element.opening.copy()
+    element.force(static.cylinder_length_m, np.zeros(6), np.full(6, 200e3))
+    assert np.all(element.opening == opening)

@@ -42,11 +42,12 @@ def _file_without(tmp_path: Path, prefix: str) -> Path:
 @pytest.mark.parametrize("name", ["shipped.yaml", "calibrated.yaml"])
 def test_files_of_the_layout_before_schema_versions_load_to_the_same_values(name):
     """Every entry they give loads as the shipped file's; the models added since (the sectioned
-    frames', the hub drive's, the mounted cab's, the suspended seat's, the hydro-pneumatic
-    suspension's) they do not give, and only a run that chooses one needs them."""
+    frames', the hub drive's, the mounted cab's, the suspended seat's, the hydraulic
+    suspensions') they do not give, and only a run that chooses one needs them."""
     old = load_params(OLD / name)
     added = (("frame", "sectioned"), ("drive", "hydrostatic"), ("cab", "mounted"),
-             ("seat", "suspended"), ("suspension", "hydropneumatic"))  # fmt: skip
+             ("seat", "suspended"), ("suspension", "hydropneumatic"),
+             ("suspension", "semi_active_hydraulic"))  # fmt: skip
     later = {f"{group}.{key}" for group, model in added
              for key in SHIPPED.model(group, model).__dataclass_fields__}  # fmt: skip
     assert old.flat() == {k: v for k, v in SHIPPED.flat().items() if k not in later}

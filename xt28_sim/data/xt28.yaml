@@ -83,6 +83,8 @@ suspension:
   oil_density_kg_per_m3: {value: 870.0, status: assumed, source: "hydropneumatic: a mineral hydraulic oil of ISO VG 46"}
   line_resistance_pa_s_per_m3: {value: 9.4e+7, status: assumed, source: "hydropneumatic: Hagen-Poiseuille, 128 mu l / (pi d^4), of a 1.5 m hose of 12.7 mm bore, ISO VG 46 at 40 C (mu 0.040 Pa s)"}
   relief_pressure_pa: {value: 25.0e+6, status: assumed, source: "hydropneumatic: under the cylinder's 28 MPa; twice the static pressure at 14 t (10.8 MPa at the rear)"}
+  valve_diameter_m: {value: 12.0e-3, status: assumed, source: "semi_active_hydraulic: fully open beside the 8.5 mm orifice it takes the drop to a ninth; at 0.1 m/s of cylinder speed the damping then spans 22-81 kN s/m (the line's 14 kN s/m the floor), and the 300 kN s/m of the linear range's top only above 0.43 m/s (a quadratic valve's damping grows with the flow)"}
+  valve_rate_per_s: {value: 20.0, status: assumed, source: "semi_active_hydraulic: a proportional valve's full stroke in 50 ms"}
 
 bump_stop:
   stiffness_n_m_per_rad: {value: 5.0e+6, status: assumed, source: "rubber stop, about 5 MN/m at the wheel"}

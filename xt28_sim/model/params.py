@@ -217,6 +217,18 @@ class HydropneumaticParams:
 
 
 @dataclass(frozen=True)
+class ProportionalValveParams:
+    """The `semi_active_hydraulic` suspension's own parameters: a proportional valve beside the
+    hydro-pneumatic circuit's fixed orifice (whose entries it uses too), its lag the linear
+    semi-active damper's (`damper_time_constant_s`)."""
+
+    valve_diameter_m: float = ranged(5e-4, 0.05)
+    """Fully open, as an orifice of this diameter (and the circuit's discharge coefficient)."""
+    valve_rate_per_s: float = ranged(0.1, 1e4)
+    """The fastest the opening changes: its share of the full stroke per second."""
+
+
+@dataclass(frozen=True)
 class BumpStopParams:
     stiffness_n_m_per_rad: float = ranged(1e3, 1e10)
     damping_n_m_s_per_rad: float = ranged(0.0, 1e8)
@@ -424,7 +436,10 @@ MODEL_GROUPS: dict[str, dict[str, type]] = {
     "drive": {"hydrostatic": HydrostaticDriveParams},
     "cab": {"mounted": MountedCabParams},
     "seat": {"suspended": SuspendedSeatParams},
-    "suspension": {"hydropneumatic": HydropneumaticParams},
+    "suspension": {
+        "hydropneumatic": HydropneumaticParams,
+        "semi_active_hydraulic": ProportionalValveParams,
+    },
 }
 """The parameters a model owns (group -> model name -> its dataclass): in the file among its
 group's entries (`tire.cam_shift`), all or none of them, needed only by a run that chooses the

@@ -39,6 +39,9 @@ class SuspensionKind:
     """It re-sets its preload to the payload (a passive spring cannot)."""
     holds_force = False
     """Its commands can hold a static force (an actuator can, a damper cannot)."""
+    hydraulic = False
+    """Its cylinders are a hydraulic circuit whose power and energy a run reports (the paper's
+    linear elements are not)."""
     command_topic: Topic | None = None
     """Where its commands come (None: it takes none)."""
     command_quantity = ""
@@ -86,7 +89,7 @@ class Hydropneumatic(SuspensionKind):
     its own entries). Charged and precharged at rest for the run's payload, it does not level:
     the machine sags empty or full."""
 
-    name, label = "hydropneumatic", "Hydro-pneumatic"
+    name, label, hydraulic = "hydropneumatic", "Hydro-pneumatic", True
 
 
 class SemiActive(SuspensionKind):
@@ -104,6 +107,15 @@ class SemiActive(SuspensionKind):
     def safe_command(self, params, cylinder):
         low, high = self.command_range(params, cylinder)
         return 0.5 * (low + high)
+
+
+class SemiActiveHydraulic(SemiActive):
+    """The hydro-pneumatic circuit with a proportional valve beside its fixed orifice, set to
+    give the commanded damping coefficient (N s/m, in [c_min, c_max]) at the present flow as far
+    as the valve's travel lets it (the `suspension` group: the circuit's entries and the
+    valve's). Levels, as the semi-active machine does. Safe: the mid damping."""
+
+    name, label, hydraulic = "semi_active_hydraulic", "Semi-active hydraulic", True
 
 
 class Active(SuspensionKind):
@@ -124,9 +136,10 @@ class Active(SuspensionKind):
 
 
 UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE = Unsuspended(), Passive(), SemiActive(), Active()
-HYDROPNEUMATIC = Hydropneumatic()
+HYDROPNEUMATIC, SEMI_ACTIVE_HYDRAULIC = Hydropneumatic(), SemiActiveHydraulic()
 SUSPENSIONS: dict[str, SuspensionKind] = {
-    k.name: k for k in (UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE, HYDROPNEUMATIC)
+    k.name: k
+    for k in (UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE, HYDROPNEUMATIC, SEMI_ACTIVE_HYDRAULIC)
 }
 KINDS = tuple(SUSPENSIONS)
 """Every kind's name (command-line choices)."""

@@ -399,6 +399,14 @@ class XT28Plant:
         """Corner-steps with a cylinder at its push or pull capacity (an actuator limit)."""
         return 0 if self.cylinders is None else self.cylinders.element.saturated_steps
 
+    @property
+    def hydraulic_energy(self) -> np.ndarray | None:
+        """A hydraulic suspension's energy so far (`suspension.DISSIPATED_J`, `SUPPLIED_J`,
+        `SUPPLY_PEAK_W`); None for the linear elements."""
+        if self.cylinders is None or not self.suspension_kind.hydraulic:
+            return None
+        return self.cylinders.element.data.energy.copy()
+
     def _show_terrain(self, max_points: int = 4000) -> None:
         """The ground under each side's wheels as a visual strip for the viewer (no collision:
         the tyres are ours)."""

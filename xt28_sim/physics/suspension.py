@@ -35,12 +35,18 @@ import numpy as np
 from xt28_common.errors import InputError
 from xt28_sim.model.compiled import compiled, seam
 from xt28_sim.model.geometry import StaticState
-from xt28_sim.model.params import HydropneumaticParams, MachineParams, SuspensionParams
+from xt28_sim.model.params import (
+    HydropneumaticParams,
+    MachineParams,
+    ProportionalValveParams,
+    SuspensionParams,
+)
 from xt28_sim.model.suspension_kinds import (
     ACTIVE,
     HYDROPNEUMATIC,
     PASSIVE,
     SEMI_ACTIVE,
+    SEMI_ACTIVE_HYDRAULIC,
     SuspensionKind,
     cylinder_capacity_n,
 )
@@ -48,9 +54,9 @@ from xt28_sim.model.suspension_kinds import (
 
 class LawData(NamedTuple):
     """An element's arrays: its static lengths and forces, its law's parameters (a NamedTuple of
-    the law's own, spring stiffness first), state rows, the damper's force of the last step (N)
-    and the corner-steps at the cylinder's capacity so far (one count). Each element has its
-    own subclass: the law is chosen by it."""
+    the law's own, spring stiffness first), state rows, the damper's force of the last step (N),
+    the corner-steps at the cylinder's capacity so far (one count) and, for a hydraulic one, its
+    energy. Each element has its own subclass: the law is chosen by it."""
 
     l0: np.ndarray
     f0: np.ndarray
@@ -58,6 +64,8 @@ class LawData(NamedTuple):
     state: np.ndarray
     damper: np.ndarray
     saturated: np.ndarray
+    energy: np.ndarray
+    """A hydraulic element's energy so far (`DISSIPATED_J`, `SUPPLIED_J`, `SUPPLY_PEAK_W`)."""
 
 
 def suspension_law(data, length, rate, command, force):
@@ -91,6 +99,7 @@ class SuspensionElement:
             np.zeros((max(state_rows, 1), corners)),
             np.zeros(corners),
             np.zeros(1, dtype=np.int64),
+            np.zeros(3),
         )
         self.l0, self.f0, self.params, self.state = self.data[:4]
         self.damper_force_n = self.data.damper
@@ -129,11 +138,11 @@ class SuspensionElement:
 
 
 @compiled
-def _held(state, command):
-    """The new command where one is given, the previous (state[1]) where it is NaN."""
+def _held(held, command):
+    """The new command where one is given, the previous (held) where it is NaN."""
     for i in range(command.shape[0]):
         if not np.isnan(command[i]):
-            state[1, i] = command[i]
+            held[i] = command[i]
 
 
 @compiled
@@ -181,7 +190,7 @@ def semi_active_law(d, length, rate, command, force):
     k, low, high, blend = (p.stiffness_n_per_m, p.damping_min_n_s_per_m, p.damping_max_n_s_per_m,
                            p.blend)  # fmt: skip
     state = d.state
-    _held(state, command)
+    _held(state[1], command)
     for i in range(force.shape[0]):
         c = state[0, i]
         c = c + (min(max(state[1, i], low), high) - c) * blend
@@ -211,7 +220,7 @@ def active_law(d, length, rate, command, force):
     p, state = d.params, d.state
     k, c, blend, step = p.stiffness_n_per_m, p.damping_n_s_per_m, p.blend, p.step_n
     push, pull = p.push_n, p.pull_n
-    _held(state, command)
+    _held(state[1], command)
     saturated = 0
     for i in range(force.shape[0]):
         a = state[0, i]
@@ -236,8 +245,10 @@ class HydropneumaticParamsOfLaw(NamedTuple):
     precharge_pa: np.ndarray
     polytropic_index: float
     line_pa_s_per_m3: float
-    orifice_pa_s2_per_m6: float
-    """The orifice's pressure drop per flow squared: rho / (2 (Cd A)^2)."""
+    orifice_m2: float
+    """The fixed orifice's effective area, Cd A."""
+    half_density_kg_per_m3: float
+    """rho / 2: an orifice of effective area a drops rho / (2 a^2) per flow squared."""
     relief_pa: float
     dt_s: float
 
@@ -246,9 +257,12 @@ class HydropneumaticLaw(LawData):
     __slots__ = ()
 
 
-VENTED, VOID = 0, 1
-"""The hydro-pneumatic state's rows: the oil each corner's relief valve let out to tank so far,
-and the vapour in its chamber (m^3)."""
+VENTED, VOID, OPENING, HELD = 0, 1, 2, 3
+"""The hydraulic circuits' state rows: the oil each corner's relief valve let out to tank so
+far, the vapour in its chamber (m^3); a semi-active one's valve opening and held command."""
+DISSIPATED_J, SUPPLIED_J, SUPPLY_PEAK_W = 0, 1, 2
+"""What a hydraulic element's `energy` holds: the energy its orifices, valves and line turned
+to heat so far, what its supply gave, and the supply's peak power."""
 
 
 @compiled
@@ -261,43 +275,101 @@ def _line_flow(drop, line, orifice):
 
 
 @compiled
+def _circuit(d, p, i, length, rate, orifice):
+    """Corner i's cylinder force from its piston chamber's pressure, through a line and an
+    orifice (pressure drop per flow squared `orifice`) to its accumulator.
+
+    Its oil is the accumulator's complement: the gas volume follows the stroke, the oil vented
+    and the chamber's vapour. The pressure is the gas's plus the line's and orifice's drop at
+    the chamber's flow, capped by the relief valve (the oil it lets out is lost); where it would
+    fall below tank's, or the accumulator is empty, the chamber cavitates: no pressure, its
+    vapour filled by the accumulator's oil and collapsed as the cylinder closes. The power the
+    line, orifice and relief turn to heat goes into the element's energy; the relief's steps
+    into its count. p: the circuit's parameters (`HydropneumaticParamsOfLaw`)."""
+    state = d.state
+    area, full, line = p.area_m2, p.accumulator_volume_m3, p.line_pa_s_per_m3
+    gas = p.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i] - state[VOID, i]
+    if gas > full:  # the accumulator has emptied: the chamber's oil parts
+        state[VOID, i] += gas - full
+        gas = full
+    gas_pa = p.precharge_pa[i] * (full / max(gas, 1e-6 * full)) ** p.polytropic_index
+    flow = -area * rate[i]  # out of the chamber
+    chamber = gas_pa + line * flow + orifice * flow * abs(flow)
+    heat = (chamber - gas_pa) * flow
+    if state[VOID, i] > 0.0 or chamber < 0.0:
+        through = _line_flow(-gas_pa, line, orifice) if gas < full else 0.0
+        state[VOID, i] = max(state[VOID, i] + (through - flow) * p.dt_s, 0.0)
+        chamber = 0.0
+        heat = -gas_pa * through
+    elif chamber > p.relief_pa:
+        chamber = p.relief_pa
+        through = _line_flow(chamber - gas_pa, line, orifice)
+        state[VENTED, i] += (flow - through) * p.dt_s
+        d.saturated[0] += 1
+        heat = (chamber - gas_pa) * through + chamber * (flow - through)
+    d.energy[DISSIPATED_J] += heat * p.dt_s
+    d.damper[i] = area * (chamber - gas_pa)
+    return area * chamber
+
+
+@compiled
 def hydropneumatic_law(d, length, rate, command, force):
-    """The piston chamber's pressure on the full piston. Its oil is the accumulator's
-    complement: the gas volume follows the stroke, the oil vented and the chamber's vapour.
-    The pressure is the gas's plus the line's and orifice's drop at the chamber's flow, capped by
-    the relief valve (the oil it lets out is lost); where it would fall below tank's, or the
-    accumulator is empty, the chamber cavitates: no pressure, its vapour filled by the
-    accumulator's oil and collapsed as the cylinder closes."""
-    p, state = d.params, d.state
-    area, full, line, orifice = (p.area_m2, p.accumulator_volume_m3, p.line_pa_s_per_m3,
-                                 p.orifice_pa_s2_per_m6)  # fmt: skip
-    relieved = 0
+    """The circuit through its fixed orifice."""
+    p = d.params
+    orifice = p.half_density_kg_per_m3 / p.orifice_m2**2
     for i in range(force.shape[0]):
-        gas = p.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i] - state[VOID, i]
-        if gas > full:  # the accumulator has emptied: the chamber's oil parts
-            state[VOID, i] += gas - full
-            gas = full
-        gas_pa = p.precharge_pa[i] * (full / max(gas, 1e-6 * full)) ** p.polytropic_index
-        flow = -area * rate[i]  # out of the chamber
-        chamber = gas_pa + line * flow + orifice * flow * abs(flow)
-        if state[VOID, i] > 0.0 or chamber < 0.0:
-            through = _line_flow(-gas_pa, line, orifice) if gas < full else 0.0
-            state[VOID, i] = max(state[VOID, i] + (through - flow) * p.dt_s, 0.0)
-            chamber = 0.0
-        elif chamber > p.relief_pa:
-            chamber = p.relief_pa
-            through = _line_flow(chamber - gas_pa, line, orifice)
-            state[VENTED, i] += (flow - through) * p.dt_s
-            relieved += 1
-        force[i] = area * chamber
-        d.damper[i] = area * (chamber - gas_pa)
-    d.saturated[0] += relieved
+        force[i] = _circuit(d, p, i, length, rate, orifice)
+
+
+class SemiActiveHydraulicParamsOfLaw(NamedTuple):
+    circuit: HydropneumaticParamsOfLaw
+    valve_m2: float
+    """The proportional valve's effective area fully open, beside the fixed orifice."""
+    blend: float
+    """The valve's lag: its share of the way to the opening it is set to per step."""
+    step: float
+    """The largest change of its opening per step."""
+    damping_min_n_s_per_m: float
+    damping_max_n_s_per_m: float
+
+
+class SemiActiveHydraulicLaw(LawData):
+    __slots__ = ()
+
+
+@compiled
+def semi_active_hydraulic_law(d, length, rate, command, force):
+    """The circuit through its fixed orifice and a proportional valve beside it: the valve set
+    to the opening that gives the held command (a damping coefficient, clipped to its range) at
+    the chamber's present flow, as far as fully closed (the orifice alone) and fully open reach,
+    and following it with a lag and a rate limit."""
+    p, state = d.params, d.state
+    circuit = p.circuit
+    area = circuit.area_m2
+    _held(state[HELD], command)
+    for i in range(force.shape[0]):
+        flow = abs(area * rate[i])
+        c = min(max(state[HELD, i], p.damping_min_n_s_per_m), p.damping_max_n_s_per_m)
+        want = state[OPENING, i]  # at no flow any opening gives no force: hold it
+        if flow > 1e-9:
+            per_flow = c / area**2 - circuit.line_pa_s_per_m3  # the orifices' drop per flow
+            if per_flow <= 0.0:
+                want = 1.0
+            else:
+                opened = math.sqrt(circuit.half_density_kg_per_m3 * flow / per_flow)
+                want = min(max((opened - circuit.orifice_m2) / p.valve_m2, 0.0), 1.0)
+        opening = state[OPENING, i]
+        opening += min(max((want - opening) * p.blend, -p.step), p.step)
+        state[OPENING, i] = opening
+        orifice = circuit.half_density_kg_per_m3 / (circuit.orifice_m2 + opening * p.valve_m2) ** 2
+        force[i] = _circuit(d, circuit, i, length, rate, orifice)
 
 
 LAWS[PassiveLaw] = passive_law
 LAWS[SemiActiveLaw] = semi_active_law
 LAWS[ActiveLaw] = active_law
 LAWS[HydropneumaticLaw] = hydropneumatic_law
+LAWS[SemiActiveHydraulicLaw] = semi_active_hydraulic_law
 
 
 class Passive(SuspensionElement):
@@ -356,53 +428,74 @@ class Active(SuspensionElement):
         return self.state[0]
 
 
+def _circuit_values(params: HydropneumaticParams, area_m2: float, static_force_n,
+                    dt_s: float) -> tuple:  # fmt: skip
+    """The hydraulic circuit's law parameters (`HydropneumaticParamsOfLaw`'s fields), each
+    corner's oil charged so that it stands at its static length (its gas at the static pressure
+    F0 / A), its accumulator precharged to a share of that pressure."""
+    p = params
+    static_pa = np.asarray(static_force_n, dtype=float) / area_m2
+    if np.any(static_pa <= 0.0):
+        raise InputError("a hydro-pneumatic cylinder cannot pull: a static force is not a push")
+    if p.relief_pressure_pa <= static_pa.max():
+        raise InputError(
+            f"suspension.relief_pressure_pa {p.relief_pressure_pa:.4g} Pa is not above the "
+            f"static pressure {static_pa.max():.4g} Pa"
+        )
+    n = p.polytropic_index
+    gas = p.accumulator_volume_m3 * p.precharge_ratio ** (1.0 / n)
+    return (n * static_pa * area_m2**2 / gas, float(area_m2), float(gas),
+            float(p.accumulator_volume_m3), p.precharge_ratio * static_pa, float(n),
+            float(p.line_resistance_pa_s_per_m3), effective_area_m2(p, p.orifice_diameter_m),
+            0.5 * p.oil_density_kg_per_m3, float(p.relief_pressure_pa), float(dt_s))  # fmt: skip
+
+
+def effective_area_m2(params: HydropneumaticParams, diameter_m: float) -> float:
+    """An orifice's effective area, Cd pi d^2 / 4."""
+    return float(params.discharge_coefficient * math.pi / 4.0 * diameter_m**2)
+
+
 class Hydropneumatic(SuspensionElement):
-    """Each corner's oil charged so that it stands at its static length (its gas at the static
-    pressure F0 / A), its accumulator precharged to a share of that pressure."""
+    """The hydraulic circuit through its fixed orifice (`_circuit_values`)."""
 
     kind = HYDROPNEUMATIC
     Data = HydropneumaticLaw
 
     def __init__(self, params: HydropneumaticParams, area_m2: float, static_length_m,
                  static_force_n, dt_s: float) -> None:  # fmt: skip
-        p = params
-        static_pa = np.asarray(static_force_n, dtype=float) / area_m2
-        if np.any(static_pa <= 0.0):
-            raise InputError("a hydro-pneumatic cylinder cannot pull: a static force is not a push")
-        if p.relief_pressure_pa <= static_pa.max():
-            raise InputError(
-                f"suspension.relief_pressure_pa {p.relief_pressure_pa:.4g} Pa is not above the "
-                f"static pressure {static_pa.max():.4g} Pa"
-            )
-        n = p.polytropic_index
-        gas = p.accumulator_volume_m3 * p.precharge_ratio ** (1.0 / n)
-        orifice_m2 = p.discharge_coefficient * math.pi / 4.0 * p.orifice_diameter_m**2
-        law = HydropneumaticParamsOfLaw(
-            n * static_pa * area_m2**2 / gas, float(area_m2), float(gas),
-            float(p.accumulator_volume_m3), p.precharge_ratio * static_pa, float(n),
-            float(p.line_resistance_pa_s_per_m3), p.oil_density_kg_per_m3 / (2.0 * orifice_m2**2),
-            float(p.relief_pressure_pa), float(dt_s))  # fmt: skip
-        super().__init__(p, static_length_m, static_force_n, law, 2)
+        law = HydropneumaticParamsOfLaw(*_circuit_values(params, area_m2, static_force_n, dt_s))
+        super().__init__(params, static_length_m, static_force_n, law, 2)
 
     @classmethod
     def build(cls, params, static_length_m, static_force_n, dt_s) -> Hydropneumatic:
-        return cls(params.model("suspension", cls.kind.name), params.cylinder.piston_area_m2,
-                   static_length_m, static_force_n, dt_s)  # fmt: skip
+        return cls(params.model("suspension", HYDROPNEUMATIC.name),
+                   params.cylinder.piston_area_m2, static_length_m, static_force_n,
+                   dt_s)  # fmt: skip
+
+    @property
+    def circuit(self) -> HydropneumaticParamsOfLaw:
+        """The circuit's law parameters."""
+        return self.params
 
     @property
     def k(self) -> np.ndarray:
         """Each corner's gas spring linearised at its static state (N/m)."""
-        return self.params.stiffness_n_per_m
+        return self.circuit.stiffness_n_per_m
 
     @property
     def vented_m3(self) -> np.ndarray:
         """The oil each corner's relief valve has let out to tank."""
         return self.state[VENTED]
 
+    @property
+    def dissipated_j(self) -> float:
+        """The energy the line, orifices and valves have turned to heat so far."""
+        return float(self.data.energy[DISSIPATED_J])
+
     def springs(self, length_m) -> np.ndarray:
         """The gas's force at rest at these lengths with the oil the corners hold now (none
         where the accumulator is empty)."""
-        p = self.params
+        p = self.circuit
         gas = p.static_gas_m3 + p.area_m2 * (np.asarray(length_m, dtype=float) - self.l0)
         gas = gas + self.state[VENTED]
         held = gas < p.accumulator_volume_m3
@@ -411,8 +504,47 @@ class Hydropneumatic(SuspensionElement):
         return np.where(held, p.area_m2 * pressure, 0.0)
 
 
+class SemiActiveHydraulic(Hydropneumatic):
+    """The hydraulic circuit with a proportional valve beside its fixed orifice; the damping
+    command's range and the valve's lag are the linear semi-active's (`suspension` group)."""
+
+    kind = SEMI_ACTIVE_HYDRAULIC
+    Data = SemiActiveHydraulicLaw
+
+    def __init__(self, circuit: HydropneumaticParams, valve: ProportionalValveParams,
+                 damping: SuspensionParams, area_m2: float, static_length_m, static_force_n,
+                 dt_s: float) -> None:  # fmt: skip
+        if damping.damping_min_n_s_per_m > damping.damping_max_n_s_per_m:
+            raise InputError("suspension.damping_min_n_s_per_m exceeds damping_max_n_s_per_m")
+        law = SemiActiveHydraulicParamsOfLaw(
+            HydropneumaticParamsOfLaw(*_circuit_values(circuit, area_m2, static_force_n, dt_s)),
+            effective_area_m2(circuit, valve.valve_diameter_m),
+            1.0 - math.exp(-dt_s / damping.damper_time_constant_s), valve.valve_rate_per_s * dt_s,
+            float(damping.damping_min_n_s_per_m), float(damping.damping_max_n_s_per_m))  # fmt: skip
+        SuspensionElement.__init__(self, circuit, static_length_m, static_force_n, law, 4)
+        self.state[OPENING] = 0.5
+        self.state[HELD] = min(max(damping.damping_n_s_per_m, damping.damping_min_n_s_per_m),
+                               damping.damping_max_n_s_per_m)  # fmt: skip
+
+    @classmethod
+    def build(cls, params, static_length_m, static_force_n, dt_s) -> SemiActiveHydraulic:
+        return cls(params.model("suspension", HYDROPNEUMATIC.name),
+                   params.model("suspension", cls.kind.name), params.suspension,
+                   params.cylinder.piston_area_m2, static_length_m, static_force_n,
+                   dt_s)  # fmt: skip
+
+    @property
+    def circuit(self) -> HydropneumaticParamsOfLaw:
+        return self.params.circuit
+
+    @property
+    def opening(self) -> np.ndarray:
+        """Each corner's valve opening (0 closed: the fixed orifice alone; 1 fully open)."""
+        return self.state[OPENING]
+
+
 ELEMENTS: dict[SuspensionKind, type[SuspensionElement]] = {
-    e.kind: e for e in (Passive, SemiActive, Active, Hydropneumatic)
+    e.kind: e for e in (Passive, SemiActive, Active, Hydropneumatic, SemiActiveHydraulic)
 }
 """The element of each suspended kind."""
 

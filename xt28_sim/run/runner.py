@@ -234,6 +234,9 @@ class RunResult:
     stroke_used_fraction: float = 0.0
     """Largest share of the cylinder stroke left at rest on either side (towards fully closed
     or fully extended) that any corner used: 1 at a bump stop."""
+    hydraulics: dict[str, float | None] | None = None
+    """A hydraulic suspension's power and energy over the run (`hydraulic_figures`); None for
+    the linear elements."""
     report: dict[str, Any]
     """The xt28_metrics report (null metrics if the run ended too early for them)."""
     static_wheel_load_n: np.ndarray
@@ -246,6 +249,23 @@ class RunResult:
         end = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
                if f.name not in NOT_RECORDED}  # fmt: skip
         return self.report | end | {"status": self.status.value}
+
+
+def hydraulic_figures(energy: np.ndarray | None, time_s: float,
+                      speed_m_s: float) -> dict[str, float | None] | None:  # fmt: skip
+    """The supply's mean and peak power (W) and its energy per 100 m at the set speed (kJ; None
+    standing still), and the mean power the circuits turned to heat (W), from a hydraulic
+    element's energy (None: not hydraulic)."""
+    if energy is None:
+        return None
+    dissipated, supplied, peak = (float(v) for v in energy)
+    travel_m = speed_m_s * time_s
+    return {
+        "supply_power_mean_w": supplied / time_s if time_s else 0.0,
+        "supply_power_peak_w": peak,
+        "supply_energy_per_100m_kj": supplied / travel_m * 100.0 / 1e3 if travel_m else None,
+        "dissipated_power_mean_w": dissipated / time_s if time_s else 0.0,
+    }
 
 
 NOT_RECORDED = ("report", "static_wheel_load_n", "timeseries")
@@ -447,6 +467,9 @@ class RunSession:
             peak_arm_travel_rad=self._travel.peak_rad,
             rms_arm_travel_rad=self._travel.rms_rad,
             stroke_used_fraction=self._travel.stroke_used,
+            hydraulics=hydraulic_figures(
+                self.plant.hydraulic_energy, self.step_index * self.dt, self.config.speed_m_s
+            ),
             timeseries=self._timeseries.arrays() if self._timeseries is not None else None,
         )
 

@@ -1,0 +1,36 @@
+"""The hydraulic suspensions in whole runs: they finish on the track, the semi-active one under
+the paper's controllers unchanged (their damping commands through its valve), and each reports
+its circuits' power and energy."""
+
+import pytest
+
+from xt28_control.controller import SuspensionController
+from xt28_sim.model.params import load_params
+from xt28_sim.run.runner import RunConfig, Simulator
+from xt28_sim.terrain.test_track import load_test_track
+
+PARAMS = load_params()
+
+
+def run(suspension: str, controller=None):
+    config = RunConfig(PARAMS, load_test_track(), 0.5, 8.0, suspension, controller=controller)
+    return Simulator().run(config).record()
+
+
+@pytest.mark.parametrize("strategy", [None, "egh", "l_egh"])
+def test_the_semi_active_hydraulic_machine_rides_under_the_papers_controllers(strategy):
+    controller = None if strategy is None else SuspensionController(strategy)
+    report = run("semi_active_hydraulic", controller)
+    assert report["status"] == "finished"
+    h = report["hydraulics"]
+    assert h["dissipated_power_mean_w"] > 0.0
+    assert h["supply_power_mean_w"] == 0.0 and h["supply_energy_per_100m_kj"] == 0.0
+    if strategy is not None:  # the commands act: a ride other than the uncommanded one
+        assert report["a_v"] != pytest.approx(run("semi_active_hydraulic")["a_v"], rel=1e-3)
+
+
+def test_a_hydropneumatic_run_reports_its_heat_and_a_linear_one_none():
+    report = run("hydropneumatic")
+    assert report["status"] == "finished"
+    assert report["hydraulics"]["dissipated_power_mean_w"] > 0.0
+    assert run("passive")["hydraulics"] is None
