@@ -1,5 +1,5 @@
 """Suspension elements in the pendulum-arm cylinders (one per corner): unsuspended, passive,
-semi-active, active, hydro-pneumatic.
+semi-active, active (the seed paper's linear elements), hydro-pneumatic, semi-active hydraulic.
 
 Each element turns cylinder length L, rate dL/dt and the controller's command into the force it
 really applies along the cylinder (push > 0, which lowers the wheel), keeping whatever internal
@@ -18,6 +18,10 @@ height: F_spring = F0 + k (L0 - L), with L0, F0 of the static state.
   annulus to tank: the gas's polytropic pressure plus the line's laminar and the orifice's
   quadratic drop at the chamber's flow, capped by a relief valve (its oil lost to tank), none
   where the chamber cavitates. Command ignored.
+- `semi_active_hydraulic`: that circuit with a proportional valve beside its orifice, set to the
+  opening that gives the commanded damping coefficient at the chamber's present flow, as far as
+  its travel reaches, with a lag and a rate limit. Command: damping coefficient, N s/m (NaN
+  keeps the last).
 
 Each element's law is a compiled kernel (`xt28_sim.model.compiled`) on its `data` (a `LawData`
 of the element's own class, registered in `LAWS`), called from compiled code as
@@ -54,9 +58,9 @@ from xt28_sim.model.suspension_kinds import (
 
 class LawData(NamedTuple):
     """An element's arrays: its static lengths and forces, its law's parameters (a NamedTuple of
-    the law's own, spring stiffness first), state rows, the damper's force of the last step (N),
-    the corner-steps at the cylinder's capacity so far (one count) and, for a hydraulic one, its
-    energy. Each element has its own subclass: the law is chosen by it."""
+    the law's own; a linear law's spring stiffness first), state rows, the damper's force of the
+    last step (N), the corner-steps at the cylinder's capacity so far (one count) and, for a
+    hydraulic one, its energy. Each element has its own subclass: the law is chosen by it."""
 
     l0: np.ndarray
     f0: np.ndarray
