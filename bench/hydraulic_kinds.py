@@ -1,14 +1,16 @@
-"""The hydraulic suspension kinds beside the paper's linear ones: their checks against the hand
-formulas and what they ride like on the study's terrains.
+"""The hydraulic suspension kinds beside the paper's linear ones: the hydro-pneumatic circuit's
+checks against the hand formulas, and what each kind rides like on the study's terrains.
 
 - The gas spring: the linearised stiffness n p A^2 / V at 0, 10 and 14 t of payload against the
   central difference (+-1 mm) of the force the element applies; the sag empty and full (each
   corner's cylinder length at rest, against the design's), beside the linear passive spring's;
   the study's payload margin and 10 degree side-slope roll of both; the heave and pitch modes
   against the linearised estimate (the drop test's rig).
-- The ride: the study's track and class F runs (its run conditions, its default designs) of the
-  passive and the hydro-pneumatic machine: a_v, a_w per axis, VDV, Nt, the share of
-  corner-steps with the relief valve open, the stroke used, bump-stop contacts.
+- The ride: the study's track and class F runs (its run conditions, the machine file's
+  designs) of each of the paper's linear kinds beside its hydraulic one, the commanded ones under
+  L-EGH at its default gains: a_v, a_w per axis, VDV, Nt, the share of corner-steps at a limit
+  (the relief open; for the servo valves also a command past the pressures, a valve fully
+  open, the pump's flow shared), the stroke used, bump-stop contacts and the hydraulic power.
 Run: `python bench/hydraulic_kinds.py [--record]` (writes docs/measured/hydraulic_kinds.json).
 """
 
@@ -21,6 +23,7 @@ import math
 import numpy as np
 from measured import add_record_option, record
 
+from xt28_control.controller import SuspensionController
 from xt28_metrics.report import a_w_by_direction
 from xt28_opt.metric_columns import TARGET_METRICS
 from xt28_opt.study.config import preset
@@ -77,21 +80,37 @@ def statics() -> dict:
     return out
 
 
+RIDES = (
+    ("passive", None),
+    ("hydropneumatic", None),
+    ("semi_active", "l_egh"),
+    ("semi_active_hydraulic", "l_egh"),
+    ("active", "l_egh"),
+    ("active_hydraulic", "l_egh"),
+)
+"""Each linear kind beside its hydraulic one, the commanded ones under L-EGH (default gains)."""
+
+
 def ride() -> dict:
     study = preset("full")
     out: dict = {}
     for terrain, options in study.terrains.items():
-        for kind in KINDS:
-            config, _ = dataclasses.replace(options, suspension=kind.name).build(record=False)
+        for kind, strategy in RIDES:
+            controller = None if strategy is None else SuspensionController(strategy)
+            config, _ = dataclasses.replace(options, suspension=kind).build(
+                record=False, controller=controller)  # fmt: skip
             report = Simulator().run(config).record()
             a_w = a_w_by_direction(report)
             row = {metric: TARGET_METRICS[metric].of(report) for metric in RIDE_METRICS}
             row |= {f"a_w{axis}": a_w[axis] for axis in "xyz"}
             row |= {key: report[key] for key in ("actuator_saturation", "stroke_used_fraction",
-                                                  "bump_stop_contacts")}  # fmt: skip
-            out[f"{terrain}, {kind.name}"] = row
-            print(f"{terrain:10s} {kind.name:15s} " + "  ".join(
-                f"{k} {v:.4g}" for k, v in row.items()), flush=True)  # fmt: skip
+                                                  "bump_stop_contacts", "hydraulics")}  # fmt: skip
+            out[f"{terrain}, {kind}"] = row
+            print(
+                f"{terrain:10s} {kind:22s} "
+                + "  ".join(f"{k} {v:.4g}" for k, v in row.items() if isinstance(v, float)),
+                flush=True,
+            )
     return out
 
 

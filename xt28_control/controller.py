@@ -38,6 +38,7 @@ from xt28_sim.model.params import MachineParams
 from xt28_sim.model.signals import ARM_RATES, SensorReadings, corner_readings
 from xt28_sim.model.suspension_kinds import (
     ACTIVE,
+    ACTIVE_HYDRAULIC,
     COMMANDED,
     SEMI_ACTIVE,
     SEMI_ACTIVE_HYDRAULIC,
@@ -142,8 +143,20 @@ class ActiveRealiser(Realiser):
         return gains.force_rate_limit_n_per_s
 
 
+class ActiveHydraulicRealiser(ActiveRealiser):
+    """The force command as the linear actuator's: its servo valves realise it (the plant)."""
+
+    kind = ACTIVE_HYDRAULIC
+
+
 REALISERS: dict[SuspensionKind, Realiser] = {
-    r.kind: r for r in (SemiActiveRealiser(), SemiActiveHydraulicRealiser(), ActiveRealiser())
+    r.kind: r
+    for r in (
+        SemiActiveRealiser(),
+        SemiActiveHydraulicRealiser(),
+        ActiveRealiser(),
+        ActiveHydraulicRealiser(),
+    )
 }
 """The realiser of each kind that takes commands."""
 

@@ -34,3 +34,20 @@ def test_a_hydropneumatic_run_reports_its_heat_and_a_linear_one_none():
     assert report["status"] == "finished"
     assert report["hydraulics"]["dissipated_power_mean_w"] > 0.0
     assert run("passive")["hydraulics"] is None
+
+
+@pytest.mark.parametrize("strategy", ["egh", "l_egh"])
+def test_the_active_hydraulic_machine_rides_under_the_papers_controllers_and_costs_power(strategy):
+    """Its force commands through the servo valves: the supply gives power, up to the pump's
+    (pressure times flow), and the energy per 100 m follows from the mean at the set speed."""
+    report = run("active_hydraulic", SuspensionController(strategy))
+    assert report["status"] == "finished"
+    h = report["hydraulics"]
+    servo = PARAMS.model("suspension", "active_hydraulic")
+    assert 0.0 < h["supply_power_mean_w"] <= h["supply_power_peak_w"]
+    assert h["supply_power_peak_w"] <= servo.supply_pressure_pa * servo.pump_flow_m3_per_s * (
+        1 + 1e-12
+    )
+    per_100m = h["supply_power_mean_w"] / 0.5 * 100.0 / 1e3
+    assert h["supply_energy_per_100m_kj"] == pytest.approx(per_100m, rel=1e-12)
+    assert report["a_v"] != pytest.approx(run("active_hydraulic")["a_v"], rel=1e-3)

@@ -10,8 +10,8 @@ import pytest
 
 from xt28_sim.model.geometry import Geometry
 from xt28_sim.model.params import load_params
-from xt28_sim.model.suspension_kinds import HYDROPNEUMATIC, SEMI_ACTIVE_HYDRAULIC
-from xt28_sim.physics.suspension import make_element
+from xt28_sim.model.suspension_kinds import ACTIVE_HYDRAULIC, HYDROPNEUMATIC, SEMI_ACTIVE_HYDRAULIC
+from xt28_sim.physics.suspension import HELD, OPENING, SUPPLY_PEAK_W, make_element
 
 DT = 0.002
 HOLD = np.full(6, np.nan)
@@ -212,7 +212,7 @@ def test_the_valve_follows_with_its_lag_and_rate_limit():
     """From closed, commanded open: each step moves the opening by the lag's share of the way,
     never faster than the valve's rate; it gets there."""
     params, static, element = semi_active_at(("suspension.damper_time_constant_s=0.005",))
-    element.state[2] = 0.0  # the opening row: closed
+    element.state[OPENING] = 0.0  # closed
     s, v = params.suspension, params.model("suspension", "semi_active_hydraulic")
     blend = 1 - math.exp(-DT / s.damper_time_constant_s)
     openings = []
@@ -229,7 +229,74 @@ def test_no_command_keeps_the_last_and_no_flow_keeps_the_opening():
     _, static, element = semi_active_at()
     element.force(static.cylinder_length_m, np.full(6, -0.1), np.full(6, 40e3))
     element.force(static.cylinder_length_m, np.full(6, -0.1), np.full(6, np.nan))
-    assert np.all(element.state[3] == 40e3)
+    assert np.all(element.state[HELD] == 40e3)
     opening = element.opening.copy()
     element.force(static.cylinder_length_m, np.zeros(6), np.full(6, 200e3))
     assert np.all(element.opening == opening)
+
+
+def active_at(overrides: tuple[str, ...] = ()):
+    params = load_params(overrides=list(overrides))
+    static = Geometry(params).static_state()
+    element = make_element(ACTIVE_HYDRAULIC, params, static.cylinder_length_m,
+                           static.cylinder_force_n, DT)  # fmt: skip
+    return params, static, element
+
+
+BIG_SUPPLY = ("suspension.pump_flow_m3_per_s=0.1", "suspension.valve_rated_flow_m3_per_s=0.05")
+
+
+def test_an_uncommanded_servo_valve_moves_no_oil():
+    _, static, element = active_at()
+    for _ in range(50):
+        held = forces(element, static.cylinder_length_m, 0.0)
+    assert held == pytest.approx(static.cylinder_force_n, rel=1e-12)
+    assert np.all(element.injected_m3 == 0.0) and element.supplied_j == 0.0
+
+
+def test_the_force_loop_asks_for_the_oil_that_closes_the_error_in_its_time_constant():
+    """With flow to spare, each step puts in (V - V*) dt / tau, V* the gas volume at the
+    commanded force: the gas volume closes on V* geometrically, and the force on F0 + command."""
+    params, static, element = active_at(BIG_SUPPLY)
+    h, area = own(params), params.cylinder.piston_area_m2
+    tau, n, command = params.suspension.actuator_time_constant_s, h.polytropic_index, 10e3
+    gas0 = static_gas_m3(params)
+    pressure = static.cylinder_force_n / area
+    target = gas0 * (pressure / (pressure + command / area)) ** (1 / n)
+    steps = round(20 * tau / DT)
+    for _ in range(steps):
+        pushed = np.array(element.force(static.cylinder_length_m, np.zeros(6),
+                                        np.full(6, command)))  # fmt: skip
+    expected = (gas0 - target) * (1 - (1 - DT / tau) ** steps)
+    assert element.injected_m3 == pytest.approx(expected, rel=1e-9)
+    assert pushed - static.cylinder_force_n == pytest.approx(np.full(6, command), rel=1e-3)
+    assert element.saturated_steps == 0
+
+
+def test_a_valve_passes_at_most_its_rated_flow_at_the_root_of_its_drop():
+    """Filling from the supply, or emptying to tank, against a command it cannot reach at once:
+    Q = Q_rated sqrt(drop / drop_rated), the drop the supply's over the gas, or the gas's."""
+    params, static, element = active_at(("suspension.pump_flow_m3_per_s=0.1",))
+    servo, area = params.model("suspension", "active_hydraulic"), params.cylinder.piston_area_m2
+    gas_pa = static.cylinder_force_n / area
+    element.force(static.cylinder_length_m, np.zeros(6), np.full(6, 100e3))
+    rated = servo.valve_rated_flow_m3_per_s
+    filling = rated * np.sqrt((servo.supply_pressure_pa - gas_pa) / servo.valve_rated_drop_pa)
+    assert element.injected_m3 == pytest.approx(filling * DT, rel=1e-12)
+    assert element.supplied_j == pytest.approx(servo.supply_pressure_pa * filling.sum() * DT,
+                                               rel=1e-12)  # fmt: skip
+    _, _, emptying = active_at(("suspension.pump_flow_m3_per_s=0.1",))
+    emptying.force(static.cylinder_length_m, np.zeros(6), np.full(6, -40e3))
+    drained = rated * np.sqrt(gas_pa / servo.valve_rated_drop_pa)
+    assert emptying.injected_m3 == pytest.approx(-drained * DT, rel=1e-12)
+    assert emptying.supplied_j == 0.0  # tank gives nothing back
+
+
+def test_the_pump_shares_its_flow_and_its_power_peaks_at_pressure_times_flow():
+    params, static, element = active_at()
+    servo = params.model("suspension", "active_hydraulic")
+    element.force(static.cylinder_length_m, np.zeros(6), np.full(6, 100e3))
+    assert element.injected_m3.sum() == pytest.approx(servo.pump_flow_m3_per_s * DT, rel=1e-12)
+    peak = servo.supply_pressure_pa * servo.pump_flow_m3_per_s
+    assert element.data.energy[SUPPLY_PEAK_W] == pytest.approx(peak, rel=1e-12)
+    assert element.saturated_steps >= 6

@@ -85,6 +85,10 @@ suspension:
   relief_pressure_pa: {value: 25.0e+6, status: assumed, source: "hydropneumatic: under the cylinder's 28 MPa; twice the static pressure at 14 t (10.8 MPa at the rear)"}
   valve_diameter_m: {value: 12.0e-3, status: assumed, source: "semi_active_hydraulic: fully open beside the 8.5 mm orifice it takes the drop to a ninth; at 0.1 m/s of cylinder speed the damping then spans 22-81 kN s/m (the line's 14 kN s/m the floor), and the 300 kN s/m of the linear range's top only above 0.43 m/s (a quadratic valve's damping grows with the flow)"}
   valve_rate_per_s: {value: 20.0, status: assumed, source: "semi_active_hydraulic: a proportional valve's full stroke in 50 ms"}
+  supply_pressure_pa: {value: 24.0e+6, status: assumed, source: "active_hydraulic: a load-sensing forestry pump's supply, under the relief's 25 MPa"}
+  valve_rated_flow_m3_per_s: {value: 1.0e-3, status: assumed, source: "active_hydraulic: a servo-proportional valve of the 60 l/min class at its rated drop"}
+  valve_rated_drop_pa: {value: 3.5e+6, status: assumed, source: "active_hydraulic: servo-proportional valves are rated at 35 bar per control land"}
+  pump_flow_m3_per_s: {value: 2.5e-3, status: assumed, source: "active_hydraulic: 150 l/min for the suspension, 60 kW at the supply pressure"}
 
 bump_stop:
   stiffness_n_m_per_rad: {value: 5.0e+6, status: assumed, source: "rubber stop, about 5 MN/m at the wheel"}

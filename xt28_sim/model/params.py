@@ -229,6 +229,19 @@ class ProportionalValveParams:
 
 
 @dataclass(frozen=True)
+class ServoValveParams:
+    """The `active_hydraulic` suspension's own parameters: a servo valve per cylinder between
+    the hydro-pneumatic circuit (whose entries it uses too) and a pump's supply and tank."""
+
+    supply_pressure_pa: float = ranged(1e6, 5e7)
+    valve_rated_flow_m3_per_s: float = ranged(1e-5, 0.05)
+    """Fully open at the rated drop; in proportion to the root of the drop."""
+    valve_rated_drop_pa: float = ranged(1e5, 2e7)
+    pump_flow_m3_per_s: float = ranged(1e-5, 0.1)
+    """The most the pump gives the valves together."""
+
+
+@dataclass(frozen=True)
 class BumpStopParams:
     stiffness_n_m_per_rad: float = ranged(1e3, 1e10)
     damping_n_m_s_per_rad: float = ranged(0.0, 1e8)
@@ -439,6 +452,7 @@ MODEL_GROUPS: dict[str, dict[str, type]] = {
     "suspension": {
         "hydropneumatic": HydropneumaticParams,
         "semi_active_hydraulic": ProportionalValveParams,
+        "active_hydraulic": ServoValveParams,
     },
 }
 """The parameters a model owns (group -> model name -> its dataclass): in the file among its

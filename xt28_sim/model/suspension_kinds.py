@@ -135,11 +135,29 @@ class Active(SuspensionKind):
         return 0.0
 
 
+class ActiveHydraulic(Active):
+    """The hydro-pneumatic circuit with a servo valve per cylinder that puts oil in from a
+    pump's supply or lets it out to tank, so that the gas gives the commanded actuator force (N)
+    beyond its charged oil's, as far as the pressures, the valve and the pump's flow let it (the
+    `suspension` group: the circuit's entries and the servo's). Safe: no force."""
+
+    name, label, hydraulic = "active_hydraulic", "Active hydraulic", True
+
+
 UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE = Unsuspended(), Passive(), SemiActive(), Active()
 HYDROPNEUMATIC, SEMI_ACTIVE_HYDRAULIC = Hydropneumatic(), SemiActiveHydraulic()
+ACTIVE_HYDRAULIC = ActiveHydraulic()
 SUSPENSIONS: dict[str, SuspensionKind] = {
     k.name: k
-    for k in (UNSUSPENDED, PASSIVE, SEMI_ACTIVE, ACTIVE, HYDROPNEUMATIC, SEMI_ACTIVE_HYDRAULIC)
+    for k in (
+        UNSUSPENDED,
+        PASSIVE,
+        SEMI_ACTIVE,
+        ACTIVE,
+        HYDROPNEUMATIC,
+        SEMI_ACTIVE_HYDRAULIC,
+        ACTIVE_HYDRAULIC,
+    )
 }
 KINDS = tuple(SUSPENSIONS)
 """Every kind's name (command-line choices)."""

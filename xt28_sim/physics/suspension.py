@@ -18,6 +18,10 @@ height: F_spring = F0 + k (L0 - L), with L0, F0 of the static state.
   annulus to tank: the gas's polytropic pressure plus the line's laminar and the orifice's
   quadratic drop at the chamber's flow, capped by a relief valve (its oil lost to tank), none
   where the chamber cavitates. Command ignored.
+- `active_hydraulic`: that circuit with a servo valve per corner putting oil in from a pump's
+  supply or out to tank, to bring the gas to the commanded actuator force beyond what it gives
+  with its charged oil, as far as the pressures, the valve and the pump's flow let it. Command:
+  actuator force, N (NaN keeps the last).
 - `semi_active_hydraulic`: that circuit with a proportional valve beside its orifice, set to the
   opening that gives the commanded damping coefficient at the chamber's present flow, as far as
   its travel reaches, with a lag and a rate limit. Command: damping coefficient, N s/m (NaN
@@ -43,10 +47,12 @@ from xt28_sim.model.params import (
     HydropneumaticParams,
     MachineParams,
     ProportionalValveParams,
+    ServoValveParams,
     SuspensionParams,
 )
 from xt28_sim.model.suspension_kinds import (
     ACTIVE,
+    ACTIVE_HYDRAULIC,
     HYDROPNEUMATIC,
     PASSIVE,
     SEMI_ACTIVE,
@@ -261,9 +267,11 @@ class HydropneumaticLaw(LawData):
     __slots__ = ()
 
 
-VENTED, VOID, OPENING, HELD = 0, 1, 2, 3
+VENTED, VOID, INJECTED, HELD, OPENING = 0, 1, 2, 3, 4
 """The hydraulic circuits' state rows: the oil each corner's relief valve let out to tank so
-far, the vapour in its chamber (m^3); a semi-active one's valve opening and held command."""
+far, the vapour in its chamber, the oil a servo valve put in (m^3); a commanded one's held
+command; a semi-active one's valve opening."""
+CIRCUIT_ROWS = 3
 DISSIPATED_J, SUPPLIED_J, SUPPLY_PEAK_W = 0, 1, 2
 """What a hydraulic element's `energy` holds: the energy its orifices, valves and line turned
 to heat so far, what its supply gave, and the supply's peak power."""
@@ -292,7 +300,8 @@ def _circuit(d, p, i, length, rate, orifice):
     into its count. p: the circuit's parameters (`HydropneumaticParamsOfLaw`)."""
     state = d.state
     area, full, line = p.area_m2, p.accumulator_volume_m3, p.line_pa_s_per_m3
-    gas = p.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i] - state[VOID, i]
+    gas = (p.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i] - state[VOID, i]
+           - state[INJECTED, i])  # fmt: skip
     if gas > full:  # the accumulator has emptied: the chamber's oil parts
         state[VOID, i] += gas - full
         gas = full
@@ -369,11 +378,102 @@ def semi_active_hydraulic_law(d, length, rate, command, force):
         force[i] = _circuit(d, circuit, i, length, rate, orifice)
 
 
+class ActiveHydraulicParamsOfLaw(NamedTuple):
+    circuit: HydropneumaticParamsOfLaw
+    supply_pa: float
+    """The servo valves' supply pressure (the pump's, held by its accumulator)."""
+    valve_flow_m3_per_s: float
+    valve_drop_pa: float
+    """A valve's rated flow at its rated pressure drop (it passes flow in proportion to the
+    root of the drop)."""
+    pump_flow_m3_per_s: float
+    """What the pump gives the six valves together at most."""
+    time_constant_s: float
+    """The force loop's: a valve asks for the oil that closes the force error in this time."""
+    push_n: float
+    pull_n: float
+    flow: np.ndarray
+    """Each corner's valve flow of this step (m^3/s, into the circuit > 0): working space."""
+
+
+class ActiveHydraulicLaw(LawData):
+    __slots__ = ()
+
+
+@compiled
+def _gas_at(p, gas_m3, corner):
+    """The accumulator's gas pressure at this gas volume (none where it is empty)."""
+    full = p.accumulator_volume_m3
+    if gas_m3 >= full:
+        return 0.0
+    return p.precharge_pa[corner] * (full / max(gas_m3, 1e-6 * full)) ** p.polytropic_index
+
+
+@compiled
+def active_hydraulic_law(d, length, rate, command, force):
+    """The circuit with a servo valve per corner that puts oil into it from the supply or lets
+    it out to tank: the actuator force is the gas's beyond what it gives with its charged oil.
+    Each valve asks for the oil that brings the gas to the commanded force within the loop's
+    time constant, and passes what its opening and the drop across it allow; the pump shares its
+    flow among the valves that draw on it. The supply's power is its pressure times the flow it
+    gives; the valves' throttling turns the drop across them times their flow to heat. Steps on
+    a limit (the command past what the pressures allow, a valve open fully, the pump's flow
+    shared) count as saturated."""
+    p, state = d.params, d.state
+    circuit = p.circuit
+    area, n = circuit.area_m2, circuit.polytropic_index
+    _held(state[HELD], command)
+    drawn, limited = 0.0, 0
+    for i in range(force.shape[0]):
+        stroke_gas = circuit.static_gas_m3 + area * (length[i] - d.l0[i])
+        charged_pa = _gas_at(circuit, stroke_gas + state[VENTED, i], i)
+        wanted = min(max(state[HELD, i], -p.pull_n), p.push_n)
+        target_pa = charged_pa + wanted / area
+        if target_pa <= 0.0 or target_pa >= circuit.relief_pa:
+            limited += 1
+            target_pa = min(max(target_pa, 1e-3 * circuit.precharge_pa[i]), circuit.relief_pa)
+        gas = stroke_gas + state[VENTED, i] - state[VOID, i] - state[INJECTED, i]
+        gas = min(gas, circuit.accumulator_volume_m3)
+        target_gas = circuit.accumulator_volume_m3 * (
+            circuit.precharge_pa[i] / target_pa) ** (1.0 / n)  # fmt: skip
+        target_gas = min(target_gas, circuit.accumulator_volume_m3)
+        flow = (gas - target_gas) / p.time_constant_s
+        gas_pa = _gas_at(circuit, gas, i)
+        drop = p.supply_pa - gas_pa if flow > 0.0 else gas_pa
+        most = p.valve_flow_m3_per_s * math.sqrt(max(drop, 0.0) / p.valve_drop_pa)
+        if abs(flow) > most:
+            flow = most if flow > 0.0 else -most
+            limited += 1
+        p.flow[i] = flow
+        drawn += max(flow, 0.0)
+    share = 1.0
+    if drawn > p.pump_flow_m3_per_s:
+        share = p.pump_flow_m3_per_s / drawn
+        limited += force.shape[0]
+    supplied = 0.0
+    for i in range(force.shape[0]):
+        flow = p.flow[i] * share if p.flow[i] > 0.0 else p.flow[i]
+        gas = (circuit.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i]
+               - state[VOID, i] - state[INJECTED, i])  # fmt: skip
+        gas_pa = _gas_at(circuit, min(gas, circuit.accumulator_volume_m3), i)
+        across = p.supply_pa - gas_pa if flow > 0.0 else gas_pa
+        d.energy[DISSIPATED_J] += across * abs(flow) * circuit.dt_s
+        supplied += max(flow, 0.0)
+        state[INJECTED, i] += flow * circuit.dt_s
+        orifice = circuit.half_density_kg_per_m3 / circuit.orifice_m2**2
+        force[i] = _circuit(d, circuit, i, length, rate, orifice)
+    power = p.supply_pa * supplied
+    d.energy[SUPPLIED_J] += power * circuit.dt_s
+    d.energy[SUPPLY_PEAK_W] = max(d.energy[SUPPLY_PEAK_W], power)
+    d.saturated[0] += limited
+
+
 LAWS[PassiveLaw] = passive_law
 LAWS[SemiActiveLaw] = semi_active_law
 LAWS[ActiveLaw] = active_law
 LAWS[HydropneumaticLaw] = hydropneumatic_law
 LAWS[SemiActiveHydraulicLaw] = semi_active_hydraulic_law
+LAWS[ActiveHydraulicLaw] = active_hydraulic_law
 
 
 class Passive(SuspensionElement):
@@ -468,7 +568,7 @@ class Hydropneumatic(SuspensionElement):
     def __init__(self, params: HydropneumaticParams, area_m2: float, static_length_m,
                  static_force_n, dt_s: float) -> None:  # fmt: skip
         law = HydropneumaticParamsOfLaw(*_circuit_values(params, area_m2, static_force_n, dt_s))
-        super().__init__(params, static_length_m, static_force_n, law, 2)
+        super().__init__(params, static_length_m, static_force_n, law, CIRCUIT_ROWS)
 
     @classmethod
     def build(cls, params, static_length_m, static_force_n, dt_s) -> Hydropneumatic:
@@ -501,7 +601,7 @@ class Hydropneumatic(SuspensionElement):
         where the accumulator is empty)."""
         p = self.circuit
         gas = p.static_gas_m3 + p.area_m2 * (np.asarray(length_m, dtype=float) - self.l0)
-        gas = gas + self.state[VENTED]
+        gas = gas + self.state[VENTED] - self.state[INJECTED]
         held = gas < p.accumulator_volume_m3
         gas = np.clip(gas, 1e-6 * p.accumulator_volume_m3, p.accumulator_volume_m3)
         pressure = p.precharge_pa * (p.accumulator_volume_m3 / gas) ** p.polytropic_index
@@ -525,7 +625,7 @@ class SemiActiveHydraulic(Hydropneumatic):
             effective_area_m2(circuit, valve.valve_diameter_m),
             1.0 - math.exp(-dt_s / damping.damper_time_constant_s), valve.valve_rate_per_s * dt_s,
             float(damping.damping_min_n_s_per_m), float(damping.damping_max_n_s_per_m))  # fmt: skip
-        SuspensionElement.__init__(self, circuit, static_length_m, static_force_n, law, 4)
+        SuspensionElement.__init__(self, circuit, static_length_m, static_force_n, law, 5)
         self.state[OPENING] = 0.5
         self.state[HELD] = min(max(damping.damping_n_s_per_m, damping.damping_min_n_s_per_m),
                                damping.damping_max_n_s_per_m)  # fmt: skip
@@ -547,8 +647,52 @@ class SemiActiveHydraulic(Hydropneumatic):
         return self.state[OPENING]
 
 
+class ActiveHydraulic(Hydropneumatic):
+    """The hydraulic circuit with a servo valve per corner between it and the supply and tank;
+    the force loop's time constant is the linear actuator's (`actuator_time_constant_s`), the
+    command's range the cylinder's capacity (as `active`)."""
+
+    kind = ACTIVE_HYDRAULIC
+    Data = ActiveHydraulicLaw
+
+    def __init__(self, circuit: HydropneumaticParams, servo: ServoValveParams,
+                 time_constant_s: float, capacity_n: tuple[float, float], area_m2: float,
+                 static_length_m, static_force_n, dt_s: float) -> None:  # fmt: skip
+        push, pull = capacity_n
+        law = ActiveHydraulicParamsOfLaw(
+            HydropneumaticParamsOfLaw(*_circuit_values(circuit, area_m2, static_force_n, dt_s)),
+            float(servo.supply_pressure_pa), float(servo.valve_rated_flow_m3_per_s),
+            float(servo.valve_rated_drop_pa), float(servo.pump_flow_m3_per_s),
+            float(time_constant_s), float(push), float(pull),
+            np.zeros(len(static_length_m)))  # fmt: skip
+        SuspensionElement.__init__(self, circuit, static_length_m, static_force_n, law, 4)
+
+    @classmethod
+    def build(cls, params, static_length_m, static_force_n, dt_s) -> ActiveHydraulic:
+        return cls(params.model("suspension", HYDROPNEUMATIC.name),
+                   params.model("suspension", cls.kind.name),
+                   params.suspension.actuator_time_constant_s,
+                   cylinder_capacity_n(params.cylinder), params.cylinder.piston_area_m2,
+                   static_length_m, static_force_n, dt_s)  # fmt: skip
+
+    @property
+    def circuit(self) -> HydropneumaticParamsOfLaw:
+        return self.params.circuit
+
+    @property
+    def injected_m3(self) -> np.ndarray:
+        """The oil each corner's valve has put into its circuit so far (out of it < 0)."""
+        return self.state[INJECTED]
+
+    @property
+    def supplied_j(self) -> float:
+        """The energy the supply has given so far."""
+        return float(self.data.energy[SUPPLIED_J])
+
+
 ELEMENTS: dict[SuspensionKind, type[SuspensionElement]] = {
-    e.kind: e for e in (Passive, SemiActive, Active, Hydropneumatic, SemiActiveHydraulic)
+    e.kind: e
+    for e in (Passive, SemiActive, Active, Hydropneumatic, SemiActiveHydraulic, ActiveHydraulic)
 }
 """The element of each suspended kind."""
 
