@@ -299,4 +299,4 @@ def test_the_pump_shares_its_flow_and_its_power_peaks_at_pressure_times_flow():
     assert element.injected_m3.sum() == pytest.approx(servo.pump_flow_m3_per_s * DT, rel=1e-12)
     peak = servo.supply_pressure_pa * servo.pump_flow_m3_per_s
     assert element.data.energy[SUPPLY_PEAK_W] == pytest.approx(peak, rel=1e-12)
-    assert element.saturated_steps >= 6
+    assert element.saturated_steps == 6  # each corner-step once

@@ -47,7 +47,8 @@ def test_files_of_the_layout_before_schema_versions_load_to_the_same_values(name
     old = load_params(OLD / name)
     added = (("frame", "sectioned"), ("drive", "hydrostatic"), ("cab", "mounted"),
              ("seat", "suspended"), ("suspension", "hydropneumatic"),
-             ("suspension", "semi_active_hydraulic"))  # fmt: skip
+             ("suspension", "semi_active_hydraulic"),
+             ("suspension", "active_hydraulic"))  # fmt: skip
     later = {f"{group}.{key}" for group, model in added
              for key in SHIPPED.model(group, model).__dataclass_fields__}  # fmt: skip
     assert old.flat() == {k: v for k, v in SHIPPED.flat().items() if k not in later}

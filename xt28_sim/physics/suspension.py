@@ -394,6 +394,8 @@ class ActiveHydraulicParamsOfLaw(NamedTuple):
     pull_n: float
     flow: np.ndarray
     """Each corner's valve flow of this step (m^3/s, into the circuit > 0): working space."""
+    at_limit: np.ndarray
+    """Whether each corner is on a limit this step: working space."""
 
 
 class ActiveHydraulicLaw(LawData):
@@ -416,21 +418,22 @@ def active_hydraulic_law(d, length, rate, command, force):
     Each valve asks for the oil that brings the gas to the commanded force within the loop's
     time constant, and passes what its opening and the drop across it allow; the pump shares its
     flow among the valves that draw on it. The supply's power is its pressure times the flow it
-    gives; the valves' throttling turns the drop across them times their flow to heat. Steps on
-    a limit (the command past what the pressures allow, a valve open fully, the pump's flow
-    shared) count as saturated."""
+    gives; the valves' throttling turns the drop across them times their flow to heat. A
+    corner-step on a limit (the command past what the pressures allow, its valve open fully, the
+    pump's flow shared) counts as saturated, once."""
     p, state = d.params, d.state
     circuit = p.circuit
     area, n = circuit.area_m2, circuit.polytropic_index
     _held(state[HELD], command)
-    drawn, limited = 0.0, 0
+    drawn = 0.0
     for i in range(force.shape[0]):
+        p.at_limit[i] = False
         stroke_gas = circuit.static_gas_m3 + area * (length[i] - d.l0[i])
         charged_pa = _gas_at(circuit, stroke_gas + state[VENTED, i], i)
         wanted = min(max(state[HELD, i], -p.pull_n), p.push_n)
         target_pa = charged_pa + wanted / area
         if target_pa <= 0.0 or target_pa >= circuit.relief_pa:
-            limited += 1
+            p.at_limit[i] = True
             target_pa = min(max(target_pa, 1e-3 * circuit.precharge_pa[i]), circuit.relief_pa)
         gas = stroke_gas + state[VENTED, i] - state[VOID, i] - state[INJECTED, i]
         gas = min(gas, circuit.accumulator_volume_m3)
@@ -443,16 +446,16 @@ def active_hydraulic_law(d, length, rate, command, force):
         most = p.valve_flow_m3_per_s * math.sqrt(max(drop, 0.0) / p.valve_drop_pa)
         if abs(flow) > most:
             flow = most if flow > 0.0 else -most
-            limited += 1
+            p.at_limit[i] = True
         p.flow[i] = flow
         drawn += max(flow, 0.0)
-    share = 1.0
-    if drawn > p.pump_flow_m3_per_s:
-        share = p.pump_flow_m3_per_s / drawn
-        limited += force.shape[0]
+    share = 1.0 if drawn <= p.pump_flow_m3_per_s else p.pump_flow_m3_per_s / drawn
     supplied = 0.0
     for i in range(force.shape[0]):
-        flow = p.flow[i] * share if p.flow[i] > 0.0 else p.flow[i]
+        flow = p.flow[i]
+        if flow > 0.0 and share < 1.0:
+            flow *= share
+            p.at_limit[i] = True
         gas = (circuit.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i]
                - state[VOID, i] - state[INJECTED, i])  # fmt: skip
         gas_pa = _gas_at(circuit, min(gas, circuit.accumulator_volume_m3), i)
@@ -461,11 +464,13 @@ def active_hydraulic_law(d, length, rate, command, force):
         supplied += max(flow, 0.0)
         state[INJECTED, i] += flow * circuit.dt_s
         orifice = circuit.half_density_kg_per_m3 / circuit.orifice_m2**2
+        relieved = d.saturated[0]
         force[i] = _circuit(d, circuit, i, length, rate, orifice)
+        if p.at_limit[i] and d.saturated[0] == relieved:  # the relief's step counts already
+            d.saturated[0] += 1
     power = p.supply_pa * supplied
     d.energy[SUPPLIED_J] += power * circuit.dt_s
     d.energy[SUPPLY_PEAK_W] = max(d.energy[SUPPLY_PEAK_W], power)
-    d.saturated[0] += limited
 
 
 LAWS[PassiveLaw] = passive_law
@@ -663,8 +668,8 @@ class ActiveHydraulic(Hydropneumatic):
             HydropneumaticParamsOfLaw(*_circuit_values(circuit, area_m2, static_force_n, dt_s)),
             float(servo.supply_pressure_pa), float(servo.valve_rated_flow_m3_per_s),
             float(servo.valve_rated_drop_pa), float(servo.pump_flow_m3_per_s),
-            float(time_constant_s), float(push), float(pull),
-            np.zeros(len(static_length_m)))  # fmt: skip
+            float(time_constant_s), float(push), float(pull), np.zeros(len(static_length_m)),
+            np.zeros(len(static_length_m), dtype=np.bool_))  # fmt: skip
         SuspensionElement.__init__(self, circuit, static_length_m, static_force_n, law, 4)
 
     @classmethod
