@@ -692,14 +692,22 @@ def hydraulic_kinds() -> list[tuple[str, str]]:
         out.append((doc, f"| {label} | {axles(k['sag_mm']['0 t'], '.1f')} | "
                          f"{axles(k['sag_mm']['14 t'], '.1f')} | {k['payload_margin']:.2f} | "
                          f"{k['side_slope_roll_deg']:.2f}° | {modes} |"))  # fmt: skip
+    names = {"passive": "passive", "hydropneumatic": "hydro-pneumatic",
+             "semi_active": "semi-active L-EGH", "semi_active_hydraulic": "semi-active hydraulic "
+             "L-EGH", "active": "active L-EGH", "active_hydraulic": "active hydraulic L-EGH"}
+
+    def kw(h, key):
+        return "-" if h is None else f"{h[key] / 1e3:.1f}"
+
     for name, r in figures["ride"].items():
         terrain, kind = name.split(", ")
         label = {"track": "test track", "iso8608_F": "class F"}[terrain]
-        out.append((doc, f"| {label}, {kind.replace('hydropneumatic', 'hydro-pneumatic')} | "
-                         f"{r['nt_kn']:.1f} | {r['a_v']:.3f} | {r['a_wx']:.3f} | "
-                         f"{r['a_wy']:.3f} | {r['a_wz']:.3f} | {r['vdv']:.2f} | "
-                         f"{100 * r['actuator_saturation']:.2f} % | "
-                         f"{r['stroke_used_fraction']:.2f} |"))  # fmt: skip
+        h = r["hydraulics"]
+        out.append((doc, f"| {label}, {names[kind]} | {r['nt_kn']:.1f} | {r['a_v']:.3f} | "
+                         f"{r['a_wx']:.3f} | {r['a_wy']:.3f} | {r['a_wz']:.3f} | "
+                         f"{r['vdv']:.2f} | {100 * r['actuator_saturation']:.1f} % | "
+                         f"{r['stroke_used_fraction']:.2f} | {kw(h, 'supply_power_mean_w')} | "
+                         f"{kw(h, 'dissipated_power_mean_w')} |"))  # fmt: skip
     out.append((doc, f"(`python bench/hydraulic_kinds.py`, {measured('hydraulic_kinds')['date']})"))
     return out
 
