@@ -692,9 +692,14 @@ def hydraulic_kinds() -> list[tuple[str, str]]:
         out.append((doc, f"| {label} | {axles(k['sag_mm']['0 t'], '.1f')} | "
                          f"{axles(k['sag_mm']['14 t'], '.1f')} | {k['payload_margin']:.2f} | "
                          f"{k['side_slope_roll_deg']:.2f}° | {modes} |"))  # fmt: skip
-    names = {"passive": "passive", "hydropneumatic": "hydro-pneumatic",
-             "semi_active": "semi-active L-EGH", "semi_active_hydraulic": "semi-active hydraulic "
-             "L-EGH", "active": "active L-EGH", "active_hydraulic": "active hydraulic L-EGH"}
+    names = {
+        "passive": "passive",
+        "hydropneumatic": "hydro-pneumatic",
+        "semi_active": "semi-active L-EGH",
+        "semi_active_hydraulic": "semi-active hydraulic L-EGH",
+        "active": "active L-EGH",
+        "active_hydraulic": "active hydraulic L-EGH",
+    }
 
     def kw(h, key):
         return "-" if h is None else f"{h[key] / 1e3:.1f}"
