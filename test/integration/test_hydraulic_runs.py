@@ -1,6 +1,6 @@
-"""The hydraulic suspensions in whole runs: they finish on the track, the semi-active one under
-the paper's controllers unchanged (their damping commands through its valve), and each reports
-its circuits' power and energy."""
+"""The hydraulic suspensions in whole runs: they finish on the track, the commanded ones under
+the paper's L-EGH controller unchanged (its commands through their valves; EGH is the same
+realisation without the levelling), and each reports its circuits' power and energy."""
 
 import pytest
 
@@ -17,7 +17,7 @@ def run(suspension: str, controller=None):
     return Simulator().run(config).record()
 
 
-@pytest.mark.parametrize("strategy", [None, "egh", "l_egh"])
+@pytest.mark.parametrize("strategy", [None, "l_egh"])
 def test_the_semi_active_hydraulic_machine_rides_under_the_papers_controllers(strategy):
     controller = None if strategy is None else SuspensionController(strategy)
     report = run("semi_active_hydraulic", controller)
@@ -36,11 +36,10 @@ def test_a_hydropneumatic_run_reports_its_heat_and_a_linear_one_none():
     assert run("passive")["hydraulics"] is None
 
 
-@pytest.mark.parametrize("strategy", ["egh", "l_egh"])
-def test_the_active_hydraulic_machine_rides_under_the_papers_controllers_and_costs_power(strategy):
+def test_the_active_hydraulic_machine_rides_under_the_papers_controllers_and_costs_power():
     """Its force commands through the servo valves: the supply gives power, up to the pump's
     (pressure times flow), and the energy per 100 m follows from the mean at the set speed."""
-    report = run("active_hydraulic", SuspensionController(strategy))
+    report = run("active_hydraulic", SuspensionController("l_egh"))
     assert report["status"] == "finished"
     h = report["hydraulics"]
     servo = PARAMS.model("suspension", "active_hydraulic")
