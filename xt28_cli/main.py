@@ -21,6 +21,7 @@ SUBCOMMANDS = {  # name: (module with add_arguments and run, summary)
     "replay": ("xt28_cli.replay", "publish a recorded run's bag, or re-check its controller"),
     "study": ("xt28_cli.study", "the paper's study: NSGA-II fronts, verification, Table 1"),
     "rerun": ("xt28_cli.rerun", "run one evaluation of a study again from its table row"),
+    "sweep": ("xt28_cli.sweep", "each system against forward speed: the highest compliant one"),
     "calibrate": ("xt28_cli.calibrate", "fit the model's parameters to targets or to a bag"),
     "compile": ("xt28_cli.compile", "compile the kernels of the first runs and the quick study"),
     "urdf": ("xt28_cli.urdf", "the machine's robot model (URDF) from its parameter file"),

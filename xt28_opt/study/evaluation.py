@@ -115,15 +115,24 @@ class Task:
         return hashlib.sha1(key.encode()).hexdigest()[:12]
 
 
+def configured_run(options: RunOptions, space: DesignSpace, values: dict[str, float],
+                   record: bool = False) -> tuple[RunConfig, dict, ControlGains]:  # fmt: skip
+    """The run of a design (`values` of `space`'s targets) on these run options: its config,
+    its description and its controller's gains."""
+    options = dataclasses.replace(options, suspension=space.suspension)
+    config, described = options.build(record=record)
+    params, gains = space.apply(values, config.params)
+    controller = None
+    if space.strategy != "none":
+        controller = SuspensionController(space.strategy, gains)
+    return dataclasses.replace(config, params=params, controller=controller), described, gains
+
+
 def simulate(task: Task, timeseries: bool = False) -> tuple[RunResult, RunConfig]:
     """Run a task's design (recorded to its bag if it has one)."""
-    options = dataclasses.replace(task.options, suspension=task.space.suspension)
-    config, described = options.build(record=timeseries)
-    params, gains = task.space.apply(task.space.values(task.x), config.params)
-    controller = None
-    if task.space.strategy != "none":
-        controller = SuspensionController(task.space.strategy, gains)
-    config = dataclasses.replace(config, params=params, controller=controller)
+    config, described, gains = configured_run(task.options, task.space,
+                                               task.space.values(task.x), timeseries)  # fmt: skip
+    controller = config.controller
     recorder = None
     if task.bag:
         kept = dataclasses.asdict(gains) if controller is not None else {}

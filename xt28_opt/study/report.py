@@ -35,7 +35,7 @@ SYSTEM_LABELS = {name: kind.label for name, kind in SUSPENSIONS.items()}
 """A study's systems are its suspension kinds."""
 
 
-def _pyplot():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -44,7 +44,7 @@ def _pyplot():
     return plt
 
 
-def _save(plt, fig, path: Path) -> None:
+def save_figure(plt, fig, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -61,7 +61,7 @@ def write_report(result: StudyResult, out: Path | None = None) -> Path:
     """Every figure, table and the HTML page into `out` (default: the study's report/)."""
     out = Path(out or result.folder / "report")
     out.mkdir(parents=True, exist_ok=True)
-    plt = _pyplot()
+    plt = pyplot()
     figures = []
     for terrain, fronts in result.optimizations.items():
         _front_csv(out / f"fronts_{terrain}.csv", fronts, result.config.objective_columns)
@@ -184,7 +184,7 @@ def _front_csv(path: Path, fronts, objectives: tuple[str, ...]) -> None:
 
 
 def _fronts(plt, path, terrain, fronts, base, names, title):
-    _save(plt, fronts_figure(plt, terrain, fronts, base, names, title), path)
+    save_figure(plt, fronts_figure(plt, terrain, fronts, base, names, title), path)
     return path.name, f"{terrain}: Pareto fronts of the three suspensions (Figure 4)"
 
 
@@ -217,7 +217,7 @@ def _fronts_3d(plt, path, terrain, fronts):
     ax.set(xlabel="a_v (m/s²)", ylabel="Nt (kN)", zlabel="stroke used",
            title=f"Pareto fronts in three objectives: {terrain}")  # fmt: skip
     ax.legend(fontsize=7)
-    _save(plt, fig, path)
+    save_figure(plt, fig, path)
     return path.name, f"{terrain}: Pareto fronts in a_v, Nt and the stroke used"
 
 
@@ -238,7 +238,7 @@ def _pairs(plt, path, terrain, fronts, pairs, caption):
         ax.set(xlabel="a_v (m/s²)", ylabel="Nt (kN)", title=terrain)
         ax.grid(alpha=0.3)
         ax.legend()
-    _save(plt, fig, path)
+    save_figure(plt, fig, path)
     return path.name, f"{terrain}: {caption}"
 
 
@@ -260,12 +260,12 @@ def _series(plt, path, terrain, verified):
     ax_a.legend(loc="upper right", fontsize=8)
     for ax in (ax_a, ax_f):
         ax.grid(alpha=0.3)
-    _save(plt, fig, path)
+    save_figure(plt, fig, path)
     return path.name, f"{terrain}: seat acceleration and a wheel load of the verified designs"
 
 
 def _hypervolume(plt, path, result):
-    _save(plt, hypervolume_figure(plt, result), path)
+    save_figure(plt, hypervolume_figure(plt, result), path)
     return path.name, "hypervolume of each front after every generation"
 
 
