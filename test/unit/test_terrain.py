@@ -209,9 +209,9 @@ def test_the_terrain_plot_reads_at_a_glance(tmp_path):
 def test_the_report_figures_read_at_a_glance():
     from types import SimpleNamespace
 
-    from xt28_opt.study.report import _pyplot, fronts_figure, hypervolume_figure
+    from xt28_opt.study.report import fronts_figure, hypervolume_figure, pyplot
 
-    plt = _pyplot()
+    plt = pyplot()
     history = [{"generation": g, "hypervolume": 10.0 * g} for g in (1, 2, 3)]
     front = [{"a_v_m_s2": 0.6 + 0.01 * i, "nt_kn": 20.0 - i} for i in range(3)]
     run = SimpleNamespace(history=history, front=front)
