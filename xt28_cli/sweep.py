@@ -28,6 +28,7 @@ from xt28_opt.study.speed_sweep import (
     sweep_runs,
 )
 from xt28_opt.study.sweep_report import plot_sweep, sweep_markdown
+from xt28_sim.run.options import TIRES
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -41,6 +42,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"of {', '.join(DEFAULT_SYSTEMS)} (default all)")  # fmt: skip
     parser.add_argument("--hours", type=float, default=8.0, metavar="H",
                         help="the working day's driving, h (default %(default)s)")  # fmt: skip
+    parser.add_argument("--tire", choices=TIRES,
+                        help="the tyre (default: the study's verify_tire, Table 1's)")  # fmt: skip
     parser.add_argument("--out", type=Path, metavar="DIR", help="default: bags/speed_sweep")
     parser.add_argument("--workers", type=int, default=2, metavar="N", help="local processes")
     parser.add_argument("--dask", metavar="tcp://HOST:PORT", help="a Dask scheduler instead")
@@ -58,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         config, table1 = StudyConfig.from_dict(data, str(args.study)), args.study / "table1.json"
     spaces = load_design_spaces(config.design_spaces or None)
     designs = designs_of(spaces, tuple(args.systems), table1)
-    runs = sweep_runs(config, designs, speeds, args.hours)
+    runs = sweep_runs(config, designs, speeds, args.hours, args.tire or config.verify_tire)
     out = args.out or Path("bags") / "speed_sweep"
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()

@@ -3,7 +3,8 @@ the highest speed at which a working day stays under Directive 2002/44/EC's acti
 
 The seed paper's productivity claim ("an ability to operate ... at a higher speed") as a number.
 Each system runs its design (a finished study's verified one, from its table1.json, or the
-machine file's) on the study's terrains over the same distance at every speed, on the study's
+machine file's) on the study's terrains over the same distance at every speed, on the tyre
+Table 1 is verified on (the study's `verify_tire`) unless told another, on the study's
 evaluators. A speed is compliant when the day's A(8) and its VDV are both under the action
 values (0.5 m/s², 9.1 m/s^1.75) for the stated hours of driving; the highest compliant speed is
 the highest swept speed with every swept speed up to it compliant, and the crossing is where
@@ -91,9 +92,9 @@ def designs_of(spaces: dict[str, DesignSpace], systems: tuple[str, ...],
 
 
 def sweep_runs(config: StudyConfig, designs: dict[str, dict[str, Design]],
-               speeds: tuple[float, ...], hours: float) -> list[SweepRun]:  # fmt: skip
+               speeds: tuple[float, ...], hours: float, tire: str) -> list[SweepRun]:  # fmt: skip
     """Every system on every study terrain at every speed, over the terrain's distance at the
-    study's own speed and duration, its day `hours` of driving."""
+    study's own speed and duration, on this tyre, its day `hours` of driving."""
     runs = []
     for terrain, options in config.terrains.items():
         chosen = designs.get(terrain) or designs.get("")
@@ -104,7 +105,7 @@ def sweep_runs(config: StudyConfig, designs: dict[str, dict[str, Design]],
             for speed in speeds:
                 duration = max(distance / speed, MIN_DURATION_S)
                 at = dataclasses.replace(options, speed_m_s=speed, duration_s=duration,
-                                         exposure_hours=hours)  # fmt: skip
+                                         exposure_hours=hours, tire=tire)  # fmt: skip
                 runs.append(SweepRun(system, terrain, speed, design, at))
     return runs
 
