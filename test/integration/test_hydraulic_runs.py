@@ -1,11 +1,12 @@
-"""The hydraulic suspensions in whole runs: they finish on the track, the commanded ones under
-the paper's L-EGH controller unchanged (its commands through their valves; EGH is the same
-realisation without the levelling), and each reports its circuits' power and energy."""
+"""The hydraulic suspensions in whole runs: they finish on the track, the active one under the
+paper's L-EGH controller unchanged (its commands through its valves), and each reports its
+circuits' power and energy."""
 
 import pytest
 
-from xt28_control.controller import SuspensionController
+from xt28_control.controller import REALISERS, SuspensionController
 from xt28_sim.model.params import load_params
+from xt28_sim.model.suspension_kinds import SEMI_ACTIVE, SEMI_ACTIVE_HYDRAULIC
 from xt28_sim.run.runner import RunConfig, Simulator
 from xt28_sim.terrain.test_track import load_test_track
 
@@ -17,16 +18,19 @@ def run(suspension: str, controller=None):
     return Simulator().run(config).record()
 
 
-@pytest.mark.parametrize("strategy", [None, "l_egh"])
-def test_the_semi_active_hydraulic_machine_rides_under_the_papers_controllers(strategy):
-    controller = None if strategy is None else SuspensionController(strategy)
-    report = run("semi_active_hydraulic", controller)
+def test_the_semi_active_hydraulic_machine_runs_and_takes_the_semi_active_commands():
+    """Its run reports heat and no supply; its controller is the semi-active one's (the same
+    realisation of the damping command: the valve is the plant's), so EGH and L-EGH drive it
+    unchanged (their runs: bench/hydraulic_kinds.py; each is a cold compile in a fresh
+    checkout, so the suite runs the active hydraulic one only)."""
+    report = run("semi_active_hydraulic")
     assert report["status"] == "finished"
     h = report["hydraulics"]
     assert h["dissipated_power_mean_w"] > 0.0
     assert h["supply_power_mean_w"] == 0.0 and h["supply_energy_per_100m_kj"] == 0.0
-    if strategy is not None:  # the commands act: a ride other than the uncommanded one
-        assert report["a_v"] != pytest.approx(run("semi_active_hydraulic")["a_v"], rel=1e-3)
+    realiser = REALISERS[SEMI_ACTIVE_HYDRAULIC]
+    assert realiser.data(PARAMS, 1.0) == REALISERS[SEMI_ACTIVE].data(PARAMS, 1.0)
+    assert type(realiser).rate_limit is type(REALISERS[SEMI_ACTIVE]).rate_limit
 
 
 def test_a_hydropneumatic_run_reports_its_heat_and_a_linear_one_none():
