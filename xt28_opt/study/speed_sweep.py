@@ -26,6 +26,7 @@ from xt28_opt.study.config import SYSTEMS, StudyConfig
 from xt28_opt.study.design_space import DesignSpace
 from xt28_opt.study.evaluation import configured_run
 from xt28_opt.study.study import REFERENCE, UNSUSPENDED
+from xt28_sim.run.options import RunOptions
 from xt28_sim.run.runner import MIN_DURATION_S, Simulator
 
 DEFAULT_SYSTEMS = (REFERENCE, *SYSTEMS)
@@ -58,8 +59,8 @@ class SweepRun:
     terrain: str
     speed_m_s: float
     design: Design
-    options: object
-    """The terrain's RunOptions at this speed, over the terrain's distance."""
+    options: RunOptions
+    """The terrain's run at this speed, over the terrain's distance."""
 
 
 def designs_of(spaces: dict[str, DesignSpace], systems: tuple[str, ...],

@@ -287,6 +287,15 @@ def _line_flow(drop, line, orifice):
 
 
 @compiled
+def _gas_m3(d, p, i, length):
+    """Corner i's gas volume: the stroke's, with the oil the valves let out or put in and the
+    chamber's vapour (unclipped: above the accumulator's volume it has run out of oil)."""
+    state = d.state
+    return (p.static_gas_m3 + p.area_m2 * (length[i] - d.l0[i]) + state[VENTED, i]
+            - state[VOID, i] - state[INJECTED, i])  # fmt: skip
+
+
+@compiled
 def _circuit(d, p, i, length, rate, orifice):
     """Corner i's cylinder force from its piston chamber's pressure, through a line and an
     orifice (pressure drop per flow squared `orifice`) to its accumulator.
@@ -300,8 +309,7 @@ def _circuit(d, p, i, length, rate, orifice):
     into its count. p: the circuit's parameters (`HydropneumaticParamsOfLaw`)."""
     state = d.state
     area, full, line = p.area_m2, p.accumulator_volume_m3, p.line_pa_s_per_m3
-    gas = (p.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i] - state[VOID, i]
-           - state[INJECTED, i])  # fmt: skip
+    gas = _gas_m3(d, p, i, length)
     if gas > full:  # the accumulator has emptied: the chamber's oil parts
         state[VOID, i] += gas - full
         gas = full
@@ -435,8 +443,7 @@ def active_hydraulic_law(d, length, rate, command, force):
         if target_pa <= 0.0 or target_pa >= circuit.relief_pa:
             p.at_limit[i] = True
             target_pa = min(max(target_pa, 1e-3 * circuit.precharge_pa[i]), circuit.relief_pa)
-        gas = stroke_gas + state[VENTED, i] - state[VOID, i] - state[INJECTED, i]
-        gas = min(gas, circuit.accumulator_volume_m3)
+        gas = min(_gas_m3(d, circuit, i, length), circuit.accumulator_volume_m3)
         target_gas = circuit.accumulator_volume_m3 * (
             circuit.precharge_pa[i] / target_pa) ** (1.0 / n)  # fmt: skip
         target_gas = min(target_gas, circuit.accumulator_volume_m3)
@@ -450,20 +457,19 @@ def active_hydraulic_law(d, length, rate, command, force):
         p.flow[i] = flow
         drawn += max(flow, 0.0)
     share = 1.0 if drawn <= p.pump_flow_m3_per_s else p.pump_flow_m3_per_s / drawn
+    orifice = circuit.half_density_kg_per_m3 / circuit.orifice_m2**2
     supplied = 0.0
     for i in range(force.shape[0]):
         flow = p.flow[i]
         if flow > 0.0 and share < 1.0:
             flow *= share
             p.at_limit[i] = True
-        gas = (circuit.static_gas_m3 + area * (length[i] - d.l0[i]) + state[VENTED, i]
-               - state[VOID, i] - state[INJECTED, i])  # fmt: skip
-        gas_pa = _gas_at(circuit, min(gas, circuit.accumulator_volume_m3), i)
+        gas_pa = _gas_at(circuit, min(_gas_m3(d, circuit, i, length),
+                                      circuit.accumulator_volume_m3), i)  # fmt: skip
         across = p.supply_pa - gas_pa if flow > 0.0 else gas_pa
         d.energy[DISSIPATED_J] += across * abs(flow) * circuit.dt_s
         supplied += max(flow, 0.0)
         state[INJECTED, i] += flow * circuit.dt_s
-        orifice = circuit.half_density_kg_per_m3 / circuit.orifice_m2**2
         relieved = d.saturated[0]
         force[i] = _circuit(d, circuit, i, length, rate, orifice)
         if p.at_limit[i] and d.saturated[0] == relieved:  # the relief's step counts already
@@ -613,7 +619,15 @@ class Hydropneumatic(SuspensionElement):
         return np.where(held, p.area_m2 * pressure, 0.0)
 
 
-class SemiActiveHydraulic(Hydropneumatic):
+class ValvedCircuit(Hydropneumatic):
+    """The hydraulic circuit with a valve of its own: the law's parameters nest the circuit's."""
+
+    @property
+    def circuit(self) -> HydropneumaticParamsOfLaw:
+        return self.params.circuit
+
+
+class SemiActiveHydraulic(ValvedCircuit):
     """The hydraulic circuit with a proportional valve beside its fixed orifice; the damping
     command's range and the valve's lag are the linear semi-active's (`suspension` group)."""
 
@@ -643,16 +657,12 @@ class SemiActiveHydraulic(Hydropneumatic):
                    dt_s)  # fmt: skip
 
     @property
-    def circuit(self) -> HydropneumaticParamsOfLaw:
-        return self.params.circuit
-
-    @property
     def opening(self) -> np.ndarray:
         """Each corner's valve opening (0 closed: the fixed orifice alone; 1 fully open)."""
         return self.state[OPENING]
 
 
-class ActiveHydraulic(Hydropneumatic):
+class ActiveHydraulic(ValvedCircuit):
     """The hydraulic circuit with a servo valve per corner between it and the supply and tank;
     the force loop's time constant is the linear actuator's (`actuator_time_constant_s`), the
     command's range the cylinder's capacity (as `active`)."""
@@ -679,10 +689,6 @@ class ActiveHydraulic(Hydropneumatic):
                    params.suspension.actuator_time_constant_s,
                    cylinder_capacity_n(params.cylinder), params.cylinder.piston_area_m2,
                    static_length_m, static_force_n, dt_s)  # fmt: skip
-
-    @property
-    def circuit(self) -> HydropneumaticParamsOfLaw:
-        return self.params.circuit
 
     @property
     def injected_m3(self) -> np.ndarray:
